@@ -1,0 +1,12 @@
+# nlbt_backends: the factory over whichever backends are built.
+add_library(nlbt_backends STATIC backends.cpp)
+target_include_directories(nlbt_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_backends PUBLIC nlbt_core PRIVATE nlbt_warnings)
+if(TARGET nlbt_vulkan)
+  target_link_libraries(nlbt_backends PUBLIC nlbt_vulkan)
+  target_compile_definitions(nlbt_backends PRIVATE NLBT_HAVE_VULKAN=1)
+endif()
+if(TARGET nlbt_gl)
+  target_link_libraries(nlbt_backends PUBLIC nlbt_gl)
+  target_compile_definitions(nlbt_backends PRIVATE NLBT_HAVE_GL=1)
+endif()

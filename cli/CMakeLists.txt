@@ -1,0 +1,1 @@
+# The nlbt command-line tool.

@@ -1,0 +1,14 @@
+# The engine core: no GL or Vulkan header anywhere below this folder.
+# Sources are globbed per stage folder so the pipeline of the method reads off the tree.
+file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shader/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
+target_include_directories(nlbt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_core
+  PUBLIC glm::glm nlbt_shader_headers
+  PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB
+          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)

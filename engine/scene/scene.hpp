@@ -1,0 +1,206 @@
+// The engine's scene graph: what a glTF file (or a procedural sample) becomes, independent of any API.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace nlbt {
+
+// How a surface interacts with light, decided once from its glTF material (see Material::kind).
+enum class SurfaceKind {
+    Diffuse,    // Lambert with the punctual lights plus ambient
+    Unlit,      // KHR_materials_unlit: emits its base colour
+    Mirror,     // metallic 1, roughness 0: a perfect mirror
+    Refractor,  // KHR_materials_transmission 1: a perfect refractor with its ior
+};
+
+enum class WrapMode { Repeat, ClampToEdge, MirroredRepeat };
+enum class FilterMode { Nearest, Linear };
+
+// Pixels of one image, decoded: 8-bit RGBA, top row first (glTF's uv (0,0) is the top-left texel).
+struct SceneImage {
+    std::string name;
+    int width = 0;
+    int height = 0;
+    std::vector<uint8_t> rgba;
+};
+
+struct SceneTexture {
+    int image = -1;  // index into Scene::images
+    WrapMode wrap_s = WrapMode::Repeat;
+    WrapMode wrap_t = WrapMode::Repeat;
+    FilterMode mag = FilterMode::Linear;
+    FilterMode min = FilterMode::Linear;  // mip levels are not used: every renderer samples level 0
+};
+
+struct Material {
+    std::string name;
+    glm::vec4 base_color{1.0f};   // linear
+    int base_color_texture = -1;  // index into Scene::textures; sRGB-encoded texels
+    int base_color_texcoord = 0;
+    float metallic = 1.0f;        // glTF defaults
+    float roughness = 1.0f;
+    int normal_texture = -1;
+    float normal_scale = 1.0f;
+    bool double_sided = false;
+    bool unlit = false;           // KHR_materials_unlit
+    float transmission = 0.0f;    // KHR_materials_transmission
+    float ior = 1.5f;             // KHR_materials_ior
+
+    // The project's one reading of a material (README: "material meaning").
+    SurfaceKind kind() const {
+        if (unlit) return SurfaceKind::Unlit;
+        if (transmission >= 0.999f) return SurfaceKind::Refractor;
+        if (metallic >= 0.999f && roughness <= 0.001f) return SurfaceKind::Mirror;
+        return SurfaceKind::Diffuse;
+    }
+};
+
+struct Aabb {
+    glm::vec3 min{std::numeric_limits<float>::max()};
+    glm::vec3 max{-std::numeric_limits<float>::max()};
+    bool empty() const { return min.x > max.x; }
+    void extend(const glm::vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    void extend(const Aabb& b) {
+        if (!b.empty()) { extend(b.min); extend(b.max); }
+    }
+};
+
+// One triangle list with one material. Always indexed; attributes are per vertex.
+struct Primitive {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;    // unit length; computed (flat, as glTF asks) when the file has none
+    std::vector<glm::vec2> texcoords;  // TEXCOORD_0; empty when absent
+    std::vector<uint32_t> indices;     // 3 per triangle
+    int material = -1;                 // -1: the glTF default material
+    Aabb bounds;                       // object space
+
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<Primitive> primitives;
+};
+
+struct Camera {
+    std::string name;
+    float yfov = 0.8f;                  // radians
+    std::optional<float> aspect_ratio;  // the renderers use the output's aspect; kept for reference
+    float znear = 0.01f;
+    std::optional<float> zfar;          // absent: infinite projection
+};
+
+enum class LightType { Directional, Point, Spot };
+
+struct Light {
+    std::string name;
+    LightType type = LightType::Point;
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;          // candela (point, spot) or lux (directional), as in KHR_lights_punctual
+    std::optional<float> range;      // absent: unlimited
+    float inner_cone_angle = 0.0f;
+    float outer_cone_angle = 0.7853982f;
+};
+
+struct Node {
+    std::string name;
+    int parent = -1;
+    std::vector<int> children;
+    // Local transform: either TRS or a matrix (glTF forbids animating a matrix node).
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // w, x, y, z
+    glm::vec3 scale{1.0f};
+    std::optional<glm::mat4> matrix;
+    int mesh = -1;
+    int camera = -1;
+    int light = -1;
+};
+
+enum class AnimationPath { Translation, Rotation, Scale };
+enum class Interpolation { Linear, Step, CubicSpline };
+
+struct AnimationChannel {
+    int node = -1;
+    AnimationPath path = AnimationPath::Translation;
+    Interpolation interpolation = Interpolation::Linear;
+    std::vector<float> times;           // seconds, strictly increasing
+    std::vector<glm::vec4> values;      // xyz for T/S, xyzw quaternion for R; 3 per key for CubicSpline
+};
+
+struct Animation {
+    std::string name;
+    std::vector<AnimationChannel> channels;
+};
+
+struct Scene {
+    std::string source;          // file it came from, for messages
+    std::vector<Node> nodes;
+    std::vector<int> roots;      // nodes of the glTF default scene
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<SceneTexture> textures;
+    std::vector<SceneImage> images;
+    std::vector<Camera> cameras;
+    std::vector<Light> lights;
+    std::vector<Animation> animations;
+
+    // The glTF default material: white, metallic 1, roughness 1 → Diffuse.
+    const Material& material(int index) const;
+};
+
+// ---- The scene evaluated at one time t: flat world-space lists every renderer consumes. ----
+
+struct DrawItem {
+    int node = -1;
+    int mesh = -1;
+    int primitive = -1;
+    glm::mat4 world{1.0f};
+    glm::mat3 normal_matrix{1.0f};  // inverse transpose of world's upper 3x3
+    bool mirrored = false;          // det(world) < 0: winding flips
+    Aabb world_bounds;
+};
+
+struct CameraView {
+    glm::mat4 world{1.0f};   // camera to world (camera looks down -z, +y up)
+    float yfov = 0.8f;
+    float znear = 0.01f;
+    std::optional<float> zfar;
+    bool is_default = false; // placed by the engine because the scene has none
+
+    glm::mat4 view() const;                                  // world to camera
+    // Clip space with depth in [0, 1] and NDC y pointing down the image: NDC y = -1 is the top row,
+    // so that row 0 of every render target is the top of the picture on both APIs.
+    glm::mat4 projection(float aspect) const;
+};
+
+struct WorldLight {
+    LightType type = LightType::Point;
+    glm::vec3 position{0.0f};
+    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // where the light points (unit)
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;
+    float range = 0.0f;  // 0: unlimited
+    float inner_cone_cos = 1.0f;
+    float outer_cone_cos = 0.70710678f;
+};
+
+struct SceneFrame {
+    std::vector<glm::mat4> node_world;  // per node
+    std::vector<DrawItem> draws;
+    CameraView camera;
+    std::vector<WorldLight> lights;
+    bool default_lights = false;  // the scene has no lights, so the engine placed one
+    Aabb bounds;                  // of all draws
+};
+
+}  // namespace nlbt

@@ -1,0 +1,41 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Eye pass shading: the shared model of shared/shading.glsl.
+#include "shared/bindings.h"
+#include "shared/frame_data.h"
+#include "shared/shading.glsl"
+
+layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_DRAWS)) readonly buffer Draws { DrawData draws[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials { MaterialData materials[]; };
+layout(NLBT_SET_BINDING(NLBT_SLOT_BASE_COLOR)) uniform sampler2D base_color_texture;
+
+NLBT_PUSH_CONSTANTS Push { uvec4 draw; } push;
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) in vec2 v_uv;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    const MaterialData m = materials[draws[push.draw.x].info.x];
+    vec4 base = m.base_color;
+    if (m.flags.y != 0u) base *= texture(base_color_texture, v_uv);
+    const uint kind = m.flags.x;
+    vec3 color;
+    if (kind == NLBT_KIND_UNLIT) {
+        color = base.rgb;
+    } else if (kind == NLBT_KIND_MIRROR || kind == NLBT_KIND_REFRACTOR) {
+        color = placeholder_color(kind);
+    } else {
+        vec3 n = normalize(v_normal);
+        if (!gl_FrontFacing) n = -n;  // only double-sided materials reach here from behind
+        color = base.rgb * frame.ambient.rgb;
+        for (uint k = 0u; k < frame.counts.x; ++k) {
+            vec3 l;
+            const vec3 e = light_incident(frame.lights[k], v_world, l);
+            color += lambert(base.rgb, n, l, e);
+        }
+    }
+    out_color = vec4(color, 1.0);
+}

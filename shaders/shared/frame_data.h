@@ -1,0 +1,19 @@
+// Per-frame uniforms of the eye pass (std140; vec4-aligned members only), shared by C++ and GLSL.
+#ifndef NLBT_FRAME_DATA_H
+#define NLBT_FRAME_DATA_H
+
+#include "shared/scene_data.h"
+
+NLBT_GLSL_NAMESPACE_BEGIN
+
+struct FrameData {
+    mat4 view_projection;
+    vec4 camera_position;  // xyz
+    vec4 ambient;          // rgb ambient radiance factor (multiplies albedo)
+    uvec4 counts;          // x = number of lights
+    ShadingLight lights[NLBT_MAX_LIGHTS];
+};
+
+NLBT_GLSL_NAMESPACE_END
+
+#endif
