@@ -1,0 +1,377 @@
+// Encoding of recorded command lists: per render pass, one barrier batch, then dynamic rendering and draws.
+#include "vulkan/vulkan_commands.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cstring>
+
+namespace nlbt::gpu::vk {
+
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+    using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+constexpr VkPipelineStageFlags kShaderStages =
+    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+constexpr VkPipelineStageFlags kDepthStages =
+    VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+
+// Everything one render pass touches, merged per resource, so the pass gets a single barrier call.
+class PassUses {
+public:
+    void buffer(const VulkanBuffer* b, const Access& a) { merge(b, nullptr, a, false); }
+    void texture(const VulkanTexture* t, const Access& a, bool attachment) { merge(nullptr, t, a, attachment); }
+
+    void barriers(BarrierBatch& batch, const VkRect2D& area) {
+        for (Use& u : uses_) {
+            if (u.buffer) {
+                batch.use_buffer(u.buffer->state, u.access);
+            } else {
+                batch.use_image(u.texture->state, u.texture->image, u.texture->aspect, u.access,
+                                u.attachment ? &area : nullptr);
+            }
+        }
+    }
+
+private:
+    struct Use {
+        const VulkanBuffer* buffer;
+        const VulkanTexture* texture;
+        Access access;
+        bool attachment;
+    };
+    void merge(const VulkanBuffer* b, const VulkanTexture* t, const Access& a, bool attachment) {
+        for (Use& u : uses_) {
+            if (u.buffer != b || u.texture != t) continue;
+            // A texture sampled while it is a target of the same pass is a feedback loop; the
+            // attachment use wins (the validation layer will say more).
+            assert((u.access.layout == a.layout || !t) && "a texture is both sampled and a target of one pass");
+            if (attachment && !u.attachment) u.access.layout = a.layout;
+            u.access.stages |= a.stages;
+            u.access.read |= a.read;
+            u.access.write |= a.write;
+            u.attachment = u.attachment || attachment;
+            return;
+        }
+        uses_.push_back({b, t, a, attachment});
+    }
+    std::vector<Use> uses_;
+};
+
+struct SlotBinding {
+    const VulkanBuffer* buffer = nullptr;
+    uint64_t offset = 0, size = 0;
+    const VulkanTexture* texture = nullptr;
+    const VulkanSampler* sampler = nullptr;
+};
+
+// Walks the pass's commands as the GPU will see them and notes each resource a draw really uses
+// (through the pipeline bound at that draw), with the access that pipeline's slot implies.
+void gather_uses(const VulkanCommandList& list, size_t begin, size_t end, PassUses& uses) {
+    const PassTargets& pass = list.passes[std::get<cmd::BeginPass>(list.commands[begin]).pass];
+    for (const ColorAttachment& c : pass.desc.colors) {
+        if (!c.texture) continue;
+        const Access a{VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                       c.load == LoadOp::Load ? VkAccessFlags(VK_ACCESS_COLOR_ATTACHMENT_READ_BIT) : 0,
+                       VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+        uses.texture(static_cast<const VulkanTexture*>(c.texture), a, true);
+    }
+    if (pass.desc.depth) {
+        const Access a{kDepthStages, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                       VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+        uses.texture(static_cast<const VulkanTexture*>(pass.desc.depth), a, true);
+    }
+
+    const VulkanPipeline* pipeline = nullptr;
+    std::array<SlotBinding, kMaxBindingSlots> slots{};
+    const VulkanBuffer* index = nullptr;
+    auto on_draw = [&](bool indexed) {
+        if (!pipeline) return;
+        if (indexed && index) uses.buffer(index, {VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_INDEX_READ_BIT, 0});
+        for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
+            if (!pipeline->used[s]) continue;
+            const SlotBinding& b = slots[s];
+            switch (pipeline->types[s]) {
+                case BindingType::UniformBuffer:
+                    if (b.buffer) uses.buffer(b.buffer, {kShaderStages, VK_ACCESS_UNIFORM_READ_BIT, 0});
+                    break;
+                case BindingType::StorageBuffer:
+                    if (b.buffer)
+                        uses.buffer(b.buffer, {kShaderStages, VK_ACCESS_SHADER_READ_BIT,
+                                               pipeline->writable[s] ? VkAccessFlags(VK_ACCESS_SHADER_WRITE_BIT) : 0});
+                    break;
+                case BindingType::SampledTexture:
+                    if (b.texture)
+                        uses.texture(
+                            b.texture,
+                            {kShaderStages, VK_ACCESS_SHADER_READ_BIT, 0, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                            false);
+                    break;
+            }
+        }
+    };
+    for (size_t i = begin + 1; i < end; ++i) {
+        std::visit(Overloaded{
+                       [&](const cmd::BindPipeline& c) { pipeline = c.pipeline; },
+                       [&](const cmd::BindBuffer& c) {
+                           slots[c.slot] = {c.buffer, c.offset, c.size};
+                       },
+                       [&](const cmd::BindTexture& c) {
+                           slots[c.slot] = {nullptr, 0, 0, c.texture, c.sampler};
+                       },
+                       [&](const cmd::BindIndexBuffer& c) { index = c.buffer; },
+                       [&](const cmd::Draw&) { on_draw(false); },
+                       [&](const cmd::DrawIndexed&) { on_draw(true); },
+                       [](const auto&) {},
+                   },
+                   list.commands[i]);
+    }
+}
+
+VkClearValue clear_value(const ColorAttachment& c) {
+    VkClearValue v{};
+    const Format f = c.texture->desc().format;
+    if (f == Format::R32Uint || f == Format::RGBA32Uint) {
+        std::memcpy(v.color.uint32, c.clear_uint, sizeof(v.color.uint32));
+    } else {
+        std::memcpy(v.color.float32, c.clear_color, sizeof(v.color.float32));
+    }
+    return v;
+}
+
+VkAttachmentLoadOp to_vk(LoadOp op) {
+    switch (op) {
+        case LoadOp::Load: return VK_ATTACHMENT_LOAD_OP_LOAD;
+        case LoadOp::Clear: return VK_ATTACHMENT_LOAD_OP_CLEAR;
+        case LoadOp::DontCare: return VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    }
+    return VK_ATTACHMENT_LOAD_OP_LOAD;
+}
+
+void begin_rendering(const Functions& vk, VkCommandBuffer cb, const PassTargets& pass) {
+    std::vector<VkRenderingAttachmentInfoKHR> colors;
+    colors.reserve(pass.desc.colors.size());
+    for (const ColorAttachment& c : pass.desc.colors) {
+        VkRenderingAttachmentInfoKHR a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO_KHR};
+        if (c.texture) {
+            a.imageView = static_cast<const VulkanTexture*>(c.texture)->view;
+            a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+            a.loadOp = to_vk(c.load);
+            a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            a.clearValue = clear_value(c);
+        }
+        colors.push_back(a);
+    }
+    VkRenderingAttachmentInfoKHR depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO_KHR};
+    if (pass.desc.depth) {
+        depth.imageView = static_cast<const VulkanTexture*>(pass.desc.depth)->view;
+        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+        depth.loadOp = to_vk(pass.desc.depth_load);
+        depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        depth.clearValue.depthStencil = {pass.desc.clear_depth, 0};
+    }
+    VkRenderingInfoKHR info{VK_STRUCTURE_TYPE_RENDERING_INFO_KHR};
+    info.renderArea = pass.area;
+    info.layerCount = 1;
+    info.colorAttachmentCount = uint32_t(colors.size());
+    info.pColorAttachments = colors.data();
+    info.pDepthAttachment = pass.desc.depth ? &depth : nullptr;
+    vk.vkCmdBeginRendering(cb, &info);
+}
+
+// The draw state of one pass, applied lazily at each draw (descriptors are pushed only when changed).
+class DrawState {
+public:
+    DrawState(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb) : ctx_(ctx), list_(list), cb_(cb) {}
+
+    void bind_pipeline(const VulkanPipeline* p) {
+        if (p == pipeline_) return;
+        pipeline_ = p;
+        ctx_.vk.vkCmdBindPipeline(cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, p->pipeline);
+        descriptors_dirty_ = push_dirty_ = true;
+    }
+    void bind(uint32_t slot, const SlotBinding& b) {
+        slots_[slot] = b;
+        descriptors_dirty_ = true;
+    }
+    void push(const cmd::PushConstants& c) {
+        std::memcpy(push_.data(), list_.data.data() + c.data_offset, c.bytes);
+        push_bytes_ = std::max(push_bytes_, c.bytes);
+        push_dirty_ = true;
+    }
+    void index(const cmd::BindIndexBuffer& c) {
+        ctx_.vk.vkCmdBindIndexBuffer(cb_, c.buffer->buffer, c.offset, VK_INDEX_TYPE_UINT32);
+        has_index_ = true;
+    }
+    // False when the draw cannot go ahead (reported).
+    bool before_draw(bool indexed);
+
+private:
+    Context& ctx_;
+    const VulkanCommandList& list_;
+    VkCommandBuffer cb_;
+    const VulkanPipeline* pipeline_ = nullptr;
+    std::array<SlotBinding, kMaxBindingSlots> slots_{};
+    std::array<uint8_t, kMaxPushConstantBytes> push_{};
+    uint32_t push_bytes_ = 0;
+    bool descriptors_dirty_ = true, push_dirty_ = false, has_index_ = false;
+};
+
+bool DrawState::before_draw(bool indexed) {
+    const std::string name = pipeline_ && !pipeline_->desc().debug_name.empty()
+                                 ? " (pipeline '" + pipeline_->desc().debug_name + "')"
+                                 : std::string();
+    if (!pipeline_) {
+        ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw without bind_pipeline; skipped");
+        return false;
+    }
+    if (indexed && !has_index_) {
+        ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw_indexed without bind_index_buffer" + name + "; skipped");
+        return false;
+    }
+    if (descriptors_dirty_) {
+        std::array<VkWriteDescriptorSet, kMaxBindingSlots> writes{};
+        std::array<VkDescriptorBufferInfo, kMaxBindingSlots> buffers{};
+        std::array<VkDescriptorImageInfo, kMaxBindingSlots> images{};
+        uint32_t n = 0;
+        for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
+            if (!pipeline_->used[s]) continue;
+            const SlotBinding& b = slots_[s];
+            VkWriteDescriptorSet& w = writes[n];
+            w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            w.dstBinding = s;
+            w.descriptorCount = 1;
+            const BindingType type = pipeline_->types[s];
+            if (type == BindingType::SampledTexture) {
+                if (!b.texture) {
+                    ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no texture bound at slot " +
+                                                            std::to_string(s) + name + "; skipped");
+                    return false;
+                }
+                images[n] = {b.sampler->sampler, b.texture->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+                w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+                w.pImageInfo = &images[n];
+            } else {
+                if (!b.buffer) {
+                    ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no buffer bound at slot " +
+                                                            std::to_string(s) + name + "; skipped");
+                    return false;
+                }
+                buffers[n] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
+                w.descriptorType = type == BindingType::UniformBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w.pBufferInfo = &buffers[n];
+            }
+            ++n;
+        }
+        if (n)
+            ctx_.vk.vkCmdPushDescriptorSetKHR(cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_->layout, 0, n,
+                                              writes.data());
+        descriptors_dirty_ = false;
+    }
+    const uint32_t range = pipeline_->desc().push_constant_bytes;
+    if (push_dirty_ && range && push_bytes_) {
+        ctx_.vk.vkCmdPushConstants(cb_, pipeline_->layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                                   std::min(range, push_bytes_), push_.data());
+    }
+    push_dirty_ = false;
+    return true;
+}
+
+VkViewport to_vk(const Viewport& v) {
+    return {v.x, v.y, v.width, v.height, v.min_depth, v.max_depth};
+}
+
+VkRect2D to_vk(const Rect& r) {
+    return {{r.x, r.y}, {r.width, r.height}};
+}
+
+void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size_t end, VkCommandBuffer cb,
+                 uint64_t fence) {
+    const auto& vk = ctx.vk;
+    const PassTargets& pass = list.passes[std::get<cmd::BeginPass>(list.commands[begin]).pass];
+    // No targets, or an area clipped away: nothing can be drawn, and Vulkan wants a non-empty area.
+    if (pass.area.extent.width == 0 || pass.area.extent.height == 0) return;
+    PassUses uses;
+    gather_uses(list, begin, end, uses);
+    BarrierBatch batch;
+    uses.barriers(batch, pass.area);
+    batch.record(vk, cb);
+
+    begin_rendering(vk, cb, pass);
+    const VkViewport viewport{float(pass.area.offset.x),
+                              float(pass.area.offset.y),
+                              float(pass.area.extent.width),
+                              float(pass.area.extent.height),
+                              0.0f,
+                              1.0f};
+    vk.vkCmdSetViewport(cb, 0, 1, &viewport);
+    vk.vkCmdSetScissor(cb, 0, 1, &pass.area);
+    DrawState state(ctx, list, cb);
+    for (size_t i = begin + 1; i < end; ++i) {
+        std::visit(Overloaded{
+                       [&](const cmd::SetViewport& c) {
+                           const VkViewport v = to_vk(c.viewport);
+                           vk.vkCmdSetViewport(cb, 0, 1, &v);
+                       },
+                       [&](const cmd::SetScissor& c) {
+                           const VkRect2D r = to_vk(c.rect);
+                           vk.vkCmdSetScissor(cb, 0, 1, &r);
+                       },
+                       [&](const cmd::BindPipeline& c) { state.bind_pipeline(c.pipeline); },
+                       [&](const cmd::BindBuffer& c) {
+                           state.bind(c.slot, {c.buffer, c.offset, c.size});
+                       },
+                       [&](const cmd::BindTexture& c) {
+                           state.bind(c.slot, {nullptr, 0, 0, c.texture, c.sampler});
+                       },
+                       [&](const cmd::PushConstants& c) { state.push(c); },
+                       [&](const cmd::BindIndexBuffer& c) { state.index(c); },
+                       [&](const cmd::Draw& c) {
+                           if (state.before_draw(false))
+                               vk.vkCmdDraw(cb, c.vertex_count, c.instance_count, c.first_vertex, c.first_instance);
+                       },
+                       [&](const cmd::DrawIndexed& c) {
+                           if (state.before_draw(true))
+                               vk.vkCmdDrawIndexed(cb, c.index_count, c.instance_count, c.first_index, c.vertex_offset,
+                                                   c.first_instance);
+                       },
+                       [&](const cmd::BeginQuery& c) {
+                           const bool occlusion = c.pool->desc().type == QueryType::Occlusion;
+                           vk.vkCmdBeginQuery(cb, c.pool->pool, c.index, occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
+                           c.pool->last_use = fence;
+                       },
+                       [&](const cmd::EndQuery& c) { vk.vkCmdEndQuery(cb, c.pool->pool, c.index); },
+                       [](const auto&) {},
+                   },
+                   list.commands[i]);
+    }
+    vk.vkCmdEndRendering(cb);
+}
+
+}  // namespace
+
+void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb, uint64_t fence) {
+    for (size_t i = 0; i < list.commands.size(); ++i) {
+        const Command& c = list.commands[i];
+        if (const auto* begin = std::get_if<cmd::BeginPass>(&c)) {
+            if (begin->end == 0) {
+                ctx.report(MessageSeverity::Error, "nlbt Vulkan: submit with a render pass still open; pass skipped");
+                return;
+            }
+            encode_pass(ctx, list, i, begin->end, cb, fence);
+            i = begin->end;
+        } else if (const auto* reset = std::get_if<cmd::ResetQueries>(&c)) {
+            ctx.vk.vkCmdResetQueryPool(cb, reset->pool->pool, reset->first, reset->count);
+            reset->pool->last_use = fence;
+        }
+    }
+}
+
+}  // namespace nlbt::gpu::vk
