@@ -1,1 +1,7 @@
-# The nlbt command-line tool.
+# The nlbt command-line tool, and nlbt_app: the render job it shares with the image tests.
+add_library(nlbt_app STATIC render_job.cpp args.cpp)
+target_include_directories(nlbt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference PRIVATE nlbt_warnings)
+
+add_executable(nlbt main.cpp)
+target_link_libraries(nlbt PRIVATE nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)

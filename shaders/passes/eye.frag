@@ -29,7 +29,9 @@ void main() {
         color = placeholder_color(kind);
     } else {
         vec3 n = normalize(v_normal);
-        if (!gl_FrontFacing) n = -n;  // only double-sided materials reach here from behind
+        // Only double-sided materials are seen from behind; a mirroring transform flips the winding.
+        const bool front = gl_FrontFacing != (push.draw.y != 0u);
+        if (!front) n = -n;
         color = base.rgb * frame.ambient.rgb;
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;

@@ -6,6 +6,9 @@
 
 #include "shared/scene_data.h"
 
+// Ambient term: this fraction of the albedo is added to every lit (non-unlit) surface.
+#define NLBT_AMBIENT 0.05f
+
 NLBT_GLSL_NAMESPACE_BEGIN
 
 // Incident irradiance-like term (colour × intensity × attenuation) from one light at p; l gets the

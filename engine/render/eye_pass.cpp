@@ -1,0 +1,315 @@
+// Eye pass: uploads a scene once (vertex pulling buffers, materials, sRGB textures) and draws frames.
+#include "render/eye_pass.hpp"
+
+#include "render/shading_data.hpp"
+
+#include "shared/bindings.h"
+#include "shared/frame_data.h"
+#include "shared/shading.glsl"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <chrono>
+#include <cstring>
+
+namespace nlbt {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct PushData {
+    glm::uvec4 draw;  // x = draw index, y = 1 when the world transform mirrors (front faces flip)
+};
+
+gpu::AddressMode address_mode(WrapMode mode) {
+    switch (mode) {
+        case WrapMode::Repeat: return gpu::AddressMode::Repeat;
+        case WrapMode::ClampToEdge: return gpu::AddressMode::ClampToEdge;
+        case WrapMode::MirroredRepeat: return gpu::AddressMode::MirroredRepeat;
+    }
+    return gpu::AddressMode::Repeat;
+}
+
+gpu::Filter filter(FilterMode mode) { return mode == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear; }
+
+template <typename T>
+Result<std::unique_ptr<T>> check(Result<std::unique_ptr<T>> r, const char* what) {
+    if (!r) return Error{r.error().kind, std::string(what) + ": " + r.error().message};
+    return r;
+}
+
+}  // namespace
+
+struct EyePass::Impl {
+    gpu::Device* device = nullptr;
+    const Scene* scene = nullptr;
+
+    struct PrimitiveRange {
+        uint32_t first_index = 0;
+        uint32_t index_count = 0;
+        int32_t vertex_offset = 0;
+    };
+    std::vector<std::vector<PrimitiveRange>> ranges;  // [mesh][primitive]
+
+    std::unique_ptr<gpu::Buffer> positions, normals, texcoords, indices, materials;
+    std::unique_ptr<gpu::Buffer> draws, frame_ubo;
+    size_t draws_capacity = 0;
+    std::vector<std::unique_ptr<gpu::Texture>> textures;  // per SceneTexture
+    std::vector<std::unique_ptr<gpu::Sampler>> samplers;  // per SceneTexture
+    std::unique_ptr<gpu::Texture> white;
+    std::unique_ptr<gpu::Sampler> white_sampler;
+    std::unique_ptr<gpu::Shader> vert, frag;
+    std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
+    std::unique_ptr<gpu::Texture> color, depth;
+
+    Status upload_geometry();
+    Status upload_materials();
+    Status create_pipelines();
+    Status ensure_targets(int width, int height);
+};
+
+Status EyePass::Impl::upload_geometry() {
+    std::vector<glm::vec4> pos, nrm;
+    std::vector<glm::vec2> uv;
+    std::vector<uint32_t> idx;
+    ranges.resize(scene->meshes.size());
+    for (size_t m = 0; m < scene->meshes.size(); ++m) {
+        for (const Primitive& p : scene->meshes[m].primitives) {
+            PrimitiveRange r;
+            r.first_index = uint32_t(idx.size());
+            r.index_count = uint32_t(p.indices.size());
+            r.vertex_offset = int32_t(pos.size());
+            ranges[m].push_back(r);
+            for (size_t v = 0; v < p.positions.size(); ++v) {
+                pos.emplace_back(p.positions[v], 1.0f);
+                nrm.emplace_back(v < p.normals.size() ? p.normals[v] : glm::vec3(0, 0, 1), 0.0f);
+                uv.push_back(v < p.texcoords.size() ? p.texcoords[v] : glm::vec2(0.0f));
+            }
+            idx.insert(idx.end(), p.indices.begin(), p.indices.end());
+        }
+    }
+    // Zero-sized buffers are not portable; an empty scene still gets one element.
+    if (pos.empty()) pos.emplace_back(0.0f), nrm.emplace_back(0.0f), uv.emplace_back(0.0f);
+    if (idx.empty()) idx.push_back(0);
+    auto make = [&](std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes, uint32_t usage,
+                    const char* name) -> Status {
+        auto b = check(device->create_buffer({bytes, usage, name}), name);
+        if (!b) return b.error();
+        out = std::move(b).value();
+        device->write_buffer(*out, 0, data, bytes);
+        return ok();
+    };
+    NLBT_TRY(make(positions, pos.data(), pos.size() * sizeof(glm::vec4), gpu::BufferUsageStorage, "eye positions"));
+    NLBT_TRY(make(normals, nrm.data(), nrm.size() * sizeof(glm::vec4), gpu::BufferUsageStorage, "eye normals"));
+    NLBT_TRY(make(texcoords, uv.data(), uv.size() * sizeof(glm::vec2), gpu::BufferUsageStorage, "eye texcoords"));
+    NLBT_TRY(make(indices, idx.data(), idx.size() * sizeof(uint32_t), gpu::BufferUsageIndex, "eye indices"));
+    return ok();
+}
+
+Status EyePass::Impl::upload_materials() {
+    // Material -1 (the glTF default) is stored last.
+    std::vector<glsl::MaterialData> data;
+    for (size_t i = 0; i <= scene->materials.size(); ++i) {
+        const Material& m = scene->material(i < scene->materials.size() ? int(i) : -1);
+        glsl::MaterialData d{};
+        d.base_color = m.base_color;
+        d.flags = glm::uvec4(surface_kind_code(m.kind()), m.base_color_texture >= 0 ? 1u : 0u, m.double_sided ? 1u : 0u,
+                             uint32_t(m.base_color_texcoord));
+        d.params = glm::vec4(m.metallic, m.roughness, m.transmission, m.ior);
+        data.push_back(d);
+    }
+    auto b = check(device->create_buffer({data.size() * sizeof(glsl::MaterialData), gpu::BufferUsageStorage, "materials"}),
+                   "materials");
+    if (!b) return b.error();
+    materials = std::move(b).value();
+    device->write_buffer(*materials, 0, data.data(), data.size() * sizeof(glsl::MaterialData));
+
+    for (const SceneTexture& t : scene->textures) {
+        const SceneImage& img = scene->images[size_t(t.image)];
+        auto tex = check(device->create_texture({uint32_t(img.width), uint32_t(img.height), gpu::Format::RGBA8Srgb,
+                                                 gpu::TextureUsageSampled, img.name}),
+                         "texture");
+        if (!tex) return tex.error();
+        device->write_texture(**tex, img.rgba.data());
+        textures.push_back(std::move(tex).value());
+        auto s = check(device->create_sampler({filter(t.min), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
+                       "sampler");
+        if (!s) return s.error();
+        samplers.push_back(std::move(s).value());
+    }
+    auto w = check(device->create_texture({1, 1, gpu::Format::RGBA8Srgb, gpu::TextureUsageSampled, "white"}), "white");
+    if (!w) return w.error();
+    white = std::move(w).value();
+    const uint8_t texel[4] = {255, 255, 255, 255};
+    device->write_texture(*white, texel);
+    auto ws = check(device->create_sampler({}), "sampler");
+    if (!ws) return ws.error();
+    white_sampler = std::move(ws).value();
+    return ok();
+}
+
+Status EyePass::Impl::create_pipelines() {
+    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye.vert", ""});
+    if (!v) return v.error();
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye.frag", ""});
+    if (!f) return f.error();
+    vert = std::move(v).value();
+    frag = std::move(f).value();
+    for (gpu::CullMode cull : {gpu::CullMode::None, gpu::CullMode::Back, gpu::CullMode::Front}) {
+        gpu::GraphicsPipelineDesc desc;
+        desc.vertex = vert.get();
+        desc.fragment = frag.get();
+        desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                         {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_TEXCOORDS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture}};
+        desc.push_constant_bytes = sizeof(PushData);
+        desc.cull = cull;
+        desc.depth_test = true;
+        desc.depth_write = true;
+        desc.depth_compare = gpu::CompareOp::Less;
+        desc.color_formats = {gpu::Format::RGBA32Float};
+        desc.has_depth = true;
+        desc.depth_format = gpu::Format::D32Float;
+        desc.debug_name = "eye pass";
+        auto p = device->create_pipeline(desc);
+        if (!p) return p.error();
+        pipelines[int(cull)] = std::move(p).value();
+    }
+    return ok();
+}
+
+Status EyePass::Impl::ensure_targets(int width, int height) {
+    if (color && color->desc().width == uint32_t(width) && color->desc().height == uint32_t(height)) return ok();
+    auto c = check(device->create_texture({uint32_t(width), uint32_t(height), gpu::Format::RGBA32Float,
+                                           gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "eye color"}),
+                   "eye colour target");
+    if (!c) return c.error();
+    auto d = check(device->create_texture({uint32_t(width), uint32_t(height), gpu::Format::D32Float,
+                                           gpu::TextureUsageDepthTarget, "eye depth"}),
+                   "eye depth target");
+    if (!d) return d.error();
+    color = std::move(c).value();
+    depth = std::move(d).value();
+    return ok();
+}
+
+EyePass::EyePass(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+EyePass::~EyePass() = default;
+
+Result<std::unique_ptr<EyePass>> EyePass::create(gpu::Device& device, const Scene& scene) {
+    auto impl = std::make_unique<Impl>();
+    impl->device = &device;
+    impl->scene = &scene;
+    NLBT_TRY(impl->upload_geometry());
+    NLBT_TRY(impl->upload_materials());
+    NLBT_TRY(impl->create_pipelines());
+    auto ubo = check(device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "frame"}), "frame");
+    if (!ubo) return ubo.error();
+    impl->frame_ubo = std::move(ubo).value();
+    return std::unique_ptr<EyePass>(new EyePass(std::move(impl)));
+}
+
+Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats) {
+    Impl& s = *impl_;
+    const uint32_t max_size = s.device->info().max_texture_size;
+    if (width <= 0 || height <= 0 || (max_size && (uint32_t(width) > max_size || uint32_t(height) > max_size)))
+        return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                              " is not supported by this device (1.." + std::to_string(max_size) + ")");
+    NLBT_TRY(s.ensure_targets(width, height));
+    EyePassStats local;
+    EyePassStats& st = stats ? *stats : local;
+
+    auto t0 = Clock::now();
+    // Per-frame records: one DrawData per draw item, the camera and the lights.
+    std::vector<glsl::DrawData> draws;
+    draws.reserve(frame.draws.size());
+    for (const DrawItem& d : frame.draws) {
+        glsl::DrawData g{};
+        g.world = d.world;
+        g.normal_matrix = glm::mat4(d.normal_matrix);
+        const int material = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].material;
+        g.info = glm::uvec4(material < 0 ? uint32_t(s.scene->materials.size()) : uint32_t(material), 0, 0, 0);
+        draws.push_back(g);
+    }
+    if (draws.empty()) draws.emplace_back();
+    if (draws.size() > s.draws_capacity) {
+        auto b = check(s.device->create_buffer({draws.size() * sizeof(glsl::DrawData), gpu::BufferUsageStorage, "draws"}),
+                       "draw records");
+        if (!b) return b.error();
+        s.draws = std::move(b).value();
+        s.draws_capacity = draws.size();
+    }
+    s.device->write_buffer(*s.draws, 0, draws.data(), draws.size() * sizeof(glsl::DrawData));
+
+    glsl::FrameData fd{};
+    fd.view_projection = frame.camera.projection(float(width) / float(height)) * frame.camera.view();
+    fd.camera_position = frame.camera.world[3];
+    fd.ambient = glm::vec4(glm::vec3(NLBT_AMBIENT), 0.0f);
+    const size_t nl = std::min<size_t>(frame.lights.size(), NLBT_MAX_LIGHTS);
+    fd.counts = glm::uvec4(uint32_t(nl), 0, 0, 0);
+    for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
+    s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
+    st.upload_ms = ms_since(t0);
+
+    t0 = Clock::now();
+    auto cmd = s.device->create_command_list();
+    gpu::RenderPassDesc pass;
+    gpu::ColorAttachment c;
+    c.texture = s.color.get();
+    c.load = gpu::LoadOp::Clear;
+    c.clear_color[3] = 1.0f;  // background: black, opaque
+    pass.colors = {c};
+    pass.depth = s.depth.get();
+    pass.depth_load = gpu::LoadOp::Clear;
+    pass.clear_depth = 1.0f;
+    cmd->begin_render_pass(pass);
+    int bound_pipeline = -1;
+    st.draws = 0;
+    st.triangles = 0;
+    for (size_t i = 0; i < frame.draws.size(); ++i) {
+        const DrawItem& d = frame.draws[i];
+        const Primitive& prim = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        const Material& m = s.scene->material(prim.material);
+        gpu::CullMode cull = m.double_sided ? gpu::CullMode::None : (d.mirrored ? gpu::CullMode::Front : gpu::CullMode::Back);
+        if (int(cull) != bound_pipeline) {
+            cmd->bind_pipeline(*s.pipelines[int(cull)]);
+            cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+            cmd->bind_buffer(NLBT_SLOT_POSITIONS, *s.positions);
+            cmd->bind_buffer(NLBT_SLOT_NORMALS, *s.normals);
+            cmd->bind_buffer(NLBT_SLOT_TEXCOORDS, *s.texcoords);
+            cmd->bind_buffer(NLBT_SLOT_DRAWS, *s.draws);
+            cmd->bind_buffer(NLBT_SLOT_MATERIALS, *s.materials);
+            bound_pipeline = int(cull);
+        }
+        if (m.base_color_texture >= 0)
+            cmd->bind_texture(NLBT_SLOT_BASE_COLOR, *s.textures[size_t(m.base_color_texture)],
+                              *s.samplers[size_t(m.base_color_texture)]);
+        else
+            cmd->bind_texture(NLBT_SLOT_BASE_COLOR, *s.white, *s.white_sampler);
+        PushData push{glm::uvec4(uint32_t(i), d.mirrored ? 1u : 0u, 0u, 0u)};
+        cmd->push_constants(&push, sizeof(push));
+        const auto& r = s.ranges[size_t(d.mesh)][size_t(d.primitive)];
+        cmd->draw_indexed(r.index_count, 1, r.first_index, r.vertex_offset);
+        ++st.draws;
+        st.triangles += r.index_count / 3;
+    }
+    cmd->end_render_pass();
+    s.device->wait(s.device->submit(*cmd));
+    st.render_ms = ms_since(t0);
+
+    t0 = Clock::now();
+    ImageF image(width, height);
+    s.device->read_texture(*s.color, {0, 0, uint32_t(width), uint32_t(height)}, image.rgba.data());
+    st.readback_ms = ms_since(t0);
+    return image;
+}
+
+}  // namespace nlbt
