@@ -1,0 +1,4 @@
+# The nlbt tool run as a user would: exit codes, messages, outputs.
+nlbt_add_test(test_cli SOURCES cli_test.cpp)
+target_compile_definitions(test_cli PRIVATE NLBT_EXE="$<TARGET_FILE:nlbt>")
+add_dependencies(test_cli nlbt)
