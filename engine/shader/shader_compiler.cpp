@@ -82,6 +82,7 @@ std::string strip_for_driver(const std::string& text) {
         if (line.rfind("#extension GL_GOOGLE_include_directive", 0) == 0) continue;
         if (line.rfind("#extension GL_GOOGLE_cpp_style_line_directive", 0) == 0) continue;
         if (line.rfind("#line", 0) == 0) continue;
+        if (line.find_first_not_of(" \t") == std::string::npos) continue;
         out += line;
         out += '\n';
     }
@@ -129,9 +130,8 @@ Result<Compiled> compile(gpu::ShaderStage stage, const std::string& name, const 
         std::string preprocessed;
         if (!shader.preprocess(resources, 450, ECoreProfile, false, false, messages, &preprocessed, includer))
             return Error::invalid("shader " + tidy_log(shader.getInfoLog()));
-        // The driver sees the prelude too: it must come after #version, which preprocess keeps first.
-        const auto eol = preprocessed.find('\n');
-        out.glsl = strip_for_driver(preprocessed.substr(0, eol + 1) + pre + preprocessed.substr(eol + 1));
+        // Macros (the prelude's included) are expanded by now; the driver gets plain GLSL 450.
+        out.glsl = strip_for_driver(preprocessed);
         // Also parse it, so that errors surface here with file and line rather than in the driver's log.
         if (!shader.parse(resources, 450, ECoreProfile, false, false, messages, includer))
             return Error::invalid("shader " + tidy_log(shader.getInfoLog()));
