@@ -6,6 +6,10 @@
 
 #include "shared/scene_data.h"
 
+// Ambient radiance factor of Diffuse surfaces (colour = albedo × NLBT_AMBIENT + Σ Lambert): one constant
+// for the GPU eye pass (FrameData::ambient) and the Embree reference, so their images agree.
+#define NLBT_AMBIENT 0.05f
+
 NLBT_GLSL_NAMESPACE_BEGIN
 
 // Incident irradiance-like term (colour × intensity × attenuation) from one light at p; l gets the
