@@ -1,0 +1,128 @@
+// The Embree reference ray tracer: renders a SceneFrame as the GPU eye pass would, plus exact mirrors and refractors.
+//
+// It is the ground truth of the image tests, so it follows the GPU's rules rather than physics where they differ:
+//  - camera rays through pixel centres, clipped to [znear, zfar] like rasterization (row 0 = top);
+//  - back faces of single-sided, non-refractor materials are invisible (back-face culling), winding flipped for
+//    mirrored draws; double-sided back faces shade with the negated normal (the eye pass's !gl_FrontFacing);
+//  - shading is shaders/shared/shading.glsl compiled as C++, texture lookups follow the GPU's sampling rules;
+//  - no shadows unless ReferenceOptions::shadows.
+// Beyond the eye pass: Mirror surfaces reflect and Refractor surfaces refract (Snell, total internal reflection,
+// no Fresnel, untinted) about the interpolated normal, up to max_depth bounces; a path that needs more is black.
+//
+// Corner cases of interpolated normals, handled the same way every time: a bounce direction computed with the
+// shading normal that ends up on the wrong side of the triangle's plane (a reflection going below the surface, a
+// refraction staying above it) is recomputed with the geometric normal, which never has that problem.
+// Refraction always assumes air outside the refractor: the ior is relative to air on both crossings.
+#pragma once
+
+#include "core/error.hpp"
+#include "core/image.hpp"
+#include "scene/scene.hpp"
+#include "shared/scene_data.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace nlbt::reference {
+
+struct ReferenceOptions {
+    int width = 0;
+    int height = 0;
+    int max_depth = 8;     // mirror/refractor bounces after the primary hit; a path needing more is black
+    bool shadows = false;  // shadow rays towards every light (the eye pass has no shadows yet)
+    // Radiance (rgb) and alpha of rays that hit nothing. The eye pass clears to 0; covered pixels get alpha 1.
+    glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};
+    // Mirrors and refractors show shared/shading.glsl's placeholder_color instead of reflecting: what the eye
+    // pass draws before the beam passes exist, for comparing against it.
+    bool eye_pass_placeholders = false;
+    int threads = 0;  // rows are rendered on this many threads; 0: all hardware threads. Output does not depend on it.
+};
+
+// A ray. The hit must satisfy tnear <= t <= tfar, t in units of |direction| (which need not be 1).
+struct Ray {
+    glm::vec3 origin{0.0f};
+    glm::vec3 direction{0.0f, 0.0f, -1.0f};
+    float tnear = 0.0f;
+    float tfar = std::numeric_limits<float>::infinity();
+};
+
+// The nearest visible surface along a ray.
+struct RayHit {
+    int draw = -1;          // index into SceneFrame::draws
+    uint32_t triangle = 0;  // triangle of that draw's primitive
+    float t = 0.0f;
+    float u = 0.0f, v = 0.0f;          // Embree's barycentrics: p = (1 - u - v) p0 + u p1 + v p2
+    bool front_face = true;            // the ray sees the front (counter-clockwise after the draw's winding) side
+    glm::vec3 position{0.0f};          // interpolated from the vertices with (u, v)
+    glm::vec3 shading_normal{0.0f};    // normalized interpolated vertex normal, negated on back faces
+    glm::vec3 geometric_normal{0.0f};  // unit normal of the triangle, on the side the ray comes from
+    glm::vec2 texcoord{0.0f};
+    SurfaceKind kind = SurfaceKind::Diffuse;
+};
+
+// One surface interaction of a traced path (for tests and debugging).
+struct PathVertex {
+    RayHit hit;
+    glm::vec3 incoming{0.0f};  // unit direction of the ray that reached the hit
+    glm::vec3 outgoing{0.0f};  // unit direction leaving a mirror or refractor; 0 where the path ends
+    bool total_internal_reflection = false;
+};
+
+struct TraceResult {
+    glm::vec3 color{0.0f};         // linear radiance
+    bool hit = false;              // the first ray hit a surface
+    int bounces = 0;               // specular bounces followed
+    bool depth_exceeded = false;   // the path was cut at max_depth (its colour is black)
+    uint64_t rays = 0;             // rays cast, shadow rays included
+    std::vector<PathVertex> path;  // filled when asked for
+};
+
+struct RenderStats {
+    uint64_t rays = 0;     // all rays cast
+    double seconds = 0.0;  // wall time of tracing (scene build excluded)
+};
+
+// The Embree scene of one frame: built once in create(), then traced from any number of threads.
+// The Scene passed to create() must outlive the tracer (materials and images are read from it).
+class ReferenceTracer {
+public:
+    // Checks the frame against the scene (indices, attribute counts, finite positions, camera, light count)
+    // and the options; every problem comes back as an InvalidInput error naming the draw, material, ....
+    static Result<std::unique_ptr<ReferenceTracer>> create(const Scene& scene, const SceneFrame& frame,
+                                                           const ReferenceOptions& options);
+    ~ReferenceTracer();
+    ReferenceTracer(const ReferenceTracer&) = delete;
+    ReferenceTracer& operator=(const ReferenceTracer&) = delete;
+
+    // The camera ray through the centre of pixel (x, y), row 0 at the top, limited to [znear, zfar].
+    Ray camera_ray(int x, int y) const;
+    // Nearest visible surface (back-face culling applied), or nothing.
+    std::optional<RayHit> intersect(const Ray& ray) const;
+    // Radiance along a ray with all the rules above; depth 0 is a primary ray.
+    TraceResult trace(const Ray& ray, bool record_path = false) const;
+    // The whole picture: linear RGBA, row 0 = top.
+    ImageF render(RenderStats* stats = nullptr) const;
+
+private:
+    struct Impl;
+    explicit ReferenceTracer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+// render() of a tracer built for this frame.
+Result<ImageF> render_reference(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options,
+                                RenderStats* stats = nullptr);
+
+// Level 0 of a base colour texture sampled like the GPU: texel centres at (i + 0.5) / size, the sampler's wrap
+// modes, nearest or bilinear by its mag filter, sRGB texels decoded to linear before filtering. Linear RGBA.
+glm::vec4 sample_base_color(const SceneImage& image, const SceneTexture& texture, glm::vec2 uv);
+
+// A world light as the shaders see it (FrameData::lights).
+glsl::ShadingLight shading_light(const WorldLight& light);
+
+}  // namespace nlbt::reference

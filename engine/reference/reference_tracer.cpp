@@ -1,0 +1,225 @@
+// The reference tracer's rays and shading: camera rays, the eye pass's shading model, mirror and refractor paths.
+#include "reference/tracer_impl.hpp"
+
+// The very shading code of the GPU eye pass, compiled as C++ (see shaders/shared/glsl_cpp.h).
+#include "shared/glsl_cpp.h"
+#include "shared/shading.glsl"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace nlbt::reference {
+namespace {
+
+constexpr unsigned kNoGeometry = RTC_INVALID_GEOMETRY_ID;
+
+struct Bounce {
+    glm::vec3 direction{0.0f};
+    bool total_internal_reflection = false;
+    bool valid = false;  // on the side of the surface's plane where it belongs
+};
+
+// One perfect specular bounce of unit direction d about normal n (facing the incoming side). eta = 0: mirror;
+// otherwise refraction with the ratio of indices (incoming over outgoing), reflecting on total internal reflection.
+// ng (unit geometric normal, incoming side) judges which side of the plane the result lies on.
+Bounce scatter(glm::vec3 d, glm::vec3 n, glm::vec3 ng, float eta) {
+    Bounce b;
+    const float cos_in = glm::dot(d, n);
+    if (!(cos_in < 0.0f)) return b;  // the normal does not face the ray: no meaningful bounce about it
+    if (eta > 0.0f) {
+        const float k = 1.0f - eta * eta * (1.0f - cos_in * cos_in);
+        if (k >= 0.0f) {
+            b.direction = glm::normalize(eta * d - (eta * cos_in + std::sqrt(k)) * n);
+            b.valid = glm::dot(b.direction, ng) < 0.0f;
+            return b;
+        }
+        b.total_internal_reflection = true;
+    }
+    b.direction = glm::normalize(d - 2.0f * cos_in * n);
+    b.valid = glm::dot(b.direction, ng) > 0.0f;
+    return b;
+}
+
+// The bounce about the shading normal, or, where that leaves on the wrong side of the triangle (interpolated
+// normals can tilt far enough), the bounce about the geometric normal, which always leaves on the right side.
+Bounce specular_bounce(const RayHit& hit, glm::vec3 d, float ior) {
+    float eta = 0.0f;
+    if (hit.kind == SurfaceKind::Refractor) eta = hit.front_face ? 1.0f / ior : ior;  // front face: entering
+    const Bounce shaded = scatter(d, hit.shading_normal, hit.geometric_normal, eta);
+    if (shaded.valid) return shaded;
+    Bounce flat = scatter(d, hit.geometric_normal, hit.geometric_normal, eta);
+    if (!flat.valid && glm::dot(flat.direction, flat.direction) == 0.0f) {
+        // Exactly edge-on: no side to prefer; go straight on.
+        flat.direction = d;
+    }
+    return flat;
+}
+
+uint32_t shader_light_type(LightType type) {
+    switch (type) {
+        case LightType::Directional: return NLBT_LIGHT_DIRECTIONAL;
+        case LightType::Point: return NLBT_LIGHT_POINT;
+        case LightType::Spot: return NLBT_LIGHT_SPOT;
+    }
+    return NLBT_LIGHT_POINT;
+}
+
+}  // namespace
+
+glsl::ShadingLight shading_light(const WorldLight& light) {
+    glsl::ShadingLight s;
+    s.position_type = glm::vec4(light.position, float(shader_light_type(light.type)));
+    s.direction_range = glm::vec4(light.direction, light.range);
+    s.color_intensity = glm::vec4(light.color, light.intensity);
+    s.cone = glm::vec4(light.inner_cone_cos, light.outer_cone_cos, 0.0f, 0.0f);
+    return s;
+}
+
+ReferenceTracer::ReferenceTracer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ReferenceTracer::~ReferenceTracer() = default;
+
+Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& scene, const SceneFrame& frame,
+                                                                 const ReferenceOptions& options) {
+    NLBT_TRY(validate_frame(scene, frame, options));
+    auto impl = std::make_unique<Impl>();
+    impl->scene = &scene;
+    impl->options = options;
+    impl->camera = frame.camera;
+    impl->world_lights = frame.lights;
+    for (const WorldLight& light : frame.lights) impl->lights.push_back(shading_light(light));
+    NLBT_TRY(impl->build(frame));
+    return std::unique_ptr<ReferenceTracer>(new ReferenceTracer(std::move(impl)));
+}
+
+Ray ReferenceTracer::camera_ray(int x, int y) const {
+    const ReferenceOptions& o = impl_->options;
+    const CameraView& c = impl_->camera;
+    const float ndc_x = 2.0f * (float(x) + 0.5f) / float(o.width) - 1.0f;
+    const float ndc_y = 1.0f - 2.0f * (float(y) + 0.5f) / float(o.height);
+    const float tan_half = std::tan(0.5f * c.yfov);
+    const float aspect = float(o.width) / float(o.height);
+    // Camera-space z = -1, so t along this direction is the view depth: [znear, zfar] is the clip range.
+    const glm::vec3 camera_dir(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0f);
+    Ray ray;
+    ray.origin = glm::vec3(c.world[3]);
+    ray.direction = glm::mat3(c.world) * camera_dir;
+    ray.tnear = c.znear;
+    ray.tfar = c.zfar ? *c.zfar : std::numeric_limits<float>::infinity();
+    return ray;
+}
+
+std::optional<RayHit> ReferenceTracer::intersect(const Ray& ray) const {
+    return impl_->intersect(ray, kNoGeometry, kNoGeometry);
+}
+
+TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
+    const Impl& im = *impl_;
+    TraceResult result;
+    Ray ray = primary;
+    unsigned skip_geometry = kNoGeometry, skip_triangle = kNoGeometry;
+    for (int depth = 0;; ++depth) {
+        ++result.rays;
+        const std::optional<RayHit> hit = im.intersect(ray, skip_geometry, skip_triangle);
+        if (!hit) {
+            result.color = glm::vec3(im.options.background);
+            return result;
+        }
+        if (depth == 0) result.hit = true;
+        const unsigned geometry = im.geometry_of_draw[size_t(hit->draw)];
+        const GeometryRecord& g = im.geometries[geometry];
+        PathVertex vertex{*hit, glm::normalize(ray.direction)};
+
+        const bool specular = hit->kind == SurfaceKind::Mirror || hit->kind == SurfaceKind::Refractor;
+        if (specular && !im.options.eye_pass_placeholders) {
+            if (depth + 1 > im.options.max_depth) {
+                result.depth_exceeded = true;
+                result.color = glm::vec3(0.0f);
+                if (record_path) result.path.push_back(vertex);
+                return result;
+            }
+            const Bounce b = specular_bounce(*hit, vertex.incoming, g.material->ior);
+            vertex.outgoing = b.direction;
+            vertex.total_internal_reflection = b.total_internal_reflection;
+            if (record_path) result.path.push_back(vertex);
+            ++result.bounces;
+            ray = Ray{hit->position, b.direction, im.epsilon, std::numeric_limits<float>::infinity()};
+            skip_geometry = geometry;
+            skip_triangle = hit->triangle;
+            continue;
+        }
+        if (record_path) result.path.push_back(vertex);
+
+        glm::vec4 base = g.material->base_color;
+        if (g.image) base *= sample_base_color(*g.image, *g.texture, hit->texcoord);
+        const glm::vec3 albedo(base);
+        if (specular) {
+            result.color =
+                glsl::placeholder_color(hit->kind == SurfaceKind::Mirror ? NLBT_KIND_MIRROR : NLBT_KIND_REFRACTOR);
+        } else if (hit->kind == SurfaceKind::Unlit) {
+            result.color = albedo;
+        } else {
+            glm::vec3 color = albedo * NLBT_AMBIENT;
+            for (size_t k = 0; k < im.lights.size(); ++k) {
+                glm::vec3 l;
+                const glm::vec3 incident = glsl::light_incident(im.lights[k], hit->position, l);
+                if (im.options.shadows && glm::dot(hit->shading_normal, l) > 0.0f) {
+                    const WorldLight& wl = im.world_lights[k];
+                    const float distance = wl.type == LightType::Directional
+                                               ? std::numeric_limits<float>::infinity()
+                                               : glm::length(wl.position - hit->position) * (1.0f - 1e-5f);
+                    ++result.rays;
+                    if (im.occluded(Ray{hit->position, l, im.epsilon, distance}, geometry, hit->triangle)) continue;
+                }
+                color += glsl::lambert(albedo, hit->shading_normal, l, incident);
+            }
+            result.color = color;
+        }
+        return result;
+    }
+}
+
+ImageF ReferenceTracer::render(RenderStats* stats) const {
+    const ReferenceOptions& o = impl_->options;
+    ImageF image(o.width, o.height);
+    const auto start = std::chrono::steady_clock::now();
+    std::atomic<int> next_row{0};
+    std::atomic<uint64_t> rays{0};
+    // Every pixel is traced on its own, so the image is the same whatever thread takes which row.
+    auto work = [&] {
+        uint64_t local_rays = 0;
+        for (int y = next_row++; y < o.height; y = next_row++) {
+            for (int x = 0; x < o.width; ++x) {
+                const TraceResult r = trace(camera_ray(x, y));
+                local_rays += r.rays;
+                float* p = image.pixel(x, y);
+                p[0] = r.color.x;
+                p[1] = r.color.y;
+                p[2] = r.color.z;
+                p[3] = r.hit ? 1.0f : o.background.w;
+            }
+        }
+        rays += local_rays;
+    };
+    int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
+    threads = std::max(1, std::min(threads, o.height));
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    if (stats) {
+        stats->rays = rays;
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return image;
+}
+
+Result<ImageF> render_reference(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options,
+                                RenderStats* stats) {
+    auto tracer = ReferenceTracer::create(scene, frame, options);
+    if (!tracer) return tracer.error();
+    return (*tracer)->render(stats);
+}
+
+}  // namespace nlbt::reference
