@@ -33,8 +33,10 @@ namespace nlbt::reference {
 struct ReferenceOptions {
     int width = 0;
     int height = 0;
-    int max_depth = 8;     // mirror/refractor bounces after the primary hit; a path needing more is black
-    bool shadows = false;  // shadow rays towards every light (the eye pass has no shadows yet)
+    int max_depth = 8;  // mirror/refractor bounces after the primary hit; a path needing more is black
+    // Shadow rays towards every light (the eye pass has no shadows yet). Every surface occludes, from either side,
+    // mirrors and refractors included (no light through glass).
+    bool shadows = false;
     // Radiance (rgb) and alpha of rays that hit nothing. The eye pass clears to 0; covered pixels get alpha 1.
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};
     // Mirrors and refractors show shared/shading.glsl's placeholder_color instead of reflecting: what the eye

@@ -50,6 +50,21 @@ TestScene objects_behind_camera() {
     return s;
 }
 
+// A checkered floor, a wall, a diffuse and an unlit sphere under a point and a directional light.
+TestScene room() {
+    TestScene s;
+    Material floor = diffuse({1, 1, 1});
+    floor.base_color_texture = add_checker_texture(s.scene, 8, {230, 230, 230}, {60, 60, 70});
+    s.add(quad({-4, 0, 2}, {8, 0, 0}, {0, 0, -10}, s.add_material(floor)));  // y = 0, faces +y
+    s.add(quad_z(-4, 4, 0, 4, -8, s.add_material(diffuse({0.6f, 0.7f, 0.9f}))));
+    s.add(sphere({-1.5f, 0.7f, -4.0f}, 0.7f, 32, 16, s.add_material(diffuse({0.9f, 0.3f, 0.2f}))));
+    s.add(sphere({1.8f, 0.5f, -5.0f}, 0.5f, 24, 12, s.add_material(unlit({0.2f, 0.8f, 0.3f}))));
+    s.frame.lights = {point_light({0.0f, 3.5f, -2.0f}, {1, 1, 1}, 15.0f),
+                      directional({0.3f, -1.0f, -0.4f}, {1.0f, 0.95f, 0.9f}, 1.0f)};
+    s.frame.camera = look_at({0, 1.6f, 2.5f}, {0, 0.8f, -4}, {0, 1, 0}, 0.9f);
+    return s;
+}
+
 }  // namespace
 
 TEST_CASE("a plane mirror shows what the mirrored copy of the scene shows without it") {
@@ -255,17 +270,40 @@ TEST_CASE("interpolated normals that would send a reflection below the surface f
     check_vec(bounce({11, 0, 1}, d), expected);
 }
 
-TEST_CASE("rays per second on a small scene with a mirror and shadows (measured, reported)") {
-    TestScene s = objects_behind_camera();
-    s.add(quad_z(-20, 20, -20, 20, 0, s.add_material(mirror())));
-    auto o = options(128, 128);
+TEST_CASE("a closed refractor of ior 1 is invisible, interpolated normals and all") {
+    const TestScene plain = room();
+    TestScene glass = room();
+    glass.add(sphere({0.3f, 0.9f, -2.5f}, 0.8f, 24, 12, glass.add_material(refractor(1.0f))));
+    auto o = options(96, 72);
+    auto a = reference::render_reference(plain.scene, plain.frame, o);
+    auto b = reference::render_reference(glass.scene, glass.frame, o);
+    REQUIRE(a.has_value());
+    REQUIRE(b.has_value());
+    const ImageDifference d = compare_images(encode_srgb(*a), encode_srgb(*b), 1);
+    MESSAGE("ior 1 sphere vs none: max diff " << d.max_channel_diff << ", over 1/255: " << d.fraction_over);
+    CHECK(d.fraction_over <= 0.002);
+    // ... while an ior of 1.5 does change the picture.
+    glass.scene.materials.back().ior = 1.5f;
+    auto c = reference::render_reference(glass.scene, glass.frame, o);
+    REQUIRE(c.has_value());
+    CHECK(compare_images(encode_srgb(*a), encode_srgb(*c), 1).fraction_over > 0.05);
+}
+
+TEST_CASE("rays per second on a small scene with mirror, glass and shadows (measured, reported)") {
+    TestScene s = room();
+    s.add(sphere({0.9f, 0.8f, -3.0f}, 0.8f, 48, 24, s.add_material(mirror())));
+    s.add(sphere({-0.6f, 0.5f, -1.5f}, 0.5f, 48, 24, s.add_material(refractor(1.5f))));
+    size_t triangles = 0;
+    for (const Mesh& m : s.scene.meshes) triangles += m.primitives[0].triangle_count();
+    auto o = options(128, 96);
     o.shadows = true;
     reference::RenderStats stats;
     auto image = reference::render_reference(s.scene, s.frame, o, &stats);
     REQUIRE(image.has_value());
-    // Every pixel sees the mirror (one reflected ray each) and some of them a lit object (a shadow ray per light).
-    CHECK(stats.rays >= 2u * 128u * 128u);
-    CHECK(stats.rays <= 5u * 128u * 128u);
-    MESSAGE("reference: " << stats.rays << " rays in " << stats.seconds << " s = " << double(stats.rays) / stats.seconds
-                          << " rays/s");
+    CHECK(write_png(test::artifact_dir() + "/reference_showcase.png", encode_srgb(*image)).has_value());
+    // At least a primary ray per pixel; at most all bounces plus a shadow ray per light at the end of each path.
+    CHECK(stats.rays >= 128u * 96u);
+    CHECK(stats.rays <= (1u + 8u + 2u) * 128u * 96u);
+    MESSAGE("reference: " << triangles << " triangles, " << stats.rays << " rays in " << stats.seconds
+                          << " s = " << double(stats.rays) / stats.seconds << " rays/s");
 }

@@ -4,6 +4,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <utility>
 
 namespace nlbt::test {
 
@@ -62,6 +63,52 @@ Primitive triangle(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, int material) {
     p.material = material;
     for (const glm::vec3& v : p.positions) p.bounds.extend(v);
     return p;
+}
+
+Primitive sphere(glm::vec3 centre, float radius, int segments, int rings, int material) {
+    Primitive p;
+    p.material = material;
+    for (int j = 0; j <= rings; ++j)
+        for (int i = 0; i <= segments; ++i) {
+            const float theta = 3.14159265f * float(j) / float(rings);
+            const float phi = 2.0f * 3.14159265f * float(i) / float(segments);
+            const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            p.positions.push_back(centre + radius * n);
+            p.normals.push_back(n);
+            p.texcoords.push_back({float(i) / float(segments), float(j) / float(rings)});
+        }
+    auto vertex = [&](int i, int j) { return uint32_t(j * (segments + 1) + i); };
+    auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+        const glm::vec3 n = glm::cross(p.positions[b] - p.positions[a], p.positions[c] - p.positions[a]);
+        if (glm::dot(n, n) < 1e-12f) return;  // the collapsed triangles at the poles
+        if (glm::dot(n, p.positions[a] - centre) < 0.0f) std::swap(b, c);
+        p.indices.insert(p.indices.end(), {a, b, c});
+    };
+    for (int j = 0; j < rings; ++j)
+        for (int i = 0; i < segments; ++i) {
+            add(vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1));
+            add(vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1));
+        }
+    for (const glm::vec3& v : p.positions) p.bounds.extend(v);
+    return p;
+}
+
+int add_checker_texture(Scene& scene, int n, glm::u8vec3 a, glm::u8vec3 b) {
+    SceneImage image;
+    image.width = n;
+    image.height = n;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const glm::u8vec3 c = (x + y) % 2 ? b : a;
+            image.rgba.insert(image.rgba.end(), {c.x, c.y, c.z, uint8_t(255)});
+        }
+    scene.images.push_back(image);
+    SceneTexture t;
+    t.image = int(scene.images.size()) - 1;
+    t.mag = FilterMode::Nearest;
+    t.min = FilterMode::Nearest;
+    scene.textures.push_back(t);
+    return int(scene.textures.size()) - 1;
 }
 
 Material unlit(glm::vec3 color) {

@@ -29,6 +29,10 @@ Primitive quad(glm::vec3 c, glm::vec3 a, glm::vec3 b, int material);
 // Quad facing +z in the plane z = z0 spanning [x0, x1] x [y0, y1]; uv (0,0) at the top-left corner (x0, y1).
 Primitive quad_z(float x0, float x1, float y0, float y1, float z0, int material);
 Primitive triangle(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, int material);
+// A closed UV sphere with smooth (radial) vertex normals, triangles counter-clockwise seen from outside.
+Primitive sphere(glm::vec3 centre, float radius, int segments, int rings, int material);
+// An n x n checkerboard of two sRGB colours, as image + nearest-filtered texture; returns the texture index.
+int add_checker_texture(Scene& scene, int n, glm::u8vec3 a, glm::u8vec3 b);
 
 Material unlit(glm::vec3 color);
 Material diffuse(glm::vec3 color, bool double_sided = false);
