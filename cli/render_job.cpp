@@ -45,11 +45,11 @@ Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& reque
 
     auto t0 = Clock::now();
     if (request.renderer == Renderer::Embree) {
-        ReferenceOptions options;
+        reference::ReferenceOptions options;
         options.width = request.width;
         options.height = request.height;
         options.max_depth = request.max_depth;
-        auto image = render_reference(scene, frame, options);
+        auto image = reference::render_reference(scene, frame, options);
         if (!image) return image.error();
         out.render_ms = ms_since(t0);
         out.image = std::move(image).value();

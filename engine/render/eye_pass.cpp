@@ -128,6 +128,7 @@ Status EyePass::Impl::upload_materials() {
     materials = std::move(b).value();
     device->write_buffer(*materials, 0, data.data(), data.size() * sizeof(glsl::MaterialData));
 
+    // Level 0 only, filtered by the mag filter also when minified: exactly what the reference samples.
     for (const SceneTexture& t : scene->textures) {
         const SceneImage& img = scene->images[size_t(t.image)];
         auto tex = check(device->create_texture({uint32_t(img.width), uint32_t(img.height), gpu::Format::RGBA8Srgb,
@@ -136,7 +137,7 @@ Status EyePass::Impl::upload_materials() {
         if (!tex) return tex.error();
         device->write_texture(**tex, img.rgba.data());
         textures.push_back(std::move(tex).value());
-        auto s = check(device->create_sampler({filter(t.min), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
+        auto s = check(device->create_sampler({filter(t.mag), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
                        "sampler");
         if (!s) return s.error();
         samplers.push_back(std::move(s).value());

@@ -6,7 +6,8 @@
 
 #include "shared/scene_data.h"
 
-// Ambient term: this fraction of the albedo is added to every lit (non-unlit) surface.
+// Ambient radiance factor of Diffuse surfaces (colour = albedo × NLBT_AMBIENT + Σ Lambert): one constant
+// for the GPU eye pass (FrameData::ambient) and the Embree reference, so their images agree.
 #define NLBT_AMBIENT 0.05f
 
 NLBT_GLSL_NAMESPACE_BEGIN
