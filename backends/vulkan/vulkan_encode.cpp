@@ -188,11 +188,19 @@ void begin_rendering(const Functions& vk, VkCommandBuffer cb, const PassTargets&
 // The draw state of one pass, applied lazily at each draw (descriptors are pushed only when changed).
 class DrawState {
 public:
-    DrawState(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb) : ctx_(ctx), list_(list), cb_(cb) {}
+    DrawState(Context& ctx, const VulkanCommandList& list, const PassTargets& pass, VkCommandBuffer cb)
+        : ctx_(ctx), list_(list), pass_(pass), cb_(cb) {}
 
     void bind_pipeline(const VulkanPipeline* p) {
         if (p == pipeline_) return;
         pipeline_ = p;
+        matches_pass_ = matches_pass(*p);
+        if (!matches_pass_) {
+            ctx_.report(MessageSeverity::Error, "nlbt Vulkan: pipeline" + name() +
+                                                    " was made for other target formats than this pass's; its "
+                                                    "draws are skipped");
+            return;
+        }
         ctx_.vk.vkCmdBindPipeline(cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, p->pipeline);
         descriptors_dirty_ = push_dirty_ = true;
     }
@@ -213,9 +221,27 @@ public:
     bool before_draw(bool indexed);
 
 private:
+    bool matches_pass(const VulkanPipeline& p) const {
+        const GraphicsPipelineDesc& d = p.desc();
+        if (d.color_formats.size() != pass_.desc.colors.size()) return false;
+        for (size_t i = 0; i < d.color_formats.size(); ++i) {
+            const Texture* t = pass_.desc.colors[i].texture;
+            if (t && t->desc().format != d.color_formats[i]) return false;
+        }
+        if (d.has_depth != (pass_.desc.depth != nullptr)) return false;
+        return !d.has_depth || pass_.desc.depth->desc().format == d.depth_format;
+    }
+    // For messages only: " 'name'" of the bound pipeline, or nothing.
+    std::string name() const {
+        return pipeline_ && !pipeline_->desc().debug_name.empty() ? " '" + pipeline_->desc().debug_name + "'"
+                                                                  : std::string();
+    }
+
     Context& ctx_;
     const VulkanCommandList& list_;
+    const PassTargets& pass_;
     VkCommandBuffer cb_;
+    bool matches_pass_ = false;
     const VulkanPipeline* pipeline_ = nullptr;
     std::array<SlotBinding, kMaxBindingSlots> slots_{};
     std::array<uint8_t, kMaxPushConstantBytes> push_{};
@@ -224,15 +250,14 @@ private:
 };
 
 bool DrawState::before_draw(bool indexed) {
-    const std::string name = pipeline_ && !pipeline_->desc().debug_name.empty()
-                                 ? " (pipeline '" + pipeline_->desc().debug_name + "')"
-                                 : std::string();
     if (!pipeline_) {
         ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw without bind_pipeline; skipped");
         return false;
     }
+    if (!matches_pass_) return false;  // reported at bind_pipeline
     if (indexed && !has_index_) {
-        ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw_indexed without bind_index_buffer" + name + "; skipped");
+        ctx_.report(MessageSeverity::Error,
+                    "nlbt Vulkan: draw_indexed without bind_index_buffer (pipeline" + name() + "); skipped");
         return false;
     }
     if (descriptors_dirty_) {
@@ -251,7 +276,7 @@ bool DrawState::before_draw(bool indexed) {
             if (type == BindingType::SampledTexture) {
                 if (!b.texture) {
                     ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no texture bound at slot " +
-                                                            std::to_string(s) + name + "; skipped");
+                                                            std::to_string(s) + " (pipeline" + name() + "); skipped");
                     return false;
                 }
                 images[n] = {b.sampler->sampler, b.texture->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -260,7 +285,7 @@ bool DrawState::before_draw(bool indexed) {
             } else {
                 if (!b.buffer) {
                     ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no buffer bound at slot " +
-                                                            std::to_string(s) + name + "; skipped");
+                                                            std::to_string(s) + " (pipeline" + name() + "); skipped");
                     return false;
                 }
                 buffers[n] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
@@ -313,7 +338,7 @@ void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size
                               1.0f};
     vk.vkCmdSetViewport(cb, 0, 1, &viewport);
     vk.vkCmdSetScissor(cb, 0, 1, &pass.area);
-    DrawState state(ctx, list, cb);
+    DrawState state(ctx, list, pass, cb);
     for (size_t i = begin + 1; i < end; ++i) {
         std::visit(Overloaded{
                        [&](const cmd::SetViewport& c) {
