@@ -20,8 +20,9 @@ if(NLBT_WARNINGS_AS_ERRORS)
   target_compile_options(nlbt_warnings INTERFACE -Werror)
 endif()
 if(NLBT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # glslang is built without RTTI, so the vptr check cannot link against it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 find_package(glm REQUIRED)

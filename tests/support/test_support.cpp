@@ -20,7 +20,7 @@ gpu::BackendType backend_under_test() {
     return gpu::BackendType::Vulkan;
 }
 
-const char* backend_label() { return gpu::backend_name(backend_under_test()); }
+std::string backend_label() { return gpu::backend_name(backend_under_test()); }
 
 gpu::DeviceOptions test_device_options() {
     gpu::DeviceOptions options;

@@ -13,7 +13,7 @@ namespace nlbt::test {
 
 // From NLBT_TEST_BACKEND (gl | vulkan), set by ctest for PER_BACKEND tests; vulkan when unset.
 gpu::BackendType backend_under_test();
-const char* backend_label();
+std::string backend_label();
 
 // A device of the backend under test with the validation layer / debug output on. Every message it
 // reports is recorded; the tests expect none (check_no_messages).
