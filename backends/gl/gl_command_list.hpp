@@ -1,0 +1,125 @@
+// GL command lists: recorded as a compact op stream, replayed by submit (so GL state is only touched
+// inside a submission, which an embedding application can bracket).
+#pragma once
+
+#include "gl/gl_objects.hpp"
+
+#include <variant>
+
+namespace nlbt::gpu::gl {
+
+struct PassRecord {
+    struct Clear {
+        GLint draw_buffer;
+        bool is_uint;
+        float color[4];
+        uint32_t color_uint[4];
+    };
+    GLuint fbo = 0;  // 0: the attachment set was unusable (reported); the pass is skipped
+    Rect area;
+    std::array<GlTexture*, FramebufferCache::kMaxColors + 1> attachments{};
+    uint32_t attachment_count = 0;
+    std::array<Clear, FramebufferCache::kMaxColors> clears{};
+    uint32_t clear_count = 0;
+    bool clear_depth = false;
+    float depth = 1.0f;
+};
+
+namespace op {
+struct BeginPass {
+    uint32_t pass;
+};
+struct EndPass {};
+struct SetViewport {
+    Viewport viewport;
+};
+struct SetScissor {
+    Rect rect;
+};
+struct BindPipeline {
+    const GlPipeline* pipeline;
+};
+struct BindBuffer {
+    uint32_t slot;
+    GLuint buffer;
+    uint64_t offset, size;
+};
+struct BindTexture {
+    uint32_t slot;
+    GlTexture* texture;
+    GLuint sampler;
+};
+struct PushConstants {
+    uint32_t offset;
+};  // into CommandList::push_data
+struct BindIndexBuffer {
+    GLuint buffer;
+    uint64_t offset;
+};
+struct Draw {
+    uint32_t vertex_count, instance_count, first_vertex, first_instance;
+};
+struct DrawIndexed {
+    uint32_t index_count, instance_count, first_index;
+    int32_t vertex_offset;
+    uint32_t first_instance;
+};
+struct Query {
+    GLenum target;
+    GLuint id;
+    bool begin;
+};
+}  // namespace op
+
+using Op = std::variant<op::BeginPass, op::EndPass, op::SetViewport, op::SetScissor, op::BindPipeline, op::BindBuffer,
+                        op::BindTexture, op::PushConstants, op::BindIndexBuffer, op::Draw, op::DrawIndexed, op::Query>;
+
+class GlCommandList final : public CommandList {
+public:
+    GlCommandList(std::shared_ptr<GlShared> shared, uint32_t push_stride)
+        : shared_(std::move(shared)), push_stride_(push_stride) {}
+
+    void begin_render_pass(const RenderPassDesc& desc) override;
+    void end_render_pass() override;
+    void set_viewport(const Viewport& viewport) override;
+    void set_scissor(const Rect& rect) override;
+    void bind_pipeline(const Pipeline& pipeline) override;
+    void bind_buffer(uint32_t slot, const Buffer& buffer, uint64_t offset, uint64_t size) override;
+    void bind_texture(uint32_t slot, const Texture& texture, const Sampler& sampler) override;
+    void push_constants(const void* data, uint32_t bytes) override;
+    void bind_index_buffer(const Buffer& buffer, uint64_t offset) override;
+    void draw(uint32_t vertex_count, uint32_t instance_count, uint32_t first_vertex, uint32_t first_instance) override;
+    void draw_indexed(uint32_t index_count, uint32_t instance_count, uint32_t first_index, int32_t vertex_offset,
+                      uint32_t first_instance) override;
+    void begin_query(QueryPool& pool, uint32_t index) override;
+    void end_query(QueryPool& pool, uint32_t index) override;
+    void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) override;
+
+    const std::vector<Op>& ops() const { return ops_; }
+    const std::vector<PassRecord>& passes() const { return passes_; }
+    const std::vector<uint8_t>& push_data() const { return push_data_; }
+    bool spent = false;
+
+private:
+    std::shared_ptr<GlShared> shared_;
+    uint32_t push_stride_;
+    std::vector<Op> ops_;
+    std::vector<PassRecord> passes_;
+    std::vector<uint8_t> push_data_;  // one push_stride_ block per push_constants call
+    uint8_t push_shadow_[kMaxPushConstantBytes] = {};
+    bool in_pass_ = false;
+};
+
+// GL objects and limits that replay needs from the device.
+struct ReplayResources {
+    GLuint vao = 0;
+    GLuint push_buffer = 0;
+    uint64_t push_capacity = 0;
+    bool borrowed_context = false;
+};
+
+// Executes a recorded list on the current context; restores clip control (and, over a borrowed
+// context, the framebuffer, program and vertex-array bindings) at the end.
+void replay(const GlCommandList& list, GlShared& shared, ReplayResources& resources);
+
+}  // namespace nlbt::gpu::gl

@@ -1,0 +1,323 @@
+// The OpenGL 4.5 core device: resources, submission with fences, readback, debug output.
+#include "gl/gl_device.hpp"
+
+#include "gl/gl_command_list.hpp"
+#include "gl/gl_context.hpp"
+#include "gl/gl_objects.hpp"
+
+#include <cassert>
+#include <deque>
+
+namespace nlbt::gpu {
+
+namespace {
+
+using namespace gl;
+
+std::string gl_string(GLenum name) {
+    const auto* s = reinterpret_cast<const char*>(glGetString(name));
+    return s ? s : "";
+}
+
+// GL_OUT_OF_MEMORY is the one GL error a user can cause by asking for too much; drain the rest.
+bool out_of_memory() {
+    bool oom = false;
+    for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) oom = oom || e == GL_OUT_OF_MEMORY;
+    return oom;
+}
+
+void GLAPIENTRY debug_callback(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
+                               const void* user) {
+    // Low and notification messages (labels, debug groups, driver chatter) are not problems.
+    if (severity != GL_DEBUG_SEVERITY_HIGH && severity != GL_DEBUG_SEVERITY_MEDIUM) return;
+    const auto* shared = static_cast<const GlShared*>(user);
+    const char* kind = type == GL_DEBUG_TYPE_ERROR                 ? "error"
+                       : type == GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR  ? "undefined behaviour"
+                       : type == GL_DEBUG_TYPE_PERFORMANCE         ? "performance"
+                       : type == GL_DEBUG_TYPE_DEPRECATED_BEHAVIOR ? "deprecated"
+                                                                   : "message";
+    shared->report(severity == GL_DEBUG_SEVERITY_HIGH ? MessageSeverity::Error : MessageSeverity::Warning,
+                   std::string("OpenGL ") + kind + ": " + message);
+}
+
+class GlDevice final : public Device {
+public:
+    GlDevice(std::unique_ptr<GlContext> context, const GlDeviceOptions& options)
+        : context_(std::move(context)), shared_(std::make_shared<GlShared>()) {
+        shared_->on_message = options.on_message;
+        if (context_->owned()) shared_->make_current = [context = context_.get()] { context->make_current(); };
+        info_.backend = BackendType::OpenGL;
+        info_.device_name = gl_string(GL_RENDERER);
+        info_.api_version = "OpenGL " + gl_string(GL_VERSION);
+        info_.spirv_shaders = options.use_spirv && epoxy_has_gl_extension("GL_ARB_gl_spirv");
+        info_.owns_context = context_->owned();
+        GLint value = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &value);
+        info_.max_texture_size = uint32_t(value);
+        glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &value);
+        const uint32_t align = uint32_t(std::max(value, 1));
+        push_stride_ = (kMaxPushConstantBytes + align - 1) / align * align;
+        has_pipeline_statistics_ =
+            epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
+        if (options.debug_output) install_debug_output();
+
+        glCreateVertexArrays(1, &resources_.vao);
+        glCreateBuffers(1, &resources_.push_buffer);
+        resources_.borrowed_context = !context_->owned();
+    }
+
+    ~GlDevice() override {
+        shared_->ensure_current();
+        wait_idle();
+        shared_->framebuffers.clear();
+        glDeleteVertexArrays(1, &resources_.vao);
+        glDeleteBuffers(1, &resources_.push_buffer);
+        if (debug_installed_) {
+            glDebugMessageCallback(previous_callback_, previous_user_);
+            if (!previous_debug_enabled_) glDisable(GL_DEBUG_OUTPUT);
+        }
+        shared_->alive = false;  // objects that outlive the device must not touch a dead context
+        // context_ goes last, as a member declared first.
+    }
+
+    const DeviceInfo& info() const override { return info_; }
+
+    Result<std::unique_ptr<Buffer>> create_buffer(const BufferDesc& desc) override {
+        shared_->ensure_current();
+        if (desc.size == 0) return Error::invalid("buffer '" + desc.debug_name + "': size is 0");
+        GLuint id = 0;
+        glCreateBuffers(1, &id);
+        glNamedBufferStorage(id, GLsizeiptr(desc.size), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        if (out_of_memory()) {
+            glDeleteBuffers(1, &id);
+            return Error::runtime("buffer '" + desc.debug_name + "': out of GPU memory for " +
+                                  std::to_string(desc.size) + " bytes");
+        }
+        label(GL_BUFFER, id, desc.debug_name);
+        return std::unique_ptr<Buffer>(std::make_unique<GlBuffer>(shared_, desc, id));
+    }
+
+    Result<std::unique_ptr<Texture>> create_texture(const TextureDesc& desc) override {
+        shared_->ensure_current();
+        if (desc.width == 0 || desc.height == 0 || desc.width > info_.max_texture_size ||
+            desc.height > info_.max_texture_size)
+            return Error::invalid("texture '" + desc.debug_name + "': size " + std::to_string(desc.width) + "x" +
+                                  std::to_string(desc.height) + " is outside 1.." +
+                                  std::to_string(info_.max_texture_size));
+        GLuint id = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &id);
+        glTextureStorage2D(id, 1, gl_format(desc.format).internal_format, GLsizei(desc.width), GLsizei(desc.height));
+        if (out_of_memory()) {
+            glDeleteTextures(1, &id);
+            return Error::runtime("texture '" + desc.debug_name + "': out of GPU memory");
+        }
+        label(GL_TEXTURE, id, desc.debug_name);
+        return std::unique_ptr<Texture>(std::make_unique<GlTexture>(shared_, desc, id));
+    }
+
+    Result<std::unique_ptr<Sampler>> create_sampler(const SamplerDesc& desc) override {
+        shared_->ensure_current();
+        auto filter = [](Filter f) { return GLint(f == Filter::Nearest ? GL_NEAREST : GL_LINEAR); };
+        auto wrap = [](AddressMode m) {
+            return GLint(m == AddressMode::Repeat        ? GL_REPEAT
+                         : m == AddressMode::ClampToEdge ? GL_CLAMP_TO_EDGE
+                                                         : GL_MIRRORED_REPEAT);
+        };
+        GLuint id = 0;
+        glCreateSamplers(1, &id);
+        glSamplerParameteri(id, GL_TEXTURE_MIN_FILTER, filter(desc.min_filter));
+        glSamplerParameteri(id, GL_TEXTURE_MAG_FILTER, filter(desc.mag_filter));
+        glSamplerParameteri(id, GL_TEXTURE_WRAP_S, wrap(desc.address_u));
+        glSamplerParameteri(id, GL_TEXTURE_WRAP_T, wrap(desc.address_v));
+        return std::unique_ptr<Sampler>(std::make_unique<GlSampler>(shared_, id));
+    }
+
+    Result<std::unique_ptr<Shader>> create_shader(const ShaderDesc& desc) override {
+        shared_->ensure_current();
+        return create_gl_shader(shared_, desc, info_.spirv_shaders);
+    }
+
+    Result<std::unique_ptr<Pipeline>> create_pipeline(const GraphicsPipelineDesc& desc) override {
+        shared_->ensure_current();
+        return create_gl_pipeline(shared_, desc);
+    }
+
+    Result<std::unique_ptr<QueryPool>> create_query_pool(const QueryPoolDesc& desc) override {
+        shared_->ensure_current();
+        if (desc.count == 0) return Error::invalid("query pool: count is 0");
+        GLenum target = GL_SAMPLES_PASSED;
+        if (desc.type == QueryType::FragmentInvocations) {
+            if (!has_pipeline_statistics_)
+                return Error::runtime(
+                    "OpenGL: fragment-invocation queries need GL_ARB_pipeline_statistics_query, "
+                    "which " +
+                    info_.device_name + " (" + info_.api_version + ") lacks");
+            target = GL_FRAGMENT_SHADER_INVOCATIONS_ARB;
+        }
+        // glGenQueries, not glCreateQueries: Mesa 22 rejects pipeline-statistics targets in the latter.
+        std::vector<GLuint> ids(desc.count);
+        glGenQueries(GLsizei(desc.count), ids.data());
+        return std::unique_ptr<QueryPool>(std::make_unique<GlQueryPool>(shared_, desc, target, std::move(ids)));
+    }
+
+    void write_buffer(Buffer& buffer, uint64_t offset, const void* data, uint64_t bytes) override {
+        shared_->ensure_current();
+        assert(offset + bytes <= buffer.desc().size);
+        if (bytes == 0) return;
+        glNamedBufferSubData(static_cast<GlBuffer&>(buffer).id(), GLintptr(offset), GLsizeiptr(bytes), data);
+    }
+
+    void write_texture(Texture& texture, const void* data) override {
+        shared_->ensure_current();
+        const auto& t = static_cast<GlTexture&>(texture);
+        const GlFormat f = gl_format(t.desc().format);
+        set_pixel_store(GL_PIXEL_UNPACK_BUFFER, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH, GL_UNPACK_SKIP_ROWS,
+                        GL_UNPACK_SKIP_PIXELS);
+        glTextureSubImage2D(t.id(), 0, 0, 0, GLsizei(t.desc().width), GLsizei(t.desc().height), f.format, f.type, data);
+    }
+
+    std::unique_ptr<CommandList> create_command_list() override {
+        shared_->ensure_current();
+        return std::make_unique<GlCommandList>(shared_, push_stride_);
+    }
+
+    Fence submit(CommandList& commands) override {
+        shared_->ensure_current();
+        auto& list = static_cast<GlCommandList&>(commands);
+        assert(!list.spent && "a command list is submitted once");
+        list.spent = true;
+        replay(list, *shared_, resources_);
+        GLsync sync = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+        glFlush();
+        pending_.push_back({++last_fence_, sync});
+        retire_signaled();
+        return last_fence_;
+    }
+
+    void wait(Fence fence) override {
+        shared_->ensure_current();
+        while (!pending_.empty() && pending_.front().fence <= fence) {
+            const GLsync sync = pending_.front().sync;
+            // Fences signal in submission order: waiting for the newest one covered would suffice,
+            // but each is waited for (cheaply, once signalled) so that all get deleted.
+            while (true) {
+                const GLenum r = glClientWaitSync(sync, GL_SYNC_FLUSH_COMMANDS_BIT, 1'000'000'000);
+                if (r != GL_TIMEOUT_EXPIRED) break;
+            }
+            glDeleteSync(sync);
+            pending_.pop_front();
+        }
+    }
+
+    void wait_idle() override {
+        shared_->ensure_current();
+        glFinish();
+        for (auto& p : pending_) glDeleteSync(p.sync);
+        pending_.clear();
+    }
+
+    void read_texture(const Texture& texture, const Rect& rect, void* out) override {
+        shared_->ensure_current();
+        const auto& t = static_cast<const GlTexture&>(texture);
+        assert(rect.x >= 0 && rect.y >= 0 && rect.x + rect.width <= t.desc().width &&
+               rect.y + rect.height <= t.desc().height);
+        const GlFormat f = gl_format(t.desc().format);
+        set_pixel_store(GL_PIXEL_PACK_BUFFER, GL_PACK_ALIGNMENT, GL_PACK_ROW_LENGTH, GL_PACK_SKIP_ROWS,
+                        GL_PACK_SKIP_PIXELS);
+        const uint64_t bytes = uint64_t(rect.width) * rect.height * format_bytes_per_pixel(t.desc().format);
+        // GL's row 0 is the row NDC y = -1 lands on (see set_fixed_state): rows come out top first.
+        glGetTextureSubImage(t.id(), 0, rect.x, rect.y, 0, GLsizei(rect.width), GLsizei(rect.height), 1, f.format,
+                             f.type, GLsizei(bytes), out);
+    }
+
+    void read_buffer(const Buffer& buffer, uint64_t offset, uint64_t bytes, void* out) override {
+        shared_->ensure_current();
+        assert(offset + bytes <= buffer.desc().size);
+        if (bytes == 0) return;
+        glGetNamedBufferSubData(static_cast<const GlBuffer&>(buffer).id(), GLintptr(offset), GLsizeiptr(bytes), out);
+    }
+
+    void read_queries(QueryPool& pool, uint32_t first, uint32_t count, uint64_t* out) override {
+        shared_->ensure_current();
+        assert(first + count <= pool.desc().count);
+        const auto& p = static_cast<const GlQueryPool&>(pool);
+        for (uint32_t i = 0; i < count; ++i) {
+            GLuint64 value = 0;
+            glGetQueryObjectui64v(p.id(first + i), GL_QUERY_RESULT, &value);
+            out[i] = value;
+        }
+    }
+
+private:
+    struct Pending {
+        Fence fence;
+        GLsync sync;
+    };
+
+    static void label(GLenum kind, GLuint id, const std::string& name) {
+        if (!name.empty()) glObjectLabel(kind, id, GLsizei(name.size()), name.c_str());
+    }
+
+    // Pixel transfers use tightly packed client memory, whatever the application set.
+    static void set_pixel_store(GLenum buffer, GLenum alignment, GLenum row_length, GLenum skip_rows,
+                                GLenum skip_pixels) {
+        glBindBuffer(buffer, 0);
+        glPixelStorei(alignment, 1);
+        glPixelStorei(row_length, 0);
+        glPixelStorei(skip_rows, 0);
+        glPixelStorei(skip_pixels, 0);
+    }
+
+    void install_debug_output() {
+        previous_debug_enabled_ = glIsEnabled(GL_DEBUG_OUTPUT);
+        glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, reinterpret_cast<void**>(&previous_callback_));
+        glGetPointerv(GL_DEBUG_CALLBACK_USER_PARAM, const_cast<void**>(&previous_user_));
+        glEnable(GL_DEBUG_OUTPUT);
+        glDebugMessageCallback(debug_callback, shared_.get());
+        if (context_->owned()) {
+            // Report in the call that caused it; an application's own context keeps its setting.
+            glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+            glDebugMessageControl(GL_DONT_CARE, GL_DONT_CARE, GL_DEBUG_SEVERITY_LOW, 0, nullptr, GL_FALSE);
+            glDebugMessageControl(GL_DONT_CARE, GL_DONT_CARE, GL_DEBUG_SEVERITY_NOTIFICATION, 0, nullptr, GL_FALSE);
+        }
+        debug_installed_ = true;
+    }
+
+    void retire_signaled() {
+        while (!pending_.empty()) {
+            const GLenum r = glClientWaitSync(pending_.front().sync, 0, 0);
+            if (r != GL_ALREADY_SIGNALED && r != GL_CONDITION_SATISFIED) break;
+            glDeleteSync(pending_.front().sync);
+            pending_.pop_front();
+        }
+    }
+
+    std::unique_ptr<GlContext> context_;  // first member: destroyed last
+    std::shared_ptr<GlShared> shared_;
+    DeviceInfo info_;
+    ReplayResources resources_;
+    uint32_t push_stride_ = kMaxPushConstantBytes;
+    bool has_pipeline_statistics_ = false;
+    std::deque<Pending> pending_;
+    Fence last_fence_ = 0;
+    bool debug_installed_ = false;
+    bool previous_debug_enabled_ = false;
+    GLDEBUGPROC previous_callback_ = nullptr;
+    const void* previous_user_ = nullptr;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Device>> create_gl_device(const GlDeviceOptions& options) {
+    auto context = create_owned_context(options.debug_output);
+    if (!context) return context.error();
+    return std::unique_ptr<Device>(std::make_unique<GlDevice>(std::move(context).value(), options));
+}
+
+Result<std::unique_ptr<Device>> create_gl_device_over_current_context(const GlDeviceOptions& options) {
+    auto context = borrow_current_context();
+    if (!context) return context.error();
+    return std::unique_ptr<Device>(std::make_unique<GlDevice>(std::move(context).value(), options));
+}
+
+}  // namespace nlbt::gpu
