@@ -114,8 +114,11 @@ private:
 struct ReplayResources {
     GLuint vao = 0;
     GLuint push_buffer = 0;
-    uint64_t push_capacity = 0;
     bool borrowed_context = false;
+    // glFlush after this many passes (0: only at submit). llvmpipe keeps a copy of its whole
+    // rasterizer state per state change in the scene until it is flushed: 1000 small passes in one
+    // scene took 13000 page faults and 4x the time of flushing every 4 passes.
+    int passes_per_flush = 0;
 };
 
 // Executes a recorded list on the current context; restores clip control (and, over a borrowed

@@ -64,6 +64,7 @@ public:
         glCreateVertexArrays(1, &resources_.vao);
         glCreateBuffers(1, &resources_.push_buffer);
         resources_.borrowed_context = !context_->owned();
+        if (info_.device_name.find("llvmpipe") != std::string::npos) resources_.passes_per_flush = 4;
     }
 
     ~GlDevice() override {

@@ -98,6 +98,10 @@ public:
         // Storage writes are incoherent in GL; make them visible to everything that follows.
         if (pass_writes_storage_) glMemoryBarrier(GL_ALL_BARRIER_BITS);
         pass_ = nullptr;
+        if (res_.passes_per_flush > 0 && ++passes_since_flush_ >= res_.passes_per_flush) {
+            glFlush();
+            passes_since_flush_ = 0;
+        }
     }
 
     void operator()(const op::SetViewport& o) {
@@ -160,11 +164,8 @@ private:
     void upload_push_constants() {
         const auto& data = list_.push_data();
         if (data.empty()) return;
-        // Orphaning gives fresh storage when the GPU may still read the previous submission's blocks.
-        if (data.size() > res_.push_capacity)
-            res_.push_capacity = std::max<uint64_t>({data.size(), res_.push_capacity * 2, 64 * 1024});
-        glNamedBufferData(res_.push_buffer, GLsizeiptr(res_.push_capacity), nullptr, GL_STREAM_DRAW);
-        glNamedBufferSubData(res_.push_buffer, 0, GLsizeiptr(data.size()), data.data());
+        // New storage each time (orphaning): the GPU may still read the previous submission's blocks.
+        glNamedBufferData(res_.push_buffer, GLsizeiptr(data.size()), data.data(), GL_STREAM_DRAW);
     }
 
     // Everything nlbt relies on and an application (or GL's defaults) may have set otherwise.
@@ -286,6 +287,7 @@ private:
     int64_t push_offset_ = -1;
     uint64_t index_offset_ = 0;
     bool pass_writes_storage_ = false;
+    int passes_since_flush_ = 0;
 
     // What GL has, as far as this submission set it.
     GLuint applied_fbo_ = kUnknown;

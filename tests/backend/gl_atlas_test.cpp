@@ -1,6 +1,7 @@
 // GL backend: many small passes into one atlas, sampling it (also from within), queries, storage writes, timings.
 #include "gl_test_helpers.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 using namespace nlbt;
@@ -235,12 +236,14 @@ void main() { atomicAdd(fragments, 1u); o_color = v_color; }
 TEST_CASE("gl: timings of device creation and 1000 tiny passes into a 1024^2 atlas") {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
-    {
+    // The first device of a process also loads the driver; later ones show the device's own cost.
+    for (const char* which : {"first", "second"}) {
         const auto t0 = Clock::now();
         auto device = make_gl_device();
         const auto t1 = Clock::now();
         device.reset();
-        MESSAGE("GL device creation " << ms(t1 - t0) << " ms, destruction " << ms(Clock::now() - t1) << " ms");
+        MESSAGE(std::string(which) << " GL device in this process: creation " << ms(t1 - t0) << " ms, destruction "
+                                   << ms(Clock::now() - t1) << " ms");
     }
     auto device = make_gl_device();
     Programs programs(*device);
@@ -263,10 +266,13 @@ TEST_CASE("gl: timings of device creation and 1000 tiny passes into a 1024^2 atl
         return ms(Clock::now() - t0);
     };
     run(32, false);  // warm-up: shader variants, first framebuffer
-    const double one_list = run(1000, false);
-    const double each = run(1000, true);
-    MESSAGE("1000 passes into regions of a 1024^2 atlas: " << one_list << " ms in one submission, " << each
-                                                           << " ms submitting each pass");
+    double one_list = 1e30, each = 1e30;
+    for (int repeat = 0; repeat < 3; ++repeat) {  // the best of three: the machine is shared
+        one_list = std::min(one_list, run(1000, false));
+        each = std::min(each, run(1000, true));
+    }
+    MESSAGE("1000 passes (clear + draw) into 32x32 regions of a 1024^2 atlas: "
+            << one_list << " ms in one submission, " << each << " ms submitting each pass (best of 3)");
     for (int i : {0, 1, 517, 999}) {
         uint8_t region[32 * 32 * 4];
         device->read_texture(*atlas, {(i % 32) * 32, (i / 32) * 32, 32, 32}, region);
