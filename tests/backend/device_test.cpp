@@ -203,8 +203,9 @@ TEST_CASE("an asymmetric triangle pins orientation, winding, culling and row ord
             CHECK(is_rgb(px(image, kSize - 3, kSize - 3), 0, 0, 0));
             CHECK(is_rgb(px(image, kSize / 2 - 2, kSize / 2 - 2), 0, 0, 0));
             if (drawn) {
-                CHECK_FALSE(is_rgb(px(image, kSize / 2 - 2, 2), 0, 0, 0));  // along the top edge
-                CHECK_FALSE(is_rgb(px(image, 2, kSize / 2 - 2), 0, 0, 0));  // along the left edge
+                // Inside the hypotenuse x + y = kSize / 2 (pixel centres): along the top and left edges.
+                CHECK_FALSE(is_rgb(px(image, kSize / 2 - 8, 2), 0, 0, 0));
+                CHECK_FALSE(is_rgb(px(image, 2, kSize / 2 - 8), 0, 0, 0));
             }
         }
     }
