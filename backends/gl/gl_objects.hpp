@@ -102,22 +102,32 @@ private:
     GLuint id_;
 };
 
+// What the backend reads from a shader's SPIR-V.
+struct SpirvFacts {
+    bool writes_storage = true;                       // declares a storage buffer not marked readonly (or unknown)
+    bool has_interface = false;                       // inputs/outputs below are known
+    std::map<uint32_t, std::string> inputs, outputs;  // location -> type, built-ins left out
+};
+SpirvFacts reflect_spirv(const std::vector<uint32_t>& spirv);
+
 class GlShader final : public Shader {
 public:
-    GlShader(std::shared_ptr<GlShared> shared, ShaderStage stage, std::string name, GLuint id, bool writes_storage)
-        : shared_(std::move(shared)), stage_(stage), name_(std::move(name)), id_(id), writes_storage_(writes_storage) {}
+    GlShader(std::shared_ptr<GlShared> shared, ShaderStage stage, std::string name, GLuint id, SpirvFacts facts)
+        : shared_(std::move(shared)), stage_(stage), name_(std::move(name)), id_(id), facts_(std::move(facts)) {}
     ~GlShader() override;
     ShaderStage stage() const override { return stage_; }
     const std::string& name() const { return name_; }
     GLuint id() const { return id_; }
-    bool writes_storage() const { return writes_storage_; }
+    // May write a storage buffer: a pass that uses it ends with glMemoryBarrier.
+    bool writes_storage() const { return facts_.writes_storage; }
+    const SpirvFacts& facts() const { return facts_; }
 
 private:
     std::shared_ptr<GlShared> shared_;
     ShaderStage stage_;
     std::string name_;
     GLuint id_;
-    bool writes_storage_;  // may write a storage buffer: the pass then ends with glMemoryBarrier
+    SpirvFacts facts_;
 };
 
 class GlPipeline final : public Pipeline {
@@ -158,7 +168,5 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
 // Links a program and checks its resources against the pipeline's declared bindings.
 Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlShared>& shared,
                                                      const GraphicsPipelineDesc& desc);
-// True when a SPIR-V module declares a storage buffer it does not mark read-only.
-bool spirv_writes_storage(const std::vector<uint32_t>& spirv);
 
 }  // namespace nlbt::gpu::gl

@@ -4,57 +4,8 @@
 
 #include <optional>
 #include <set>
-#include <unordered_map>
-#include <unordered_set>
 
 namespace nlbt::gpu::gl {
-
-bool spirv_writes_storage(const std::vector<uint32_t>& words) {
-    enum : uint32_t { OpTypeArray = 28, OpTypeRuntimeArray = 29, OpTypeStruct = 30, OpTypePointer = 32 };
-    enum : uint32_t { OpVariable = 59, OpDecorate = 71, OpMemberDecorate = 72 };
-    enum : uint32_t { DecorationBufferBlock = 3, DecorationNonWritable = 24 };
-    enum : uint32_t { StorageUniform = 2, StorageBuffer = 12 };
-    if (words.size() < 5) return true;
-
-    std::unordered_set<uint32_t> buffer_blocks, non_writable;
-    std::unordered_map<uint32_t, std::set<uint32_t>> non_writable_members;
-    std::unordered_map<uint32_t, uint32_t> member_count, element_of, pointee;
-    struct Variable {
-        uint32_t type, id, storage;
-    };
-    std::vector<Variable> variables;
-    for (size_t i = 5; i < words.size();) {
-        const uint32_t count = words[i] >> 16, op = words[i] & 0xffffu;
-        if (count == 0 || i + count > words.size()) return true;  // malformed: assume the worst
-        const uint32_t* w = &words[i];
-        if (op == OpDecorate && count >= 3) {
-            if (w[2] == DecorationBufferBlock) buffer_blocks.insert(w[1]);
-            if (w[2] == DecorationNonWritable) non_writable.insert(w[1]);
-        } else if (op == OpMemberDecorate && count >= 4 && w[3] == DecorationNonWritable) {
-            non_writable_members[w[1]].insert(w[2]);
-        } else if (op == OpTypeStruct && count >= 2) {
-            member_count[w[1]] = count - 2;
-        } else if ((op == OpTypeArray || op == OpTypeRuntimeArray) && count >= 3) {
-            element_of[w[1]] = w[2];
-        } else if (op == OpTypePointer && count >= 4) {
-            pointee[w[1]] = w[3];
-        } else if (op == OpVariable && count >= 4) {
-            variables.push_back({w[1], w[2], w[3]});
-        }
-        i += count;
-    }
-    for (const Variable& v : variables) {
-        if (v.storage != StorageUniform && v.storage != StorageBuffer) continue;
-        uint32_t type = pointee[v.type];
-        while (element_of.count(type)) type = element_of[type];
-        if (!member_count.count(type)) continue;
-        if (v.storage == StorageUniform && !buffer_blocks.count(type)) continue;  // a uniform block
-        if (non_writable.count(v.id)) continue;
-        if (non_writable_members[type].size() >= member_count[type]) continue;
-        return true;
-    }
-    return false;
-}
 
 namespace {
 
@@ -162,6 +113,25 @@ Status check_program_resources(GLuint program, const GraphicsPipelineDesc& desc,
     return ok();
 }
 
+// Mesa links SPIR-V stages without matching their interfaces (its GLSL linker does match them);
+// Vulkan's validation layer would flag the mismatch, so report it here as a link error.
+Status check_interface(const GlShader& vertex, const GlShader& fragment, const std::string& where) {
+    const SpirvFacts& out = vertex.facts();
+    const SpirvFacts& in = fragment.facts();
+    if (!out.has_interface || !in.has_interface) return ok();
+    for (const auto& [location, type] : in.inputs) {
+        auto it = out.outputs.find(location);
+        if (it == out.outputs.end())
+            return Error::invalid(where + ": link failed: fragment shader input at location " +
+                                  std::to_string(location) + " has no matching vertex shader output");
+        if (it->second != type)
+            return Error::invalid(where + ": link failed: vertex shader output at location " +
+                                  std::to_string(location) + " is " + it->second +
+                                  " but the fragment shader input is " + type);
+    }
+    return ok();
+}
+
 Status check_pipeline_desc(const GraphicsPipelineDesc& desc, const std::string& where) {
     if (!desc.vertex || !desc.fragment) return Error::invalid(where + ": needs a vertex and a fragment shader");
     if (desc.vertex->stage() != ShaderStage::Vertex) return Error::invalid(where + ": `vertex` is not a vertex shader");
@@ -198,19 +168,20 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
 
     const GLuint id = glCreateShader(desc.stage == ShaderStage::Vertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);
     if (id == 0) return Error::runtime("shader " + desc.name + ": glCreateShader failed");
-    bool writes_storage = true;
+    SpirvFacts facts;
     if (use_spirv) {
         const auto& spirv = compiled->spirv;
         glShaderBinary(1, &id, GL_SHADER_BINARY_FORMAT_SPIR_V_ARB, spirv.data(), GLsizei(spirv.size() * 4));
         glSpecializeShaderARB(id, "main", 0, nullptr, nullptr);
-        writes_storage = spirv_writes_storage(spirv);
+        facts = reflect_spirv(spirv);
     } else {
         const char* text = compiled->glsl.c_str();
         glShaderSource(id, 1, &text, nullptr);
         glCompileShader(id);
-        // The SPIR-V of the same source only tells which storage buffers are written; failing that, assume all.
+        // The SPIR-V of the same source only tells which storage buffers are written (failing that,
+        // all may be); the driver's linker checks the interface itself.
         auto spirv = shader::compile(desc.stage, desc.name, desc.source, shader::Target::OpenGLSpirv);
-        writes_storage = !spirv || spirv_writes_storage(spirv->spirv);
+        if (spirv) facts.writes_storage = reflect_spirv(spirv->spirv).writes_storage;
     }
     GLint status = GL_FALSE;
     glGetShaderiv(id, GL_COMPILE_STATUS, &status);
@@ -220,7 +191,7 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
         return Error::invalid("shader " + desc.name + ": the GL driver rejected it (" +
                               (use_spirv ? "SPIR-V" : "GLSL") + "): " + log);
     }
-    return std::unique_ptr<Shader>(std::make_unique<GlShader>(shared, desc.stage, desc.name, id, writes_storage));
+    return std::unique_ptr<Shader>(std::make_unique<GlShader>(shared, desc.stage, desc.name, id, std::move(facts)));
 }
 
 Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlShared>& shared,
@@ -230,6 +201,7 @@ Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlSha
     const auto* vertex = static_cast<const GlShader*>(desc.vertex);
     const auto* fragment = static_cast<const GlShader*>(desc.fragment);
     where += " (" + vertex->name() + " + " + fragment->name() + ")";
+    NLBT_TRY(check_interface(*vertex, *fragment, where));
 
     const GLuint program = glCreateProgram();
     if (program == 0) return Error::runtime(where + ": glCreateProgram failed");

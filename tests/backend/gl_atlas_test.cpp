@@ -19,10 +19,10 @@ struct Programs {
     std::unique_ptr<gpu::Buffer> unit_quad;  // NDC [-0.5, 0.5]^2, white
 
     explicit Programs(gpu::Device& device) {
-        pulled_vs = shader(device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
-        color_fs = shader(device, ShaderStage::Fragment, "color.frag", kColorFragment);
-        fullscreen_vs = shader(device, ShaderStage::Vertex, "fullscreen.vert", kFullscreenVertex);
-        sample_fs = shader(device, ShaderStage::Fragment, "sample.frag", kSampleFragment);
+        pulled_vs = make_shader(device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
+        color_fs = make_shader(device, ShaderStage::Fragment, "color.frag", kColorFragment);
+        fullscreen_vs = make_shader(device, ShaderStage::Vertex, "fullscreen.vert", kFullscreenVertex);
+        sample_fs = make_shader(device, ShaderStage::Fragment, "sample.frag", kSampleFragment);
         gpu::GraphicsPipelineDesc desc;
         desc.vertex = pulled_vs.get();
         desc.fragment = color_fs.get();
@@ -199,7 +199,7 @@ TEST_CASE("gl: occlusion queries count a known rectangle exactly, invocation que
 TEST_CASE("gl: fragment shader storage writes are visible to read_buffer") {
     auto device = make_gl_device();
     Programs programs(*device);
-    auto fs = shader(*device, ShaderStage::Fragment, "count.frag", R"(#version 450
+    auto fs = make_shader(*device, ShaderStage::Fragment, "count.frag", R"(#version 450
 layout(std430, NLBT_SET_BINDING(2)) buffer Counter { uint fragments; };
 layout(location = 0) in vec4 v_color;
 layout(location = 0) out vec4 o_color;

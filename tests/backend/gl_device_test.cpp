@@ -1,5 +1,7 @@
 // GL backend smoke tests: clears, orientation and winding, vertex pulling, sampling, formats, shader paths, errors.
+#include "gl/gl_objects.hpp"
 #include "gl_test_helpers.hpp"
+#include "shader/shader_compiler.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -23,8 +25,8 @@ struct ColorPipeline {
 ColorPipeline color_pipeline(gpu::Device& device, gpu::CullMode cull = gpu::CullMode::None,
                              const char* fragment = kColorFragment) {
     ColorPipeline p;
-    p.vs = shader(device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
-    p.fs = shader(device, ShaderStage::Fragment, "color.frag", fragment);
+    p.vs = make_shader(device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
+    p.fs = make_shader(device, ShaderStage::Fragment, "color.frag", fragment);
     gpu::GraphicsPipelineDesc desc;
     desc.vertex = p.vs.get();
     desc.fragment = p.fs.get();
@@ -177,8 +179,8 @@ TEST_CASE("gl: vertex pulling, indices with vertex_offset, push constants per dr
 
 TEST_CASE("gl: a sampled texture reads v = 0 at row 0; sRGB decodes and encodes") {
     auto device = make_gl_device();
-    auto vs = shader(*device, ShaderStage::Vertex, "fullscreen.vert", kFullscreenVertex);
-    auto fs = shader(*device, ShaderStage::Fragment, "sample.frag", kSampleFragment);
+    auto vs = make_shader(*device, ShaderStage::Vertex, "fullscreen.vert", kFullscreenVertex);
+    auto fs = make_shader(*device, ShaderStage::Fragment, "sample.frag", kSampleFragment);
     auto sampler = must(device->create_sampler(
         {gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge}));
     for (gpu::Format format : {gpu::Format::RGBA8Unorm, gpu::Format::RGBA8Srgb}) {
@@ -299,8 +301,8 @@ TEST_CASE("gl: shader and pipeline errors name the file, line and shaders") {
         CHECK(bad.error().message.find("tests/broken.frag:4") != std::string::npos);
 
         // A storage buffer that the pipeline declares as a uniform buffer.
-        auto vs = shader(*device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
-        auto fs = shader(*device, ShaderStage::Fragment, "color.frag", kColorFragment);
+        auto vs = make_shader(*device, ShaderStage::Vertex, "pulled.vert", kPulledVertex);
+        auto fs = make_shader(*device, ShaderStage::Fragment, "color.frag", kColorFragment);
         gpu::GraphicsPipelineDesc desc;
         desc.vertex = vs.get();
         desc.fragment = fs.get();
@@ -326,4 +328,76 @@ TEST_CASE("gl: shader and pipeline errors name the file, line and shaders") {
         CHECK(bad_slot.error().message.find("slot 15") != std::string::npos);
         test::check_no_messages();
     }
+}
+
+TEST_CASE("gl: a stage-interface mismatch is a link error naming both shaders, on both paths") {
+    const char* vs =
+        "#version 450\nlayout(location = 0) out vec4 v;\nvoid main() { v = vec4(1); gl_Position = vec4(0); }\n";
+    const char* type_mismatch =
+        "#version 450\nlayout(location = 0) in vec3 v;\nlayout(location = 0) out vec4 o;\nvoid main() { o = vec4(v, "
+        "1); }\n";
+    const char* missing =
+        "#version 450\nlayout(location = 1) in vec4 w;\nlayout(location = 0) out vec4 o;\nvoid main() { o = w; }\n";
+    for (bool spirv : {true, false}) {
+        CAPTURE(spirv);
+        auto device = make_gl_device(spirv);
+        auto v = make_shader(*device, ShaderStage::Vertex, "app/a.vert", vs);
+        for (const char* fs_source : {type_mismatch, missing}) {
+            auto f = make_shader(*device, ShaderStage::Fragment, "app/b.frag", fs_source);
+            gpu::GraphicsPipelineDesc desc;
+            desc.vertex = v.get();
+            desc.fragment = f.get();
+            desc.color_formats = {gpu::Format::RGBA8Unorm};
+            desc.debug_name = "interface";
+            auto p = device->create_pipeline(desc);
+            REQUIRE_FALSE(p.has_value());
+            MESSAGE(p.error().message);
+            CHECK(p.error().message.find("'interface' (app/a.vert + app/b.frag): link failed") != std::string::npos);
+        }
+        test::check_no_messages();
+    }
+}
+
+TEST_CASE("gl: the built-in eye shaders link with the eye pass's bindings on both paths") {
+    for (bool spirv : {true, false}) {
+        CAPTURE(spirv);
+        auto device = make_gl_device(spirv);
+        auto v = must(device->create_shader({ShaderStage::Vertex, "passes/eye.vert", ""}));
+        auto f = must(device->create_shader({ShaderStage::Fragment, "passes/eye.frag", ""}));
+        gpu::GraphicsPipelineDesc desc;
+        desc.vertex = v.get();
+        desc.fragment = f.get();
+        desc.bindings = {{0, gpu::BindingType::UniformBuffer}, {1, gpu::BindingType::StorageBuffer},
+                         {2, gpu::BindingType::StorageBuffer}, {3, gpu::BindingType::StorageBuffer},
+                         {4, gpu::BindingType::StorageBuffer}, {5, gpu::BindingType::StorageBuffer},
+                         {6, gpu::BindingType::SampledTexture}};
+        desc.push_constant_bytes = 16;
+        desc.has_depth = desc.depth_test = desc.depth_write = true;
+        desc.color_formats = {gpu::Format::RGBA32Float};
+        auto p = device->create_pipeline(desc);
+        CHECK_MESSAGE(p.has_value(), (p ? std::string() : p.error().message));
+        test::check_no_messages();
+    }
+}
+
+TEST_CASE("gl: SPIR-V reflection tells written storage buffers from read-only ones") {
+    auto facts = [](const char* source) {
+        auto c = shader::compile(ShaderStage::Fragment, "reflect.frag", source, shader::Target::OpenGLSpirv);
+        REQUIRE_MESSAGE(c.has_value(), (c ? std::string() : c.error().message));
+        return gpu::gl::reflect_spirv(c->spirv);
+    };
+    const auto read_only = facts(
+        "#version 450\nlayout(std430, binding = 1) readonly buffer B { vec4 x[]; };\n"
+        "layout(std140, binding = 2) uniform U { vec4 y; };\n"
+        "layout(location = 2) in vec2 uv;\nlayout(location = 0) out vec4 o;\n"
+        "void main() { o = x[0] + y + uv.xyxy; }\n");
+    CHECK_FALSE(read_only.writes_storage);
+    REQUIRE(read_only.has_interface);
+    CHECK(read_only.inputs.at(2) == "vec2");
+    CHECK(read_only.outputs.at(0) == "vec4");
+    const auto writing = facts(
+        "#version 450\nlayout(std430, binding = 1) buffer B { uint n; };\n"
+        "layout(location = 0) out vec4 o;\nvoid main() { atomicAdd(n, 1u); o = vec4(1); }\n");
+    CHECK(writing.writes_storage);
+    CHECK(gpu::gl::reflect_spirv({1, 2, 3}).writes_storage);  // not SPIR-V: assume the worst
 }

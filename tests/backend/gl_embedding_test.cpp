@@ -81,8 +81,8 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
         auto device = std::move(created).value();
         CHECK_FALSE(device->info().owns_context);
 
-        auto vs = shader(*device, gpu::ShaderStage::Vertex, "pulled.vert", kPulledVertex);
-        auto fs = shader(*device, gpu::ShaderStage::Fragment, "color.frag", kColorFragment);
+        auto vs = make_shader(*device, gpu::ShaderStage::Vertex, "pulled.vert", kPulledVertex);
+        auto fs = make_shader(*device, gpu::ShaderStage::Fragment, "color.frag", kColorFragment);
         gpu::GraphicsPipelineDesc desc;
         desc.vertex = vs.get();
         desc.fragment = fs.get();

@@ -75,8 +75,8 @@ inline std::vector<Vertex> quad(float x0, float y0, float x1, float y1, const fl
     return {v(x0, y0), v(x0, y1), v(x1, y1), v(x0, y0), v(x1, y1), v(x1, y0)};
 }
 
-inline std::unique_ptr<gpu::Shader> shader(gpu::Device& device, gpu::ShaderStage stage, const char* name,
-                                           const char* source) {
+inline std::unique_ptr<gpu::Shader> make_shader(gpu::Device& device, gpu::ShaderStage stage, const char* name,
+                                                const char* source) {
     auto s = device.create_shader({stage, name, source});
     REQUIRE_MESSAGE(s.has_value(), (s ? std::string() : s.error().message));
     return std::move(s).value();
