@@ -18,7 +18,7 @@ struct AppContext {
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
 
-    AppContext() {
+    explicit AppContext(EGLint profile = EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT) {
         auto get_platform_display =
             reinterpret_cast<PFNEGLGETPLATFORMDISPLAYPROC>(eglGetProcAddress("eglGetPlatformDisplay"));
         REQUIRE(bool(get_platform_display));
@@ -26,9 +26,13 @@ struct AppContext {
         REQUIRE(display != EGL_NO_DISPLAY);
         REQUIRE(eglInitialize(display, nullptr, nullptr));
         REQUIRE(eglBindAPI(EGL_OPENGL_API));
-        const EGLint attribs[] = {
-            EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+        const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                  4,
+                                  EGL_CONTEXT_MINOR_VERSION,
+                                  5,
+                                  EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                  profile,
+                                  EGL_NONE};
         context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
         REQUIRE(context != EGL_NO_CONTEXT);
         REQUIRE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context));
@@ -63,6 +67,11 @@ void app_clear_and_check(const char* when) {
     glDeleteTextures(1, &texture);
 }
 
+int g_app_messages = 0;
+void GLAPIENTRY app_debug_callback(GLenum, GLenum, GLuint, GLenum, GLsizei, const GLchar*, const void* user) {
+    ++*static_cast<int*>(const_cast<void*>(user));
+}
+
 }  // namespace
 
 TEST_CASE("gl embedding: nlbt over the application's context renders and leaves the context usable") {
@@ -71,6 +80,12 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
     GLint origin_before = 0;
     glClipControl(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE);  // the application's own convention
     glGetIntegerv(GL_CLIP_ORIGIN, &origin_before);
+    // The application's own debug callback and framebuffer binding, which nlbt must hand back.
+    glEnable(GL_DEBUG_OUTPUT);
+    glDebugMessageCallback(app_debug_callback, &g_app_messages);
+    GLuint app_fbo = 0;
+    glCreateFramebuffers(1, &app_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, app_fbo);
 
     {
         gpu::GlDeviceOptions options;
@@ -112,6 +127,9 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
         GLint origin_after = 0;
         glGetIntegerv(GL_CLIP_ORIGIN, &origin_after);
         CHECK(origin_after == origin_before);  // restored after the submission
+        GLint fbo_after = 0;
+        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &fbo_after);
+        CHECK(GLuint(fbo_after) == app_fbo);
 
         Image8 image = read_rgba8(*device, *target);
         CHECK(int(image.pixel(1, 1)[0]) == 255);    // top-left: inside the triangle
@@ -126,6 +144,12 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
     GLint origin_end = 0;
     glGetIntegerv(GL_CLIP_ORIGIN, &origin_end);
     CHECK(origin_end == GL_UPPER_LEFT);
+    void* callback = nullptr;
+    glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &callback);
+    CHECK(callback == reinterpret_cast<void*>(&app_debug_callback));
+    glDebugMessageInsert(GL_DEBUG_SOURCE_APPLICATION, GL_DEBUG_TYPE_MARKER, 1, GL_DEBUG_SEVERITY_HIGH, -1, "app");
+    CHECK(g_app_messages == 1);  // the application's own message reached its own callback
+    glDeleteFramebuffers(1, &app_fbo);
     app_clear_and_check("after nlbt");
 }
 
@@ -134,4 +158,12 @@ TEST_CASE("gl embedding: without a current context the device is refused with a 
     auto created = gpu::create_gl_device_over_current_context({});
     REQUIRE_FALSE(created.has_value());
     CHECK(created.error().message.find("no GL context is current") != std::string::npos);
+}
+
+TEST_CASE("gl embedding: a compatibility-profile context is refused with a message") {
+    AppContext app(EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT);
+    auto created = gpu::create_gl_device_over_current_context({});
+    REQUIRE_FALSE(created.has_value());
+    CHECK(created.error().message.find("not a core profile") != std::string::npos);
+    CHECK(eglGetCurrentContext() == app.context);
 }
