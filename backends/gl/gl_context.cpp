@@ -7,6 +7,7 @@
 #include <dlfcn.h>
 
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -147,6 +148,25 @@ bool glx_context_current() {
     return false;
 }
 
+// Epoxy loads libEGL and the GL library itself on first use, and aborts when it cannot: look first.
+Status check_libraries() {
+    auto loadable = [](std::initializer_list<const char*> names, std::string& error) {
+        for (const char* name : names) {
+            if (void* handle = dlopen(name, RTLD_LAZY | RTLD_LOCAL)) {
+                dlclose(handle);
+                return true;
+            }
+            if (const char* e = dlerror()) error = e;
+        }
+        return false;
+    };
+    std::string error;
+    if (!loadable({"libEGL.so.1"}, error)) return Error::runtime("OpenGL: cannot load libEGL.so.1 (" + error + ")");
+    if (!loadable({"libOpenGL.so.0", "libGL.so.1"}, error))
+        return Error::runtime("OpenGL: cannot load libOpenGL.so.0 or libGL.so.1 (" + error + ")");
+    return ok();
+}
+
 }  // namespace
 
 Status check_current_context(const std::string& what) {
@@ -165,6 +185,7 @@ Status check_current_context(const std::string& what) {
 }
 
 Result<std::unique_ptr<GlContext>> create_owned_context(bool debug) {
+    NLBT_TRY(check_libraries());
     auto display = open_surfaceless_display();
     if (!display) return display.error();
     const EGLDisplay dpy = display.value();
@@ -214,6 +235,7 @@ Result<std::unique_ptr<GlContext>> create_owned_context(bool debug) {
 }
 
 Result<std::unique_ptr<GlContext>> borrow_current_context() {
+    NLBT_TRY(check_libraries());
     // Ask EGL and GLX first: a GL call without a current context aborts inside epoxy.
     if (eglGetCurrentContext() == EGL_NO_CONTEXT && !glx_context_current())
         return Error::runtime("OpenGL: no GL context is current on this thread (neither EGL nor GLX)");
