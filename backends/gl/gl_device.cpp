@@ -26,11 +26,13 @@ bool out_of_memory() {
     return oom;
 }
 
-void GLAPIENTRY debug_callback(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
-                               const void* user) {
+void GLAPIENTRY debug_callback(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei length,
+                               const GLchar* message, const void* user) {
+    const auto* shared = static_cast<const GlShared*>(user);
+    if (shared->previous_debug_callback)
+        shared->previous_debug_callback(source, type, id, severity, length, message, shared->previous_debug_user);
     // Low and notification messages (labels, debug groups, driver chatter) are not problems.
     if (severity != GL_DEBUG_SEVERITY_HIGH && severity != GL_DEBUG_SEVERITY_MEDIUM) return;
-    const auto* shared = static_cast<const GlShared*>(user);
     const char* kind = type == GL_DEBUG_TYPE_ERROR                 ? "error"
                        : type == GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR  ? "undefined behaviour"
                        : type == GL_DEBUG_TYPE_PERFORMANCE         ? "performance"
@@ -273,6 +275,8 @@ private:
         previous_debug_enabled_ = glIsEnabled(GL_DEBUG_OUTPUT);
         glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, reinterpret_cast<void**>(&previous_callback_));
         glGetPointerv(GL_DEBUG_CALLBACK_USER_PARAM, const_cast<void**>(&previous_user_));
+        shared_->previous_debug_callback = previous_callback_;
+        shared_->previous_debug_user = previous_user_;
         glEnable(GL_DEBUG_OUTPUT);
         glDebugMessageCallback(debug_callback, shared_.get());
         if (context_->owned()) {

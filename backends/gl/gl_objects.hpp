@@ -54,6 +54,9 @@ struct GlShared {
     void ensure_current() const {
         if (make_current) make_current();
     }
+    // An embedding application's own debug callback, still called for every message.
+    GLDEBUGPROC previous_debug_callback = nullptr;
+    const void* previous_debug_user = nullptr;
     void report(MessageSeverity severity, const std::string& text) const {
         if (on_message) on_message(severity, text);
     }

@@ -138,6 +138,11 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
         CHECK(int(image.pixel(28, 1)[0]) == 255);  // top row, right: inside (rows from the top)
         CHECK(int(image.pixel(1, 28)[0]) == 255);  // left column, bottom: inside
         test::check_no_messages();
+        // While nlbt listens, the application's messages still reach the application.
+        glDebugMessageInsert(GL_DEBUG_SOURCE_APPLICATION, GL_DEBUG_TYPE_MARKER, 1, GL_DEBUG_SEVERITY_NOTIFICATION, -1,
+                             "app");
+        CHECK(g_app_messages == 1);
+        test::check_no_messages();  // a notification is not forwarded to nlbt's on_message
     }
 
     CHECK(eglGetCurrentContext() == app.context);
@@ -148,7 +153,7 @@ TEST_CASE("gl embedding: nlbt over the application's context renders and leaves 
     glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &callback);
     CHECK(callback == reinterpret_cast<void*>(&app_debug_callback));
     glDebugMessageInsert(GL_DEBUG_SOURCE_APPLICATION, GL_DEBUG_TYPE_MARKER, 1, GL_DEBUG_SEVERITY_HIGH, -1, "app");
-    CHECK(g_app_messages == 1);  // the application's own message reached its own callback
+    CHECK(g_app_messages == 2);  // the application's own message reached its own callback
     glDeleteFramebuffers(1, &app_fbo);
     app_clear_and_check("after nlbt");
 }
