@@ -15,13 +15,11 @@ std::string prelude(Target target) {
     if (target == Target::Vulkan) {
         p += "#define NLBT_VULKAN 1\n";
         p += "#define NLBT_VERTEX_INDEX gl_VertexIndex\n";
-        p += "#define NLBT_INSTANCE_INDEX gl_InstanceIndex\n";
         p += "#define NLBT_SET_BINDING(slot) set = 0, binding = slot\n";
         p += "#define NLBT_PUSH_CONSTANTS layout(push_constant) uniform\n";
     } else {
         p += "#define NLBT_OPENGL 1\n";
         p += "#define NLBT_VERTEX_INDEX gl_VertexID\n";
-        p += "#define NLBT_INSTANCE_INDEX gl_InstanceID\n";
         p += "#define NLBT_SET_BINDING(slot) binding = slot\n";
         p += "#define NLBT_PUSH_CONSTANTS layout(std140, binding = " + std::to_string(gpu::kPushConstantSlot) +
              ") uniform\n";
