@@ -3,9 +3,18 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace nlbt::cli {
+
+namespace {
+std::string format_number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", x);
+    return buf;
+}
+}  // namespace
 
 std::optional<std::string> Args::get(const std::string& name) const {
     auto it = options.find(name);
@@ -32,8 +41,8 @@ Result<double> Args::get_double(const std::string& name, double fallback, double
     errno = 0;
     const double x = std::strtod(v->c_str(), &end);
     if (v->empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x) || x < lo || x > hi)
-        return Error::invalid(name + " " + *v + ": expected a number from " + std::to_string(lo) + " to " +
-                              std::to_string(hi));
+        return Error::invalid(name + " " + *v + ": expected a number from " + format_number(lo) + " to " +
+                              format_number(hi));
     return x;
 }
 
@@ -55,6 +64,7 @@ Result<Args> parse_args(const std::vector<std::string>& argv, const std::set<std
                     if (i + 1 >= argv.size()) return Error::invalid(name + " needs a value");
                     value = argv[++i];
                 }
+                if (args.options.count(name)) return Error::invalid(name + " is given twice");
                 args.options[name] = value;
             } else {
                 return Error::invalid("unknown option " + name + " (see --help)");

@@ -95,7 +95,7 @@ Status ReferenceTracer::Impl::build(const SceneFrame& frame) {
         geometry_of_draw[d] = unsigned(geometries.size());
         GeometryRecord g;
         g.draw = int(d);
-        g.material = &material_of(*scene, prim.material);
+        g.material = &scene->material(prim.material);
         g.kind = g.material->kind();
         g.cull_back_faces = !g.material->double_sided && g.kind != SurfaceKind::Refractor;
         g.mirrored = item.mirrored;

@@ -20,7 +20,7 @@ bool finite(const glm::mat4& m) {
 
 Status check_material(const Scene& scene, int index) {
     const std::string name = "reference: materials[" + std::to_string(index) + "]: ";
-    const Material& m = material_of(scene, index);
+    const Material& m = scene.material(index);
     if (m.kind() == SurfaceKind::Refractor && !(m.ior > 0.0f && std::isfinite(m.ior)))
         return Error::invalid(name + "ior " + std::to_string(m.ior) + " is not a positive number");
     if (m.base_color_texture < 0) return ok();
@@ -76,15 +76,6 @@ Status check_draw(const Scene& scene, const DrawItem& item, size_t d) {
 }
 
 }  // namespace
-
-const Material& material_of(const Scene& scene, int index) {
-    static const Material default_material = [] {
-        Material m;
-        m.name = "glTF default";
-        return m;
-    }();
-    return index < 0 ? default_material : scene.materials[size_t(index)];
-}
 
 Status validate_frame(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options) {
     constexpr int kMaxSize = 16384;

@@ -63,7 +63,5 @@ struct ReferenceTracer::Impl {
 // Checks everything create() promises to check; the frame may then be used without further checks.
 Status validate_frame(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options);
 
-// The material a primitive uses: its own, or the glTF default (white, metallic 1, roughness 1: Diffuse).
-const Material& material_of(const Scene& scene, int index);
 
 }  // namespace nlbt::reference

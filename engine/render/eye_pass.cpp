@@ -288,6 +288,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
             cmd->bind_buffer(NLBT_SLOT_TEXCOORDS, *s.texcoords);
             cmd->bind_buffer(NLBT_SLOT_DRAWS, *s.draws);
             cmd->bind_buffer(NLBT_SLOT_MATERIALS, *s.materials);
+            cmd->bind_index_buffer(*s.indices);
             bound_pipeline = int(cull);
         }
         if (m.base_color_texture >= 0)

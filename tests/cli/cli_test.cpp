@@ -37,7 +37,8 @@ std::string data(const std::string& relative) { return nlbt::test::source_path("
 void expect_bad_input(const std::string& scene, const std::string& fragment, const std::string& extra = "--backend embree") {
     const std::string out = nlbt::test::artifact_dir() + "/should_not_exist.png";
     std::filesystem::remove(out);
-    const Run r = run_nlbt("render " + scene + " " + extra + " --width 32 --height 32 --out " + out);
+    const std::string size = extra.find("--width") == std::string::npos ? " --width 32 --height 32" : " --height 32";
+    const Run r = run_nlbt("render " + scene + " " + extra + size + " --out " + out);
     CAPTURE(scene);
     CAPTURE(r.output);
     CHECK(r.exit_code == 2);
@@ -64,15 +65,15 @@ TEST_CASE("bad scene files: exit code 2, a message naming what and where, no out
     expect_bad_input(data("bad/does_not_exist.gltf"), "does_not_exist.gltf");
     expect_bad_input(data("bad"), "bad");  // a folder is not a scene
     expect_bad_input(data("bad/truncated.glb"), "truncated.glb");
-    expect_bad_input(data("bad/malformed_json.gltf"), "malformed_json.gltf");
-    expect_bad_input(data("bad/missing_buffer.gltf"), "buffers[0]");
+    expect_bad_input(data("bad/malformed.gltf"), "malformed.gltf");
+    expect_bad_input(data("bad/missing_bin.gltf"), "buffers[0]");
     expect_bad_input(data("bad/missing_image.gltf"), "images[0]");
     expect_bad_input(data("bad/accessor_out_of_range.gltf"), "accessors[");
     expect_bad_input(data("bad/index_out_of_range.gltf"), "index");
     expect_bad_input(data("bad/nan_position.gltf"), "NaN");
     expect_bad_input(data("bad/infinite_position.gltf"), "infinite");
     expect_bad_input(data("bad/unsupported_extension.gltf"), "KHR_draco_mesh_compression");
-    expect_bad_input(data("bad/node_cycle.gltf"), "nodes[");
+    expect_bad_input(data("bad/cycle.gltf"), "nodes[");
     expect_bad_input(data("bad/two_parents.gltf"), "nodes[");
 }
 
@@ -85,6 +86,7 @@ TEST_CASE("bad arguments: exit code 2 and a message") {
     expect_bad_input(scene, "--width", "--backend embree --width 100000");
     expect_bad_input(scene, "--time", "--backend embree --time nan");
     expect_bad_input(scene, "unknown option --frobnicate", "--backend embree --frobnicate 1");
+    expect_bad_input(scene, "--backend is given twice", "--backend embree --backend gl");
     const Run no_out = run_nlbt("render " + scene + " --backend embree");
     CHECK(no_out.exit_code == 2);
     CHECK(no_out.output.find("--out") != std::string::npos);

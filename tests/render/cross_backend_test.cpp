@@ -26,13 +26,13 @@ Image8 render(const Scene& scene, cli::Renderer renderer, int w, int h) {
 }  // namespace
 
 TEST_CASE("GL and Vulkan render the same images") {
-    for (const char* file : {"unlit_shapes.gltf", "unlit_textured.gltf", "lit_scene.gltf", "mirror_plane.gltf"}) {
+    for (const std::string file : {"unlit_shapes.gltf", "unlit_textured.gltf", "lit_scene.gltf", "mirror_plane.gltf"}) {
         CAPTURE(file);
-        auto scene = load_gltf(test::source_path(std::string("tests/data/gltf/") + file));
+        auto scene = load_gltf(test::source_path("tests/data/gltf/" + file));
         REQUIRE_MESSAGE(scene.has_value(), (scene ? std::string() : scene.error().message));
         const Image8 gl = render(*scene, cli::Renderer::OpenGL, 192, 144);
         const Image8 vk = render(*scene, cli::Renderer::Vulkan, 192, 144);
-        CHECK(test::expect_images_close(std::string("cross_") + file, gl, vk, 2, 0.001));
+        CHECK(test::expect_images_close("cross_" + file, gl, vk, 2, 0.001));
     }
     test::check_no_messages();
 }
