@@ -38,10 +38,15 @@ Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& reque
     eval.aspect = float(request.width) / float(request.height);
     const SceneFrame frame = evaluate_scene(scene, eval);
     out.default_camera = frame.camera.is_default;
-    out.default_lights = frame.default_lights;
     out.draws = frame.draws.size();
-    for (const DrawItem& d : frame.draws)
-        out.triangles += scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].triangle_count();
+    bool any_lit = false;
+    for (const DrawItem& d : frame.draws) {
+        const Primitive& p = scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        out.triangles += p.triangle_count();
+        any_lit = any_lit || scene.material(p.material).kind() == SurfaceKind::Diffuse;
+    }
+    // Only worth telling when some surface is lit by it.
+    out.default_lights = frame.default_lights && any_lit;
 
     auto t0 = Clock::now();
     if (request.renderer == Renderer::Embree) {

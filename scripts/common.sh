@@ -11,6 +11,7 @@ NLBT_PACKAGES=(
   glslang-dev glslang-tools spirv-tools
   libglm-dev libopenmesh-dev libembree-dev libtbb-dev
   doctest-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
+  assimp-testmodels   # glTF files written by others, for the foreign-scene tests
 )
 
 nlbt_install_packages() {
