@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +36,7 @@ const char* kMainHelp =
     "commands:\n"
     "  render   render a glTF scene to a PNG\n"
     "  compare  compare two PNG images (PSNR, largest difference, fraction of differing pixels)\n"
+    "  bench    time frames of a glTF scene on a renderer; prints JSON\n"
     "\n"
     "Run `nlbt COMMAND --help` for a command's options. Exit codes: 0 success, 1 runtime failure\n"
     "(no driver, out of memory, cannot write), 2 bad input (file, scene or arguments).\n";
@@ -58,6 +60,13 @@ const char* kCompareHelp =
     "Prints the PSNR over RGB, the largest per-channel difference (in 1/255) and the fraction of pixels whose\n"
     "largest channel difference exceeds T/255 (default T = 2). --diff writes a difference image (brightness ×8,\n"
     "red where above T). --json prints one JSON object instead of text.\n";
+
+const char* kBenchHelp =
+    "usage: nlbt bench SCENE.gltf|SCENE.glb --backend vulkan|gl|embree [--frames N] [--width W] [--height H] [--json]\n"
+    "\n"
+    "Renders N frames (default 30) of the scene, its animations advancing 1/30 s per frame, with one device and one\n"
+    "upload of the scene, and prints one JSON object: backend, device, size, scene triangles, setup time, and per-frame\n"
+    "times (mean, min, max, in ms) with the frames per second they amount to. Progress goes to stderr.\n";
 
 Status write_text_file(const std::string& path, const std::string& text) {
     const std::string tmp = path + ".tmp-nlbt";
@@ -144,6 +153,66 @@ int cmd_render(const std::vector<std::string>& argv) {
     return kExitOk;
 }
 
+int cmd_bench(const std::vector<std::string>& argv) {
+    auto parsed = cli::parse_args(argv, {"--backend", "--width", "--height", "--frames"}, {"--help", "--json"});
+    if (!parsed) return fail(parsed.error());
+    const cli::Args& args = *parsed;
+    if (args.has("--help")) {
+        std::cout << kBenchHelp;
+        return kExitOk;
+    }
+    if (args.positional.size() != 1) return fail(Error::invalid("bench needs exactly one scene file (see --help)"));
+    auto backend = args.get("--backend");
+    if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
+    auto renderer = cli::parse_renderer(*backend);
+    if (!renderer) return fail(renderer.error());
+    auto width = args.get_int("--width", 1280, 1, 16384);
+    if (!width) return fail(width.error());
+    auto height = args.get_int("--height", 1024, 1, 16384);
+    if (!height) return fail(height.error());
+    auto frames = args.get_int("--frames", 30, 1, 100000);
+    if (!frames) return fail(frames.error());
+    auto scene = load_gltf(args.positional[0]);
+    if (!scene) return fail(scene.error());
+
+    cli::RenderRequest request;
+    request.renderer = *renderer;
+    request.width = *width;
+    request.height = *height;
+    auto session = cli::RenderSession::create(*scene, request);
+    if (!session) return fail(session.error());
+    std::vector<double> ms;
+    size_t triangles = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < *frames; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto r = (*session)->render(float(k) / 30.0f);
+        if (!r) return fail(r.error());
+        triangles = r->triangles;
+        const auto t1 = std::chrono::steady_clock::now();
+        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        const double elapsed = std::chrono::duration<double>(t1 - start).count();
+        std::fprintf(stderr, "\rnlbt: frame %d of %d, %.1f s elapsed, %.1f s remaining   ", k + 1, *frames, elapsed,
+                     elapsed / (k + 1) * (*frames - k - 1));
+    }
+    std::fprintf(stderr, "\n");
+    double sum = 0, lo = ms[0], hi = ms[0];
+    for (double v : ms) sum += v, lo = std::min(lo, v), hi = std::max(hi, v);
+    const double mean = sum / double(ms.size());
+    nlohmann::json j;
+    j["backend"] = cli::renderer_name(*renderer);
+    j["device"] = (*session)->device();
+    j["width"] = *width;
+    j["height"] = *height;
+    j["frames"] = *frames;
+    j["scene_triangles"] = triangles;
+    j["setup_ms"] = (*session)->setup_ms();
+    j["frame_ms"] = {{"mean", mean}, {"min", lo}, {"max", hi}};
+    j["fps"] = 1000.0 / mean;
+    std::cout << j.dump() << "\n";
+    return kExitOk;
+}
+
 int cmd_compare(const std::vector<std::string>& argv) {
     auto parsed = cli::parse_args(argv, {"--diff", "--threshold"}, {"--help", "--json"});
     if (!parsed) return fail(parsed.error());
@@ -193,8 +262,9 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return cmd_render(args);
         if (command == "compare") return cmd_compare(args);
+        if (command == "bench") return cmd_bench(args);
     } catch (const std::bad_alloc&) {
         return fail(Error::runtime("out of memory"));
     }
-    return fail(Error::invalid("unknown command '" + command + "' (expected render or compare; see --help)"));
+    return fail(Error::invalid("unknown command '" + command + "' (expected render, compare or bench; see --help)"));
 }

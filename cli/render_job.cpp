@@ -31,10 +31,52 @@ const char* renderer_name(Renderer renderer) {
     return "unknown";
 }
 
-Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& request) {
+struct RenderSession::Impl {
+    const Scene* scene = nullptr;
+    RenderRequest request;
+    std::string device_name;
+    double setup_ms = 0.0;
+    std::unique_ptr<gpu::Device> device;  // GPU renderers
+    std::unique_ptr<EyePass> pass;        // destroyed before the device (declared after it)
+};
+
+RenderSession::RenderSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RenderSession::~RenderSession() = default;
+const std::string& RenderSession::device() const { return impl_->device_name; }
+double RenderSession::setup_ms() const { return impl_->setup_ms; }
+
+Result<std::unique_ptr<RenderSession>> RenderSession::create(const Scene& scene, const RenderRequest& request) {
+    auto impl = std::make_unique<Impl>();
+    impl->scene = &scene;
+    impl->request = request;
+    const auto t0 = Clock::now();
+    if (request.renderer == Renderer::Embree) {
+        impl->device_name = "Embree 3 (CPU)";
+    } else {
+        gpu::DeviceOptions device_options;
+        device_options.validation = request.validation;
+        device_options.on_message = request.on_message;
+        const auto type = request.renderer == Renderer::Vulkan ? gpu::BackendType::Vulkan : gpu::BackendType::OpenGL;
+        auto device = gpu::create_device(type, device_options);
+        if (!device) return device.error();
+        impl->device = std::move(device).value();
+        impl->device_name = impl->device->info().device_name + " (" + impl->device->info().api_version + ")";
+        auto pass = EyePass::create(*impl->device, scene);
+        if (!pass) return pass.error();
+        impl->pass = std::move(pass).value();
+    }
+    impl->setup_ms = ms_since(t0);
+    return std::unique_ptr<RenderSession>(new RenderSession(std::move(impl)));
+}
+
+Result<RenderResult> RenderSession::render(float time) {
+    const Scene& scene = *impl_->scene;
+    const RenderRequest& request = impl_->request;
     RenderResult out;
+    out.device = impl_->device_name;
+    out.setup_ms = impl_->setup_ms;
     EvaluateOptions eval;
-    eval.time = request.time;
+    eval.time = time;
     eval.aspect = float(request.width) / float(request.height);
     const SceneFrame frame = evaluate_scene(scene, eval);
     out.default_camera = frame.camera.is_default;
@@ -48,8 +90,8 @@ Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& reque
     // Only worth telling when some surface is lit by it.
     out.default_lights = frame.default_lights && any_lit;
 
-    auto t0 = Clock::now();
-    if (request.renderer == Renderer::Embree) {
+    const auto t0 = Clock::now();
+    if (!impl_->pass) {
         reference::ReferenceOptions options;
         options.width = request.width;
         options.height = request.height;
@@ -58,28 +100,21 @@ Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& reque
         if (!image) return image.error();
         out.render_ms = ms_since(t0);
         out.image = std::move(image).value();
-        out.device = "Embree 3 (CPU)";
         return out;
     }
-
-    gpu::DeviceOptions device_options;
-    device_options.validation = request.validation;
-    device_options.on_message = request.on_message;
-    auto device = gpu::create_device(request.renderer == Renderer::Vulkan ? gpu::BackendType::Vulkan
-                                                                         : gpu::BackendType::OpenGL,
-                                     device_options);
-    if (!device) return device.error();
-    out.device = (*device)->info().device_name + " (" + (*device)->info().api_version + ")";
-    auto pass = EyePass::create(**device, scene);
-    if (!pass) return pass.error();
-    out.setup_ms = ms_since(t0);
     EyePassStats stats;
-    auto image = (*pass)->render(frame, request.width, request.height, &stats);
+    auto image = impl_->pass->render(frame, request.width, request.height, &stats);
     if (!image) return image.error();
     out.render_ms = stats.upload_ms + stats.render_ms;
     out.readback_ms = stats.readback_ms;
     out.image = std::move(image).value();
     return out;
+}
+
+Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& request) {
+    auto session = RenderSession::create(scene, request);
+    if (!session) return session.error();
+    return (*session)->render(request.time);
 }
 
 }  // namespace nlbt::cli

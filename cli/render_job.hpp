@@ -7,6 +7,7 @@
 #include "scene/scene.hpp"
 
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace nlbt::cli {
@@ -38,7 +39,24 @@ struct RenderResult {
     double readback_ms = 0.0;
 };
 
-// The scene must have passed validate_scene (load_gltf does that).
+// A renderer kept alive over many frames of one scene: the device and the uploaded scene are made once.
+class RenderSession {
+public:
+    // The scene must have passed validate_scene (load_gltf does that) and outlive the session.
+    static Result<std::unique_ptr<RenderSession>> create(const Scene& scene, const RenderRequest& request);
+    ~RenderSession();
+    // Renders the scene's state at `time` (request.time is ignored here).
+    Result<RenderResult> render(float time);
+    const std::string& device() const;
+    double setup_ms() const;
+
+private:
+    struct Impl;
+    explicit RenderSession(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+// One frame at request.time: a session made, used once and dropped.
 Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& request);
 
 }  // namespace nlbt::cli
