@@ -5,10 +5,14 @@ file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shader/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bt/*.cpp)
 add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
 target_include_directories(nlbt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Data that no package provides (the Newell teapot), included as C++ initialisers.
+target_include_directories(nlbt_core PRIVATE ${PROJECT_SOURCE_DIR}/third_party)
 target_link_libraries(nlbt_core
   PUBLIC glm::glm nlbt_shader_headers
   PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB
-          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
+          OpenMeshCore OpenMeshTools)
