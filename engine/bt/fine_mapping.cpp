@@ -1,0 +1,318 @@
+// The fine-surface → BT-mesh map: shell projection, a triangle grid for the search, candidate lists.
+#include "bt/fine_mapping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace nlbt {
+namespace {
+
+// Closest point of a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::vec3 closest_point_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0.0f && d2 <= 0.0f) return a;
+    const glm::vec3 bp = p - b;
+    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0.0f && d4 <= d3) return b;
+    const float vc = d1 * d4 - d3 * d2;
+    if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + ab * (d1 / (d1 - d3));
+    const glm::vec3 cp = p - c;
+    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0.0f && d5 <= d6) return c;
+    const float vb = d5 * d2 - d1 * d6;
+    if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + ac * (d2 / (d2 - d6));
+    const float va = d3 * d6 - d5 * d4;
+    if (va <= 0.0f && d4 >= d3 && d5 >= d6) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    const float denom = 1.0f / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Uniform grid of BT triangles (by bounding box) for nearest-triangle queries of fine vertices.
+class TriangleGrid {
+public:
+    TriangleGrid(const BtMesh& bt, const std::vector<glm::vec3>& queries) : bt_(bt) {
+        glm::vec3 hi(-std::numeric_limits<float>::max());
+        lo_ = glm::vec3(std::numeric_limits<float>::max());
+        for (const auto* set : {&bt.positions, &queries})
+            for (const glm::vec3& p : *set) {
+                lo_ = glm::min(lo_, p);
+                hi = glm::max(hi, p);
+            }
+        double extent_sum = 0.0;
+        for (size_t t = 0; t < bt.triangle_count(); ++t) {
+            const glm::vec3 a = bt.corner(t, 0), b = bt.corner(t, 1), c = bt.corner(t, 2);
+            const glm::vec3 e = glm::max(glm::max(a, b), c) - glm::min(glm::min(a, b), c);
+            extent_sum += std::max({e.x, e.y, e.z});
+        }
+        const glm::vec3 size = hi - lo_;
+        cell_ = std::max({float(extent_sum / double(bt.triangle_count())), 1e-6f * glm::length(size), 1e-30f});
+        cell_ = std::max(cell_, std::max({size.x, size.y, size.z}) / 128.0f);  // at most 128 cells a side
+        dims_ = glm::max(glm::ivec3(glm::ceil(size / cell_)), glm::ivec3(1));
+        std::vector<std::vector<uint32_t>> cells(size_t(dims_.x) * size_t(dims_.y) * size_t(dims_.z));
+        for (size_t t = 0; t < bt.triangle_count(); ++t) {
+            const glm::vec3 a = bt.corner(t, 0), b = bt.corner(t, 1), c = bt.corner(t, 2);
+            const glm::ivec3 c0 = cell_of(glm::min(glm::min(a, b), c)), c1 = cell_of(glm::max(glm::max(a, b), c));
+            for (int z = c0.z; z <= c1.z; ++z)
+                for (int y = c0.y; y <= c1.y; ++y)
+                    for (int x = c0.x; x <= c1.x; ++x) cells[flat({x, y, z})].push_back(uint32_t(t));
+        }
+        offsets_.push_back(0);
+        for (const auto& c : cells) {
+            items_.insert(items_.end(), c.begin(), c.end());
+            offsets_.push_back(uint32_t(items_.size()));
+        }
+    }
+
+    // The triangle nearest to p (p inside the grid's bounds; the part must have a triangle). Rings of cells around p's
+    // cell are searched until no unvisited cell can hold anything nearer. Only triangles whose part is `part` count,
+    // unless part < 0.
+    uint32_t nearest(glm::vec3 p, int32_t part) const {
+        const glm::ivec3 home = cell_of(p);
+        float best = std::numeric_limits<float>::max();
+        uint32_t best_t = 0;
+        const int max_ring = std::max({dims_.x, dims_.y, dims_.z});
+        for (int r = 0; r <= max_ring; ++r) {
+            for (int z = home.z - r; z <= home.z + r; ++z)
+                for (int y = home.y - r; y <= home.y + r; ++y)
+                    for (int x = home.x - r; x <= home.x + r; ++x) {
+                        if (std::max({std::abs(x - home.x), std::abs(y - home.y), std::abs(z - home.z)}) != r) continue;
+                        if (x < 0 || y < 0 || z < 0 || x >= dims_.x || y >= dims_.y || z >= dims_.z) continue;
+                        const size_t c = flat({x, y, z});
+                        for (uint32_t i = offsets_[c]; i < offsets_[c + 1]; ++i) {
+                            const uint32_t t = items_[i];
+                            if (part >= 0 && bt_.triangle_part[t] != part) continue;
+                            const float d = glm::distance(
+                                p, closest_point_on_triangle(p, bt_.corner(t, 0), bt_.corner(t, 1), bt_.corner(t, 2)));
+                            if (d < best) {
+                                best = d;
+                                best_t = t;
+                            }
+                        }
+                    }
+            if (best <= float(r) * cell_) break;
+        }
+        return best_t;
+    }
+
+private:
+    glm::ivec3 cell_of(glm::vec3 p) const {
+        return glm::clamp(glm::ivec3(glm::floor((p - lo_) / cell_)), glm::ivec3(0), dims_ - 1);
+    }
+    size_t flat(glm::ivec3 c) const {
+        return (size_t(c.z) * size_t(dims_.y) + size_t(c.y)) * size_t(dims_.x) + size_t(c.x);
+    }
+
+    const BtMesh& bt_;
+    glm::vec3 lo_;
+    float cell_ = 1.0f;
+    glm::ivec3 dims_{1};
+    std::vector<uint32_t> offsets_, items_;
+};
+
+// How far outside its triangle a location lies (0 inside).
+float outside(const BtLocation& l) {
+    return std::max(0.0f, -std::min({l.bary.x, l.bary.y, l.bary.z}));
+}
+
+bool better(const BtLocation& a, const BtLocation& b) {  // is a a better pick than b?
+    constexpr float kInside = 1e-6f;
+    const float oa = outside(a), ob = outside(b);
+    if ((oa <= kInside) != (ob <= kInside)) return oa <= kInside;
+    if (oa > kInside) return oa < ob;
+    return std::abs(a.height) < std::abs(b.height);
+}
+
+struct VertexTriangles {  // CSR: the BT triangles around each BT vertex
+    std::vector<uint32_t> offset, items;
+    explicit VertexTriangles(const BtMesh& bt) : offset(bt.positions.size() + 1, 0) {
+        for (uint32_t v : bt.indices) offset[v + 1]++;
+        for (size_t v = 0; v < bt.positions.size(); ++v) offset[v + 1] += offset[v];
+        items.resize(bt.indices.size());
+        std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+        for (size_t i = 0; i < bt.indices.size(); ++i) items[fill[bt.indices[i]]++] = uint32_t(i / 3);
+    }
+    // Appends every triangle sharing a vertex with triangle t.
+    void around(const BtMesh& bt, uint32_t t, std::vector<uint32_t>& out) const {
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = bt.indices[3 * t + uint32_t(k)];
+            out.insert(out.end(), items.begin() + offset[v], items.begin() + offset[v + 1]);
+        }
+    }
+};
+
+void sort_unique(std::vector<uint32_t>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+// Outside locations come back clamped into their triangle (and renormalised).
+BtLocation clamped(BtLocation l) {
+    if (l.triangle >= 0 && outside(l) > 0.0f) {
+        l.bary = glm::max(l.bary, glm::vec3(0.0f));
+        l.bary /= l.bary.x + l.bary.y + l.bary.z;
+    }
+    return l;
+}
+
+// Barycentrics of point in the triangle raised to height h, (v_i + h n_i).
+BtLocation at_height(const glm::dvec3& v0, const glm::dvec3& v1, const glm::dvec3& v2, const glm::dvec3& n0,
+                     const glm::dvec3& n1, const glm::dvec3& n2, glm::vec3 point, double h, uint32_t triangle) {
+    BtLocation out;
+    out.triangle = int32_t(triangle);
+    out.height = float(h);
+    const glm::dvec3 a = v0 + h * n0, ea = (v1 + h * n1) - a, fa = (v2 + h * n2) - a, x = glm::dvec3(point) - a;
+    const double ee = glm::dot(ea, ea), ef = glm::dot(ea, fa), ff = glm::dot(fa, fa);
+    const double det = ee * ff - ef * ef;
+    if (!(det > 1e-300)) {
+        out.bary = glm::vec3(-1.0f);  // the raised triangle degenerates: nothing lands here
+        return out;
+    }
+    const double xe = glm::dot(x, ea), xf = glm::dot(x, fa);
+    const double b1 = (xe * ff - xf * ef) / det, b2 = (xf * ee - xe * ef) / det;
+    out.bary = glm::vec3(float(1.0 - b1 - b2), float(b1), float(b2));
+    return out;
+}
+
+}  // namespace
+
+BtLocation project_to_bt_triangle(const BtMesh& bt, uint32_t triangle, glm::vec3 point) {
+    const uint32_t* i = &bt.indices[3 * size_t(triangle)];
+    const glm::dvec3 v0(bt.positions[i[0]]), v1(bt.positions[i[1]]), v2(bt.positions[i[2]]);
+    const glm::dvec3 n0(bt.normals[i[0]]), n1(bt.normals[i[1]]), n2(bt.normals[i[2]]);
+    const glm::dvec3 q = glm::dvec3(point) - v0, e1 = v1 - v0, e2 = v2 - v0, d1 = n1 - n0, d2 = n2 - n0;
+    // X lies in the plane of the triangle raised to height h, (v_i + h n_i), when
+    // (q - h n0) . ((e1 + h d1) x (e2 + h d2)) = 0: a cubic in h.
+    const glm::dvec3 c0 = glm::cross(e1, e2), c1 = glm::cross(e1, d2) + glm::cross(d1, e2), c2 = glm::cross(d1, d2);
+    const double k0 = glm::dot(q, c0), k1 = glm::dot(q, c1) - glm::dot(n0, c0), k2 = glm::dot(q, c2) - glm::dot(n0, c1),
+                 k3 = -glm::dot(n0, c2);
+    const double area2 = glm::length(c0);
+    if (!(area2 > 0.0)) {
+        BtLocation none;
+        none.triangle = int32_t(triangle);
+        none.bary = glm::vec3(-1.0f);  // a degenerate triangle holds nothing
+        return none;
+    }
+    // Every real root in a generous window: the intervals between the cubic's turning points are
+    // bisected, and the best root is picked like the candidates of locate_on_bt (inside first,
+    // then the smallest |h|). Where the BT mesh does not resolve the curvature (a shell thicker
+    // than the normals' focal distance) a point has several preimages; the smallest |h| is the
+    // sheet nearest the BT surface.
+    // The shell is no thicker than half the longest side: further roots are other sheets far away.
+    const double window = 0.5 * std::max({glm::length(e1), glm::length(e2), glm::length(v2 - v1)});
+    const auto f = [&](double h) { return ((k3 * h + k2) * h + k1) * h + k0; };
+    double breaks[4] = {-window, 0.0, 0.0, 0.0};
+    int count = 1;
+    const double a2 = 3.0 * k3, a1 = 2.0 * k2, a0 = k1;  // f'(h) = a2 h^2 + a1 h + a0
+    const double scale = std::abs(a2) * window * window + std::abs(a1) * window + std::abs(a0);
+    if (std::abs(a2) * window * window > 1e-12 * scale) {
+        const double disc = a1 * a1 - 4.0 * a2 * a0;
+        if (disc > 0.0) {
+            const double sq = std::sqrt(disc), qq = -0.5 * (a1 + (a1 >= 0.0 ? sq : -sq));
+            double r1 = qq / a2, r2 = qq != 0.0 ? a0 / qq : r1;
+            if (r1 > r2) std::swap(r1, r2);
+            for (double r : {r1, r2})
+                if (r > breaks[count - 1] && r < window) breaks[count++] = r;
+        }
+    } else if (a1 != 0.0) {
+        const double r = -a0 / a1;
+        if (r > -window && r < window) breaks[count++] = r;
+    }
+    breaks[count++] = window;
+    BtLocation best;
+    for (int k = 0; k + 1 < count; ++k) {
+        double lo = breaks[k], hi = breaks[k + 1];
+        const double flo = f(lo), fhi = f(hi);
+        if (flo != 0.0 && fhi != 0.0 && (flo > 0.0) == (fhi > 0.0)) continue;
+        const bool rising = flo < fhi;
+        for (int it = 0; it < 64; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            ((f(mid) < 0.0) == rising ? lo : hi) = mid;
+        }
+        const BtLocation l = at_height(v0, v1, v2, n0, n1, n2, point, 0.5 * (lo + hi), triangle);
+        if (best.triangle < 0 || better(l, best)) best = l;
+    }
+    // No root nearby (far from the surface): the plain projection onto the triangle's plane.
+    if (best.triangle < 0) best = at_height(v0, v1, v2, n0, n1, n2, point, k0 / area2, triangle);
+    return best;
+}
+
+namespace {
+// The best candidate by the rule of locate_on_bt, not clamped.
+BtLocation pick(const BtMesh& bt, const uint32_t* candidates, size_t count, glm::vec3 point) {
+    BtLocation best;
+    for (size_t c = 0; c < count; ++c) {
+        const BtLocation l = project_to_bt_triangle(bt, candidates[c], point);
+        if (best.triangle < 0 || better(l, best)) best = l;
+    }
+    return best;
+}
+}  // namespace
+
+BtLocation locate_on_bt(const BtMesh& bt, const uint32_t* candidates, size_t count, glm::vec3 point) {
+    return clamped(pick(bt, candidates, count, point));
+}
+
+glm::vec3 bt_surface_point(const BtMesh& bt, const BtLocation& where) {
+    const size_t t = size_t(where.triangle);
+    return where.bary.x * bt.corner(t, 0) + where.bary.y * bt.corner(t, 1) + where.bary.z * bt.corner(t, 2);
+}
+
+Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
+    if (bt.triangle_count() == 0) return Error::invalid("map_fine_to_bt: the BT mesh has no triangles");
+    if (fine.positions.empty()) return Error::invalid("map_fine_to_bt: the fine mesh has no vertices");
+    const TriangleGrid grid(bt, fine.positions);
+    // With parts known (a decimated BT mesh), each fine vertex stays on its own part: the lid's
+    // edge must not land on the rim just below it, nor the handle's end on the body.
+    bool by_part =
+        bt.fine_vertex_part.size() == fine.positions.size() && bt.triangle_part.size() == bt.triangle_count();
+    if (by_part) {
+        std::vector<bool> has_triangles;
+        for (int32_t p : bt.triangle_part) {
+            if (size_t(p) >= has_triangles.size()) has_triangles.resize(size_t(p) + 1, false);
+            has_triangles[size_t(p)] = true;
+        }
+        for (int32_t p : bt.fine_vertex_part)
+            by_part &= p < 0 || (size_t(p) < has_triangles.size() && has_triangles[size_t(p)]);
+    }
+    const VertexTriangles rings(bt);
+    FineToBtMap map;
+    map.vertices.resize(fine.positions.size());
+    std::vector<uint32_t> near;
+    for (size_t v = 0; v < fine.positions.size(); ++v) {
+        // The shell projection lands close to the closest point: search the triangles around the
+        // nearest one, widening while the best is still outside its triangle.
+        uint32_t centre = grid.nearest(fine.positions[v], by_part ? bt.fine_vertex_part[v] : -1);
+        BtLocation best;
+        for (int widen = 0; widen < 3; ++widen) {
+            near.clear();
+            rings.around(bt, centre, near);
+            sort_unique(near);
+            const BtLocation l = pick(bt, near.data(), near.size(), fine.positions[v]);
+            if (best.triangle < 0 || better(l, best)) best = l;
+            if (outside(best) <= 1e-6f || uint32_t(best.triangle) == centre) break;
+            centre = uint32_t(best.triangle);
+        }
+        map.vertices[v] = clamped(best);
+    }
+    map.candidate_offset.push_back(0);
+    std::vector<uint32_t> list;
+    for (size_t t = 0; t < fine.triangle_count(); ++t) {
+        list.clear();
+        for (int k = 0; k < 3; ++k) list.push_back(uint32_t(map.vertices[fine.indices[3 * t + size_t(k)]].triangle));
+        sort_unique(list);
+        if (list.size() > 1) {
+            // Corners in different triangles: the fine triangle may cross any triangle around them.
+            const std::vector<uint32_t> corners = list;
+            for (uint32_t c : corners) rings.around(bt, c, list);
+            sort_unique(list);
+            map.straddling_triangles++;
+        }
+        map.candidates.insert(map.candidates.end(), list.begin(), list.end());
+        map.candidate_offset.push_back(uint32_t(map.candidates.size()));
+    }
+    return map;
+}
+
+}  // namespace nlbt

@@ -1,0 +1,285 @@
+// The BT mesh: decimation counts and quality, errors, and the fine-surface → BT mapping.
+#include "bt/bt_mesh.hpp"
+#include "bt/fine_mapping.hpp"
+#include "mesh_checks.hpp"
+#include "scene/teapot.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace nlbt {
+namespace {
+
+float aspect_ratio(glm::vec3 a, glm::vec3 b, glm::vec3 c) {  // longest side over its height
+    const float longest = std::max({glm::distance(a, b), glm::distance(b, c), glm::distance(c, a)});
+    const float area2 = glm::length(glm::cross(b - a, c - a));
+    return longest * longest / area2;
+}
+
+const Primitive& fine_teapot() {
+    static const Primitive mesh = tessellate_teapot(8);
+    return mesh;
+}
+
+TEST_CASE("bt mesh: the teapot decimates to the requested counts, welded, manifold, well shaped") {
+    const Primitive& fine = fine_teapot();
+    for (int target : {500, 1000, 2000}) {
+        CAPTURE(target);
+        const auto t0 = std::chrono::steady_clock::now();
+        auto bt = build_bt_mesh(fine, target);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        REQUIRE(bt.has_value());
+        std::printf("[timing] build_bt_mesh(teapot %zu -> %d): %zu triangles, %zu vertices, %.1f ms\n",
+                    fine.triangle_count(), target, bt->triangle_count(), bt->positions.size(), ms);
+        CHECK(bt->triangle_count() <= size_t(target));
+        CHECK(bt->triangle_count() + 2 >= size_t(target));
+        const test::EdgeReport edges = test::edge_report(bt->indices);
+        CHECK(edges.non_manifold_edges == 0);
+        CHECK(edges.inconsistent_edges == 0);
+        // Welded: no two vertices at one place (the handle's touching point is the one exception).
+        int coincident = 0;
+        for (size_t a = 0; a < bt->positions.size(); ++a)
+            for (size_t b = a + 1; b < bt->positions.size(); ++b)
+                coincident += glm::distance(bt->positions[a], bt->positions[b]) < 1e-6f ? 1 : 0;
+        CHECK(coincident <= 1);
+        // Every BT vertex is a fine vertex and carries its normal.
+        for (size_t v = 0; v < bt->positions.size(); ++v) {
+            CHECK(std::abs(glm::length(bt->normals[v]) - 1.0f) < 1e-5f);
+            float best = INFINITY;
+            size_t at = 0;
+            for (size_t f = 0; f < fine.positions.size(); ++f) {
+                const float d = glm::distance(fine.positions[f], bt->positions[v]);
+                if (d < best) best = d, at = f;
+            }
+            REQUIRE(best < 1e-6f);
+            CHECK(glm::dot(fine.normals[at], bt->normals[v]) > 0.999f);
+        }
+        // Neighbours are mutual and share the edge.
+        for (size_t t = 0; t < bt->triangle_count(); ++t) {
+            for (int k = 0; k < 3; ++k) {
+                const int32_t n = bt->neighbors[3 * t + size_t(k)];
+                if (n < 0) continue;
+                const bool back = bt->neighbors[3 * size_t(n)] == int32_t(t) ||
+                                  bt->neighbors[3 * size_t(n) + 1] == int32_t(t) ||
+                                  bt->neighbors[3 * size_t(n) + 2] == int32_t(t);
+                CHECK(back);
+            }
+        }
+        int well_shaped = 0;
+        for (size_t t = 0; t < bt->triangle_count(); ++t)
+            well_shaped += aspect_ratio(bt->corner(t, 0), bt->corner(t, 1), bt->corner(t, 2)) <= 6.0f ? 1 : 0;
+        const double fraction = double(well_shaped) / double(bt->triangle_count());
+        std::printf("[quality] %d BT triangles: %.1f%% with aspect ratio <= 6\n", target, 100.0 * fraction);
+        CHECK(fraction > 0.95);
+    }
+}
+
+TEST_CASE("bt mesh: the coarse surface approaches the fine one as triangles are added") {
+    const Primitive& fine = fine_teapot();
+    float previous = INFINITY;
+    for (int target : {200, 500, 1000, 2000}) {
+        CAPTURE(target);
+        auto bt = build_bt_mesh(fine, target);
+        REQUIRE(bt.has_value());
+        const float d = test::hausdorff_like(fine, bt->positions, bt->indices);
+        std::printf("[distance] %d BT triangles: Hausdorff-like distance %.4f (teapot height 3.15)\n", target, d);
+        CHECK(d < previous);
+        previous = d;
+    }
+    CHECK(previous < 0.05f);
+}
+
+TEST_CASE("bt mesh: requests it cannot meet are errors with the numbers") {
+    const Primitive& fine = fine_teapot();
+    auto zero = build_bt_mesh(fine, 0);
+    REQUIRE_FALSE(zero.has_value());
+    CHECK(zero.error().message.find("at least 1") != std::string::npos);
+    auto many = build_bt_mesh(fine, 5000);
+    REQUIRE_FALSE(many.has_value());
+    CHECK(many.error().message.find("only 4032") != std::string::npos);
+    CHECK(build_bt_mesh(Primitive{}, 10).has_value() == false);
+
+    // A closed tetrahedron cannot lose a face without changing its topology.
+    Primitive tetra;
+    tetra.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    tetra.indices = {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2};
+    auto two = build_bt_mesh(tetra, 2);
+    REQUIRE_FALSE(two.has_value());
+    INFO(two.error().message);
+    CHECK(two.error().message.find("only to 4 ") != std::string::npos);
+    auto same = build_bt_mesh(tetra, 4);
+    REQUIRE(same.has_value());
+    CHECK(same->triangle_count() == 4);
+
+    Primitive bad = tetra;
+    bad.positions[2].y = NAN;
+    CHECK_FALSE(build_bt_mesh(bad, 4).has_value());
+}
+
+TEST_CASE("bt mesh: a procedural mesh serves as its own BT mesh") {
+    // A 4x4 grid of quads written with duplicated corners per quad, as a simulation might.
+    Primitive grid;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            const uint32_t base = uint32_t(grid.positions.size());
+            for (glm::vec2 c : {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(1, 1), glm::vec2(0, 1)})
+                grid.positions.push_back({float(x) + c.x, 0.1f * std::sin(float(x) + c.x), -(float(y) + c.y)});
+            grid.indices.insert(grid.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
+    const BtMesh bt = bt_mesh_from_procedural(grid);
+    CHECK(bt.positions.size() == 25);
+    CHECK(bt.triangle_count() == 32);
+    CHECK(test::edge_report(bt.indices).boundary_edges == 16);
+    int interior_links = 0;
+    for (int32_t n : bt.neighbors) interior_links += n >= 0 ? 1 : 0;
+    CHECK(interior_links == 2 * (3 * 32 - 16) / 2);
+    for (const glm::vec3& n : bt.normals) CHECK(n.y > 0.9f);
+}
+
+TEST_CASE("fine mapping: every fine vertex lands inside a BT triangle, on the fine surface's shell") {
+    const Primitive& fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 1000);
+    REQUIRE(bt.has_value());
+    const auto t0 = std::chrono::steady_clock::now();
+    auto map = map_fine_to_bt(fine, *bt);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    REQUIRE(map.has_value());
+    std::printf("[timing] map_fine_to_bt(%zu vertices onto 1000): %.1f ms, %zu of %zu fine triangles straddle\n",
+                fine.positions.size(), ms, map->straddling_triangles, fine.triangle_count());
+    REQUIRE(map->vertices.size() == fine.positions.size());
+    int reconstructed = 0;
+    for (size_t v = 0; v < fine.positions.size(); ++v) {
+        const BtLocation& l = map->vertices[v];
+        REQUIRE(l.triangle >= 0);
+        REQUIRE(size_t(l.triangle) < bt->triangle_count());
+        CHECK(std::min({l.bary.x, l.bary.y, l.bary.z}) >= 0.0f);
+        CHECK(std::abs(l.bary.x + l.bary.y + l.bary.z - 1.0f) < 1e-5f);
+        CHECK(std::abs(l.height) < 0.2f);  // the surfaces are 0.06 apart but at the spout tip and the rim lip
+        // The vertex is where the shell says it is: on the BT point, raised along the normal.
+        const uint32_t* i = &bt->indices[3 * size_t(l.triangle)];
+        const glm::vec3 normal =
+            l.bary.x * bt->normals[i[0]] + l.bary.y * bt->normals[i[1]] + l.bary.z * bt->normals[i[2]];
+        reconstructed += glm::distance(bt_surface_point(*bt, l) + l.height * normal, fine.positions[v]) < 1e-4f;
+    }
+    // Where one BT triangle spans a tight curl (the rim's lip, the spout's tip) or a tube's end sticks
+    // out past the coarse boundary, no shell holds the vertex and it is clamped onto the nearest one.
+    std::printf("[mapping] %d of %zu fine vertices lie on the shell of their BT triangle\n", reconstructed,
+                fine.positions.size());
+    CHECK(double(reconstructed) / double(fine.positions.size()) > 0.95);
+}
+
+TEST_CASE("fine mapping: the map is continuous across BT edges") {
+    const Primitive& fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 1000);
+    REQUIRE(bt.has_value());
+    // On the ruled surface over an interior edge both triangles give the same point of the edge,
+    // within the shell's thickness: edges whose end normals turn by more than 45 degrees (across the
+    // thin tubes of handle and spout, the rim's lip, the spout's tip: one BT triangle across a curl)
+    // have focal points right at the surface and are left out.
+    int edges = 0, curled = 0, samples = 0, agree = 0;
+    for (size_t t = 0; t < bt->triangle_count(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const int32_t other = bt->neighbors[3 * t + size_t(k)];
+            if (other < int32_t(t)) continue;
+            const uint32_t a = bt->indices[3 * t + size_t(k)], b = bt->indices[3 * t + size_t((k + 1) % 3)];
+            if (glm::dot(bt->normals[a], bt->normals[b]) < 0.7071f) {
+                curled++;
+                continue;
+            }
+            edges++;
+            const float length = glm::distance(bt->positions[a], bt->positions[b]);
+            for (float lambda : {0.2f, 0.5f, 0.8f})
+                for (float h : {-0.05f * length, 0.05f * length}) {
+                    const glm::vec3 x = glm::mix(bt->positions[a], bt->positions[b], lambda) +
+                                        h * glm::mix(bt->normals[a], bt->normals[b], lambda);
+                    const BtLocation l1 = project_to_bt_triangle(*bt, uint32_t(t), x);
+                    const BtLocation l2 = project_to_bt_triangle(*bt, uint32_t(other), x);
+                    const glm::vec3 p1 = bt_surface_point(*bt, l1), p2 = bt_surface_point(*bt, l2);
+                    const glm::vec3 on_edge = glm::mix(bt->positions[a], bt->positions[b], lambda);
+                    samples++;
+                    agree += glm::distance(p1, on_edge) < 1e-4f && glm::distance(p2, on_edge) < 1e-4f &&
+                             std::abs(l1.height - h) < 1e-4f && std::abs(l2.height - h) < 1e-4f;
+                }
+        }
+    }
+    std::printf("[continuity] %d of %d edge samples agree; %d curled edges skipped of %d\n", agree, samples, curled,
+                edges + curled);
+    CHECK(edges > 1000);
+    CHECK(double(agree) / double(samples) > 0.995);
+}
+
+TEST_CASE("fine mapping: per-fragment lookups cover every fine triangle and agree on shared fine edges") {
+    const Primitive& fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 1000);
+    REQUIRE(bt.has_value());
+    auto map = map_fine_to_bt(fine, *bt);
+    REQUIRE(map.has_value());
+    const auto lookup = [&](size_t t, glm::vec3 w) {
+        const glm::vec3 x = w.x * fine.positions[fine.indices[3 * t]] + w.y * fine.positions[fine.indices[3 * t + 1]] +
+                            w.z * fine.positions[fine.indices[3 * t + 2]];
+        return locate_on_bt(*bt, map->candidates_of(t), map->candidate_count(t), x);
+    };
+    // Inside: the lookup agrees with a search over every BT triangle (up to the clamping at tube ends).
+    std::vector<uint32_t> all(bt->triangle_count());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
+    int samples = 0, agree = 0;
+    for (size_t t = 0; t < fine.triangle_count(); t += 3) {
+        for (glm::vec3 w : {glm::vec3(1, 1, 1) / 3.0f, glm::vec3(0.6f, 0.2f, 0.2f), glm::vec3(0.1f, 0.1f, 0.8f)}) {
+            const glm::vec3 x = w.x * fine.positions[fine.indices[3 * t]] +
+                                w.y * fine.positions[fine.indices[3 * t + 1]] +
+                                w.z * fine.positions[fine.indices[3 * t + 2]];
+            const BtLocation global = locate_on_bt(*bt, all.data(), all.size(), x);
+            samples++;
+            agree += glm::distance(bt_surface_point(*bt, lookup(t, w)), bt_surface_point(*bt, global)) < 1e-4f;
+        }
+    }
+    CHECK(double(agree) / double(samples) > 0.99);
+    // Along a fine edge, both fine triangles look up the same BT points: no crack between them.
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<size_t, int>> first_side;
+    int shared = 0, edge_samples = 0, edge_agree = 0;
+    for (size_t t = 0; t < fine.triangle_count(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = fine.indices[3 * t + size_t(k)], b = fine.indices[3 * t + size_t((k + 1) % 3)];
+            const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+            auto it = first_side.find(key);
+            if (it == first_side.end()) {
+                first_side[key] = {t, k};
+                continue;
+            }
+            const auto [t0, k0] = it->second;
+            shared++;
+            for (float s : {0.25f, 0.5f, 0.75f}) {
+                glm::vec3 w0(0.0f), w1(0.0f);
+                // The point at parameter s from min(a, b) to max(a, b), in each triangle's corners.
+                const uint32_t lo = key.first;
+                const auto weights = [&](size_t tri, int edge) {
+                    glm::vec3 w(0.0f);
+                    const int i0 = edge, i1 = (edge + 1) % 3;
+                    const bool forward = fine.indices[3 * tri + size_t(i0)] == lo;
+                    w[i0] = forward ? 1.0f - s : s;
+                    w[i1] = forward ? s : 1.0f - s;
+                    return w;
+                };
+                w0 = weights(t0, k0);
+                w1 = weights(t, k);
+                const glm::vec3 p0 = bt_surface_point(*bt, lookup(t0, w0)), p1 = bt_surface_point(*bt, lookup(t, w1));
+                edge_samples++;
+                edge_agree += glm::distance(p0, p1) < 1e-4f;
+            }
+        }
+    }
+    std::printf(
+        "[continuity] lookups: %d of %d inside samples match a global search, %d of %d fine-edge samples "
+        "agree from both sides\n",
+        agree, samples, edge_agree, edge_samples);
+    CHECK(shared > 5000);
+    CHECK(double(edge_agree) / double(edge_samples) > 0.995);
+}
+
+}  // namespace
+}  // namespace nlbt
