@@ -1,1 +1,7 @@
-# Sample programs, one per effect of the paper (they arrive with the beam issues).
+# Sample programs, one per effect of the paper (they arrive with the beam issues), and their scenes.
+# nlbt_sample_scenes: the scenes built in code (Fig. 1's mirror teapot, ...), for samples and tests.
+add_library(nlbt_sample_scenes STATIC
+  mirror_teapot/creature.cpp
+  mirror_teapot/dynamic_scene.cpp)
+target_include_directories(nlbt_sample_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_sample_scenes PUBLIC nlbt_core PRIVATE nlbt_warnings)

@@ -1,0 +1,44 @@
+// The Fig. 1 scene, fully dynamic: a mirror teapot, a walking creature and butterflies over a floor.
+#pragma once
+
+#include "creature.hpp"
+#include "scene/scene.hpp"
+
+#include <vector>
+
+namespace nlbt::samples {
+
+enum class SceneScale {
+    Small,  // about 2.4K triangles: for tests
+    Paper,  // about 78K triangles, the count of the paper's Table 3 for Fig. 1
+};
+
+struct TeapotSceneOptions {
+    SceneScale scale = SceneScale::Small;
+    int butterflies = -1;  // -1: by scale (5 small, 24 paper)
+};
+
+// The scene and what update_mirror_teapot_scene needs to find its moving parts again.
+struct MirrorTeapotScene {
+    Scene scene;
+    int teapot_mesh = -1, floor_mesh = -1, creature_mesh = -1;
+    int creature_node = -1;
+    CreatureRig creature;
+    std::vector<int> butterfly_meshes, butterfly_nodes;
+    std::vector<ButterflyRig> butterflies;
+
+    size_t triangle_count() const;
+};
+
+// Builds the scene posed at t = 0. The teapot (Newell's, tessellated) is a perfect mirror (metallic
+// 1, roughness 0) standing at the origin; the floor is a 40 x 40 grid with a procedural checker
+// texture; the creature walks a circle of radius 7.5 around the teapot; each butterfly flies its
+// own loop with its own wing-beat phase and rate. One camera, one directional light. y up.
+MirrorTeapotScene build_mirror_teapot_scene(const TeapotSceneOptions& options = {});
+
+// Poses everything at time t (seconds): rewrites the creature's and every butterfly's vertex
+// positions, normals and bounds, and their nodes' transforms. Nothing is cached from an earlier
+// pose: any t may follow any other.
+void update_mirror_teapot_scene(MirrorTeapotScene& scene, float t);
+
+}  // namespace nlbt::samples
