@@ -122,7 +122,7 @@ TEST_CASE("teapot: the known bounding box and mirror symmetry") {
     }
 }
 
-TEST_CASE("teapot: tessellation timing" * doctest::skip(false)) {
+TEST_CASE("teapot: tessellation timing") {
     for (int n : {8, 16, 32}) {
         const auto t0 = std::chrono::steady_clock::now();
         const Primitive mesh = tessellate_teapot(n);
