@@ -119,3 +119,18 @@ TEST_CASE("runtime failures are exit code 1 with a message") {
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("/nonexistent-dir/x.png") != std::string::npos);
 }
+
+TEST_CASE("bench prints one JSON object with per-frame timings") {
+    const std::string scene = data("gltf/lit_scene.gltf");
+    const std::string log = nlbt::test::artifact_dir() + "/bench.json";
+    const std::string cmd = std::string(NLBT_EXE) + " bench " + scene +
+                            " --backend embree --frames 3 --width 32 --height 24 > " + log + " 2>/dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream f(log);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string json = ss.str();
+    for (const char* key : {"\"backend\":\"embree\"", "\"frames\":3", "\"frame_ms\"", "\"fps\"", "\"scene_triangles\""})
+        CHECK_MESSAGE(json.find(key) != std::string::npos, key << " in " << json);
+    CHECK(run_nlbt("bench " + scene + " --backend embree --frames 0").exit_code == 2);
+}
