@@ -1,0 +1,329 @@
+// Bounding polygons on the beam base for one scene triangle (§4.3): Table 2 as published (`paper`, with
+// Eq. 4 for bump beams), its general case alone (`hou`), the whole base (`full`) and `tight`, the
+// intersection of the transfer hulls on several valid affine planes. Polygons are in base barycentrics,
+// clipped to the base triangle. The argument for each mode: docs/BEAM_MATH.md.
+#ifndef NLBT_BEAM_BOUNDS_GLSL
+#define NLBT_BEAM_BOUNDS_GLSL
+
+#include "shared/beam_plane.glsl"
+
+// BeamBound.flags
+#define NLBT_BOUND_FLAG_UNIQUE_REJECTED 1  // paper: the centroid plane failed the d̂ side test, general case used
+#define NLBT_BOUND_FLAG_EQ4_CUBIC 2        // paper, bump: θ2 ≤ τ, so θ1 needed the projections of the Qi
+
+NLBT_GLSL_NAMESPACE_BEGIN
+
+// Float rounding allowance, in world units, for transfers onto `pl` of points at distance up to `reach`
+// from it; `world` is the largest world coordinate involved (the subtraction of the centroid).
+NLBT_FN float beam_round_off(BeamPlane pl, float reach, float world) {
+    return 6e-7f * world + 2e-6f * reach * (1.0f + 1.0f / pl.sin_min);
+}
+
+NLBT_FN float beam_points_min(BeamPoints pts, vec2 g) {
+    float m = dot(g, pts.p[0]);
+    for (int i = 1; i < pts.count; ++i) m = min(m, dot(g, pts.p[i]));
+    return m;
+}
+
+NLBT_FN float beam_points_size(BeamPoints pts) {
+    float m = 0.0f;
+    for (int i = 0; i < pts.count; ++i) m = max(m, max(abs(pts.p[i].x), abs(pts.p[i].y)));
+    return m;
+}
+
+// The half-plane g·ω ≥ c that holds every point, grown by eps (plane distance) and the rounding allowance.
+NLBT_FN float beam_support(BeamPlane pl, BeamPoints pts, vec2 g, float eps, float err) {
+    const float slack = (eps + err) * beam_plane_dual(pl, g) +
+                        (4e-6f + 4.0f * pl.frame_err) * (1.0f + beam_points_size(pts)) * length(g);
+    return beam_points_min(pts, g) - slack;
+}
+
+// Coordinate directions in (ω1, ω2): ω1 ≥, ω2 ≥, ω3 ≥ (as −ω1 − ω2 ≥ ω3min − 1) and their opposites.
+NLBT_FN vec2 beam_axis(int k) {
+    if (k == 0) return vec2(1.0f, 0.0f);
+    if (k == 1) return vec2(0.0f, 1.0f);
+    if (k == 2) return vec2(-1.0f, -1.0f);
+    if (k == 3) return vec2(-1.0f, 0.0f);
+    if (k == 4) return vec2(0.0f, -1.0f);
+    return vec2(1.0f, 1.0f);
+}
+
+// Table 2's ExpandedBoundingTriangle as per-coordinate minima (a triangle with edges parallel to the base's),
+// pushed out by eps on the plane. Returned as ω1 ≥ m.x, ω2 ≥ m.y, ω3 ≥ m.z.
+NLBT_FN vec3 beam_parallel_triangle(BeamPlane pl, BeamPoints pts, float eps, float err) {
+    return vec3(beam_support(pl, pts, beam_axis(0), eps, err), beam_support(pl, pts, beam_axis(1), eps, err),
+                beam_support(pl, pts, beam_axis(2), eps, err) + 1.0f);
+}
+
+NLBT_FN BeamPoly beam_clip_triangle(BeamPoly poly, vec3 m) {
+    poly = beam_poly_clip(poly, beam_axis(0), m.x);
+    poly = beam_poly_clip(poly, beam_axis(1), m.y);
+    return beam_poly_clip(poly, beam_axis(2), m.z - 1.0f);
+}
+
+// Centroid-relative scene vertices, their largest distance from `pl`, and the largest world coordinate.
+struct BeamTri {
+    vec3 q[3];
+    float world;
+};
+
+NLBT_FN BeamTri beam_tri(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
+    const vec3 pg = beam_centroid(b);
+    BeamTri t;
+    t.q[0] = q1 - pg;
+    t.q[1] = q2 - pg;
+    t.q[2] = q3 - pg;
+    t.world = length(pg) + max(max(length(q1), length(q2)), length(q3));
+    return t;
+}
+
+NLBT_FN float beam_reach(BeamPlane pl, BeamTri t) {
+    return max(max(length(t.q[0] - pl.origin), length(t.q[1] - pl.origin)), length(t.q[2] - pl.origin));
+}
+
+NLBT_FN BeamBound beam_bound_of(BeamPoly poly, int table2_case, int planes, int flags) {
+    BeamBound r;
+    r.poly = poly;
+    r.table2_case = poly.count >= 3 ? table2_case : NLBT_CASE_EMPTY;
+    r.planes = planes;
+    r.flags = flags;
+    return r;
+}
+
+// ---- paper: Table 2 ------------------------------------------------------------------------------------
+
+// Table 2 with cone directions e (d̂ for C0/S3; the di for the C0 stage of a bump beam). Returns the
+// per-coordinate minima (a triangle) and sets the case; s3 selects the ε expansion (Table 2 and App. B.4).
+NLBT_FN vec3 beam_table2(BeamInfo b, BeamTri t, vec3 e1, vec3 e2, vec3 e3, bool s3, NLBT_OUT(int) table2_case,
+                         NLBT_INOUT(int) flags) {
+    const bool in1 = beam_c0_inside(b, t.q[0]), in2 = beam_c0_inside(b, t.q[1]), in3 = beam_c0_inside(b, t.q[2]);
+    if (!((in1 && in2 && in3) || (!in1 && !in2 && !in3))) {
+        table2_case = NLBT_CASE_BRUTE_FORCE;
+        return vec3(0.0f);
+    }
+    // Above ΠT: all Qi on the side of Πa(t_res) that the rays go to (sign of Σ fi(t_res)).
+    const float t_res = b.normal.w;
+    const BeamPlane thr = beam_affine_plane(b, t_res, e1, e2, e3);
+    const vec3 nt = cross(thr.m1, thr.m2);
+    const float side = dot(nt, beam_xyz(b.dirs[0]) + beam_xyz(b.dirs[1]) + beam_xyz(b.dirs[2]));
+    bool above = length(nt) > 1e-6f * length(cross(beam_xyz(b.base[0]) - beam_xyz(b.base[2]),
+                                                   beam_xyz(b.base[1]) - beam_xyz(b.base[2])));
+    for (int i = 0; i < 3; ++i) above = above && side * dot(nt, t.q[i] - thr.origin) > 0.0f;
+    if (above) {
+        // Unique-projection case: the affine plane through the centroid, largest t.
+        const BeamRoots r = beam_roots_sorted_down(beam_planes_through(b, (t.q[0] + t.q[1] + t.q[2]) / 3.0f));
+        if (r.count > 0) {
+            const BeamPlane pl = beam_affine_plane(b, r.r[0], e1, e2, e3);
+            // The proof (App. B.5) needs every cone direction on one side of Πa; the d̂ of an S3 beam
+            // need not be even above ΠT, so this is checked rather than assumed.
+            if (pl.valid) {
+                const float eps = s3 ? (b.offsets.x + abs(pl.s) * b.offsets.y) / pl.sin_min : 0.0f;
+                table2_case = NLBT_CASE_UNIQUE;
+                return beam_parallel_triangle(pl, beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3), eps,
+                                              beam_round_off(pl, beam_reach(pl, t), t.world));
+            }
+        }
+        flags |= NLBT_BOUND_FLAG_UNIQUE_REJECTED;
+    }
+    // General case on the base plane, ε = µb / sin θmin.
+    const BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
+    if (!pl.valid) {
+        table2_case = NLBT_CASE_FULL;
+        return vec3(0.0f);
+    }
+    table2_case = NLBT_CASE_GENERAL;
+    const float eps = s3 ? b.offsets.x / pl.sin_min : 0.0f;
+    return beam_parallel_triangle(pl, beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3), eps,
+                                  beam_round_off(pl, beam_reach(pl, t), t.world));
+}
+
+// Eq. 4: how far bump perturbations can move a C0 projection on the base plane. Negative: unbounded.
+NLBT_FN float beam_eq4_push(BeamInfo b, BeamTri t, NLBT_INOUT(int) flags) {
+    const vec3 nb = beam_xyz(b.normal);
+    const vec3 p1 = beam_xyz(b.base[0]) - beam_centroid(b);
+    const float tau = b.offsets.w + b.bump.w;
+    const float min_elev = min(min(b.dirs[0].w, b.dirs[1].w), b.dirs[2].w);
+    float far_q = 0.0f;  // max ‖Qi Pij‖ = |(Qi − P1)·nb| / (dj·nb) for unit dj
+    for (int i = 0; i < 3; ++i) far_q = max(far_q, abs(dot(t.q[i] - p1, nb)) / min_elev);
+    const float theta2 = asin(min_elev);
+    float theta3 = tau;
+    if (theta2 > tau) {
+        theta3 = theta2;
+    } else {
+        // θ1 from the unperturbed (C0) projections of the Qi: every real root of their plane cubics.
+        flags |= NLBT_BOUND_FLAG_EQ4_CUBIC;
+        float sin1 = 1.0f;
+        bool found = false;
+        for (int i = 0; i < 3; ++i) {
+            const BeamRoots r = beam_planes_through(b, t.q[i]);
+            for (int k = 0; k < r.count; ++k) {
+                const BeamPlane pl =
+                    beam_affine_plane(b, r.r[k], beam_xyz(b.dirs[0]), beam_xyz(b.dirs[1]), beam_xyz(b.dirs[2]));
+                const vec2 w = beam_plane_coords(pl, t.q[i]);
+                const vec3 pq =
+                    beam_linear(b.base[0], b.base[1], b.base[2], vec3(w.x, w.y, 1.0f - w.x - w.y)) - beam_centroid(b);
+                const vec3 dq = t.q[i] - pq;
+                if (length(dq) > 0.0f) {
+                    sin1 = min(sin1, dot(nb, dq) / length(dq));
+                    found = true;
+                }
+            }
+        }
+        const float theta1 = found ? asin(clamp(sin1, -1.0f, 1.0f)) : -1.0f;
+        if (theta1 > tau) theta3 = theta1;
+    }
+    if (theta3 - tau < 1e-4f) return -1.0f;
+    return far_q * sin(tau) / sin(theta3 - tau);
+}
+
+NLBT_FN BeamBound beam_bound_paper(BeamInfo b, BeamTri t) {
+    int table2_case = NLBT_CASE_GENERAL;
+    int flags = 0;
+    const bool bump = b.info.x == NLBT_BEAM_BUMP;
+    vec3 m;
+    if (bump) {
+        // §4.3.2: the C0 bounding triangle, then pushed out by D.
+        m = beam_table2(b, t, beam_xyz(b.dirs[0]), beam_xyz(b.dirs[1]), beam_xyz(b.dirs[2]), false, table2_case, flags);
+    } else {
+        m = beam_table2(b, t, beam_xyz(b.extremal[0]), beam_xyz(b.extremal[1]), beam_xyz(b.extremal[2]),
+                        b.info.x == NLBT_BEAM_S3, table2_case, flags);
+    }
+    if (table2_case == NLBT_CASE_BRUTE_FORCE || table2_case == NLBT_CASE_FULL) {
+        return beam_bound_of(beam_poly_base(), table2_case, 0, flags);
+    }
+    if (bump) {
+        const float spread = beam_eq4_push(b, t, flags);
+        if (spread < 0.0f) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, flags);
+        m -= spread * vec3(1.0f / b.base[0].w, 1.0f / b.base[1].w, 1.0f / b.base[2].w);
+    }
+    return beam_bound_of(beam_clip_triangle(beam_poly_base(), m), table2_case, 1, flags);
+}
+
+// ---- hou: the general case alone ---------------------------------------------------------------------
+
+NLBT_FN BeamBound beam_bound_hou(BeamInfo b, BeamTri t) {
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
+    const BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
+    if (!pl.valid) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    // Bump beams need no ε here: on the base plane the perturbed origin is the C0 one.
+    const float eps = b.info.x == NLBT_BEAM_S3 ? b.offsets.x / pl.sin_min : 0.0f;
+    const vec3 m = beam_parallel_triangle(pl, beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3), eps,
+                                          beam_round_off(pl, beam_reach(pl, t), t.world));
+    return beam_bound_of(beam_clip_triangle(beam_poly_base(), m), NLBT_CASE_GENERAL, 1, 0);
+}
+
+// ---- tight: intersection of expanded transfer hulls on valid affine planes ----------------------------
+
+// ε on Πa(s) for the offset v(ω) = O(ω) − P + s (d(ω) − Σ ωi di) of S3 beams, transferred along a cone
+// direction: |v_t| + |v·n| cot θmin, each bounded by the largest control-point value (convex hull property).
+NLBT_FN float beam_s3_eps(BeamInfo b, BeamPlane pl) {
+    float tangential = 0.0f, normal = 0.0f;
+    for (int i = 3; i < 10; ++i) {
+        const vec3 v = beam_xyz(b.ctrl_pos[i]) - beam_linear_point(i, b.base[0], b.base[1], b.base[2]) +
+                       pl.s * (beam_xyz(b.ctrl_dir[i]) - beam_linear_point(i, b.dirs[0], b.dirs[1], b.dirs[2]));
+        const float vn = dot(v, pl.n);
+        normal = max(normal, abs(vn));
+        tangential = max(tangential, length(v - vn * pl.n));
+    }
+    const float sin_m = pl.sin_min;
+    return tangential + normal * sqrt(max(1.0f - sin_m * sin_m, 0.0f)) / sin_m;
+}
+
+// Clips poly by every half-plane that holds the plane's (expanded) transfer points: the six coordinate
+// directions and the hull's edge normals. Each offset comes from the points themselves, so a poor hull
+// only costs tightness.
+NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, float eps, float err) {
+    for (int k = 0; k < 6; ++k)
+        poly = beam_poly_clip(poly, beam_axis(k), beam_support(pl, pts, beam_axis(k), eps, err));
+    const BeamPoly hull = beam_hull(pts);
+    for (int i = 0; i < hull.count; ++i) {
+        const vec2 edge = hull.v[(i + 1) % hull.count] - hull.v[i];
+        if (length(edge) <= 0.0f) continue;
+        const vec2 g = vec2(-edge.y, edge.x) / length(edge);
+        poly = beam_poly_clip(poly, g, beam_support(pl, pts, g, eps, err));
+    }
+    return poly;
+}
+
+NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    const vec3 nb = beam_xyz(b.normal);
+    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
+    // Behind the base: rays leave their origins upwards (all cone directions have d·nb > 0), and S3
+    // origins sit at most `below` under Πb.
+    float below = 0.0f;
+    if (b.info.x == NLBT_BEAM_S3) {
+        for (int i = 3; i < 10; ++i) {
+            below =
+                max(below, -dot(beam_xyz(b.ctrl_pos[i]) - beam_linear_point(i, b.base[0], b.base[1], b.base[2]), nb));
+        }
+    }
+    const float h0 = dot(beam_xyz(b.base[0]) - beam_centroid(b), nb);
+    const float tol = 1e-6f * t.world;
+    if (dot(t.q[0], nb) - h0 < -below - tol && dot(t.q[1], nb) - h0 < -below - tol &&
+        dot(t.q[2], nb) - h0 < -below - tol) {
+        return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+    }
+    // Candidate planes: the base plane, then a plane through the centroid and through each vertex. Of a
+    // point's (up to three) planes the one at the steepest angle to the cone is taken: its transfers
+    // spread least and lose least precision. Any valid plane is conservative (docs/BEAM_MATH.md).
+    BeamPoly poly = beam_poly_base();
+    int planes = 0;
+    for (int c = 0; c < 5; ++c) {
+        float s = 0.0f;
+        bool have = c == 0;
+        if (c > 0) {
+            const vec3 x = c == 1 ? (t.q[0] + t.q[1] + t.q[2]) / 3.0f : t.q[c - 2];
+            const BeamRoots r = beam_planes_through(b, x);
+            float best = 0.0f;
+            for (int k = 0; k < r.count; ++k) {
+                const BeamPlane cand = beam_affine_plane(b, r.r[k], e1, e2, e3);
+                if (r.r[k] != 0.0f && cand.valid && cand.sin_min > best) {
+                    best = cand.sin_min;
+                    s = r.r[k];
+                    have = true;
+                }
+            }
+        }
+        if (!have) continue;
+        const BeamPlane pl = beam_affine_plane(b, s, e1, e2, e3);
+        if (!pl.valid) continue;
+        const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
+        // Transfers thousands of base sizes away resolve nothing in float: such a plane is skipped.
+        if (c > 0 && beam_points_size(pts) > 1e4f) continue;
+        float eps = 0.0f;
+        if (b.info.x == NLBT_BEAM_S3) eps = beam_s3_eps(b, pl);
+        if (b.info.x == NLBT_BEAM_BUMP) eps = abs(s) * sin(b.offsets.w) / pl.sin_min;
+        poly = beam_clip_plane(poly, pl, pts, eps, beam_round_off(pl, beam_reach(pl, t), t.world));
+        planes += 1;
+        if (poly.count < 3) break;
+    }
+    if (planes == 0) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
+    return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
+}
+
+// ---- entry point ---------------------------------------------------------------------------------------
+
+// Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*.
+NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
+    if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+    if (mode == NLBT_BOUND_FULL) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    const BeamTri t = beam_tri(b, q1, q2, q3);
+    BeamBound r = beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+    if (mode == NLBT_BOUND_PAPER) {
+        r = beam_bound_paper(b, t);
+    } else if (mode == NLBT_BOUND_HOU) {
+        r = beam_bound_hou(b, t);
+    } else {
+        r = beam_bound_tight(b, t);
+    }
+    r.poly = beam_poly_convex(beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(r.poly)), NLBT_BEAM_POLY_MAX));
+    if (r.poly.count < 3) r.table2_case = NLBT_CASE_EMPTY;
+    return r;
+}
+
+NLBT_GLSL_NAMESPACE_END
+
+#endif

@@ -1,0 +1,79 @@
+// The fragment stage's per-pixel work (§4.2): barycentric ω of a base pixel, its ray (O(ω), d(ω)), and
+// the Möller–Trumbore intersection with the scene triangle; misses and t ≤ 0 are rejected.
+#ifndef NLBT_BEAM_RAY_GLSL
+#define NLBT_BEAM_RAY_GLSL
+
+#include "shared/beam_param.glsl"
+
+NLBT_GLSL_NAMESPACE_BEGIN
+
+struct BeamRay {
+    vec3 origin;
+    vec3 dir;  // not unit length: t is in units of |dir|
+};
+
+struct BeamHit {
+    bool hit;
+    float t;  // ray parameter of the hit: origin + t dir
+    vec2 uv;  // barycentrics of the hit: (1 − u − v) q1 + u q2 + v q3
+};
+
+// ω of a point on (or projected onto) the base plane.
+NLBT_FN vec3 beam_omega_of_point(BeamInfo b, vec3 p) {
+    const vec3 p1 = beam_xyz(b.base[0]), p2 = beam_xyz(b.base[1]), p3 = beam_xyz(b.base[2]);
+    const vec3 n = cross(p2 - p1, p3 - p1);
+    const float inv = 1.0f / dot(n, n);
+    const float w1 = dot(cross(p2 - p, p3 - p), n) * inv;
+    const float w2 = dot(cross(p3 - p, p1 - p), n) * inv;
+    return vec3(w1, w2, 1.0f - w1 - w2);
+}
+
+// ω of a pixel position inside the beam's atlas triangle a (↔ P1), b (↔ P2), c (↔ P3).
+NLBT_FN vec3 beam_omega_2d(vec2 p, vec2 a, vec2 b, vec2 c) {
+    const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    const float w1 = ((b.x - p.x) * (c.y - p.y) - (b.y - p.y) * (c.x - p.x)) / area;
+    const float w2 = ((c.x - p.x) * (a.y - p.y) - (c.y - p.y) * (a.x - p.x)) / area;
+    return vec3(w1, w2, 1.0f - w1 - w2);
+}
+
+// ω of a BeamPoly corner, whose coordinates are (ω1, ω2).
+NLBT_FN vec3 beam_omega(vec2 w12) {
+    return vec3(w12.x, w12.y, 1.0f - w12.x - w12.y);
+}
+
+NLBT_FN BeamRay beam_ray(BeamInfo b, vec3 w) {
+    BeamRay r;
+    r.origin = beam_origin(b, w);
+    r.dir = beam_direction(b, w);
+    return r;
+}
+
+// Möller–Trumbore, two-sided. Edges count as inside so that neighbouring triangles leave no cracks.
+NLBT_FN BeamHit beam_intersect(BeamRay r, vec3 q1, vec3 q2, vec3 q3) {
+    BeamHit h;
+    h.hit = false;
+    h.t = 0.0f;
+    h.uv = vec2(0.0f);
+    const vec3 e1 = q2 - q1;
+    const vec3 e2 = q3 - q1;
+    const vec3 pv = cross(r.dir, e2);
+    const float det = dot(e1, pv);
+    if (abs(det) <= 1e-20f * length(e1) * length(e2) * length(r.dir) || det == 0.0f) return h;
+    const float inv = 1.0f / det;
+    const vec3 tv = r.origin - q1;
+    const float u = dot(tv, pv) * inv;
+    if (u < 0.0f || u > 1.0f) return h;
+    const vec3 qv = cross(tv, e1);
+    const float v = dot(r.dir, qv) * inv;
+    if (v < 0.0f || u + v > 1.0f) return h;
+    const float t = dot(e2, qv) * inv;
+    if (!(t > 0.0f)) return h;
+    h.hit = true;
+    h.t = t;
+    h.uv = vec2(u, v);
+    return h;
+}
+
+NLBT_GLSL_NAMESPACE_END
+
+#endif
