@@ -208,7 +208,8 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
     const vec3 pg = (p1 + p2 + p3) / 3.0f;
     float radius = 0.0f;
     for (int i = 0; i < 10; ++i) radius = max(radius, length(pos_ctrl.c[i] - pg));
-    if (cos_c <= 1e-3f) flags |= NLBT_BEAM_FLAG_WIDE_CONE;
+    // Without a valid extremal cone (bump) the perturbed rays are not inside the cone of the d̂ used here.
+    if (cos_c <= 1e-3f || (flags & NLBT_BEAM_FLAG_NO_CONE) != 0u) flags |= NLBT_BEAM_FLAG_WIDE_CONE;
     const float theta_c = max(acos(clamp(cos_c, -1.0f, 1.0f)), 1e-3f);
     b.cone_axis = vec4(dc, cos(theta_c));
     b.cone_apex = vec4(pg - dc * (radius / sin(theta_c)), theta_c);

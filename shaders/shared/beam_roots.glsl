@@ -51,11 +51,14 @@ NLBT_FN float beam_cubic_value(vec4 k, float x) {
     return ((k.x * x + k.y) * x + k.z) * x + k.w;
 }
 
-// One Newton step on k.x x³ + k.y x² + k.z x + k.w, skipped where the slope vanishes.
+// One Newton step on k.x x³ + k.y x² + k.z x + k.w, kept only if it lowers |f|: near a double root the
+// slope vanishes and a full step would throw the root away.
 NLBT_FN float beam_cubic_polish(vec4 k, float x) {
     const float slope = (3.0f * k.x * x + 2.0f * k.y) * x + k.z;
     const float f = beam_cubic_value(k, x);
-    return abs(slope) > 1e-20f ? x - f / slope : x;
+    if (!(abs(slope) > 0.0f)) return x;
+    const float y = x - f / slope;
+    return abs(beam_cubic_value(k, y)) < abs(f) ? y : x;
 }
 
 // a x³ + b x² + c x + d; callers scale x so that the interesting roots are O(1)..O(1e4).
@@ -94,7 +97,7 @@ NLBT_FN BeamRoots beam_solve_cubic(float a, float b, float c, float d) {
         if (p < 0.0f) {
             const float yc = half_q > 0.0f ? sqrt(-third_p) : -sqrt(-third_p);
             const float fc = (yc * yc + p) * yc + q;
-            if (abs(fc) <= 1e-3f * (abs(p * yc) + abs(q))) beam_roots_add(roots, yc + shift);
+            if (abs(fc) <= 5e-2f * (abs(p * yc) + abs(q))) beam_roots_add(roots, yc + shift);
         }
     }
     for (int i = 0; i < roots.count; ++i) {

@@ -1,0 +1,178 @@
+// Unit properties of the shared geometry helpers: root solvers, threshold plane (Claim B.3), bounding cone
+// (Eq. 6), polygon reduction and the Möller–Trumbore ray test, each against a double-precision answer.
+#include "beam_cases.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace nlbt;
+using namespace nlbt::test;
+
+namespace {
+
+dvec3 dv(glm::vec4 v) {
+    return dvec3(v.x, v.y, v.z);
+}
+
+bool has_root(const glsl::BeamRoots& r, double x, double tol) {
+    for (int i = 0; i < r.count; ++i) {
+        if (std::abs(r.r[i] - x) <= tol) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("cubic and quadratic roots: distinct, close, double and with a vanishing leading term") {
+    CaseGenerator g(21);
+    for (int k = 0; k < 3000; ++k) {
+        const double r1 = g.uniform(-50, 50), r2 = k % 3 == 0 ? r1 + g.uniform(-1e-3, 1e-3) : g.uniform(-50, 50);
+        const double r3 = g.uniform(-50, 50), a = std::pow(10.0, g.uniform(-3, 3));
+        // a (x − r1)(x − r2)(x − r3)
+        const double c2 = -a * (r1 + r2 + r3), c1 = a * (r1 * r2 + r2 * r3 + r1 * r3), c0 = -a * r1 * r2 * r3;
+        const glsl::BeamRoots r = glsl::beam_solve_cubic(float(a), float(c2), float(c1), float(c0));
+        INFO(r1 << " " << r2 << " " << r3);
+        // Float coefficients blur a near-double root by about sqrt(float eps) of the roots' size.
+        const double tol = 5e-2 * (1.0 + std::abs(r1) + std::abs(r2) + std::abs(r3));
+        CHECK(has_root(r, r1, tol));
+        CHECK(has_root(r, r3, tol));
+        const glsl::BeamRoots q = glsl::beam_solve_quadratic(float(a), float(-a * (r1 + r3)), float(a * r1 * r3));
+        CHECK(has_root(q, r1, 1e-3 * (1 + std::abs(r1) + std::abs(r3))));
+        CHECK(has_root(q, r3, 1e-3 * (1 + std::abs(r1) + std::abs(r3))));
+    }
+    // Leading coefficient far below the others: the cubic's huge root is dropped, the small ones found.
+    const glsl::BeamRoots r = glsl::beam_solve_cubic(1e-9f, 1.0f, -3.0f, 2.0f);
+    CHECK(has_root(r, 1.0, 1e-4));
+    CHECK(has_root(r, 2.0, 1e-4));
+    CHECK(glsl::beam_solve_quadratic(0.0f, 0.0f, 1.0f).count == 0);
+    CHECK(glsl::beam_solve_quadratic(1.0f, 0.0f, 1.0f).count == 0);  // x² + 1: none
+}
+
+TEST_CASE("above the threshold plane a beam point has exactly one projection (Claim B.3)") {
+    CaseGenerator g(22);
+    int checked = 0;
+    for (int k = 0; k < 400; ++k) {
+        const glsl::BeamInfo b = glsl::beam_prepare(g.beam(NLBT_BEAM_C0, BeamShape(k % 5)));
+        const BeamOracle o(b);
+        const double t_res = b.normal.w;
+        for (int j = 0; j < 20; ++j) {
+            const double u = g.uniform(0.02, 0.96), v = g.uniform(0.02, 0.98 - u);
+            const dvec3 w(u, v, 1 - u - v);
+            const double t = std::max(t_res * 1.05, 1e-3) + g.uniform(0, 20);
+            const dvec3 q = o.origin(w) + t * o.direction(w);
+            // Distinct projections only (the oracle may report one root twice).
+            std::vector<dvec3> p = o.projections(q);
+            std::vector<dvec3> distinct;
+            for (const dvec3& x : p) {
+                bool seen = false;
+                for (const dvec3& y : distinct) seen = seen || glm::length(x - y) < 1e-6;
+                if (!seen) distinct.push_back(x);
+            }
+            INFO("beam " << k << " t_res " << t_res << " t " << t);
+            CHECK(distinct.size() == 1);
+            ++checked;
+        }
+    }
+    CHECK(checked == 8000);
+}
+
+TEST_CASE("the bounding cone contains the beam and rejects what lies behind it (Eq. 6)") {
+    CaseGenerator g(23);
+    int rejected = 0;
+    for (int k = 0; k < 600; ++k) {
+        const unsigned kind = unsigned(k % 3);
+        const glsl::BeamInfo b = glsl::beam_prepare(g.beam(kind, BeamShape(k % 5)));
+        const BeamOracle o(b);
+        const double size = glm::length(dv(b.base[1]) - dv(b.base[0]));
+        for (int j = 0; j < 30; ++j) {
+            const double u = g.uniform(0, 1), v = g.uniform(0, 1 - u);
+            const dvec3 w(u, v, 1 - u - v);
+            const dvec3 d = o.direction(w);
+            const dvec3 q = o.origin(w) + g.uniform(0, 100) * size * d / glm::length(d);
+            INFO("kind " << kind << " beam " << k << " flags " << b.info.y);
+            CHECK(glsl::beam_cone_meets_sphere(b, fv(q), float(size * g.uniform(0, 0.1))));
+        }
+        if (b.info.y & NLBT_BEAM_FLAG_WIDE_CONE) continue;
+        // Far behind the apex, off the axis: outside the cone.
+        const dvec3 apex = dv(b.cone_apex), axis = dv(b.cone_axis);
+        rejected += !glsl::beam_cone_meets_sphere(b, fv(apex - axis * (10.0 * size + 1.0)), float(size * 0.01));
+    }
+    CHECK(rejected > 300);
+}
+
+TEST_CASE("polygon reduction keeps every corner, stays in the base and ends with at most nine corners") {
+    CaseGenerator g(24);
+    for (int k = 0; k < 2000; ++k) {
+        // A convex polygon from clipping the base by random tangents of an ellipse, with clustered tangents.
+        glsl::BeamPoly p = glsl::beam_poly_base();
+        const glm::vec2 c(float(g.uniform(0.2, 0.4)), float(g.uniform(0.2, 0.4)));
+        const float rx = float(g.uniform(0.001, 0.2)), ry = float(g.uniform(0.001, 0.2));
+        for (int i = 0; i < 16; ++i) {
+            const float a = float(k % 2 ? g.uniform(0, 2 * M_PI) : (i / 4) * 1.57 + g.uniform(0, 1e-3));
+            const glm::vec2 n(std::cos(a) / rx, std::sin(a) / ry);
+            const glm::vec2 x = c - glm::vec2(rx * std::cos(a), ry * std::sin(a));
+            p = glsl::beam_poly_clip(p, n, glm::dot(n, x));
+        }
+        p = glsl::beam_poly_convex(glsl::beam_poly_dedupe(p));
+        REQUIRE(p.count >= 3);
+        const glsl::BeamPoly r = glsl::beam_poly_reduce(p, NLBT_BEAM_POLY_MAX);
+        CHECK(r.count <= NLBT_BEAM_POLY_MAX);
+        CHECK(r.count >= 3);
+        for (int i = 0; i < p.count; ++i) {
+            double out = 0.0;
+            polygon_contains(r, dvec2(p.v[i]), &out);
+            CHECK(out <= 1e-6);
+        }
+        for (int i = 0; i < r.count; ++i) CHECK(glsl::beam_in_base(r.v[i], 1e-5f));
+    }
+}
+
+TEST_CASE("Möller–Trumbore agrees with a double-precision ray test and rejects t <= 0") {
+    CaseGenerator g(25);
+    int hits = 0, behind = 0;
+    for (int k = 0; k < 20000; ++k) {
+        Tri q = {g.unit() * 3.0, g.unit() * 3.0, g.unit() * 3.0};
+        for (auto& v : q) v = to_float(v);
+        // Aim at a point of the triangle's plane near the triangle, from either side, forwards or backwards.
+        const double a = g.uniform(-0.3, 1.1), b = g.uniform(-0.3, 1.1);
+        const dvec3 target = (1 - a - b) * q[0] + a * q[1] + b * q[2];
+        glsl::BeamRay ray;
+        ray.origin = fv(g.unit() * 5.0);
+        ray.dir = fv((target - dvec3(ray.origin)) * g.uniform(-1.0, 1.0));
+        const glsl::BeamHit h = glsl::beam_intersect(ray, fv(q[0]), fv(q[1]), fv(q[2]));
+        // Double reference: solve o + t d = (1 − u − v) q1 + u q2 + v q3.
+        const dvec3 o(ray.origin), d(ray.dir);
+        const glm::dmat3 m(-d, q[1] - q[0], q[2] - q[0]);
+        const dvec3 x = glm::inverse(m) * (o - q[0]);
+        const bool inside = x.y > 1e-4 && x.z > 1e-4 && x.y + x.z < 1 - 1e-4;
+        const bool outside = x.y < -1e-4 || x.z < -1e-4 || x.y + x.z > 1 + 1e-4;
+        if (inside && x.x > 1e-4) {
+            CHECK(h.hit);
+            CHECK(std::abs(h.t - x.x) < 1e-3 * (1 + x.x));
+            CHECK(std::abs(h.uv.x - x.y) < 1e-3);
+            ++hits;
+        }
+        if (outside || x.x < -1e-4) CHECK_FALSE(h.hit);
+        behind += inside && x.x < -1e-4;
+    }
+    CHECK(hits > 500);
+    CHECK(behind > 500);
+}
+
+TEST_CASE("ω of a base point, of an atlas pixel and of a polygon corner agree") {
+    CaseGenerator g(26);
+    for (int k = 0; k < 200; ++k) {
+        const glsl::BeamInfo b = glsl::beam_prepare(g.beam(NLBT_BEAM_C0, BeamShape::Diverging));
+        const double u = g.uniform(-0.2, 1), v = g.uniform(-0.2, 1 - u);
+        const dvec3 w(u, v, 1 - u - v);
+        const dvec3 p = w.x * dv(b.base[0]) + w.y * dv(b.base[1]) + w.z * dv(b.base[2]);
+        const glm::vec3 wp = glsl::beam_omega_of_point(b, fv(p));
+        CHECK(glm::length(dvec3(wp) - w) < 1e-3);
+        const glm::vec2 a(10, 20), bb(200, 40), c(60, 230);
+        const glm::vec2 pix = float(w.x) * a + float(w.y) * bb + float(w.z) * c;
+        CHECK(glm::length(dvec3(glsl::beam_omega_2d(pix, a, bb, c)) - w) < 1e-4);
+        CHECK(glm::length(dvec3(glsl::beam_omega(glm::vec2(w.x, w.y))) - w) < 1e-6);
+    }
+}
