@@ -34,8 +34,8 @@ layout(location = 1) flat out int v_case;
 void main() {
     const int corner = int(NLBT_VERTEX_INDEX) % NLBT_BEAM_POLY_MAX;
     const int tri = int(NLBT_VERTEX_INDEX) / NLBT_BEAM_POLY_MAX;
-    BeamInfo b = beams[NLBT_INSTANCE_INDEX];
-    if (push.mode.y != 0u) b = beam_prepare(inputs[NLBT_INSTANCE_INDEX]);
+    BeamInfo b = beams[push.mode.z];
+    if (push.mode.y != 0u) b = beam_prepare(inputs[push.mode.z]);
     const vec3 q1 = corners[3 * tri].xyz, q2 = corners[3 * tri + 1].xyz, q3 = corners[3 * tri + 2].xyz;
     const bool seen = beam_cone_meets_sphere(b, (q1 + q2 + q3) / 3.0, length(q1 - q2) + length(q1 - q3));
     const BeamBound r = beam_bound(b, q1, q2, q3, push.mode.x);
