@@ -1,7 +1,7 @@
 # The nlbt command-line tool, and nlbt_app: the render job it shares with the image tests.
-add_library(nlbt_app STATIC render_job.cpp args.cpp)
+add_library(nlbt_app STATIC render_job.cpp args.cpp beam_case_file.cpp plot.cpp)
 target_include_directories(nlbt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference PRIVATE nlbt_warnings)
+target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference PRIVATE nlbt_warnings nlohmann_json::nlohmann_json)
 
 add_executable(nlbt main.cpp)
 target_link_libraries(nlbt PRIVATE nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)
