@@ -26,7 +26,8 @@ Image8 render(const Scene& scene, cli::Renderer renderer, int w, int h) {
 }  // namespace
 
 TEST_CASE("GL and Vulkan render the same images") {
-    for (const std::string file : {"unlit_shapes.gltf", "unlit_textured.gltf", "lit_scene.gltf", "mirror_plane.gltf"}) {
+    for (const std::string file :
+         {"unlit_shapes.gltf", "unlit_textured.gltf", "lit_scene.gltf", "mirror_plane.gltf", "animated_scene.gltf"}) {
         CAPTURE(file);
         auto scene = load_gltf(test::source_path("tests/data/gltf/" + file));
         REQUIRE_MESSAGE(scene.has_value(), (scene ? std::string() : scene.error().message));

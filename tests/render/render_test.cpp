@@ -61,3 +61,15 @@ TEST_CASE("non-square images keep the aspect: the same scene at 200x100 and 100x
     check_against_reference("unlit_shapes.gltf", 200, 100, 8, 0.01);
     check_against_reference("unlit_shapes.gltf", 100, 200, 8, 0.01);
 }
+
+TEST_CASE("an animated scene matches the reference at several times, and it does move") {
+    for (float t : {0.0f, 0.3f, 0.8f}) {
+        CAPTURE(t);
+        check_against_reference("animated_scene.gltf", 128, 96, 8, 0.01, t);
+    }
+    const Scene scene = load("animated_scene.gltf");
+    const Image8 a = render(scene, gpu_renderer(), 128, 96, 0.0f);
+    const Image8 b = render(scene, gpu_renderer(), 128, 96, 0.8f);
+    CHECK(compare_images(a, b, 8).fraction_over > 0.02);
+    test::check_no_messages();
+}

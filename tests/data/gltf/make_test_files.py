@@ -289,6 +289,42 @@ def lit_scene():
     g.write_gltf(os.path.join(HERE, "lit_scene.gltf"))
 
 
+def animated_scene():
+    """A lit scene whose boxes move (translation, rotation, step scale) and whose light moves: for image tests at time t."""
+    g = Gltf()
+    ground, red, blue = (lambert(g, "ground", (0.7, 0.7, 0.7, 1)), lambert(g, "red", (0.8, 0.15, 0.1, 1)),
+                         lambert(g, "blue", (0.1, 0.25, 0.85, 1)))
+    g.mesh([shape_primitive(g, quad_xz(-3, -3, 3, 3), ground)], name="ground")
+    g.mesh([shape_primitive(g, box(0, 0, 0, 0.45, 0.45, 0.45), red)], name="red box")
+    g.mesh([shape_primitive(g, box(0, 0, 0, 0.35, 0.35, 0.35), blue)], name="blue box")
+    camera(g, 0.7, 0.1, 50.0)
+    g.add("nodes", {"name": "ground", "mesh": 0})
+    g.add("nodes", {"name": "slider", "mesh": 1, "translation": [-1.2, 0.45, 0]})
+    g.add("nodes", {"name": "spinner", "mesh": 2, "translation": [1.0, 0.6, 0.5]})
+    g.add("nodes", {"name": "camera", "camera": 0, "translation": [0, 3, 6], "rotation": look_at((0, 3, 6),
+                                                                                                 (0, 0.3, 0))})
+    g.add("nodes", {"name": "bulb", "translation": [-1, 2.5, 1.5], "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    g.doc["scenes"] = [{"nodes": [0, 1, 2, 3, 4]}]
+    g.doc["extensionsUsed"] = ["KHR_lights_punctual"]
+    g.doc["extensions"] = lights_ext([{"type": "point", "name": "bulb", "intensity": 18}])
+    s = math.sqrt(0.5)
+
+    def sampler(times, values, kind, interpolation="LINEAR"):
+        return {"input": g.accessor(times, FLOAT, "SCALAR", bounds=True), "output": g.accessor(values, FLOAT, kind),
+                "interpolation": interpolation}
+
+    samplers = [sampler([0, 1], [(-1.2, 0.45, 0), (0.2, 0.45, -1.0)], "VEC3"),
+                sampler([0, 1], [(0, 0, 0, 1), (0, s, 0, s)], "VEC4"),
+                sampler([0, 0.5], [(1, 1, 1), (1.4, 0.7, 1.4)], "VEC3", "STEP"),
+                sampler([0, 1], [(-1, 2.5, 1.5), (1.5, 2.0, 1.0)], "VEC3")]
+    g.add("animations", {"name": "motion", "samplers": samplers, "channels": [
+        {"sampler": 0, "target": {"node": 1, "path": "translation"}},
+        {"sampler": 1, "target": {"node": 2, "path": "rotation"}},
+        {"sampler": 2, "target": {"node": 2, "path": "scale"}},
+        {"sampler": 3, "target": {"node": 4, "path": "translation"}}]})
+    g.write_gltf(os.path.join(HERE, "animated_scene.gltf"))
+
+
 def mirror_plane():
     g = Gltf()
     mirror = g.add("materials", {"name": "mirror", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1],
@@ -453,6 +489,7 @@ def main():
     unlit_textured()
     lit_scene()
     mirror_plane()
+    animated_scene()
     bad_files(data)
 
 
