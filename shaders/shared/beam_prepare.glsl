@@ -113,6 +113,7 @@ NLBT_FN bool beam_extremal(NLBT_INOUT(BeamInfo) b, BeamControl dir_ctrl, float d
 }
 
 // Beam → BeamInfo. Directions are clamped (§4.1); the clamped ones are what the fragment stage must use.
+// They are unit unless the beam asks for NLBT_BEAM_KEEP_LENGTHS (C0 and S3 only).
 NLBT_FN BeamInfo beam_prepare(Beam beam) {
     BeamInfo b;
     const vec3 p1 = beam_xyz(beam.base[0]), p2 = beam_xyz(beam.base[1]), p3 = beam_xyz(beam.base[2]);
@@ -129,6 +130,22 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
         const vec3 ni = beam_xyz(beam.normals[i]);
         nrm[i] = length(ni) > 0.0f ? normalize(ni) : nb;
     }
+    // Relative lengths (NLBT_BEAM_KEEP_LENGTHS), scaled to a mean of 1 so that the affine-plane
+    // parameter s keeps the magnitude it has for unit directions. The clamp below turns the unit part.
+    float rel_len[3];
+    rel_len[0] = 1.0f;
+    rel_len[1] = 1.0f;
+    rel_len[2] = 1.0f;
+    if ((beam.kind.y & NLBT_BEAM_KEEP_LENGTHS) != 0u && beam.kind.x != NLBT_BEAM_BUMP) {
+        const float l1 = length(beam_xyz(beam.dirs[0])), l2 = length(beam_xyz(beam.dirs[1])),
+                    l3 = length(beam_xyz(beam.dirs[2]));
+        const float mean_len = (l1 + l2 + l3) / 3.0f;
+        if (l1 > 0.0f && l2 > 0.0f && l3 > 0.0f && mean_len < 3.0e38f) {
+            rel_len[0] = l1 / mean_len;
+            rel_len[1] = l2 / mean_len;
+            rel_len[2] = l3 / mean_len;
+        }
+    }
     if (dot(d[0] + d[1] + d[2], nb) < 0.0f) nb = -nb;
     b.base[0] = vec4(p1, area2 / max(length(p3 - p2), 1e-30f));
     b.base[1] = vec4(p2, area2 / max(length(p1 - p3), 1e-30f));
@@ -141,7 +158,7 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
     for (; level < NLBT_BEAM_CLAMP_STEPS; ++level) {
         const float min_sin = beam_clamp_sin(level);
         vec3 c[3];
-        for (int i = 0; i < 3; ++i) c[i] = beam_clamp_direction(d[i], nb, min_sin);
+        for (int i = 0; i < 3; ++i) c[i] = beam_clamp_direction(d[i], nb, min_sin) * rel_len[i];
         if (beam.kind.x == NLBT_BEAM_S3) {
             dir_ctrl = beam_s3_control(c[0], c[1], c[2], nrm[0], nrm[1], nrm[2]);
         } else {
@@ -151,7 +168,7 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
         for (int i = 3; i < 10; ++i) above = above && dot(dir_ctrl.c[i], nb) >= min_sin * length(dir_ctrl.c[i]);
         if (above || level == NLBT_BEAM_CLAMP_STEPS - 1) {
             for (int i = 0; i < 3; ++i) {
-                if (dot(c[i], d[i]) < 0.9999999f) flags |= NLBT_BEAM_FLAG_CLAMPED;
+                if (dot(c[i], d[i]) < 0.9999999f * rel_len[i]) flags |= NLBT_BEAM_FLAG_CLAMPED;
                 d[i] = c[i];
             }
             break;
@@ -182,7 +199,8 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
         sin_min = min(sin_min, 1.0f / length(beam_xyz(b.extremal[i])));
     }
     b.offsets = vec4(mu_b, mu_d, sin_min, delta);
-    const float phi = acos(clamp(min(min(dot(d[0], d[1]), dot(d[1], d[2])), dot(d[2], d[0])), -1.0f, 1.0f));
+    const vec3 u1 = normalize(d[0]), u2 = normalize(d[1]), u3 = normalize(d[2]);
+    const float phi = acos(clamp(min(min(dot(u1, u2), dot(u2, u3)), dot(u3, u1)), -1.0f, 1.0f));
     b.bump = vec4(tan(delta), beam.bump.y, beam.bump.z, phi);
 
     // App. A threshold plane: fi(t) = N(t)·di with N(t) = N0 + t N1 + t² N2 the affine triangle's normal.

@@ -11,6 +11,13 @@
 #define NLBT_BEAM_S3 1u
 #define NLBT_BEAM_BUMP 2u
 
+// Beam.kind.y options.
+// C0 and S3: keep the vertex directions' relative lengths instead of normalising them. With di the
+// unfolded path from the (virtual) eye to Pi, Σ ωi di is then exactly P − eye for a pinhole beam and its
+// mirror images (a planar reflector at any depth), and S3 reduces to C0 on a plane. Bump beams ignore it
+// (their bounds read di·nb as the sine of the elevation).
+#define NLBT_BEAM_KEEP_LENGTHS 1u
+
 // Bounding modes (§4.3).
 #define NLBT_BOUND_PAPER 0u  // Table 2 as published (+ Eq. 4 for bump beams)
 #define NLBT_BOUND_HOU 1u    // the general case alone: Hou et al. 2006 for C0
@@ -41,16 +48,16 @@ NLBT_GLSL_NAMESPACE_BEGIN
 // A beam as the beam tree describes it.
 struct Beam {
     vec4 base[3];     // xyz: base vertex Pi
-    vec4 dirs[3];     // xyz: ray direction di at Pi (any length)
+    vec4 dirs[3];     // xyz: ray direction di at Pi (any length; only kept with NLBT_BEAM_KEEP_LENGTHS)
     vec4 normals[3];  // xyz: reflector normal ni at Pi (used by S3)
     vec4 bump;        // x: δ in radians (bump beams), y: field frequency, z: field phase
-    uvec4 kind;       // x: NLBT_BEAM_C0 / NLBT_BEAM_S3 / NLBT_BEAM_BUMP
+    uvec4 kind;       // x: NLBT_BEAM_C0 / NLBT_BEAM_S3 / NLBT_BEAM_BUMP, y: NLBT_BEAM_KEEP_LENGTHS or 0
 };
 
 // Everything the vertex and fragment stages need per beam (App. A), computed once by beam_prepare.
 struct BeamInfo {
     vec4 base[3];       // xyz: Pi; w: height of the base triangle over the edge opposite Pi
-    vec4 dirs[3];       // xyz: unit di after the grazing clamp; w: di·nb
+    vec4 dirs[3];       // xyz: di after the grazing clamp (unit, or of mean length 1 when kept); w: di·nb
     vec4 extremal[3];   // xyz: extremal direction d̂i, scaled to d̂i·nb = 1
     vec4 normal;        // xyz: unit base normal nb (di·nb > 0); w: t_res (threshold plane, App. A)
     vec4 offsets;       // x: µb, y: µd (Eq. 8 bounds), z: sin θmin of the d̂i against Πb, w: δ
