@@ -1,0 +1,291 @@
+// Child beams of the eye and of nonlinear beams (§4.5): which BT triangles, their vertex directions, Eq. 5.
+#include "beam_tree/beam_tree_impl.hpp"
+
+#include "shared/beam_bounds.glsl"
+#include "shared/beam_ray.glsl"
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <numeric>
+
+namespace nlbt::beam_tree_detail {
+namespace {
+
+// A triangle entirely on the outer side of one plane of the view frustum (clip space, depth [0, 1]).
+// Each test is a half-space in world space through the eye, so points behind the eye are handled too.
+bool outside_frustum(const glm::vec4 c[3], bool far_plane) {
+    const auto all = [&](auto&& out) { return out(c[0]) && out(c[1]) && out(c[2]); };
+    if (all([](glm::vec4 p) { return p.x < -p.w; }) || all([](glm::vec4 p) { return p.x > p.w; })) return true;
+    if (all([](glm::vec4 p) { return p.y < -p.w; }) || all([](glm::vec4 p) { return p.y > p.w; })) return true;
+    if (all([](glm::vec4 p) { return p.z < 0.0f; })) return true;
+    return far_plane && all([](glm::vec4 p) { return p.z > p.w; });
+}
+
+// Does the triangle face rays arriving with unit directions u[k] at its corners? Its plane, or the smooth
+// surface at one corner: a silhouette triangle whose plane turns away may still carry visible fine surface.
+// Rays inside a refractor meet its surface from within (`inside`).
+bool faces(const WorldInterface& wi, size_t t, const glm::vec3 u[3], bool inside) {
+    const float side = inside ? -1.0f : 1.0f;
+    const glm::vec3 nf = side * wi.face_normals[t];
+    for (int k = 0; k < 3; ++k) {
+        if (glm::dot(nf, u[k]) < 0.0f || side * glm::dot(wi.normals[wi.vertex(t, k)], u[k]) < 0.0f) return true;
+    }
+    return false;
+}
+
+VertexDirection scatter_vertex(const WorldInterface& wi, uint32_t v, glm::vec3 unit, float length, bool inside) {
+    const ScatterResult s = scatter_direction(unit, wi.normals[v], wi.kind, wi.ior, inside);
+    return {s.direction, length, s.total_internal_reflection};
+}
+
+// The medium of a child beam on interface f (TreeBeam::medium) from its parent's and its vertices' TIR.
+int child_medium(const WorldInterface& wi, int f, int parent_medium, const std::array<VertexDirection, 3>& d) {
+    if (wi.kind != SurfaceKind::Refractor) return parent_medium;
+    const int tir = int(d[0].tir) + int(d[1].tir) + int(d[2].tir);
+    if (tir >= 2) return parent_medium;  // mostly reflected: stays where it was
+    return parent_medium == f ? -1 : f;  // refracted: leaves f, or enters it
+}
+
+// The Eq. 5 weight: area of the triangle's projection (corners at ω) that lies on the parent's base.
+float projected_area(const glsl::BeamInfo& info, const glm::vec3 w[3]) {
+    glsl::BeamPoly poly = glsl::beam_poly_empty();
+    for (int k = 0; k < 3; ++k) poly.v[k] = glm::vec2(w[k].x, w[k].y);
+    poly.count = 3;
+    poly = glsl::beam_poly_clip(poly, glm::vec2(1.0f, 0.0f), 0.0f);
+    poly = glsl::beam_poly_clip(poly, glm::vec2(0.0f, 1.0f), 0.0f);
+    poly = glsl::beam_poly_clip(poly, glm::vec2(-1.0f, -1.0f), -1.0f);
+    if (poly.count < 3) return 0.0f;
+    const glm::vec3 p1 = glsl::beam_xyz(info.base[0]), p2 = glsl::beam_xyz(info.base[1]),
+                    p3 = glsl::beam_xyz(info.base[2]);
+    const float base_area = 0.5f * glm::length(glm::cross(p2 - p1, p3 - p1));
+    return std::abs(glsl::beam_poly_area(poly)) * 2.0f * base_area;  // the base is 1/2 in (ω1, ω2)
+}
+
+// What a parent beam gives one BT vertex: its ω on the parent's base, the parent's ray there, scattered.
+struct ParentView {
+    glm::vec3 omega{0.0f};
+    glm::vec3 parent_unit{0.0f};
+    VertexDirection dir;
+};
+
+ParentView view_from_parent(const TreeBeam& parent, float path_scale, const WorldInterface& wi, uint32_t v,
+                            bool inside) {
+    const glm::vec3 q = wi.positions[v];
+    const BeamProjection pr = project_onto_beam(parent.info, q);
+    const glm::vec3 d = glsl::beam_direction(parent.info, pr.omega);
+    const glm::vec3 o = glsl::beam_origin(parent.info, pr.omega);
+    ParentView pv;
+    pv.omega = pr.omega;
+    pv.parent_unit = glm::normalize(d);
+    // The parent's |d(ω)| interpolates its path lengths (scaled to a mean of 1 by beam_prepare).
+    pv.dir = scatter_vertex(wi, v, pv.parent_unit, glm::length(d) * path_scale + glm::distance(q, o), inside);
+    return pv;
+}
+
+}  // namespace
+
+bool degenerate_triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+    // The criterion of beam_prepare's NLBT_BEAM_FLAG_DEGENERATE.
+    const float area2 = glm::length(glm::cross(b - a, c - a));
+    return !(area2 > 1e-12f * (glm::dot(b - a, b - a) + glm::dot(c - a, c - a)));
+}
+
+std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldInterface>& interfaces,
+                                    BeamTreeStats& stats) {
+    std::vector<Candidate> out;
+    for (size_t f = 0; f < interfaces.size(); ++f) {
+        const WorldInterface& wi = interfaces[f];
+        // One direction per vertex, so adjacent beams agree exactly (a single parent needs no blending).
+        std::vector<VertexDirection> dirs(wi.positions.size());
+        std::vector<glm::vec4> clip(wi.positions.size());
+        for (size_t v = 0; v < wi.positions.size(); ++v) {
+            clip[v] = eye.view_projection * glm::vec4(wi.positions[v], 1.0f);
+            const glm::vec3 to = wi.positions[v] - eye.eye;
+            const float len = glm::length(to);
+            const glm::vec3 unit = len > 0.0f ? to / len : -wi.normals[v];
+            dirs[v] = scatter_vertex(wi, uint32_t(v), unit, len, false);  // the eye is outside every refractor
+        }
+        for (size_t t = 0; t < wi.triangle_count(); ++t) {
+            stats.candidates += 1;
+            if (degenerate_triangle(wi.corner(t, 0), wi.corner(t, 1), wi.corner(t, 2))) {
+                stats.degenerate += 1;
+                continue;
+            }
+            glm::vec3 u[3];
+            glm::vec4 c[3];
+            for (int k = 0; k < 3; ++k) {
+                u[k] = glm::normalize(wi.corner(t, k) - eye.eye);
+                c[k] = clip[wi.vertex(t, k)];
+            }
+            if (!faces(wi, t, u, false)) {
+                stats.back_facing += 1;
+                continue;
+            }
+            if (outside_frustum(c, eye.far_plane)) {
+                stats.outside_parent += 1;
+                continue;
+            }
+            Candidate cand;
+            cand.interface = int(f);
+            cand.triangle = int(t);
+            for (int k = 0; k < 3; ++k) cand.dirs[size_t(k)] = dirs[wi.vertex(t, k)];
+            cand.medium = child_medium(wi, int(f), -1, cand.dirs);
+            out.push_back(cand);
+        }
+    }
+    return out;
+}
+
+std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& parents,
+                                     const std::vector<WorldInterface>& interfaces,
+                                     const std::vector<int>& interface_of_draw, BeamTreeStats& stats) {
+    std::vector<Candidate> out;
+    // Per interface vertex, what the current parent gives it (computed once per parent).
+    std::vector<std::vector<int>> stamp(interfaces.size());
+    std::vector<std::vector<ParentView>> views(interfaces.size());
+    for (size_t f = 0; f < interfaces.size(); ++f) {
+        stamp[f].assign(interfaces[f].positions.size(), -1);
+        views[f].resize(interfaces[f].positions.size());
+    }
+    for (int j = parents.first; j < parents.first + parents.count; ++j) {
+        const TreeBeam& parent = tree.beams[size_t(j)];
+        const float path_scale =
+            (glm::length(glsl::beam_xyz(parent.beam.dirs[0])) + glm::length(glsl::beam_xyz(parent.beam.dirs[1])) +
+             glm::length(glsl::beam_xyz(parent.beam.dirs[2]))) /
+            3.0f;
+        // Only interfaces the parent's culling kept: the parent renders exactly those, so only they can
+        // show its children's pictures (and never its own reflector).
+        for (uint32_t d : tree.draws_of(size_t(j))) {
+            const int f = interface_of_draw[d];
+            if (f < 0) continue;
+            const WorldInterface& wi = interfaces[size_t(f)];
+            const bool inside = parent.medium == f;
+            for (size_t t = 0; t < wi.triangle_count(); ++t) {
+                // A beam on its own refractor from inside: not its own base triangle.
+                if (f == parent.interface && int(t) == parent.bt_triangle) continue;
+                stats.candidates += 1;
+                const glm::vec4 s = wi.face_spheres[t];
+                if (!glsl::beam_cone_meets_sphere(parent.info, glm::vec3(s), s.w)) {
+                    stats.outside_parent += 1;
+                    continue;
+                }
+                if (degenerate_triangle(wi.corner(t, 0), wi.corner(t, 1), wi.corner(t, 2))) {
+                    stats.degenerate += 1;
+                    continue;
+                }
+                glm::vec3 u[3], w[3];
+                Candidate cand;
+                for (int k = 0; k < 3; ++k) {
+                    const uint32_t v = wi.vertex(t, k);
+                    if (stamp[size_t(f)][v] != j) {
+                        views[size_t(f)][v] = view_from_parent(parent, path_scale, wi, v, inside);
+                        stamp[size_t(f)][v] = j;
+                    }
+                    const ParentView& pv = views[size_t(f)][v];
+                    u[k] = pv.parent_unit;
+                    w[k] = pv.omega;
+                    cand.dirs[size_t(k)] = pv.dir;
+                }
+                if (!faces(wi, t, u, inside)) {
+                    stats.back_facing += 1;
+                    continue;
+                }
+                const glsl::BeamBound bound =
+                    glsl::beam_bound(parent.info, wi.corner(t, 0), wi.corner(t, 1), wi.corner(t, 2), NLBT_BOUND_TIGHT);
+                if (bound.poly.count < 3) {
+                    stats.outside_parent += 1;
+                    continue;
+                }
+                cand.parent = j;
+                cand.parent_group = parent.group;
+                cand.interface = f;
+                cand.triangle = int(t);
+                cand.tau = projected_area(parent.info, w);
+                cand.medium = child_medium(wi, f, parent.medium, cand.dirs);
+                out.push_back(cand);
+            }
+        }
+    }
+    return out;
+}
+
+void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces) {
+    // Eq. 5: d_{Q,k} = Σ_i Σ_{j ∈ group k} τ_ij d_ij over the child beams (BT triangle i, parent j) at Q.
+    struct Sum {
+        glm::vec3 dir{0.0f}, dir_plain{0.0f};
+        float length = 0.0f, length_plain = 0.0f, weight = 0.0f;
+        int count = 0;
+        int first_parent = -1;
+        bool several_parents = false;
+    };
+    std::map<std::array<int, 3>, Sum> sums;  // (interface, vertex, parent group)
+    const auto key = [&](const Candidate& c, int k) {
+        const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
+        return std::array<int, 3>{c.interface, v, c.parent_group};
+    };
+    for (const Candidate& c : candidates) {
+        for (int k = 0; k < 3; ++k) {
+            Sum& s = sums[key(c, k)];
+            const VertexDirection& d = c.dirs[size_t(k)];
+            s.dir += c.tau * d.unit;
+            s.length += c.tau * d.length;
+            s.weight += c.tau;
+            s.dir_plain += d.unit;
+            s.length_plain += d.length;
+            s.count += 1;
+            if (s.first_parent < 0) s.first_parent = c.parent;
+            if (c.parent != s.first_parent) s.several_parents = true;
+        }
+    }
+    for (Candidate& c : candidates) {
+        for (int k = 0; k < 3; ++k) {
+            const Sum& s = sums[key(c, k)];
+            if (!s.several_parents) continue;  // one parent: its direction as computed, bit for bit
+            VertexDirection& d = c.dirs[size_t(k)];
+            // Zero total weight (every projection missed its parent's base): plain average instead.
+            const bool weighted = s.weight > 0.0f && glm::length(s.dir) > 1e-12f;
+            const glm::vec3 sum = weighted ? s.dir : s.dir_plain;
+            if (glm::length(sum) <= 1e-12f) continue;  // opposite directions: nothing sensible to blend
+            d.unit = glm::normalize(sum);
+            d.length = weighted ? s.length / s.weight : s.length_plain / float(s.count);
+        }
+    }
+}
+
+int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<WorldInterface>& interfaces,
+                  int first_group) {
+    // Union-find over the level: beams on one interface, under parents of one group, across a BT edge.
+    std::vector<int> root(size_t(level.count));
+    std::iota(root.begin(), root.end(), 0);
+    const auto find = [&](int a) {
+        while (root[size_t(a)] != a) a = root[size_t(a)] = root[size_t(root[size_t(a)])];
+        return a;
+    };
+    const auto parent_group = [&](const TreeBeam& b) { return b.parent < 0 ? -1 : tree.beams[size_t(b.parent)].group; };
+    std::multimap<std::array<int, 3>, int> at;  // (interface, triangle, parent group) → index in level
+    for (int i = 0; i < level.count; ++i) {
+        const TreeBeam& b = tree.beams[size_t(level.first + i)];
+        at.insert({{b.interface, b.bt_triangle, parent_group(b)}, i});
+    }
+    for (int i = 0; i < level.count; ++i) {
+        const TreeBeam& b = tree.beams[size_t(level.first + i)];
+        const BtMesh& mesh = *interfaces[size_t(b.interface)].mesh;
+        for (int e = 0; e < 3; ++e) {
+            const int n = mesh.neighbors.empty() ? -1 : mesh.neighbors[3 * size_t(b.bt_triangle) + size_t(e)];
+            if (n < 0) continue;
+            const auto range = at.equal_range({b.interface, n, parent_group(b)});
+            for (auto it = range.first; it != range.second; ++it) root[size_t(find(it->second))] = find(i);
+        }
+    }
+    std::vector<int> label(size_t(level.count), -1);
+    int next = first_group;
+    for (int i = 0; i < level.count; ++i) {
+        const int r = find(i);
+        if (label[size_t(r)] < 0) label[size_t(r)] = next++;
+        tree.beams[size_t(level.first + i)].group = label[size_t(r)];
+    }
+    return next;
+}
+
+}  // namespace nlbt::beam_tree_detail
