@@ -1,9 +1,26 @@
-// Per-beam object culling (§4.7.1): draws whose world bounding sphere meets the beam's bounding cone (Eq. 6).
+// Per-beam object culling (§4.7.1): draws whose world bounding sphere meets the beam's bounding cone (Eq. 6)
+// and reaches in front of its base plane.
 #include "beam_tree/beam_tree_impl.hpp"
 
 #include "shared/beam_prepare.glsl"
 
 namespace nlbt::beam_tree_detail {
+namespace {
+
+// Eq. 6's cone reaches back from the base to its apex, behind the reflector (for a planar mirror, to
+// near the virtual eye), so it keeps objects behind the mirror. Every ray, though, starts within µb of
+// the base plane (the origins' offset bound, 0 for C0 and bump) and goes to the side nb points to (the
+// clamp keeps every direction, S3 control directions included, above Πb; bump beams with a valid
+// extremal cone stay inside it). So a sphere wholly more than µb behind the base plane cannot be hit.
+bool behind_base(const glsl::BeamInfo& info, glm::vec3 centre, float radius) {
+    if ((info.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return false;
+    const glm::vec3 p1 = glsl::beam_xyz(info.base[0]);
+    const float h = glm::dot(centre - p1, glsl::beam_xyz(info.normal));
+    const float slack = 1e-5f * (glm::length(p1) + glm::length(centre) + radius);
+    return h < -(radius + info.offsets.x + slack);
+}
+
+}  // namespace
 
 void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
                 const std::vector<size_t>& draw_triangles) {
@@ -25,6 +42,7 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
             tree.stats.triangle_pairs += draw_triangles[d];
             if (spheres[d].w < 0.0f) continue;  // nothing to draw
             if (!glsl::beam_cone_meets_sphere(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
+            if (behind_base(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
             tree.culled_draws.push_back(uint32_t(d));
             tree.stats.draw_pairs_kept += 1;
             tree.stats.triangle_pairs_kept += draw_triangles[d];

@@ -125,7 +125,8 @@ struct BeamTree {
 // exact for a planar mirror (every ray is the mirror image of an eye ray, through the virtual eye) and
 // S3 reduces to C0 there.
 //
-// Culling (Eq. 6): a beam keeps the draws whose world bounding sphere meets its bounding cone, except
+// Culling (Eq. 6): a beam keeps the draws whose world bounding sphere meets its bounding cone and reaches
+// in front of its base plane (the cone alone reaches back behind the reflector, to its apex), except
 // its own reflector (a beam refracted into a refractor keeps it: its far side is what the beam sees). One bounce cannot
 // show a mirror inside a mirror: another reflector kept in a beam's list is drawn there with the shading's
 // placeholder_color (magenta for mirrors, cyan for refractors) until its own beams exist at the next level; the
