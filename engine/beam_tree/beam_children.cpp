@@ -219,10 +219,12 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
         int first_parent = -1;
         bool several_parents = false;
     };
-    std::map<std::array<int, 3>, Sum> sums;  // (interface, vertex, parent group)
+    // Per (interface, vertex, parent group, total internal reflection): a reflected and a refracted
+    // direction are different rays (the TIR boundary is a real discontinuity), never averaged.
+    std::map<std::array<int, 4>, Sum> sums;
     const auto key = [&](const Candidate& c, int k) {
         const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
-        return std::array<int, 3>{c.interface, v, c.parent_group};
+        return std::array<int, 4>{c.interface, v, c.parent_group, int(c.dirs[size_t(k)].tir)};
     };
     for (const Candidate& c : candidates) {
         for (int k = 0; k < 3; ++k) {

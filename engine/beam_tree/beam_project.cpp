@@ -10,23 +10,33 @@ namespace nlbt {
 
 ScatterResult scatter_direction(glm::vec3 d, glm::vec3 n, SurfaceKind kind, float ior, bool inside) {
     ScatterResult r;
-    const float cos_in = glm::dot(d, n);
-    const glm::vec3 reflected = glm::normalize(d - 2.0f * cos_in * n);
     if (kind != SurfaceKind::Refractor) {
-        r.direction = reflected;
+        r.direction = glm::normalize(d - 2.0f * glm::dot(d, n) * n);
         return r;
     }
     // Snell with the normal facing the incoming side.
     const glm::vec3 nf = inside ? -n : n;
     const float eta = inside ? ior : 1.0f / ior;
-    const float c = std::max(-glm::dot(d, nf), 0.0f);  // 0: the ray grazes (or the smooth normal turned away)
+    float c = -glm::dot(d, nf);
+    glm::vec3 din = d;
+    if (c < 0.0f) {
+        // The smooth normal turned away from a ray that does arrive from this side (a silhouette):
+        // take it as grazing, along the tangent plane.
+        din = d + c * nf;
+        if (glm::length(din) < 1e-6f) {
+            r.direction = d;
+            return r;
+        }
+        din = glm::normalize(din);
+        c = 0.0f;
+    }
     const float k = 1.0f - eta * eta * (1.0f - c * c);
     if (k < 0.0f) {
-        r.direction = reflected;
+        r.direction = glm::normalize(din + 2.0f * c * nf);
         r.total_internal_reflection = true;
         return r;
     }
-    r.direction = glm::normalize(eta * d + (eta * c - std::sqrt(k)) * nf);
+    r.direction = glm::normalize(eta * din + (eta * c - std::sqrt(k)) * nf);
     return r;
 }
 

@@ -1,0 +1,231 @@
+// Level-2 beams: two facing mirrors (planar: exact through the doubly mirrored eye; curved: Eq. 5 blending
+// agrees across shared vertices), a refractor's exit beams, and the depth-first order over the tree.
+#include "tree_fixtures.hpp"
+
+#include "shared/beam_ray.glsl"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace nlbt::test {
+namespace {
+
+glm::vec3 xyz(glm::vec4 v) {
+    return glm::vec3(v);
+}
+
+float angle_between(glm::vec3 a, glm::vec3 b) {
+    return std::atan2(glm::length(glm::cross(glm::normalize(a), glm::normalize(b))),
+                      glm::dot(glm::normalize(a), glm::normalize(b)));
+}
+
+glm::vec3 mirror_point(glm::vec3 x, glm::vec3 p, glm::vec3 n) {
+    return x - 2.0f * glm::dot(x - p, n) * n;
+}
+
+// Structure every tree must have: levels, parent links, contiguous children, a post-order.
+void check_structure(const BeamTree& tree) {
+    size_t total = 0;
+    for (size_t l = 0; l < tree.levels.size(); ++l) {
+        const BeamLevel& lv = tree.levels[l];
+        CHECK(lv.first == int(total));
+        CHECK(lv.atlas.regions.size() == size_t(lv.count));
+        total += size_t(lv.count);
+        for (int b = lv.first; b < lv.first + lv.count; ++b) {
+            const TreeBeam& beam = tree.beams[size_t(b)];
+            CHECK(beam.level == int(l) + 1);
+            CHECK(beam.region == b - lv.first);
+            if (l == 0) CHECK(beam.parent == -1);
+            if (l > 0) {
+                REQUIRE(beam.parent >= 0);
+                const TreeBeam& p = tree.beams[size_t(beam.parent)];
+                CHECK(p.level == int(l));
+                CHECK(b >= p.first_child);
+                CHECK(b < p.first_child + p.child_count);
+            }
+        }
+    }
+    CHECK(total == tree.beams.size());
+    // Post-order: each beam once, after all of its children.
+    REQUIRE(tree.render_order.size() == tree.beams.size());
+    std::vector<int> position(tree.beams.size(), -1);
+    for (size_t i = 0; i < tree.render_order.size(); ++i) {
+        REQUIRE(position[size_t(tree.render_order[i])] < 0);
+        position[size_t(tree.render_order[i])] = int(i);
+    }
+    for (size_t b = 0; b < tree.beams.size(); ++b) {
+        const TreeBeam& beam = tree.beams[b];
+        for (int c = beam.first_child; c < beam.first_child + beam.child_count; ++c)
+            CHECK(position[size_t(c)] < position[b]);
+        // Depth-first: a beam's subtree is one contiguous run ending at the beam.
+        if (beam.child_count > 0) CHECK(position[b] - position[size_t(beam.first_child)] >= beam.child_count);
+    }
+}
+
+TEST_CASE("two facing planar mirrors: level-2 rays pass exactly through the doubly mirrored eye") {
+    TestScene s;
+    // A at z = 0 facing +z; B at z = 4 facing -z (rotated half a turn about y), both 3 x 3 grids.
+    s.add("A", grid_primitive(3), SurfaceKind::Mirror, trs({0, 0, 0}, {0, 1, 0}, 0.0f, {2.0f, 2.0f, 1.0f}));
+    s.add("B", grid_primitive(3), SurfaceKind::Mirror,
+          trs({0.3f, 0, 4.0f}, {0, 1, 0}, 3.14159265f, {4.0f, 4.0f, 1.0f}));
+    const glm::vec3 eye(0.2f, 0.4f, 2.5f);
+    s.look_at(eye, {0, 0, 0}, 0.9f);
+    BeamTreeOptions o;
+    o.max_depth = 3;
+    auto tree = s.build(o);
+    REQUIRE(tree.has_value());
+    check_structure(tree.value());
+    REQUIRE(tree->levels.size() >= 2);
+    const glm::vec3 e1 = mirror_point(eye, {0, 0, 0}, {0, 0, 1});  // A's virtual eye
+    const glm::vec3 e2 = mirror_point(e1, {0, 0, 4}, {0, 0, -1});  // then B's
+    const glm::vec3 e3 = mirror_point(e2, {0, 0, 0}, {0, 0, 1});
+    MESSAGE("beams per level: " << tree->levels[0].count << " + " << tree->levels[1].count
+                                << (tree->levels.size() > 2 ? " + " + std::to_string(tree->levels[2].count) : ""));
+    float worst[3] = {0, 0, 0};
+    std::set<int> groups2;
+    int keeps_a = 0;
+    for (const TreeBeam& b : tree->beams) {
+        const glm::vec3 virt = b.level == 1 ? e1 : b.level == 2 ? e2 : e3;
+        if (b.level == 1) CHECK(b.interface == 0);  // B is behind the camera
+        if (b.level == 2) {
+            CHECK(b.interface == 1);
+            groups2.insert(b.group);
+            // B's beams that see A keep it (drawn with the placeholder colour at depth 2), never B itself.
+            for (uint32_t d : tree->draws_of(size_t(&b - tree->beams.data()))) {
+                CHECK(int(d) != b.draw);
+                keeps_a += int(d) == tree->beams[0].draw ? 1 : 0;
+            }
+        }
+        for (int i = 0; i <= 6; ++i)
+            for (int j = 0; i + j <= 6; ++j) {
+                const glm::vec3 w = glm::vec3(float(i), float(j), float(6 - i - j)) / 6.0f;
+                const glsl::BeamRay r = glsl::beam_ray(b.info, w);
+                // The ray's line passes through the virtual eye, which lies behind its origin.
+                const glm::vec3 u = glm::normalize(r.dir), v = virt - r.origin;
+                worst[b.level - 1] = std::max(worst[b.level - 1], glm::length(v - glm::dot(v, u) * u) / glm::length(v));
+                CHECK(glm::dot(v, u) < 0.0f);
+            }
+    }
+    MESSAGE("relative miss of the virtual eye per level: " << worst[0] << ", " << worst[1] << ", " << worst[2]);
+    CHECK(worst[0] < 1e-5f);
+    CHECK(worst[1] < 1e-4f);
+    CHECK(groups2.size() == 1);  // one connected group on B
+    CHECK(keeps_a > 10);
+}
+
+TEST_CASE("two facing curved mirrors: Eq. 5 blends level-2 directions so adjacent beams agree at shared vertices") {
+    TestScene s;
+    s.add("A", cap_primitive(2.0f, 0.7f, 4, 12, false), SurfaceKind::Mirror, trs({0, 0, 0}));
+    s.add("B", cap_primitive(3.0f, 0.8f, 5, 14, true), SurfaceKind::Mirror,
+          trs({0.2f, 0.1f, 3.5f}, {0, 1, 0}, 3.14159265f));
+    const glm::vec3 eye(0.3f, 0.5f, 2.0f);
+    s.look_at(eye, {0, 0, 0}, 1.0f);
+    BeamTreeOptions o;
+    o.max_depth = 2;
+    for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3}) {
+        CAPTURE(int(p));
+        o.parameterization = p;
+        auto tree = s.build(o);
+        REQUIRE(tree.has_value());
+        check_structure(tree.value());
+        REQUIRE(tree->levels.size() == 2);
+        const SceneFrame frame = s.frame();
+        const BtMesh& bt_b = s.bt_of_mesh(1);
+        // Per (group, BT vertex): the blended direction, and what each parent alone gives there.
+        std::map<std::pair<int, uint32_t>, glm::vec4> blended;
+        std::map<std::pair<int, uint32_t>, std::vector<glm::vec3>> alone;
+        std::map<std::pair<int, uint32_t>, std::set<int>> parents;
+        const BeamLevel& l2 = tree->levels[1];
+        REQUIRE(l2.count > 10);
+        for (int i = l2.first; i < l2.first + l2.count; ++i) {
+            const TreeBeam& b = tree->beams[size_t(i)];
+            REQUIRE(b.interface == 1);
+            const TreeBeam& parent = tree->beams[size_t(b.parent)];
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t v = bt_b.indices[3 * size_t(b.bt_triangle) + size_t(k)];
+                const auto key = std::make_pair(b.group, v);
+                const auto it = blended.find(key);
+                if (it == blended.end())
+                    blended[key] = b.beam.dirs[k];
+                else
+                    CHECK(it->second == b.beam.dirs[k]);  // continuity, bit for bit
+                if (parents[key].insert(b.parent).second) {
+                    const glm::vec3 q = xyz(b.beam.base[k]);
+                    const BeamProjection pr = project_onto_beam(parent.info, q);
+                    const glm::vec3 d = glm::normalize(glsl::beam_direction(parent.info, pr.omega));
+                    alone[key].push_back(
+                        scatter_direction(d, xyz(b.beam.normals[k]), SurfaceKind::Mirror, 1.0f).direction);
+                }
+            }
+        }
+        // Where several parents meet, the blend is a positive combination of their directions: within
+        // their spread of each; and it really is a blend somewhere.
+        int several = 0, moved = 0;
+        for (const auto& [key, dirs] : alone) {
+            if (dirs.size() < 2) continue;
+            several += 1;
+            float spread = 0.0f;
+            for (const glm::vec3& a : dirs)
+                for (const glm::vec3& b : dirs) spread = std::max(spread, angle_between(a, b));
+            const glm::vec3 d = xyz(blended[key]);
+            bool differs = false;
+            for (const glm::vec3& a : dirs) {
+                CHECK(angle_between(d, a) <= spread + 1e-5f);
+                differs = differs || angle_between(d, a) > 1e-6f;
+            }
+            moved += differs ? 1 : 0;
+        }
+        MESSAGE("level 1: " << tree->levels[0].count << " beams, level 2: " << l2.count
+                            << "; vertices seen by several parents: " << several << ", moved by blending: " << moved);
+        CHECK(several > 5);
+        CHECK(moved > 0);
+        (void)frame;
+    }
+}
+
+TEST_CASE("refractor: beams entering a glass sphere keep it and spawn exit beams on its far side") {
+    TestScene s;
+    s.add("glass", sphere_primitive(1.0f, 8, 16), SurfaceKind::Refractor, trs({0, 0, 0}), 1.5f);
+    s.add("floor", grid_primitive(2), SurfaceKind::Diffuse, trs({0, -1.5f, 0}, {1, 0, 0}, -1.5707963f, {4, 4, 1}));
+    const glm::vec3 eye(0.0f, 0.6f, 4.0f);
+    s.look_at(eye, {0, 0, 0}, 0.7f);
+    BeamTreeOptions o;
+    o.max_depth = 2;
+    auto tree = s.build(o);
+    REQUIRE(tree.has_value());
+    check_structure(tree.value());
+    REQUIRE(tree->levels.size() == 2);
+    for (int i = 0; i < tree->levels[0].count; ++i) {
+        const TreeBeam& b = tree->beams[size_t(i)];
+        CHECK(b.medium == 0);  // inside the glass
+        bool keeps_self = false;
+        for (uint32_t d : tree->draws_of(size_t(i))) keeps_self = keeps_self || int(d) == b.draw;
+        CHECK(keeps_self);
+    }
+    int exits = 0, tir = 0;
+    for (int i = tree->levels[1].first; i < tree->levels[1].first + tree->levels[1].count; ++i) {
+        const TreeBeam& b = tree->beams[size_t(i)];
+        CHECK(b.interface == 0);
+        CHECK(b.bt_triangle != tree->beams[size_t(b.parent)].bt_triangle);
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec3 n = xyz(b.beam.normals[k]), d = glm::normalize(xyz(b.beam.dirs[k]));
+            if ((b.tir_mask >> k) & 1u) {
+                tir += 1;
+                CHECK(glm::dot(d, n) < 1e-6f);  // reflected back inside
+            } else {
+                exits += 1;
+                CHECK(glm::dot(d, n) > -1e-6f);  // leaving the glass
+            }
+        }
+        if (b.tir_mask == 0) CHECK(b.medium == -1);
+    }
+    MESSAGE("glass sphere: " << tree->levels[0].count << " entering beams, " << tree->levels[1].count
+                             << " exit beams; vertex directions leaving " << exits << ", totally reflected " << tir);
+    CHECK(exits > 30);
+}
+
+}  // namespace
+}  // namespace nlbt::test
