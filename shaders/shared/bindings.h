@@ -13,4 +13,12 @@
 #define NLBT_SLOT_MATERIALS 5    // storage: MaterialData per material
 #define NLBT_SLOT_BASE_COLOR 6   // sampled texture: the draw's base colour texture (sRGB)
 
+// Beam pass (passes/beam.*, passes/beam_bound.vert): the nonlinear rasterizer (§4.2–4.3).
+#define NLBT_SLOT_BEAMS 7                // storage: BeamInfo per beam
+#define NLBT_SLOT_BEAM_REGIONS 8         // storage: BeamRegion per beam (its triangle in the atlas)
+#define NLBT_SLOT_BEAM_TRIANGLES 9       // storage: vec4 world positions, 3 per scene triangle
+#define NLBT_SLOT_BEAM_TRIANGLE_IDS 10   // storage: uint id per scene triangle
+#define NLBT_SLOT_BEAM_POLYS 11          // storage: BeamPairPoly per (beam, triangle) pair of a draw
+#define NLBT_SLOT_BEAM_COUNTERS 12       // storage: uint fragment counters (bounding_px)
+
 #endif
