@@ -6,7 +6,8 @@ file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shader/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/bt/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/bt/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/beam/*.cpp)
 add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
 target_include_directories(nlbt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Data that no package provides (the Newell teapot), included as C++ initialisers.

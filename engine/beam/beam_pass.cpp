@@ -1,0 +1,405 @@
+// The beam pass: buffers of one batch, the three pipelines (fan, fan + colour, bound prepass), one draw per beam.
+#include "beam/beam_pass.hpp"
+
+#include "shared/beam_bounds.glsl"
+#include "shared/bindings.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace nlbt {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+template <typename T>
+Result<std::unique_ptr<T>> named(Result<std::unique_ptr<T>> r, const std::string& what) {
+    if (!r) return Error{r.error().kind, "beam pass: " + what + ": " + r.error().message};
+    return r;
+}
+
+bool finite(glm::vec4 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
+
+glsl::BeamPairPoly pack(const glsl::BeamBound& r) {
+    glsl::BeamPairPoly rec{};
+    for (int k = 0; k < 5; ++k) {
+        const int a = std::min(2 * k, NLBT_BEAM_POLY_WORK - 1), c = std::min(2 * k + 1, NLBT_BEAM_POLY_WORK - 1);
+        rec.v[k] = glm::vec4(r.poly.v[a], r.poly.v[c]);
+    }
+    rec.info =
+        glm::uvec4(uint32_t(std::max(r.poly.count, 0)), uint32_t(r.table2_case), uint32_t(r.planes), uint32_t(r.flags));
+    return rec;
+}
+
+}  // namespace
+
+const char* bound_source_name(BoundSource source) {
+    switch (source) {
+        case BoundSource::PerVertex: return "per-vertex";
+        case BoundSource::GpuPrepass: return "gpu-prepass";
+        case BoundSource::Cpu: return "cpu";
+    }
+    return "?";
+}
+
+const char* bound_mode_name(unsigned mode) {
+    switch (mode) {
+        case NLBT_BOUND_PAPER: return "paper";
+        case NLBT_BOUND_HOU: return "hou";
+        case NLBT_BOUND_FULL: return "full";
+        case NLBT_BOUND_TIGHT: return "tight";
+    }
+    return "?";
+}
+
+glsl::BeamRegion beam_region(glm::vec2 p1, glm::vec2 p2, glm::vec2 p3) {
+    return {glm::vec4(p1, p2), glm::vec4(p3, 0.0f, 0.0f)};
+}
+
+glsl::BeamRegion beam_region(const AtlasRegion& region) {
+    return beam_region(region.corner[0], region.corner[1], region.corner[2]);
+}
+
+Result<BeamTargets> BeamTargets::create(gpu::Device& device, uint32_t width, uint32_t height, bool color) {
+    const uint32_t max_size = device.info().max_texture_size;
+    if (width == 0 || height == 0 || (max_size && (width > max_size || height > max_size)))
+        return Error::invalid("beam targets: an atlas of " + std::to_string(width) + "x" + std::to_string(height) +
+                              " is not supported by this device (1.." + std::to_string(max_size) + ")");
+    BeamTargets t;
+    auto hits = named(
+        device.create_texture({width, height, gpu::Format::RGBA32Uint, gpu::TextureUsageColorTarget, "beam hits"}),
+        "hit target");
+    if (!hits) return hits.error();
+    auto depth =
+        named(device.create_texture({width, height, gpu::Format::D32Float, gpu::TextureUsageDepthTarget, "beam depth"}),
+              "depth target");
+    if (!depth) return depth.error();
+    t.hits = std::move(hits).value();
+    t.depth = std::move(depth).value();
+    if (color) {
+        auto c = named(device.create_texture({width, height, gpu::Format::RGBA32Float,
+                                              gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "beam colour"}),
+                       "colour target");
+        if (!c) return c.error();
+        t.color = std::move(c).value();
+    }
+    return t;
+}
+
+struct BeamPass::Impl {
+    gpu::Device* device = nullptr;
+    // Pipelines are created on first use: with every bound mode inlined a vertex shader takes seconds to
+    // compile on a software rasterizer, and most callers use one bound source.
+    std::unique_ptr<gpu::Shader> shaders[6];    // by ShaderId
+    std::unique_ptr<gpu::Pipeline> fans[2][2];  // [inline bound][colour target]
+    std::unique_ptr<gpu::Pipeline> prepass;
+    bool prepass_tried = false;
+    std::string prepass_error;
+
+    BeamBatch batch;
+    std::vector<uint32_t> pair_offset;  // per beam: its first pair
+    size_t pairs = 0;
+    std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, polys, counters;
+
+    enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag };
+    Result<gpu::Shader*> shader(ShaderId id);
+    gpu::GraphicsPipelineDesc base_desc() const;
+    Result<gpu::Pipeline*> fan(bool inline_bound, bool color);
+    Status ensure_prepass();
+    Status make_buffer(std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes, const char* name);
+    void bind_all(gpu::CommandList& cmd) const;
+};
+
+Result<gpu::Shader*> BeamPass::Impl::shader(ShaderId id) {
+    static const char* names[] = {"passes/beam.vert",       "passes/beam_inline.vert", "passes/beam.frag",
+                                  "passes/beam_color.frag", "passes/beam_bound.vert",  "passes/beam_bound.frag"};
+    if (!shaders[id]) {
+        const bool vertex = id == FanVert || id == FanInlineVert || id == BoundVert;
+        auto s = named(
+            device->create_shader({vertex ? gpu::ShaderStage::Vertex : gpu::ShaderStage::Fragment, names[id], ""}),
+            names[id]);
+        if (!s) return s.error();
+        shaders[id] = std::move(s).value();
+    }
+    return shaders[id].get();
+}
+
+gpu::GraphicsPipelineDesc BeamPass::Impl::base_desc() const {
+    gpu::GraphicsPipelineDesc desc;
+    desc.bindings = {{NLBT_SLOT_BEAMS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_REGIONS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_TRIANGLES, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_TRIANGLE_IDS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_POLYS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_COUNTERS, gpu::BindingType::StorageBuffer}};
+    desc.push_constant_bytes = sizeof(glsl::BeamPush);
+    desc.cull = gpu::CullMode::None;  // region maps may flip the polygon's winding
+    desc.color_formats = {gpu::Format::RGBA32Uint};
+    return desc;
+}
+
+Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color) {
+    std::unique_ptr<gpu::Pipeline>& slot = fans[inline_bound][color];
+    if (!slot) {
+        auto v = shader(inline_bound ? FanInlineVert : FanVert);
+        if (!v) return v.error();
+        auto f = shader(color ? ColorFrag : HitFrag);
+        if (!f) return f.error();
+        gpu::GraphicsPipelineDesc desc = base_desc();
+        desc.vertex = *v;
+        desc.fragment = *f;
+        desc.depth_test = true;
+        desc.depth_write = true;
+        desc.depth_compare = gpu::CompareOp::Less;  // equal t: the earlier triangle of the range stays
+        if (color) desc.color_formats.push_back(gpu::Format::RGBA32Float);
+        desc.has_depth = true;
+        desc.depth_format = gpu::Format::D32Float;
+        desc.debug_name =
+            std::string("beam pass") + (inline_bound ? ", per-vertex bounds" : "") + (color ? ", colour" : "");
+        auto p = named(device->create_pipeline(desc), desc.debug_name);
+        if (!p) return p.error();
+        slot = std::move(p).value();
+    }
+    return slot.get();
+}
+
+Status BeamPass::Impl::ensure_prepass() {
+    if (!prepass_tried) {
+        prepass_tried = true;
+        // The prepass writes storage buffers from the vertex stage, an optional device feature: without it
+        // the pass still works with the other bound sources.
+        auto v = shader(BoundVert);
+        if (!v) return v.error();
+        auto f = shader(BoundFrag);
+        if (!f) return f.error();
+        gpu::GraphicsPipelineDesc desc = base_desc();
+        desc.vertex = *v;
+        desc.fragment = *f;
+        desc.debug_name = "beam bound prepass";
+        auto p = device->create_pipeline(desc);
+        if (p)
+            prepass = std::move(p).value();
+        else
+            prepass_error = p.error().message;
+    }
+    if (!prepass)
+        return Error::runtime("beam pass: the gpu-prepass bound source is not available on this device (" +
+                              prepass_error + "); use per-vertex or cpu");
+    return ok();
+}
+
+Status BeamPass::Impl::make_buffer(std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes,
+                                   const char* name) {
+    // Zero-sized buffers are not portable: every buffer holds at least 16 bytes.
+    const size_t size = std::max<size_t>(bytes, 16);
+    if (!out || out->desc().size < size) {
+        auto b = named(device->create_buffer({size, gpu::BufferUsageStorage, name}), name);
+        if (!b) return b.error();
+        out = std::move(b).value();
+    }
+    if (bytes > 0 && data) device->write_buffer(*out, 0, data, bytes);
+    return ok();
+}
+
+void BeamPass::Impl::bind_all(gpu::CommandList& cmd) const {
+    cmd.bind_buffer(NLBT_SLOT_BEAMS, *beams);
+    cmd.bind_buffer(NLBT_SLOT_BEAM_REGIONS, *regions);
+    cmd.bind_buffer(NLBT_SLOT_BEAM_TRIANGLES, *triangles);
+    cmd.bind_buffer(NLBT_SLOT_BEAM_TRIANGLE_IDS, *ids);
+    cmd.bind_buffer(NLBT_SLOT_BEAM_POLYS, *polys);
+    cmd.bind_buffer(NLBT_SLOT_BEAM_COUNTERS, *counters);
+}
+
+BeamPass::BeamPass(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+BeamPass::~BeamPass() = default;
+
+Result<std::unique_ptr<BeamPass>> BeamPass::create(gpu::Device& device) {
+    auto impl = std::make_unique<Impl>();
+    impl->device = &device;
+    // The small pipeline that every source but per-vertex uses: shader errors show up here, not mid-frame.
+    auto fan = impl->fan(false, false);
+    if (!fan) return fan.error();
+    std::unique_ptr<BeamPass> pass(new BeamPass(std::move(impl)));
+    NLBT_TRY(pass->upload(BeamBatch{}));
+    return pass;
+}
+
+bool BeamPass::supports(BoundSource source) const {
+    return source != BoundSource::GpuPrepass || impl_->ensure_prepass().has_value();
+}
+
+gpu::Device& BeamPass::device() const {
+    return *impl_->device;
+}
+const BeamBatch& BeamPass::batch() const {
+    return impl_->batch;
+}
+size_t BeamPass::pair_count() const {
+    return impl_->pairs;
+}
+
+Status BeamPass::upload(const BeamBatch& batch) {
+    Impl& s = *impl_;
+    const size_t n = batch.beams.size();
+    if (batch.regions.size() != n || batch.ranges.size() != n)
+        return Error::invalid("beam pass: " + std::to_string(n) + " beams need as many regions and ranges, got " +
+                              std::to_string(batch.regions.size()) + " and " + std::to_string(batch.ranges.size()));
+    if (batch.triangles.size() != 3 * batch.triangle_ids.size())
+        return Error::invalid("beam pass: " + std::to_string(batch.triangle_ids.size()) + " triangle ids need " +
+                              std::to_string(3 * batch.triangle_ids.size()) + " positions, got " +
+                              std::to_string(batch.triangles.size()));
+    for (size_t i = 0; i < batch.triangles.size(); ++i)
+        if (!finite(batch.triangles[i]))
+            return Error::invalid("beam pass: scene triangle " + std::to_string(i / 3) + " has a non-finite corner");
+    for (size_t i = 0; i < batch.triangle_ids.size(); ++i)
+        if (batch.triangle_ids[i] == 0xffffffffu)
+            return Error::invalid("beam pass: triangle id of triangle " + std::to_string(i) +
+                                  " is 2^32 - 1; the hit target stores id + 1");
+    std::vector<uint32_t> offsets(n);
+    size_t pairs = 0;
+    for (size_t b = 0; b < n; ++b) {
+        const BeamBatch::Range r = batch.ranges[b];
+        if (size_t(r.first) + r.count > batch.triangle_ids.size())
+            return Error::invalid("beam pass: beam " + std::to_string(b) + " draws triangles " +
+                                  std::to_string(r.first) + ".." + std::to_string(size_t(r.first) + r.count) + " of " +
+                                  std::to_string(batch.triangle_ids.size()));
+        if (size_t(r.count) * NLBT_BEAM_FAN_VERTICES > 0xffffffffu)
+            return Error::invalid("beam pass: beam " + std::to_string(b) + " draws too many triangles in one draw");
+        if (!finite(batch.regions[b].p12) || !finite(batch.regions[b].p3))
+            return Error::invalid("beam pass: region of beam " + std::to_string(b) + " is not finite");
+        offsets[b] = uint32_t(pairs);
+        pairs += r.count;
+    }
+    if (pairs > 0xffffffffu) return Error::invalid("beam pass: more than 2^32 (beam, triangle) pairs in one batch");
+    NLBT_TRY(s.make_buffer(s.beams, batch.beams.data(), n * sizeof(glsl::BeamInfo), "beam infos"));
+    NLBT_TRY(s.make_buffer(s.regions, batch.regions.data(), n * sizeof(glsl::BeamRegion), "beam regions"));
+    NLBT_TRY(s.make_buffer(s.triangles, batch.triangles.data(), batch.triangles.size() * sizeof(glm::vec4),
+                           "beam scene triangles"));
+    NLBT_TRY(s.make_buffer(s.ids, batch.triangle_ids.data(), batch.triangle_ids.size() * sizeof(uint32_t),
+                           "beam triangle ids"));
+    NLBT_TRY(s.make_buffer(s.polys, nullptr, pairs * sizeof(glsl::BeamPairPoly), "beam pair polygons"));
+    NLBT_TRY(s.make_buffer(s.counters, nullptr, n * sizeof(uint32_t), "beam fragment counters"));
+    s.batch = batch;
+    s.pair_offset = std::move(offsets);
+    s.pairs = pairs;
+    return ok();
+}
+
+Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targets) {
+    Impl& s = *impl_;
+    const BeamBatch& batch = s.batch;
+    if (draw.mode > NLBT_BOUND_TIGHT)
+        return Error::invalid("beam pass: unknown bounding mode " + std::to_string(draw.mode));
+    BeamRenderStats st;
+    st.source = supports(draw.source) ? draw.source : BoundSource::PerVertex;
+    auto fan = s.fan(st.source == BoundSource::PerVertex, targets.color != nullptr);
+    if (!fan) return fan.error();
+    if (!targets.hits || !targets.depth) return Error::invalid("beam pass: targets have no hit or depth texture");
+    const float w = float(targets.width()), h = float(targets.height());
+    for (size_t b = 0; b < batch.beams.size(); ++b) {
+        const glsl::BeamRegion& r = batch.regions[b];
+        for (glm::vec2 p : {glm::vec2(r.p12.x, r.p12.y), glm::vec2(r.p12.z, r.p12.w), glm::vec2(r.p3.x, r.p3.y)})
+            if (p.x < 0.0f || p.y < 0.0f || p.x > w || p.y > h)
+                return Error::invalid("beam pass: region of beam " + std::to_string(b) + " reaches outside the " +
+                                      std::to_string(targets.width()) + "x" + std::to_string(targets.height()) +
+                                      " atlas");
+    }
+    const auto t0 = Clock::now();
+    const std::vector<uint32_t> zeros(batch.beams.size(), 0u);
+    if (!zeros.empty()) s.device->write_buffer(*s.counters, 0, zeros.data(), zeros.size() * sizeof(uint32_t));
+    if (st.source == BoundSource::Cpu) {
+        const auto tb = Clock::now();
+        st.polygons.resize(s.pairs);
+        for (size_t b = 0; b < batch.beams.size(); ++b) {
+            const BeamBatch::Range r = batch.ranges[b];
+            for (uint32_t k = 0; k < r.count; ++k) {
+                const glm::vec4* q = &batch.triangles[3 * size_t(r.first + k)];
+                st.polygons[s.pair_offset[b] + k] = pack(
+                    glsl::beam_bound(batch.beams[b], glm::vec3(q[0]), glm::vec3(q[1]), glm::vec3(q[2]), draw.mode));
+            }
+        }
+        st.bound_ms = ms_since(tb);
+        if (s.pairs > 0) s.device->write_buffer(*s.polys, 0, st.polygons.data(), s.pairs * sizeof(glsl::BeamPairPoly));
+    }
+    auto push_for = [&](size_t b) {
+        glsl::BeamPush push{};
+        const BeamBatch::Range r = batch.ranges[b];
+        push.draw = glm::uvec4(uint32_t(b), r.first, r.count, draw.mode);
+        const uint32_t source = st.source == BoundSource::PerVertex ? NLBT_BEAM_SOURCE_INLINE : NLBT_BEAM_SOURCE_BUFFER;
+        push.select = glm::uvec4(uint32_t(b), source, s.pair_offset[b], draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
+        push.raster = glm::vec4(draw.margin_px, draw.shrink, 2.0f / w, 2.0f / h);
+        return push;
+    };
+    auto cmd = s.device->create_command_list();
+    if (st.source == BoundSource::GpuPrepass && s.pairs > 0) {
+        // A pass of its own: its storage writes must be visible to the fan's vertex stage.
+        gpu::RenderPassDesc pre;
+        pre.colors = {{targets.hits.get(), gpu::LoadOp::Load}};
+        pre.area = {0, 0, 1, 1};
+        cmd->begin_render_pass(pre);
+        cmd->bind_pipeline(*s.prepass);
+        s.bind_all(*cmd);
+        for (size_t b = 0; b < batch.beams.size(); ++b) {
+            if (batch.ranges[b].count == 0) continue;
+            const glsl::BeamPush push = push_for(b);
+            cmd->push_constants(&push, sizeof(push));
+            cmd->draw((batch.ranges[b].count + 2) / 3 * 3);  // whole triangles; the padding does nothing
+        }
+        cmd->end_render_pass();
+    }
+    gpu::RenderPassDesc pass;
+    gpu::ColorAttachment hits;
+    hits.texture = targets.hits.get();
+    hits.load = gpu::LoadOp::Clear;
+    pass.colors = {hits};
+    if (targets.color) {
+        gpu::ColorAttachment c;
+        c.texture = targets.color.get();
+        c.load = gpu::LoadOp::Clear;
+        c.clear_color[3] = 0.0f;
+        pass.colors.push_back(c);
+    }
+    pass.depth = targets.depth.get();
+    pass.depth_load = gpu::LoadOp::Clear;
+    pass.clear_depth = 1.0f;
+    cmd->begin_render_pass(pass);
+    cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
+    cmd->bind_pipeline(**fan);
+    s.bind_all(*cmd);
+    for (size_t b = 0; b < batch.beams.size(); ++b) {
+        if (batch.ranges[b].count == 0) continue;
+        const glsl::BeamPush push = push_for(b);
+        cmd->push_constants(&push, sizeof(push));
+        cmd->draw(batch.ranges[b].count * NLBT_BEAM_FAN_VERTICES);
+    }
+    cmd->end_render_pass();
+    s.device->wait(s.device->submit(*cmd));
+    st.render_ms = ms_since(t0);
+
+    const auto tc = Clock::now();
+    std::vector<uint32_t> counts(batch.beams.size(), 0u);
+    if (!counts.empty()) s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
+    st.bounding_px.assign(counts.begin(), counts.end());
+    if (st.source == BoundSource::GpuPrepass && s.pairs > 0) {
+        st.polygons.resize(s.pairs);
+        s.device->read_buffer(*s.polys, 0, s.pairs * sizeof(glsl::BeamPairPoly), st.polygons.data());
+    }
+    st.counters_ms = ms_since(tc);
+    return st;
+}
+
+std::vector<glm::uvec4> BeamPass::read_hits(const BeamTargets& targets, gpu::Rect rect) const {
+    if (rect.width == 0) rect = {0, 0, targets.width(), targets.height()};
+    std::vector<glm::uvec4> out(size_t(rect.width) * rect.height);
+    impl_->device->read_texture(*targets.hits, rect, out.data());
+    return out;
+}
+
+}  // namespace nlbt

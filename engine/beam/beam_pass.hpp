@@ -1,0 +1,111 @@
+// The nonlinear rasterizer's GPU pass (§4.2–4.3): beams × scene triangles rendered into regions of an atlas.
+//
+// Per (beam, scene triangle) pair the vertex stage draws the bounding polygon of a bounding mode
+// (NLBT_BOUND_PAPER / HOU / TIGHT / FULL, shaders/shared/beam_bounds.glsl) as a fan in the beam's region;
+// the fragment stage casts the pixel's ray (C0, S3 or bump) at the scene triangle, discards misses and
+// writes depth from t, so the z-test keeps the nearest hit. Every rasterized fragment is counted.
+// Shaders: shaders/passes/beam.vert, beam.frag / beam_color.frag, beam_bound.vert. Notes: docs/BEAM_PASS.md.
+#pragma once
+
+#include "bt/atlas.hpp"
+#include "core/error.hpp"
+#include "device/device.hpp"
+#include "shared/beam_pass.h"
+#include "shared/beam_types.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace nlbt {
+
+// Where the vertex stage gets each pair's bounding polygon.
+enum class BoundSource {
+    PerVertex,   // each of a pair's 21 fan vertices calls beam_bound: one pass, no buffer
+    GpuPrepass,  // a vertex-only pass calls it once per pair and stores the polygon; the fan only reads it
+    Cpu,         // the CPU calls the same shared code (glsl::beam_bound) and uploads the polygons
+};
+const char* bound_source_name(BoundSource source);
+const char* bound_mode_name(unsigned mode);  // "paper", "hou", "full", "tight"
+
+// A beam's triangle in the atlas: P1, P2, P3 go to these pixel positions (x right, y down from the
+// top-left of the atlas; pixel (i, j) is centred at (i + 0.5, j + 0.5)).
+glsl::BeamRegion beam_region(glm::vec2 p1, glm::vec2 p2, glm::vec2 p3);
+// The same from the BT atlas layout: the region's right angle gets P1, the ends of its x and y legs P2, P3.
+glsl::BeamRegion beam_region(const AtlasRegion& region);
+
+// One batch of work. Triangles are world-space; every beam draws its own range of them.
+struct BeamBatch {
+    struct Range {
+        uint32_t first = 0;
+        uint32_t count = 0;
+    };
+    std::vector<glsl::BeamInfo> beams;      // from glsl::beam_prepare
+    std::vector<glsl::BeamRegion> regions;  // per beam
+    std::vector<Range> ranges;              // per beam: the scene triangles it draws
+    std::vector<glm::vec4> triangles;       // xyz world positions, 3 per scene triangle
+    std::vector<uint32_t> triangle_ids;     // per scene triangle; the hit target stores id + 1 (< 2^32 - 1)
+};
+
+// The atlas one render writes: hits (RGBA32Uint: id + 1 or 0, then t, u, v as float bits; u, v are the
+// barycentrics of the hit in the scene triangle), depth (D32Float, t · 2^-64) and an optional RGBA32Float
+// colour (for now the triangle id as a colour, shaded by the barycentrics).
+struct BeamTargets {
+    static Result<BeamTargets> create(gpu::Device& device, uint32_t width, uint32_t height, bool color);
+    uint32_t width() const { return hits ? hits->desc().width : 0; }
+    uint32_t height() const { return hits ? hits->desc().height : 0; }
+    std::unique_ptr<gpu::Texture> hits, depth, color;
+};
+
+struct BeamDraw {
+    unsigned mode = NLBT_BOUND_TIGHT;
+    // GpuPrepass falls back to PerVertex on devices whose vertex stage cannot write storage buffers
+    // (BeamRenderStats::source tells which ran).
+    BoundSource source = BoundSource::GpuPrepass;
+    // Polygons grow by this much (pixels) before rasterization: the rasterizer snaps vertices to its
+    // sub-pixel grid (1/256 pixel on llvmpipe), which must not cost a pixel centre on a tight edge.
+    float margin_px = 1.0f / 16.0f;
+    // Test hook: < 1 shrinks every polygon about the mean of its corners (a deliberately broken bound).
+    float shrink = 1.0f;
+    // false: the vertex stage runs in full but nothing is rasterized (measures the vertex stage's cost).
+    bool rasterize = true;
+};
+
+struct BeamRenderStats {
+    BoundSource source = BoundSource::PerVertex;  // the one used
+    std::vector<uint64_t> bounding_px;            // per beam: fragments rasterized, counted before any discard
+    std::vector<glsl::BeamPairPoly> polygons;     // GpuPrepass / Cpu: per pair, in beam then range order
+    double bound_ms = 0.0;                        // Cpu: computing the polygons (included in render_ms)
+    double render_ms = 0.0;                       // upload of per-draw data, record, submit, wait
+    double counters_ms = 0.0;                     // reading back the fragment counters
+};
+
+class BeamPass {
+public:
+    // Compiles the shaders and pipelines once per device (the prepass only where the device lets the
+    // vertex stage write storage buffers).
+    static Result<std::unique_ptr<BeamPass>> create(gpu::Device& device);
+    ~BeamPass();
+
+    bool supports(BoundSource source) const;
+    gpu::Device& device() const;
+
+    // Uploads a batch (validated: sizes, ranges, ids). It stays until the next upload.
+    Status upload(const BeamBatch& batch);
+    const BeamBatch& batch() const;
+    size_t pair_count() const;
+
+    // Clears `targets` and renders the uploaded batch into them: one draw per beam, one submission.
+    // Regions must lie inside the targets.
+    Result<BeamRenderStats> render(const BeamDraw& draw, BeamTargets& targets);
+
+    // The hit target's texels of `rect` (whole target when rect.width is 0), rows from the top.
+    std::vector<glm::uvec4> read_hits(const BeamTargets& targets, gpu::Rect rect = {}) const;
+
+private:
+    struct Impl;
+    explicit BeamPass(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nlbt

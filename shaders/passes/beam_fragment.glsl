@@ -1,0 +1,50 @@
+// Beam pass, fragment stage (§4.2): the pixel's ray (O(ω), d(ω)) against the pair's scene triangle; misses
+// are discarded, hits write depth from t and the hit record. Included by beam.frag and beam_color.frag.
+#include "shared/bindings.h"
+#include "shared/beam_pass.h"
+#include "shared/beam_ray.glsl"
+
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLES)) readonly buffer Triangles { vec4 corners[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLE_IDS)) readonly buffer TriangleIds { uint triangle_ids[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_COUNTERS)) buffer Counters { uint counters[]; };
+
+NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
+
+layout(location = 0) flat in uint v_triangle;
+layout(location = 0) out uvec4 out_hit;  // x: triangle id + 1, y: t, z, w: hit barycentrics u, v (float bits)
+#ifdef NLBT_BEAM_COLOR_TARGET
+layout(location = 1) out vec4 out_color;
+#endif
+
+vec3 id_color(uint id) {
+    uint h = id * 747796405u + 2891336453u;
+    h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+    h = (h >> 22u) ^ h;
+    return vec3(float(h & 255u), float((h >> 8u) & 255u), float((h >> 16u) & 255u)) / 255.0;
+}
+
+void main() {
+    // Every rasterized fragment counts (bounding_px), before any discard. Helper invocations do not count.
+    atomicAdd(counters[push.p.select.x], 1u);
+    const BeamRegion r = regions[push.p.draw.x];
+    // ω from the pixel centre, not from interpolants: the same pixel gets the very same ray whatever
+    // polygon rasterized it, so the images of all bounding modes can be compared bit for bit.
+    const vec3 w = beam_omega_2d(gl_FragCoord.xy, r.p12.xy, r.p12.zw, r.p3.xy);
+    // The beam owns the pixels whose centres lie in its base triangle, edges included; grown polygons
+    // reach a little beyond.
+    if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
+    const BeamInfo b = beams[push.p.draw.x];
+    const uint tri = v_triangle;
+    const BeamHit h = beam_intersect(beam_ray(b, w), corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
+                                     corners[3u * tri + 2u].xyz);
+    if (!h.hit) discard;
+    gl_FragDepth = h.t * NLBT_BEAM_DEPTH_SCALE;
+    const uint id = triangle_ids[tri];
+    out_hit = uvec4(id + 1u, floatBitsToUint(h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
+#ifdef NLBT_BEAM_COLOR_TARGET
+    // Until the shading lands: the triangle's id as a colour, modulated by the hit barycentrics.
+    out_color = vec4(id_color(id) * (0.55 + 0.45 * vec3(1.0 - h.uv.x - h.uv.y, h.uv.x, h.uv.y)), 1.0);
+#endif
+}
