@@ -1,0 +1,316 @@
+// The beam pass on the backend under test: exact fragment counts, conservativeness of every bounding mode
+// against `full` on random beams and triangles, a broken bound that must be caught, and the bound sources.
+#include "beampass_cases.hpp"
+#include "test_support.hpp"
+
+#include "beam/beam_case.hpp"
+#include "bt/atlas.hpp"
+#include "core/image.hpp"
+#include "shared/beam_prepare.glsl"
+
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cstring>
+#include <iomanip>
+#include <sstream>
+
+using namespace nlbt;
+
+namespace {
+
+// A parallel beam straight down the z axis over a right triangle, and one huge triangle across it.
+BeamCase covered_case(int resolution) {
+    BeamCase c;
+    c.resolution = resolution;
+    c.base = {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
+    c.dirs = {glm::vec3(0, 0, 1), glm::vec3(0, 0, 1), glm::vec3(0, 0, 1)};
+    c.normals = c.dirs;
+    c.triangles = {glm::vec3(-10, -10, 3), glm::vec3(20, -10, 3), glm::vec3(-10, 20, 3)};
+    c.modes = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGHT};
+    return c;
+}
+
+}  // namespace
+
+TEST_CASE("the fragment counter counts every rasterized pixel exactly") {
+    gpu::Device* device = &test::shared_device();
+    BeamPass* pass = &test::shared_pass();
+    // Two beams whose regions are the halves of a 40x24 rectangle: with no margin the rasterizer's
+    // fill rule gives each pixel of the rectangle to exactly one of them.
+    BeamCase c = covered_case(8);
+    BeamBatch batch;
+    for (int k = 0; k < 2; ++k) {
+        batch.beams.push_back(glsl::beam_prepare(c.beam()));
+        batch.ranges.push_back({0, 1});
+    }
+    batch.regions = {beam_region({5, 3}, {45, 3}, {5, 27}), beam_region({45, 27}, {5, 27}, {45, 3})};
+    for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
+    batch.triangle_ids = {7};
+    REQUIRE(pass->upload(batch).has_value());
+    auto targets = BeamTargets::create(*device, 64, 32, true);
+    REQUIRE(targets.has_value());
+    BeamDraw draw;
+    draw.mode = NLBT_BOUND_FULL;
+    draw.margin_px = 0.0f;
+    auto st = pass->render(draw, *targets);
+    REQUIRE(st.has_value());
+    CHECK(st->bounding_px[0] + st->bounding_px[1] == 40u * 24u);
+    CHECK(st->bounding_px[0] > 400u);
+    // Every pixel of the rectangle is hit, by triangle id 7, and nothing outside it.
+    const auto hits = pass->read_hits(*targets);
+    size_t inside = 0, outside = 0;
+    for (uint32_t y = 0; y < 32; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            const glm::uvec4 h = hits[y * 64 + x];
+            const bool in = x >= 5 && x < 45 && y >= 3 && y < 27;
+            if (in && h.x == 8u) ++inside;
+            if (!in && h.x != 0u) ++outside;
+        }
+    CHECK(inside == 40u * 24u);
+    CHECK(outside == 0u);
+
+    // One region of legs R with the default margin: its R(R+1)/2 pixels (hypotenuse included), all covered.
+    for (int r : {5, 37, 64}) {
+        CAPTURE(r);
+        auto result = run_beam_case(*pass, covered_case(r));
+        REQUIRE_MESSAGE(result.has_value(), (result ? std::string() : result.error().message));
+        const uint64_t n = uint64_t(r) * uint64_t(r + 1) / 2;
+        CHECK(result->region_px == n);
+        CHECK(result->covered_px == n);
+        for (const BeamModeResult& m : result->modes) {
+            CAPTURE(std::string(bound_mode_name(m.mode)));
+            CHECK(m.bounding_px == n);
+            CHECK(m.missed_px == 0u);
+            CHECK(m.overdraw == 1.0);
+        }
+    }
+    test::check_no_messages();
+}
+
+TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour target follows the hits") {
+    gpu::Device* device = &test::shared_device();
+    BeamPass* pass = &test::shared_pass();
+    BeamCase c = covered_case(32);
+    // A nearer triangle over part of the beam, drawn after the far one: the z-test keeps it.
+    c.triangles.insert(c.triangles.end(), {glm::vec3(0, 0, 2), glm::vec3(0.5f, 0, 2), glm::vec3(0, 0.5f, 2)});
+    BeamBatch batch;
+    batch.beams = {glsl::beam_prepare(c.beam())};
+    batch.regions = {beam_region({0, 0}, {32, 0}, {0, 32})};
+    batch.ranges = {{0, 2}};
+    for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
+    batch.triangle_ids = {10, 20};
+    REQUIRE(pass->upload(batch).has_value());
+    auto targets = BeamTargets::create(*device, 32, 32, true);
+    REQUIRE(targets.has_value());
+    BeamDraw draw;
+    draw.mode = NLBT_BOUND_TIGHT;
+    REQUIRE(pass->render(draw, *targets).has_value());
+    const auto hits = pass->read_hits(*targets);
+    ImageF color(32, 32);
+    device->read_texture(*targets->color, {0, 0, 32, 32}, color.rgba.data());
+    int near = 0, far = 0, bad = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const glm::uvec4 h = hits[size_t(y) * 32 + size_t(x)];
+            // Pixel centre → ω; P1 at (0,0), P2 at (32,0), P3 at (0,32): the point ω1 P1 + ω2 P2 + ω3 P3.
+            const float px = (float(x) + 0.5f) / 32.0f, py = (float(y) + 0.5f) / 32.0f;
+            const bool owned = px + py <= 1.0f;
+            const float alpha = color.rgba[(size_t(y) * 32 + size_t(x)) * 4 + 3];
+            if (!owned) {
+                bad += h.x != 0u || alpha != 0.0f;
+                continue;
+            }
+            float t, u, v;
+            std::memcpy(&t, &h.y, 4);
+            std::memcpy(&u, &h.z, 4);
+            std::memcpy(&v, &h.w, 4);
+            // The world point is (px, py) on the base: z = 2 for the near triangle (x + y ≤ 0.5), else 3.
+            if (px + py <= 0.5f - 1e-4f) {
+                near += h.x == 21u && std::abs(t - 2.0f) < 1e-5f && std::abs(u - 2.0f * px) < 1e-4f &&
+                        std::abs(v - 2.0f * py) < 1e-4f;
+            } else if (px + py > 0.5f + 1e-4f) {
+                far += h.x == 11u && std::abs(t - 3.0f) < 1e-5f && std::abs(u - (px + 10.0f) / 30.0f) < 1e-4f;
+            }
+            bad += alpha != 1.0f;
+        }
+    MESSAGE("near hits " << near << ", far hits " << far);
+    CHECK(near > 100);
+    CHECK(far > 250);
+    CHECK(bad == 0);
+    Image8 png = encode_srgb(color);
+    CHECK(write_png(test::artifact_dir() + "/beampass_hits." + test::backend_label() + ".png", png).has_value());
+    test::check_no_messages();
+}
+
+TEST_CASE("the three bound sources draw the same images") {
+    BeamPass& pass = test::shared_pass();
+    const char* params[3] = {"C0", "S3", "bump"};
+    for (unsigned p = 0; p < 3; ++p) {
+        CAPTURE(std::string(params[p]));
+        const auto cases = test::random_beam_cases(300 + p, p, 40, 48, 6);
+        std::vector<BeamCaseResult> results[3];
+        for (BoundSource source : {BoundSource::PerVertex, BoundSource::GpuPrepass, BoundSource::Cpu}) {
+            BeamSweepOptions o;
+            o.source = source;
+            BeamSweepStats st;
+            results[int(source)] = test::run_cases(pass, cases, o, &st);
+            CHECK(st.source == source);
+        }
+        uint64_t cpu_bounding_diff = 0, bounding = 0;
+        for (size_t i = 0; i < cases.size(); ++i) {
+            const BeamCaseResult& a = results[0][i];
+            for (int s = 1; s < 3; ++s) {
+                const BeamCaseResult& b = results[s][i];
+                CHECK(a.covered_px == b.covered_px);
+                REQUIRE(a.modes.size() == b.modes.size());
+                for (size_t m = 0; m < a.modes.size(); ++m) {
+                    CAPTURE(std::string(bound_mode_name(a.modes[m].mode)));
+                    if (a.modes[m].mode != NLBT_BOUND_PAPER || p != NLBT_BEAM_BUMP) {
+                        CHECK(a.modes[m].missed_px == 0u);
+                        CHECK(b.modes[m].missed_px == 0u);
+                    }
+                    // The GPU runs one shader for both GPU sources; the CPU's float code may differ in last bits.
+                    if (s == 1) CHECK(a.modes[m].bounding_px == b.modes[m].bounding_px);
+                    if (s == 2) {
+                        const uint64_t x = a.modes[m].bounding_px, y = b.modes[m].bounding_px;
+                        cpu_bounding_diff += x > y ? x - y : y - x;
+                        bounding += x;
+                    }
+                    CHECK(a.modes[m].table2_cases == b.modes[m].table2_cases);
+                }
+            }
+        }
+        MESSAGE(std::string(params[p]) << ": CPU polygons rasterize " << cpu_bounding_diff
+                                       << " fragments differently of " << bounding);
+        CHECK(cpu_bounding_diff * 1000 <= bounding);
+    }
+    test::check_no_messages();
+}
+
+namespace {
+
+// Vertex stage alone (rasterize = false): best of three renders per source and mode.
+void vertex_cost(size_t cases_per_param, int triangles) {
+    BeamPass& pass = test::shared_pass();
+    auto targets = BeamTargets::create(test::shared_device(), 64, 64, false);
+    REQUIRE(targets.has_value());
+    const char* params[3] = {"C0", "S3", "bump"};
+    for (unsigned p = 0; p < 3; ++p) {
+        const auto cases = test::random_beam_cases(200 + p, p, cases_per_param, 64, triangles);
+        REQUIRE(pass.upload(test::timing_batch(cases, 64)).has_value());
+        std::ostringstream line;
+        line << "vertex stage, " << pass.pair_count() << " " << params[p] << " pairs (ms, best of 3):";
+        for (BoundSource source : {BoundSource::PerVertex, BoundSource::GpuPrepass, BoundSource::Cpu}) {
+            line << "\n  " << bound_source_name(source) << ":";
+            for (unsigned mode : {NLBT_BOUND_FULL, NLBT_BOUND_HOU, NLBT_BOUND_PAPER, NLBT_BOUND_TIGHT}) {
+                BeamDraw d;
+                d.mode = mode;
+                d.source = source;
+                d.rasterize = false;
+                double best = 1e30, bound = 0.0;
+                for (int rep = 0; rep < 3; ++rep) {
+                    auto st = pass.render(d, *targets);
+                    REQUIRE(st.has_value());
+                    uint64_t fragments = 0;
+                    for (uint64_t n : st->bounding_px) fragments += n;
+                    CHECK(fragments == 0u);  // nothing rasterized
+                    if (st->render_ms < best) best = st->render_ms, bound = st->bound_ms;
+                }
+                line << " " << bound_mode_name(mode) << " " << std::fixed << std::setprecision(1) << best;
+                if (source == BoundSource::Cpu) line << " (bounds " << bound << ")";
+            }
+        }
+        MESSAGE(line.str());
+    }
+    test::check_no_messages();
+}
+
+}  // namespace
+
+TEST_CASE("vertex-stage cost per bound source and mode") {
+    vertex_cost(30, 10);
+}
+
+TEST_CASE("slow: vertex-stage cost per bound source and mode, 2000 pairs" * doctest::skip()) {
+    vertex_cost(200, 10);
+}
+
+TEST_CASE("an atlas of random beams: the colour target is written exactly where the hits are") {
+    gpu::Device& device = test::shared_device();
+    BeamPass& pass = test::shared_pass();
+    auto cases = test::random_beam_cases(77, NLBT_BEAM_S3, 24, 64, 8);
+    BeamBatch batch = test::timing_batch(cases, 64);
+    auto layout = layout_atlas(cases.size(), {6 * 69, 2 * 69, 1, 4});
+    REQUIRE(layout.has_value());
+    REQUIRE(layout->leg == 64);
+    for (size_t k = 0; k < cases.size(); ++k) batch.regions[k] = beam_region(layout->regions[k]);
+    REQUIRE(pass.upload(batch).has_value());
+    auto targets = BeamTargets::create(device, uint32_t(layout->width), uint32_t(layout->height), true);
+    REQUIRE(targets.has_value());
+    BeamDraw draw;
+    draw.mode = NLBT_BOUND_TIGHT;
+    REQUIRE(pass.render(draw, *targets).has_value());
+    const auto hits = pass.read_hits(*targets);
+    ImageF color(layout->width, layout->height);
+    device.read_texture(*targets->color, {0, 0, targets->width(), targets->height()}, color.rgba.data());
+    size_t hit = 0, mismatched = 0, foreign = 0;
+    for (int y = 0; y < layout->height; ++y)
+        for (int x = 0; x < layout->width; ++x) {
+            const size_t i = size_t(y) * size_t(layout->width) + size_t(x);
+            hit += hits[i].x != 0u;
+            mismatched += (hits[i].x != 0u) != (color.rgba[4 * i + 3] == 1.0f);
+            // Every hit lies in its own beam's region (its guarded triangle).
+            if (hits[i].x != 0u) {
+                const int owner = layout->owner_of_texel(x, y);
+                const uint32_t id = hits[i].x - 1u;
+                foreign += owner < 0 || id < batch.ranges[size_t(owner)].first ||
+                           id >= batch.ranges[size_t(owner)].first + batch.ranges[size_t(owner)].count;
+            }
+        }
+    MESSAGE("S3 atlas " << layout->width << "x" << layout->height << ": " << hit << " hit pixels");
+    CHECK(hit > 2000u);
+    CHECK(mismatched == 0u);
+    CHECK(foreign == 0u);
+    CHECK(write_png(test::artifact_dir() + "/beampass_atlas." + test::backend_label() + ".png", encode_srgb(color))
+              .has_value());
+    test::check_no_messages();
+}
+
+TEST_CASE("bad input comes back as errors that say what and where") {
+    gpu::Device& device = test::shared_device();
+    BeamPass& pass = test::shared_pass();
+    auto message = [](const auto& r) { return r.has_value() ? std::string("(no error)") : r.error().message; };
+    BeamCase c = covered_case(16);
+    BeamBatch batch;
+    batch.beams = {glsl::beam_prepare(c.beam())};
+    batch.regions = {beam_region({0, 0}, {16, 0}, {0, 16})};
+    batch.ranges = {{0, 2}};
+    for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
+    batch.triangle_ids = {0};
+    auto r1 = pass.upload(batch);
+    CHECK(message(r1).find("beam 0 draws triangles 0..2 of 1") != std::string::npos);
+    batch.ranges = {{0, 1}};
+    batch.triangle_ids = {0xffffffffu};
+    CHECK(message(pass.upload(batch)).find("triangle id of triangle 0") != std::string::npos);
+    batch.triangle_ids = {3};
+    REQUIRE(pass.upload(batch).has_value());
+    auto small = BeamTargets::create(device, 8, 8, false);
+    REQUIRE(small.has_value());
+    CHECK(message(pass.render(BeamDraw{}, *small)).find("region of beam 0 reaches outside the 8x8 atlas") !=
+          std::string::npos);
+    CHECK(message(BeamTargets::create(device, 0, 8, false)).find("0x8") != std::string::npos);
+
+    c.resolution = 2;
+    CHECK(message(run_beam_case(pass, c)).find("beam case 0: resolution 2 is outside 4..1024") != std::string::npos);
+    c.resolution = 16;
+    c.triangles.pop_back();
+    CHECK(message(run_beam_case(pass, c)).find("2 triangle corners are not whole triangles") != std::string::npos);
+    c = covered_case(16);
+    c.dirs[1] = glm::vec3(0.0f);
+    CHECK(message(run_beam_case(pass, c)).find("ray direction 2 has zero length") != std::string::npos);
+    c = covered_case(16);
+    c.modes = {7};
+    CHECK(message(run_beam_case(pass, c)).find("unknown bounding mode 7") != std::string::npos);
+    test::check_no_messages();
+}
