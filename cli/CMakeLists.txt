@@ -1,5 +1,5 @@
 # The nlbt command-line tool, and nlbt_app: the render job it shares with the image tests.
-add_library(nlbt_app STATIC render_job.cpp args.cpp beam_case_file.cpp plot.cpp)
+add_library(nlbt_app STATIC render_job.cpp args.cpp beam_case_file.cpp plot.cpp beam_commands.cpp)
 target_include_directories(nlbt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference PRIVATE nlbt_warnings nlohmann_json::nlohmann_json)
 

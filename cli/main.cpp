@@ -1,5 +1,6 @@
 // nlbt: the command-line tool — render a glTF scene with a GPU backend or the Embree reference, compare images.
 #include "args.hpp"
+#include "beam_commands.hpp"
 #include "render_job.hpp"
 
 #include "core/image.hpp"
@@ -37,6 +38,8 @@ const char* kMainHelp =
     "  render   render a glTF scene to a PNG\n"
     "  compare  compare two PNG images (PSNR, largest difference, fraction of differing pixels)\n"
     "  bench    time frames of a glTF scene on a renderer; prints JSON\n"
+    "  beam-case   render one beam case per bounding mode: coverage, overdraw, missed pixels (JSON)\n"
+    "  overdraw    the paper's Fig. 5 overdraw sweeps (size, distance), as JSON and a plot\n"
     "\n"
     "Run `nlbt COMMAND --help` for a command's options. Exit codes: 0 success, 1 runtime failure\n"
     "(no driver, out of memory, cannot write), 2 bad input (file, scene or arguments).\n";
@@ -263,8 +266,10 @@ int main(int argc, char** argv) {
         if (command == "render") return cmd_render(args);
         if (command == "compare") return cmd_compare(args);
         if (command == "bench") return cmd_bench(args);
+        if (command == "beam-case") return cli::cmd_beam_case(args);
+        if (command == "overdraw") return cli::cmd_overdraw(args);
     } catch (const std::bad_alloc&) {
         return fail(Error::runtime("out of memory"));
     }
-    return fail(Error::invalid("unknown command '" + command + "' (expected render, compare or bench; see --help)"));
+    return fail(Error::invalid("unknown command '" + command + "' (expected render, compare, bench, beam-case or overdraw; see --help)"));
 }

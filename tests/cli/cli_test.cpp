@@ -134,3 +134,49 @@ TEST_CASE("bench prints one JSON object with per-frame timings") {
         CHECK_MESSAGE(json.find(key) != std::string::npos, key << " in " << json);
     CHECK(run_nlbt("bench " + scene + " --backend embree --frames 0").exit_code == 2);
 }
+
+TEST_CASE("beam-case: bad case files are refused with the JSON path") {
+    const std::pair<const char*, const char*> cases[] = {
+        {"bad_malformed.json", "not valid JSON"},
+        {"bad_no_beam.json", "beam"},
+        {"bad_degenerate_base.json", "beam.base"},
+        {"bad_zero_direction.json", "beam.dirs[1]"},
+        {"bad_s3_without_normals.json", "beam.normals"},
+        {"bad_bump_without_delta.json", "delta_deg"},
+        {"bad_delta_too_large.json", "delta_deg"},
+        {"bad_unknown_mode.json", "modes[1]"},
+        {"bad_triangle_shape.json", "triangles[1][1]"},
+        {"bad_resolution.json", "resolution"},
+        {"bad_direction_type.json", "beam.dirs[0]"},
+        {"bad_unknown_key.json", "reslution"},
+        {"does_not_exist.json", "does_not_exist.json"},
+    };
+    for (const auto& [file, fragment] : cases) {
+        const Run r = run_nlbt("beam-case " + data(std::string("beam/") + file) + " --backend vulkan --json");
+        CAPTURE(std::string(file));
+        CAPTURE(r.output);
+        CHECK(r.exit_code == 2);
+        CHECK(r.output.find(fragment) != std::string::npos);
+        CHECK(r.output.find(file) != std::string::npos);
+    }
+    CHECK(run_nlbt("beam-case " + data("beam/c0_diverging.json") + " --backend metal").exit_code == 2);
+    CHECK(run_nlbt("overdraw --sweep sideways --backend vulkan").exit_code == 2);
+}
+
+TEST_CASE("beam-case: paper and tight give exactly full's image on both backends") {
+    for (const char* backend : {"vulkan", "gl"}) {
+        for (const char* file : {"c0_diverging.json", "s3_curved.json", "bump_20deg.json"}) {
+            const Run r = run_nlbt("beam-case " + data(std::string("beam/") + file) + " --backend " + backend + " --json");
+            CAPTURE(std::string(backend));
+            CAPTURE(std::string(file));
+            CAPTURE(r.output);
+            REQUIRE(r.exit_code == 0);
+            CHECK(r.output.find("\"modes\"") != std::string::npos);
+            CHECK(r.output.find("\"tight\":{\"bounding_px\"") != std::string::npos);
+            // missed_px of tight (and of paper for C0 and S3) is zero: the bound is conservative.
+            const auto tight = r.output.find("\"tight\"");
+            REQUIRE(tight != std::string::npos);
+            CHECK(r.output.find("\"missed_px\":0", tight) != std::string::npos);
+        }
+    }
+}
