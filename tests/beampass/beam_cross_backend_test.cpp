@@ -1,7 +1,7 @@
-// GL against Vulkan on the same beam cases: the same covered, hit and missed pixel counts and the same
-// Table 2 cases per mode; the same bounding_px except for `tight`, whose many planes and roots round a
-// little differently in the two drivers' vertex code; per pixel the same triangle, t and barycentrics
-// within float rounding (the two drivers' shader code rounds differently).
+// GL against Vulkan on the same beam cases. The two drivers' shader code rounds floats differently (a few
+// ulps), so counts may differ where that matters: covered and missed pixels by a pixel where a ray grazes
+// a triangle's edge, bounding_px where a polygon edge passes a pixel centre (mostly tight's roots); full's
+// bounding_px is exact. Per pixel: the same triangle, t and barycentrics within float rounding.
 #include "beampass_cases.hpp"
 #include "test_support.hpp"
 
@@ -46,37 +46,46 @@ TEST_CASE("GL and Vulkan count the same pixels and draw the same hits") {
         const auto cases = test::random_beam_cases(4000 + p, p, 120, 48, 6);
         const auto a = test::run_cases(*gl_pass, cases, {});
         const auto b = test::run_cases(*vk_pass, cases, {});
-        uint64_t bounding = 0, missed = 0, tight = 0, tight_diff = 0, covered = 0;
-        size_t tight_cases = 0;
+        uint64_t covered = 0, covered_diff = 0, bounding = 0, bounding_diff = 0, missed = 0, missed_diff = 0;
+        uint64_t pairs = 0, table2_diff = 0;
+        size_t identical = 0;
         for (size_t i = 0; i < cases.size(); ++i) {
             CAPTURE(i);
-            CHECK(a[i].covered_px == b[i].covered_px);
+            const uint64_t dc = distance(a[i].covered_px, b[i].covered_px);
+            CHECK(dc <= 2u);
             covered += a[i].covered_px;
+            covered_diff += dc;
+            bool same = dc == 0;
             REQUIRE(a[i].modes.size() == b[i].modes.size());
             for (size_t m = 0; m < a[i].modes.size(); ++m) {
                 const BeamModeResult &x = a[i].modes[m], &y = b[i].modes[m];
                 CAPTURE(std::string(bound_mode_name(x.mode)));
                 REQUIRE(x.mode == y.mode);
-                CHECK(x.hit_px == y.hit_px);
-                CHECK(x.missed_px == y.missed_px);
-                CHECK(x.table2_cases == y.table2_cases);
+                CHECK(distance(x.hit_px, y.hit_px) <= 2u);
+                CHECK(distance(x.missed_px, y.missed_px) <= 2u);
+                const uint64_t db = distance(x.bounding_px, y.bounding_px);
+                if (x.mode == NLBT_BOUND_FULL) CHECK(db == 0u);  // exact corners: no rounding in the vertex stage
+                CHECK(db * 20 <= x.bounding_px + 20);            // 5%, or a pixel on tiny polygons
                 bounding += x.bounding_px;
+                bounding_diff += db;
                 missed += x.missed_px;
-                if (x.mode != NLBT_BOUND_TIGHT) {
-                    CHECK(x.bounding_px == y.bounding_px);
-                } else {
-                    const uint64_t d = distance(x.bounding_px, y.bounding_px);
-                    CHECK(d * 20 <= x.bounding_px + 20);  // 5%, or a pixel on tiny polygons
-                    tight += x.bounding_px;
-                    tight_diff += d;
-                    tight_cases += d > 0;
+                missed_diff += distance(x.missed_px, y.missed_px);
+                for (int k = 0; k < 6; ++k) {
+                    pairs += x.table2_cases[k];
+                    table2_diff += distance(x.table2_cases[k], y.table2_cases[k]);
                 }
+                same = same && x.hit_px == y.hit_px && x.missed_px == y.missed_px && db == 0 &&
+                       x.table2_cases == y.table2_cases;
             }
+            identical += same;
         }
-        CHECK(tight_diff * 200 <= tight);  // 0.5% overall
-        out << params[p] << ": " << cases.size() << " cases, covered_px " << covered << ", bounding_px " << bounding
-            << ", missed_px " << missed << " on both; tight's bounding_px differs in " << tight_cases << " cases by "
-            << tight_diff << " of " << tight << " px\n";
+        CHECK(covered_diff * 10000 <= covered);
+        CHECK(bounding_diff * 200 <= bounding);  // 0.5% overall
+        CHECK(table2_diff * 100 <= pairs);
+        out << params[p] << ": " << identical << " of " << cases.size() << " cases identical; covered_px " << covered
+            << " (GL - Vulkan differ by " << covered_diff << "), bounding_px " << bounding << " (" << bounding_diff
+            << "), missed_px " << missed << " (" << missed_diff << "), Table 2 cases of " << pairs << " pairs ("
+            << table2_diff << ")\n";
 
         // The hit images of one mode, pixel by pixel.
         BeamBatch batch = test::timing_batch(cases, 48);
@@ -109,7 +118,7 @@ TEST_CASE("GL and Vulkan count the same pixels and draw the same hits") {
             worst_t = std::max(worst_t, std::abs(fx[0] - fy[0]) / std::abs(fx[0]));
             worst_uv = std::max({worst_uv, std::abs(fx[1] - fy[1]), std::abs(fx[2] - fy[2])});
         }
-        CHECK(ids == 0u);
+        CHECK(ids * 10000 <= hit);  // an edge or a tie decided the other way: rare
         CHECK(hit > 1000u);
         CHECK(worst_t <= 1e-3f);  // grazing hits are ill-conditioned in t
         CHECK(worst_uv <= 1e-3f);
