@@ -32,18 +32,6 @@ struct KindStats {
     long eq4_proven_missed = 0, eq4_open_missed = 0;
 };
 
-// Triangle shapes with weights: inside 30, straddling 15, outside 10, threshold 10, tiny 10, huge 10,
-// degenerate 8, behind 7.
-TriShape pick_shape(CaseGenerator& g) {
-    static const int weights[] = {30, 15, 10, 10, 10, 10, 8, 7};
-    int r = g.pick(100);
-    for (int i = 0; i < int(TriShape::Count); ++i) {
-        if (r < weights[i]) return TriShape(i);
-        r -= weights[i];
-    }
-    return TriShape::Inside;
-}
-
 bool poly_ok(const glsl::BeamPoly& p) {
     if (p.count == 0) return true;
     if (p.count < 3 || p.count > NLBT_BEAM_POLY_MAX) return false;
@@ -73,7 +61,7 @@ Sweep run_sweep(int beams, int tris_per_beam, uint64_t seed) {
         const BeamOracle c0_oracle(c0_info);
         KindStats& ks = sweep.kind[kind];
         for (int ti = 0; ti < tris_per_beam; ++ti) {
-            const Tri q = gen.triangle(oracle, pick_shape(gen));
+            const Tri q = gen.triangle(oracle, gen.shape());
             ++ks.cases;
             glsl::BeamBound b[3];
             for (int m = 0; m < 3; ++m) {

@@ -37,6 +37,16 @@ const char* shape_name(BeamShape s) {
     return names[int(s)];
 }
 
+TriShape CaseGenerator::shape() {
+    static const int weights[] = {30, 15, 10, 10, 10, 10, 8, 7};
+    int r = pick(100);
+    for (int i = 0; i < int(TriShape::Count); ++i) {
+        if (r < weights[i]) return TriShape(i);
+        r -= weights[i];
+    }
+    return TriShape::Inside;
+}
+
 const char* shape_name(TriShape s) {
     static const char* names[] = {"inside", "straddling", "outside",    "threshold",
                                   "tiny",   "huge",       "degenerate", "behind"};

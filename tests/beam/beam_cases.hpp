@@ -29,6 +29,9 @@ public:
     double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
     int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
     dvec3 unit();
+    // A triangle shape drawn with the random tests' weights: inside 30, straddling 15, outside 10,
+    // threshold 10, tiny 10, huge 10, degenerate 8, behind 7 (of 100).
+    TriShape shape();
 
 private:
     std::mt19937_64 rng_;

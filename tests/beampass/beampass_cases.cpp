@@ -14,17 +14,6 @@ namespace nlbt::test {
 
 namespace {
 
-TriShape pick_shape(CaseGenerator& g) {
-    // inside 30, straddling 15, outside 10, threshold 10, tiny 10, huge 10, degenerate 8, behind 7
-    static const int weights[] = {30, 15, 10, 10, 10, 10, 8, 7};
-    int r = g.pick(100);
-    for (int i = 0; i < int(TriShape::Count); ++i) {
-        if (r < weights[i]) return TriShape(i);
-        r -= weights[i];
-    }
-    return TriShape::Inside;
-}
-
 const char* kParamNames[3] = {"C0", "S3", "bump"};
 const char* kCaseNames[6] = {"empty", "brute", "general", "unique", "full", "affine"};
 
@@ -39,7 +28,7 @@ std::vector<BeamCase> random_beam_cases(uint64_t seed, unsigned param, size_t co
         BeamCase c = BeamCase::from_beam(beam, resolution);
         c.modes = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGHT, NLBT_BOUND_FULL};
         for (int t = 0; t < triangles; ++t) {
-            const Tri q = g.triangle(oracle, pick_shape(g));
+            const Tri q = g.triangle(oracle, g.shape());
             for (const dvec3& v : q) c.triangles.push_back(fv(v));
         }
         cases.push_back(std::move(c));
