@@ -42,6 +42,9 @@ struct ReferenceOptions {
     // Mirrors and refractors show shared/shading.glsl's placeholder_color instead of reflecting: what the eye
     // pass draws before the beam passes exist, for comparing against it.
     bool eye_pass_placeholders = false;
+    // A path cut at max_depth ends in the placeholder_color of the mirror/refractor it reached instead of black:
+    // what the GPU renderer shows for a mirror seen in a mirror while it traces fewer levels than needed.
+    bool exceeded_placeholders = false;
     int threads = 0;  // rows are rendered on this many threads; 0: all hardware threads. Output does not depend on it.
 };
 
@@ -79,7 +82,7 @@ struct TraceResult {
     glm::vec3 color{0.0f};         // linear radiance
     bool hit = false;              // the first ray hit a surface
     int bounces = 0;               // specular bounces followed
-    bool depth_exceeded = false;   // the path was cut at max_depth (its colour is black)
+    bool depth_exceeded = false;   // the path was cut at max_depth (black, or see exceeded_placeholders)
     uint64_t rays = 0;             // rays cast, shadow rays included
     std::vector<PathVertex> path;  // filled when asked for
 };

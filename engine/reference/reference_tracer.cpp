@@ -118,7 +118,10 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
         if (specular && !im.options.eye_pass_placeholders) {
             if (depth + 1 > im.options.max_depth) {
                 result.depth_exceeded = true;
-                result.color = glm::vec3(0.0f);
+                result.color = im.options.exceeded_placeholders
+                                   ? glsl::placeholder_color(hit->kind == SurfaceKind::Mirror ? NLBT_KIND_MIRROR
+                                                                                              : NLBT_KIND_REFRACTOR)
+                                   : glm::vec3(0.0f);
                 if (record_path) result.path.push_back(vertex);
                 return result;
             }

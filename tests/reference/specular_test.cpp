@@ -240,6 +240,11 @@ TEST_CASE("paths longer than max_depth end black; each bounce is one more ray") 
     CHECK(r.bounces == 8);
     CHECK(r.rays == 9);
     CHECK(r.color == glm::vec3(0.0f));
+    // exceeded_placeholders: the cut path shows the placeholder of the mirror it reached instead.
+    o.exceeded_placeholders = true;
+    const auto p = make_tracer(hall, o)->trace(Ray{{0.1f, 0.2f, 0}, {0, 0, -1}});
+    CHECK(p.depth_exceeded);
+    CHECK(p.color == glsl::placeholder_color(NLBT_KIND_MIRROR));
 }
 
 TEST_CASE("interpolated normals that would send a reflection below the surface fall back to the flat normal") {

@@ -1,0 +1,79 @@
+// The whole method for one frame (§4–4.7): beam tree, culled per-beam passes, atlas shading, composite.
+//
+// Per frame: the BT meshes of the scene's mirrors (built once, in object space) are moved to world space
+// and the beam tree is built on the CPU (build_beam_tree); every level-1 beam then renders the scene
+// triangles its culling kept into its region of the level's atlas (BeamPass, depth-first in the tree's
+// render order); a shading pass turns the atlas's hits into colours with the shared shading model; the
+// eye pass finally draws the scene, texturing every mirror fragment from the atlas through the fine→BT
+// map (fine_mapping.hpp), evaluated per fragment so that BT borders leave no crack. A scene without
+// mirrors costs one eye pass. One bounce for now: a mirror seen in a mirror shows
+// placeholder_color (shared/shading.glsl); the reflector's own surface is absent from its reflection.
+#pragma once
+
+#include "beam_tree/beam_tree.hpp"
+#include "core/error.hpp"
+#include "core/image.hpp"
+#include "device/device.hpp"
+#include "scene/scene.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+namespace nlbt {
+
+struct BeamRenderOptions {
+    BeamParameterization parameterization = BeamParameterization::S3;
+    // NLBT_BOUND_PAPER / HOU / TIGHT / FULL (shared/beam_types.h). Default: the fastest conservative one.
+    unsigned bounding = NLBT_BOUND_TIGHT;
+    // BT triangles per mirror primitive (build_bt_mesh's target; a primitive with fewer fine triangles
+    // serves as its own BT mesh). At least 1.
+    int bt_triangles = 256;
+    int atlas_size = 1024;  // texels, square; one atlas per tree level
+    // More beams than this in one frame is an error (the tree can grow large with the BT count).
+    size_t max_beams = 4096;
+};
+
+// Validates options (messages name the option: "--bt-triangles 0: ...").
+Status validate(const BeamRenderOptions& options);
+
+struct BeamFrameStats {
+    size_t beams = 0;              // level-1 beams rendered
+    size_t scene_triangles = 0;    // triangles of the frame's draws
+    size_t pairs_drawn = 0;        // (beam, scene triangle) pairs sent to the beam pass after culling
+    size_t pairs_before_cull = 0;  // (beam, scene triangle) pairs without culling
+    uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
+    uint64_t covered_px = 0;       // atlas texels holding a hit
+    double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
+    size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
+    struct {
+        double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
+    } ms;
+};
+
+class BeamRenderer {
+public:
+    // Uploads the scene and builds the BT meshes and fine→BT maps of its mirrors. Errors: bad options,
+    // mirror meshes that cannot be simplified, device failures.
+    static Result<std::unique_ptr<BeamRenderer>> create(gpu::Device& device, const Scene& scene,
+                                                       const BeamRenderOptions& options);
+    ~BeamRenderer();
+
+    // The vertex data (positions, normals) of these meshes changed in the Scene since the last call
+    // (deforming objects): re-uploads them. Meshes keep their vertex and index counts.
+    Status update_meshes(std::span<const int> meshes);
+
+    // Renders `frame` (an evaluation of the scene given to create) as linear RGBA, row 0 at the top.
+    // Errors (InvalidInput): a size the device cannot render; more beams than max_beams; an atlas
+    // too small for the beams (the message gives the smallest size that fits).
+    Result<ImageF> render(const SceneFrame& frame, int width, int height, BeamFrameStats* stats = nullptr);
+
+    const BeamRenderOptions& options() const;
+
+private:
+    struct Impl;
+    explicit BeamRenderer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nlbt
