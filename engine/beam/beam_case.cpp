@@ -166,7 +166,7 @@ Result<std::vector<BeamCaseResult>> run_beam_cases(BeamPass& pass, const std::ve
             batch.regions.push_back(beam_region(o, o + (a.corner[1] - o) * scale, o + (a.corner[2] - o) * scale));
             batch.beams.push_back(glsl::beam_prepare(c.beam()));
             const uint32_t tri0 = uint32_t(batch.triangle_ids.size());
-            batch.ranges.push_back({tri0, uint32_t(c.triangles.size() / 3)});
+            batch.draws.push_back({uint32_t(k), tri0, uint32_t(c.triangles.size() / 3)});
             for (size_t t = 0; t < c.triangles.size(); ++t) batch.triangles.emplace_back(c.triangles[t], 1.0f);
             for (size_t t = 0; t < c.triangles.size() / 3; ++t) {
                 batch.triangle_ids.push_back(uint32_t(batch.triangle_ids.size()));
@@ -221,7 +221,7 @@ Result<std::vector<BeamCaseResult>> run_beam_cases(BeamPass& pass, const std::ve
             if (options.table2) {
                 t0 = Clock::now();
                 for (size_t k = 0; k < count; ++k) {
-                    const BeamBatch::Range range = batch.ranges[k];
+                    const BeamBatch::Draw range = batch.draws[k];  // one draw per beam, pairs in triangle order
                     for (uint32_t p = 0; p < range.count; ++p) {
                         uint32_t c = 0;
                         if (!rendered->polygons.empty()) {

@@ -74,7 +74,8 @@ Result<BeamTargets> BeamTargets::create(gpu::Device& device, uint32_t width, uin
                               " is not supported by this device (1.." + std::to_string(max_size) + ")");
     BeamTargets t;
     auto hits = named(
-        device.create_texture({width, height, gpu::Format::RGBA32Uint, gpu::TextureUsageColorTarget, "beam hits"}),
+        device.create_texture({width, height, gpu::Format::RGBA32Uint,
+                               gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "beam hits"}),
         "hit target");
     if (!hits) return hits.error();
     auto depth =
@@ -104,8 +105,14 @@ struct BeamPass::Impl {
     std::string prepass_error;
 
     BeamBatch batch;
-    std::vector<uint32_t> pair_offset;  // per beam: its first pair
+    std::vector<uint32_t> pair_offset;  // per draw: its first pair within its chunk
+    struct Chunk {                       // draws that share one submission and one polygon buffer
+        size_t first_draw = 0, draws = 0;
+        size_t first_pair = 0, pairs = 0;  // first_pair: in the whole batch
+    };
+    std::vector<Chunk> chunks;
     size_t pairs = 0;
+    size_t max_pairs = BeamPass::kMaxPairsPerSubmission;
     std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, polys, counters;
 
     enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag };
@@ -245,12 +252,19 @@ size_t BeamPass::pair_count() const {
     return impl_->pairs;
 }
 
+void BeamPass::limit_pairs_per_submission(size_t pairs) {
+    impl_->max_pairs = std::clamp<size_t>(pairs, 1, kMaxPairsPerSubmission);
+}
+size_t BeamPass::submissions() const {
+    return std::max<size_t>(impl_->chunks.size(), 1);
+}
+
 Status BeamPass::upload(const BeamBatch& batch) {
     Impl& s = *impl_;
     const size_t n = batch.beams.size();
-    if (batch.regions.size() != n || batch.ranges.size() != n)
-        return Error::invalid("beam pass: " + std::to_string(n) + " beams need as many regions and ranges, got " +
-                              std::to_string(batch.regions.size()) + " and " + std::to_string(batch.ranges.size()));
+    if (batch.regions.size() != n)
+        return Error::invalid("beam pass: " + std::to_string(n) + " beams need as many regions, got " +
+                              std::to_string(batch.regions.size()));
     if (batch.triangles.size() != 3 * batch.triangle_ids.size())
         return Error::invalid("beam pass: " + std::to_string(batch.triangle_ids.size()) + " triangle ids need " +
                               std::to_string(3 * batch.triangle_ids.size()) + " positions, got " +
@@ -262,32 +276,53 @@ Status BeamPass::upload(const BeamBatch& batch) {
         if (batch.triangle_ids[i] == 0xffffffffu)
             return Error::invalid("beam pass: triangle id of triangle " + std::to_string(i) +
                                   " is 2^32 - 1; the hit target stores id + 1");
-    std::vector<uint32_t> offsets(n);
-    size_t pairs = 0;
-    for (size_t b = 0; b < n; ++b) {
-        const BeamBatch::Range r = batch.ranges[b];
-        if (size_t(r.first) + r.count > batch.triangle_ids.size())
-            return Error::invalid("beam pass: beam " + std::to_string(b) + " draws triangles " +
-                                  std::to_string(r.first) + ".." + std::to_string(size_t(r.first) + r.count) + " of " +
-                                  std::to_string(batch.triangle_ids.size()));
-        if (size_t(r.count) * NLBT_BEAM_FAN_VERTICES > 0xffffffffu)
-            return Error::invalid("beam pass: beam " + std::to_string(b) + " draws too many triangles in one draw");
+    for (size_t b = 0; b < n; ++b)
         if (!finite(batch.regions[b].p12) || !finite(batch.regions[b].p3))
             return Error::invalid("beam pass: region of beam " + std::to_string(b) + " is not finite");
-        offsets[b] = uint32_t(pairs);
-        pairs += r.count;
+    // Draws larger than one submission's polygon buffer are split; then submissions are cut between draws.
+    BeamBatch stored;
+    stored.beams = batch.beams;
+    stored.regions = batch.regions;
+    stored.triangles = batch.triangles;
+    stored.triangle_ids = batch.triangle_ids;
+    std::vector<Impl::Chunk> chunks;
+    std::vector<uint32_t> offsets;
+    size_t pairs = 0;
+    for (size_t d = 0; d < batch.draws.size(); ++d) {
+        const BeamBatch::Draw r = batch.draws[d];
+        if (r.beam >= n)
+            return Error::invalid("beam pass: draw " + std::to_string(d) + " names beam " + std::to_string(r.beam) +
+                                  " of " + std::to_string(n));
+        if (size_t(r.first) + r.count > batch.triangle_ids.size())
+            return Error::invalid("beam pass: draw " + std::to_string(d) + " (beam " + std::to_string(r.beam) +
+                                  ") draws triangles " + std::to_string(r.first) + ".." +
+                                  std::to_string(size_t(r.first) + r.count) + " of " +
+                                  std::to_string(batch.triangle_ids.size()));
+        for (uint32_t done = 0; done < r.count || (r.count == 0 && done == 0);) {
+            const uint32_t count = uint32_t(std::min<size_t>(r.count - done, s.max_pairs));
+            if (chunks.empty() || chunks.back().pairs + count > s.max_pairs)
+                chunks.push_back({stored.draws.size(), 0, pairs, 0});
+            stored.draws.push_back({r.beam, r.first + done, count});
+            offsets.push_back(uint32_t(pairs - chunks.back().first_pair));
+            chunks.back().draws++;
+            chunks.back().pairs += count;
+            pairs += count;
+            if (count == 0) break;
+            done += count;
+        }
     }
-    if (pairs > 0xffffffffu) return Error::invalid("beam pass: more than 2^32 (beam, triangle) pairs in one batch");
     NLBT_TRY(s.make_buffer(s.beams, batch.beams.data(), n * sizeof(glsl::BeamInfo), "beam infos"));
     NLBT_TRY(s.make_buffer(s.regions, batch.regions.data(), n * sizeof(glsl::BeamRegion), "beam regions"));
     NLBT_TRY(s.make_buffer(s.triangles, batch.triangles.data(), batch.triangles.size() * sizeof(glm::vec4),
                            "beam scene triangles"));
     NLBT_TRY(s.make_buffer(s.ids, batch.triangle_ids.data(), batch.triangle_ids.size() * sizeof(uint32_t),
                            "beam triangle ids"));
-    NLBT_TRY(s.make_buffer(s.polys, nullptr, pairs * sizeof(glsl::BeamPairPoly), "beam pair polygons"));
+    NLBT_TRY(s.make_buffer(s.polys, nullptr, std::min(pairs, s.max_pairs) * sizeof(glsl::BeamPairPoly),
+                           "beam pair polygons"));
     NLBT_TRY(s.make_buffer(s.counters, nullptr, n * sizeof(uint32_t), "beam fragment counters"));
-    s.batch = batch;
+    s.batch = std::move(stored);
     s.pair_offset = std::move(offsets);
+    s.chunks = std::move(chunks);
     s.pairs = pairs;
     return ok();
 }
@@ -314,84 +349,94 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     const auto t0 = Clock::now();
     const std::vector<uint32_t> zeros(batch.beams.size(), 0u);
     if (!zeros.empty()) s.device->write_buffer(*s.counters, 0, zeros.data(), zeros.size() * sizeof(uint32_t));
+    const bool keep_polygons = st.source == BoundSource::Cpu || (draw.read_polygons && st.source == BoundSource::GpuPrepass);
+    if (keep_polygons) st.polygons.resize(s.pairs);
     if (st.source == BoundSource::Cpu) {
         const auto tb = Clock::now();
-        st.polygons.resize(s.pairs);
-        for (size_t b = 0; b < batch.beams.size(); ++b) {
-            const BeamBatch::Range r = batch.ranges[b];
+        size_t pair = 0;
+        for (const BeamBatch::Draw& r : batch.draws) {
             for (uint32_t k = 0; k < r.count; ++k) {
                 const glm::vec4* q = &batch.triangles[3 * size_t(r.first + k)];
-                st.polygons[s.pair_offset[b] + k] = pack(
-                    glsl::beam_bound(batch.beams[b], glm::vec3(q[0]), glm::vec3(q[1]), glm::vec3(q[2]), draw.mode));
+                st.polygons[pair++] = pack(glsl::beam_bound(batch.beams[r.beam], glm::vec3(q[0]), glm::vec3(q[1]),
+                                                            glm::vec3(q[2]), draw.mode));
             }
         }
         st.bound_ms = ms_since(tb);
-        if (s.pairs > 0) s.device->write_buffer(*s.polys, 0, st.polygons.data(), s.pairs * sizeof(glsl::BeamPairPoly));
     }
-    auto push_for = [&](size_t b) {
+    auto push_for = [&](size_t d) {
         glsl::BeamPush push{};
-        const BeamBatch::Range r = batch.ranges[b];
-        push.draw = glm::uvec4(uint32_t(b), r.first, r.count, draw.mode);
+        const BeamBatch::Draw r = batch.draws[d];
+        push.draw = glm::uvec4(r.beam, r.first, r.count, draw.mode);
         const uint32_t source = st.source == BoundSource::PerVertex ? NLBT_BEAM_SOURCE_INLINE : NLBT_BEAM_SOURCE_BUFFER;
-        push.select = glm::uvec4(uint32_t(b), source, s.pair_offset[b], draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
+        push.select = glm::uvec4(r.beam, source, s.pair_offset[d], draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
         push.raster = glm::vec4(draw.margin_px, draw.shrink, 2.0f / w, 2.0f / h);
         return push;
     };
-    auto cmd = s.device->create_command_list();
-    if (st.source == BoundSource::GpuPrepass && s.pairs > 0) {
-        // A pass of its own: its storage writes must be visible to the fan's vertex stage.
-        gpu::RenderPassDesc pre;
-        pre.colors = {{targets.hits.get(), gpu::LoadOp::Load}};
-        pre.area = {0, 0, 1, 1};
-        cmd->begin_render_pass(pre);
-        cmd->bind_pipeline(*s.prepass);
+    // An empty batch still clears the targets.
+    const std::vector<Impl::Chunk> no_work{{0, 0, 0, 0}};
+    const std::vector<Impl::Chunk>& chunks = s.chunks.empty() ? no_work : s.chunks;
+    for (size_t c = 0; c < chunks.size(); ++c) {
+        const Impl::Chunk& chunk = chunks[c];
+        if (st.source == BoundSource::Cpu && chunk.pairs > 0)
+            s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair], chunk.pairs * sizeof(glsl::BeamPairPoly));
+        auto cmd = s.device->create_command_list();
+        if (st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
+            // A pass of its own: its storage writes must be visible to the fan's vertex stage.
+            gpu::RenderPassDesc pre;
+            pre.colors = {{targets.hits.get(), gpu::LoadOp::Load}};
+            pre.area = {0, 0, 1, 1};
+            cmd->begin_render_pass(pre);
+            cmd->bind_pipeline(*s.prepass);
+            s.bind_all(*cmd);
+            for (size_t d = chunk.first_draw; d < chunk.first_draw + chunk.draws; ++d) {
+                if (batch.draws[d].count == 0) continue;
+                const glsl::BeamPush push = push_for(d);
+                cmd->push_constants(&push, sizeof(push));
+                cmd->draw((batch.draws[d].count + 2) / 3 * 3);  // whole triangles; the padding does nothing
+            }
+            cmd->end_render_pass();
+        }
+        const gpu::LoadOp load = c == 0 ? gpu::LoadOp::Clear : gpu::LoadOp::Load;
+        gpu::RenderPassDesc pass;
+        gpu::ColorAttachment hits;
+        hits.texture = targets.hits.get();
+        hits.load = load;
+        pass.colors = {hits};
+        if (targets.color) {
+            gpu::ColorAttachment col;
+            col.texture = targets.color.get();
+            col.load = load;
+            col.clear_color[3] = 0.0f;
+            pass.colors.push_back(col);
+        }
+        pass.depth = targets.depth.get();
+        pass.depth_load = load;
+        pass.clear_depth = 1.0f;
+        cmd->begin_render_pass(pass);
+        cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
+        cmd->bind_pipeline(**fan);
         s.bind_all(*cmd);
-        for (size_t b = 0; b < batch.beams.size(); ++b) {
-            if (batch.ranges[b].count == 0) continue;
-            const glsl::BeamPush push = push_for(b);
+        for (size_t d = chunk.first_draw; d < chunk.first_draw + chunk.draws; ++d) {
+            if (batch.draws[d].count == 0) continue;
+            const glsl::BeamPush push = push_for(d);
             cmd->push_constants(&push, sizeof(push));
-            cmd->draw((batch.ranges[b].count + 2) / 3 * 3);  // whole triangles; the padding does nothing
+            cmd->draw(batch.draws[d].count * NLBT_BEAM_FAN_VERTICES);
         }
         cmd->end_render_pass();
+        s.device->wait(s.device->submit(*cmd));
+        if (keep_polygons && st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
+            const auto tc = Clock::now();
+            s.device->read_buffer(*s.polys, 0, chunk.pairs * sizeof(glsl::BeamPairPoly), &st.polygons[chunk.first_pair]);
+            st.counters_ms += ms_since(tc);
+        }
     }
-    gpu::RenderPassDesc pass;
-    gpu::ColorAttachment hits;
-    hits.texture = targets.hits.get();
-    hits.load = gpu::LoadOp::Clear;
-    pass.colors = {hits};
-    if (targets.color) {
-        gpu::ColorAttachment c;
-        c.texture = targets.color.get();
-        c.load = gpu::LoadOp::Clear;
-        c.clear_color[3] = 0.0f;
-        pass.colors.push_back(c);
-    }
-    pass.depth = targets.depth.get();
-    pass.depth_load = gpu::LoadOp::Clear;
-    pass.clear_depth = 1.0f;
-    cmd->begin_render_pass(pass);
-    cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
-    cmd->bind_pipeline(**fan);
-    s.bind_all(*cmd);
-    for (size_t b = 0; b < batch.beams.size(); ++b) {
-        if (batch.ranges[b].count == 0) continue;
-        const glsl::BeamPush push = push_for(b);
-        cmd->push_constants(&push, sizeof(push));
-        cmd->draw(batch.ranges[b].count * NLBT_BEAM_FAN_VERTICES);
-    }
-    cmd->end_render_pass();
-    s.device->wait(s.device->submit(*cmd));
-    st.render_ms = ms_since(t0);
+    st.render_ms = ms_since(t0) - st.counters_ms;
 
     const auto tc = Clock::now();
     std::vector<uint32_t> counts(batch.beams.size(), 0u);
     if (!counts.empty()) s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
     st.bounding_px.assign(counts.begin(), counts.end());
-    if (st.source == BoundSource::GpuPrepass && s.pairs > 0) {
-        st.polygons.resize(s.pairs);
-        s.device->read_buffer(*s.polys, 0, s.pairs * sizeof(glsl::BeamPairPoly), st.polygons.data());
-    }
-    st.counters_ms = ms_since(tc);
+    st.counters_ms += ms_since(tc);
     return st;
 }
 

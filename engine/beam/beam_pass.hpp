@@ -34,21 +34,26 @@ glsl::BeamRegion beam_region(glm::vec2 p1, glm::vec2 p2, glm::vec2 p3);
 // The same from the BT atlas layout: the region's right angle gets P1, the ends of its x and y legs P2, P3.
 glsl::BeamRegion beam_region(const AtlasRegion& region);
 
-// One batch of work. Triangles are world-space; every beam draws its own range of them.
+// One batch of work. Triangles are world-space; every draw renders a range of them into one beam's
+// region (a beam may have several draws: one per scene object its culling kept).
 struct BeamBatch {
-    struct Range {
-        uint32_t first = 0;
+    struct Draw {
+        uint32_t beam = 0;
+        uint32_t first = 0;  // scene triangles [first, first + count)
         uint32_t count = 0;
     };
     std::vector<glsl::BeamInfo> beams;      // from glsl::beam_prepare
     std::vector<glsl::BeamRegion> regions;  // per beam
-    std::vector<Range> ranges;              // per beam: the scene triangles it draws
-    std::vector<glm::vec4> triangles;       // xyz world positions, 3 per scene triangle
+    std::vector<Draw> draws;                // in the order they are rendered
+    // xyz world positions, 3 per scene triangle. The first corner's w says which sides rays may hit:
+    // ≥ 0 both, -1 only the side its counter-clockwise winding faces, -2 only the other.
+    std::vector<glm::vec4> triangles;
     std::vector<uint32_t> triangle_ids;     // per scene triangle; the hit target stores id + 1 (< 2^32 - 1)
 };
 
-// The atlas one render writes: hits (RGBA32Uint: id + 1 or 0, then t, u, v as float bits; u, v are the
-// barycentrics of the hit in the scene triangle), depth (D32Float, t · 2^-64) and an optional RGBA32Float
+// The atlas one render writes: hits (RGBA32Uint: id + 1 or 0, then t, u, v as float bits; t is negated
+// where the ray meets the triangle's back, the side its counter-clockwise winding faces away from; u, v
+// are the barycentrics of the hit in the scene triangle, of its second and third corner), depth (D32Float, t · 2^-64) and an optional RGBA32Float
 // colour (for now the triangle id as a colour, shaded by the barycentrics).
 struct BeamTargets {
     static Result<BeamTargets> create(gpu::Device& device, uint32_t width, uint32_t height, bool color);
@@ -69,19 +74,23 @@ struct BeamDraw {
     float shrink = 1.0f;
     // false: the vertex stage runs in full but nothing is rasterized (measures the vertex stage's cost).
     bool rasterize = true;
+    // GpuPrepass: read every pair's polygon back into BeamRenderStats::polygons (tests, beam-case).
+    bool read_polygons = true;
 };
 
 struct BeamRenderStats {
     BoundSource source = BoundSource::PerVertex;  // the one used
     std::vector<uint64_t> bounding_px;            // per beam: fragments rasterized, counted before any discard
-    std::vector<glsl::BeamPairPoly> polygons;     // GpuPrepass / Cpu: per pair, in beam then range order
+    std::vector<glsl::BeamPairPoly> polygons;     // GpuPrepass / Cpu: per pair, in draw order
     double bound_ms = 0.0;                        // Cpu: computing the polygons (included in render_ms)
     double render_ms = 0.0;                       // upload of per-draw data, record, submit, wait
-    double counters_ms = 0.0;                     // reading back the fragment counters
+    double counters_ms = 0.0;                     // reading back the fragment counters (and polygons)
 };
 
 class BeamPass {
 public:
+    static constexpr size_t kMaxPairsPerSubmission = size_t(1) << 20;  // 96 MiB of polygons
+
     // Compiles the shaders and pipelines once per device (the prepass only where the device lets the
     // vertex stage write storage buffers).
     static Result<std::unique_ptr<BeamPass>> create(gpu::Device& device);
@@ -90,12 +99,17 @@ public:
     bool supports(BoundSource source) const;
     gpu::Device& device() const;
 
-    // Uploads a batch (validated: sizes, ranges, ids). It stays until the next upload.
+    // Test hook: submissions hold at most this many pairs from the next upload on (≤ kMaxPairsPerSubmission).
+    void limit_pairs_per_submission(size_t pairs);
+    size_t submissions() const;  // of the uploaded batch
+
+    // Uploads a batch (validated: sizes, draws, ids). It stays until the next upload.
     Status upload(const BeamBatch& batch);
     const BeamBatch& batch() const;
     size_t pair_count() const;
 
-    // Clears `targets` and renders the uploaded batch into them: one draw per beam, one submission.
+    // Clears `targets` and renders the uploaded batch into them. The GPU prepass stores at most
+    // kMaxPairsPerSubmission polygons: larger batches go in several submissions.
     // Regions must lie inside the targets.
     Result<BeamRenderStats> render(const BeamDraw& draw, BeamTargets& targets);
 

@@ -64,11 +64,14 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Sampler> white_sampler;
     std::unique_ptr<gpu::Shader> vert, frag;
     std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
+    std::unique_ptr<gpu::Shader> mirror_vert, mirror_frag;
+    std::unique_ptr<gpu::Pipeline> mirror_pipelines[3];  // the composite's, by gpu::CullMode; made on first use
     std::unique_ptr<gpu::Texture> color, depth;
 
     Status upload_geometry();
     Status upload_materials();
     Status create_pipelines();
+    Status create_mirror_pipelines();
     Status ensure_targets(int width, int height);
 };
 
@@ -106,7 +109,9 @@ Status EyePass::Impl::upload_geometry() {
     NLBT_TRY(make(positions, pos.data(), pos.size() * sizeof(glm::vec4), gpu::BufferUsageStorage, "eye positions"));
     NLBT_TRY(make(normals, nrm.data(), nrm.size() * sizeof(glm::vec4), gpu::BufferUsageStorage, "eye normals"));
     NLBT_TRY(make(texcoords, uv.data(), uv.size() * sizeof(glm::vec2), gpu::BufferUsageStorage, "eye texcoords"));
-    NLBT_TRY(make(indices, idx.data(), idx.size() * sizeof(uint32_t), gpu::BufferUsageIndex, "eye indices"));
+    // Storage too: mirror draws pull their indices in the vertex stage (eye_mirror.vert).
+    NLBT_TRY(make(indices, idx.data(), idx.size() * sizeof(uint32_t), gpu::BufferUsageIndex | gpu::BufferUsageStorage,
+                  "eye indices"));
     return ok();
 }
 
@@ -117,7 +122,7 @@ Status EyePass::Impl::upload_materials() {
         const Material& m = scene->material(i < scene->materials.size() ? int(i) : -1);
         glsl::MaterialData d{};
         d.base_color = m.base_color;
-        d.flags = glm::uvec4(surface_kind_code(m.kind()), m.base_color_texture >= 0 ? 1u : 0u, m.double_sided ? 1u : 0u,
+        d.flags = glm::uvec4(surface_kind_code(m.kind()), uint32_t(m.base_color_texture + 1), m.double_sided ? 1u : 0u,
                              uint32_t(m.base_color_texcoord));
         d.params = glm::vec4(m.metallic, m.roughness, m.transmission, m.ior);
         data.push_back(d);
@@ -187,6 +192,46 @@ Status EyePass::Impl::create_pipelines() {
     return ok();
 }
 
+Status EyePass::Impl::create_mirror_pipelines() {
+    if (mirror_pipelines[0]) return ok();
+    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye_mirror.vert", ""});
+    if (!v) return v.error();
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye_mirror.frag", ""});
+    if (!f) return f.error();
+    mirror_vert = std::move(v).value();
+    mirror_frag = std::move(f).value();
+    for (gpu::CullMode cull : {gpu::CullMode::None, gpu::CullMode::Back, gpu::CullMode::Front}) {
+        gpu::GraphicsPipelineDesc desc;
+        desc.vertex = mirror_vert.get();
+        desc.fragment = mirror_frag.get();
+        desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                         {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_INDICES, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_MIRROR_DRAWS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_FINE_CANDIDATES, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_BT_VERTICES, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_BT_REGIONS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_COMPOSITE_COUNTERS, gpu::BindingType::StorageBuffer},
+                         {NLBT_SLOT_ATLAS, gpu::BindingType::SampledTexture}};
+        desc.push_constant_bytes = sizeof(PushData);
+        desc.cull = cull;
+        desc.depth_test = true;
+        desc.depth_write = true;
+        desc.depth_compare = gpu::CompareOp::Less;
+        desc.color_formats = {gpu::Format::RGBA32Float};
+        desc.has_depth = true;
+        desc.depth_format = gpu::Format::D32Float;
+        desc.debug_name = "eye pass, mirrors from the atlas";
+        auto p = device->create_pipeline(desc);
+        if (!p) return p.error();
+        mirror_pipelines[int(cull)] = std::move(p).value();
+    }
+    return ok();
+}
+
 Status EyePass::Impl::ensure_targets(int width, int height) {
     if (color && color->desc().width == uint32_t(width) && color->desc().height == uint32_t(height)) return ok();
     auto c = check(device->create_texture({uint32_t(width), uint32_t(height), gpu::Format::RGBA32Float,
@@ -218,8 +263,51 @@ Result<std::unique_ptr<EyePass>> EyePass::create(gpu::Device& device, const Scen
     return std::unique_ptr<EyePass>(new EyePass(std::move(impl)));
 }
 
-Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats) {
+Status EyePass::update_mesh(int mesh) {
     Impl& s = *impl_;
+    if (mesh < 0 || size_t(mesh) >= s.scene->meshes.size())
+        return Error::invalid("eye pass: mesh " + std::to_string(mesh) + " does not exist");
+    const Mesh& m = s.scene->meshes[size_t(mesh)];
+    for (size_t p = 0; p < m.primitives.size(); ++p) {
+        const Primitive& prim = m.primitives[p];
+        const Impl::PrimitiveRange& r = s.ranges[size_t(mesh)][p];
+        const size_t next = p + 1 < m.primitives.size() ? size_t(s.ranges[size_t(mesh)][p + 1].vertex_offset)
+                                                        : size_t(-1);
+        if (prim.indices.size() != r.index_count ||
+            (next != size_t(-1) && prim.positions.size() != next - size_t(r.vertex_offset)))
+            return Error::invalid("eye pass: mesh " + std::to_string(mesh) + " primitive " + std::to_string(p) +
+                                  " changed its vertex or index count; only positions and normals may change");
+        std::vector<glm::vec4> pos, nrm;
+        pos.reserve(prim.positions.size());
+        nrm.reserve(prim.positions.size());
+        for (size_t v = 0; v < prim.positions.size(); ++v) {
+            pos.emplace_back(prim.positions[v], 1.0f);
+            nrm.emplace_back(v < prim.normals.size() ? prim.normals[v] : glm::vec3(0, 0, 1), 0.0f);
+        }
+        if (pos.empty()) continue;
+        const size_t offset = size_t(r.vertex_offset) * sizeof(glm::vec4);
+        if (offset + pos.size() * sizeof(glm::vec4) > s.positions->desc().size)
+            return Error::invalid("eye pass: mesh " + std::to_string(mesh) + " grew; only positions and normals may change");
+        s.device->write_buffer(*s.positions, offset, pos.data(), pos.size() * sizeof(glm::vec4));
+        s.device->write_buffer(*s.normals, offset, nrm.data(), nrm.size() * sizeof(glm::vec4));
+    }
+    return ok();
+}
+
+const gpu::Buffer& EyePass::materials() const {
+    return *impl_->materials;
+}
+const gpu::Texture& EyePass::texture(int scene_texture) const {
+    return scene_texture < 0 ? *impl_->white : *impl_->textures[size_t(scene_texture)];
+}
+const gpu::Sampler& EyePass::sampler(int scene_texture) const {
+    return scene_texture < 0 ? *impl_->white_sampler : *impl_->samplers[size_t(scene_texture)];
+}
+
+Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats,
+                               const EyeComposite* composite) {
+    Impl& s = *impl_;
+    if (composite) NLBT_TRY(s.create_mirror_pipelines());
     const uint32_t max_size = s.device->info().max_texture_size;
     if (width <= 0 || height <= 0 || (max_size && (uint32_t(width) > max_size || uint32_t(height) > max_size)))
         return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -250,13 +338,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
     }
     s.device->write_buffer(*s.draws, 0, draws.data(), draws.size() * sizeof(glsl::DrawData));
 
-    glsl::FrameData fd{};
-    fd.view_projection = frame.camera.projection(float(width) / float(height)) * frame.camera.view();
-    fd.camera_position = frame.camera.world[3];
-    fd.ambient = glm::vec4(glm::vec3(NLBT_AMBIENT), 0.0f);
-    const size_t nl = std::min<size_t>(frame.lights.size(), NLBT_MAX_LIGHTS);
-    fd.counts = glm::uvec4(uint32_t(nl), 0, 0, 0);
-    for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
+    const glsl::FrameData fd = make_frame_data(frame, float(width) / float(height));
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
     st.upload_ms = ms_since(t0);
 
@@ -280,6 +362,29 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
         const Primitive& prim = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
         const Material& m = s.scene->material(prim.material);
         gpu::CullMode cull = m.double_sided ? gpu::CullMode::None : (d.mirrored ? gpu::CullMode::Front : gpu::CullMode::Back);
+        const auto& r = s.ranges[size_t(d.mesh)][size_t(d.primitive)];
+        if (composite && i < composite->composited.size() && composite->composited[i]) {
+            cmd->bind_pipeline(*s.mirror_pipelines[int(cull)]);
+            cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+            cmd->bind_buffer(NLBT_SLOT_POSITIONS, *s.positions);
+            cmd->bind_buffer(NLBT_SLOT_NORMALS, *s.normals);
+            cmd->bind_buffer(NLBT_SLOT_DRAWS, *s.draws);
+            cmd->bind_buffer(NLBT_SLOT_INDICES, *s.indices);
+            cmd->bind_buffer(NLBT_SLOT_MIRROR_DRAWS, *composite->mirror_draws);
+            cmd->bind_buffer(NLBT_SLOT_FINE_CANDIDATES, *composite->fine_candidates);
+            cmd->bind_buffer(NLBT_SLOT_BT_VERTICES, *composite->bt_vertices);
+            cmd->bind_buffer(NLBT_SLOT_BT_TRIANGLES, *composite->bt_triangles);
+            cmd->bind_buffer(NLBT_SLOT_BT_REGIONS, *composite->bt_regions);
+            cmd->bind_buffer(NLBT_SLOT_COMPOSITE_COUNTERS, *composite->counters);
+            cmd->bind_texture(NLBT_SLOT_ATLAS, *composite->atlas, *composite->atlas_sampler);
+            bound_pipeline = -1;
+            PushData push{glm::uvec4(uint32_t(i), d.mirrored ? 1u : 0u, r.first_index, uint32_t(r.vertex_offset))};
+            cmd->push_constants(&push, sizeof(push));
+            cmd->draw(r.index_count);
+            ++st.draws;
+            st.triangles += r.index_count / 3;
+            continue;
+        }
         if (int(cull) != bound_pipeline) {
             cmd->bind_pipeline(*s.pipelines[int(cull)]);
             cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
@@ -298,7 +403,6 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
             cmd->bind_texture(NLBT_SLOT_BASE_COLOR, *s.white, *s.white_sampler);
         PushData push{glm::uvec4(uint32_t(i), d.mirrored ? 1u : 0u, 0u, 0u)};
         cmd->push_constants(&push, sizeof(push));
-        const auto& r = s.ranges[size_t(d.mesh)][size_t(d.primitive)];
         cmd->draw_indexed(r.index_count, 1, r.first_index, r.vertex_offset);
         ++st.draws;
         st.triangles += r.index_count / 3;

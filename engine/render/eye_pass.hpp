@@ -19,6 +19,20 @@ struct EyePassStats {
     double readback_ms = 0.0;
 };
 
+// What the eye pass needs to texture mirrors from a shaded atlas (the composite of beam_renderer.hpp);
+// buffers as described in shared/bindings.h (NLBT_SLOT_MIRROR_DRAWS ... NLBT_SLOT_COMPOSITE_COUNTERS).
+struct EyeComposite {
+    const gpu::Buffer* mirror_draws = nullptr;  // MirrorDrawData per frame draw
+    const gpu::Buffer* fine_candidates = nullptr;
+    const gpu::Buffer* bt_vertices = nullptr;
+    const gpu::Buffer* bt_triangles = nullptr;
+    const gpu::Buffer* bt_regions = nullptr;
+    const gpu::Buffer* counters = nullptr;
+    const gpu::Texture* atlas = nullptr;  // RGBA32Float, shaded
+    const gpu::Sampler* atlas_sampler = nullptr;
+    std::vector<uint8_t> composited;  // per frame draw: 1 = draw it textured from the atlas
+};
+
 // Geometry, materials and textures of one Scene on one device. Static data is uploaded once; every
 // frame only the per-draw records change, so animated (dynamic) scenes cost one small upload.
 class EyePass {
@@ -27,7 +41,19 @@ public:
     ~EyePass();
 
     // Renders `frame` (an evaluation of the same scene) into a linear RGBA float image, row 0 at the top.
-    Result<ImageF> render(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr);
+    // With a composite, the draws it marks are textured from its atlas.
+    Result<ImageF> render(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr,
+                          const EyeComposite* composite = nullptr);
+
+    // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
+    // them. Vertex and index counts must not change.
+    Status update_mesh(int mesh);
+
+    // Shared with the passes that shade the same scene (the atlas shading): MaterialData per material
+    // (flags.y: base-colour texture + 1, or 0), and each SceneTexture's texture and sampler.
+    const gpu::Buffer& materials() const;
+    const gpu::Texture& texture(int scene_texture) const;  // -1: a white texel
+    const gpu::Sampler& sampler(int scene_texture) const;
 
 private:
     struct Impl;

@@ -1,6 +1,10 @@
 // Conversions shared by the GPU eye pass and the Embree reference, so both shade from the same numbers.
 #include "render/shading_data.hpp"
 
+#include "shared/shading.glsl"
+
+#include <algorithm>
+
 namespace nlbt {
 
 glsl::ShadingLight to_shading_light(const WorldLight& light) {
@@ -13,6 +17,17 @@ glsl::ShadingLight to_shading_light(const WorldLight& light) {
     s.color_intensity = glm::vec4(light.color, light.intensity);
     s.cone = glm::vec4(light.inner_cone_cos, light.outer_cone_cos, 0.0f, 0.0f);
     return s;
+}
+
+glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect) {
+    glsl::FrameData fd{};
+    fd.view_projection = frame.camera.projection(aspect) * frame.camera.view();
+    fd.camera_position = frame.camera.world[3];
+    fd.ambient = glm::vec4(glm::vec3(NLBT_AMBIENT), 0.0f);
+    const size_t nl = std::min<size_t>(frame.lights.size(), NLBT_MAX_LIGHTS);
+    fd.counts = glm::uvec4(uint32_t(nl), 0, 0, 0);
+    for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
+    return fd;
 }
 
 uint32_t surface_kind_code(SurfaceKind kind) {

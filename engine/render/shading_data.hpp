@@ -2,11 +2,14 @@
 #pragma once
 
 #include "scene/scene.hpp"
+#include "shared/frame_data.h"
 #include "shared/scene_data.h"
 
 namespace nlbt {
 
 glsl::ShadingLight to_shading_light(const WorldLight& light);
 uint32_t surface_kind_code(SurfaceKind kind);  // NLBT_KIND_*
+// The per-frame uniforms (camera for an image of this aspect, ambient, lights) of every pass that shades.
+glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect);
 
 }  // namespace nlbt

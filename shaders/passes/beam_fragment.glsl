@@ -13,7 +13,9 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_COUNTERS)) buffer Counters { uint
 NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
 
 layout(location = 0) flat in uint v_triangle;
-layout(location = 0) out uvec4 out_hit;  // x: triangle id + 1, y: t, z, w: hit barycentrics u, v (float bits)
+// x: triangle id + 1; y: t, negated where the ray meets the triangle's back (the side its counter-clockwise
+// winding faces away from), so shading knows the side without the ray; z, w: hit barycentrics u, v (float bits).
+layout(location = 0) out uvec4 out_hit;
 #ifdef NLBT_BEAM_COLOR_TARGET
 layout(location = 1) out vec4 out_color;
 #endif
@@ -37,12 +39,18 @@ void main() {
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
     const BeamInfo b = beams[push.p.draw.x];
     const uint tri = v_triangle;
-    const BeamHit h = beam_intersect(beam_ray(b, w), corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
-                                     corners[3u * tri + 2u].xyz);
+    const BeamRay ray = beam_ray(b, w);
+    const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
+    const BeamHit h = beam_intersect(ray, q1, q2, q3);
     if (!h.hit) discard;
     gl_FragDepth = h.t * NLBT_BEAM_DEPTH_SCALE;
     const uint id = triangle_ids[tri];
-    out_hit = uvec4(id + 1u, floatBitsToUint(h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
+    const bool back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
+    // The first corner's w says which sides can be hit: ≥ 0 both, -1 the counter-clockwise side only,
+    // -2 the clockwise side only (a single-sided surface under a mirroring transform).
+    const float sides = corners[3u * tri].w;
+    if ((sides == -1.0 && back) || (sides == -2.0 && !back)) discard;
+    out_hit = uvec4(id + 1u, floatBitsToUint(back ? -h.t : h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
 #ifdef NLBT_BEAM_COLOR_TARGET
     // Until the shading lands: the triangle's id as a colour, modulated by the hit barycentrics.
     out_color = vec4(id_color(id) * (0.55 + 0.45 * vec3(1.0 - h.uv.x - h.uv.y, h.uv.x, h.uv.y)), 1.0);

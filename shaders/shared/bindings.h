@@ -21,4 +21,21 @@
 #define NLBT_SLOT_BEAM_POLYS 11          // storage: BeamPairPoly per (beam, triangle) pair of a draw
 #define NLBT_SLOT_BEAM_COUNTERS 12       // storage: uint fragment counters (bounding_px)
 
+// The passes below reuse storage slots of passes they never share a pipeline with (slots end at 14; each
+// number keeps one resource type).
+// Mirror composite (passes/eye_mirror.*): mirrors of the eye pass textured from the shaded atlas.
+#define NLBT_SLOT_COMPOSITE_COUNTERS 3   // storage: uint counters (x: mirror fragments with no beam)
+#define NLBT_SLOT_INDICES 7              // storage: uint indices of the eye pass (vertex pulling by triangle)
+#define NLBT_SLOT_MIRROR_DRAWS 8         // storage: MirrorDrawData per draw
+#define NLBT_SLOT_FINE_CANDIDATES 9      // storage: uint per-fine-triangle offsets, then candidate BT triangles
+#define NLBT_SLOT_BT_VERTICES 10         // storage: vec4 position, vec4 normal per BT vertex (object space)
+#define NLBT_SLOT_BT_TRIANGLES 11        // storage: uvec4 BT triangle (absolute vertex indices)
+#define NLBT_SLOT_BT_REGIONS 12          // storage: BeamRegion per (mirror draw, BT triangle); p3.w < 0: no beam
+#define NLBT_SLOT_ATLAS 13               // sampled texture: the shaded atlas (RGBA32Float, read by texelFetch)
+
+// Atlas shading (passes/atlas_shade.*): the beam pass's hits → colours (with FRAME, MATERIALS, BASE_COLOR).
+#define NLBT_SLOT_SHADE_TRIANGLES 7      // storage: ShadeTriangle per scene triangle of the frame
+#define NLBT_SLOT_SHADE_COUNTERS 8       // storage: uint counters (x: atlas texels holding a hit)
+#define NLBT_SLOT_ATLAS_HITS 13          // sampled texture: the hit target (RGBA32Uint)
+
 #endif

@@ -27,7 +27,7 @@ struct ShadingLight {
 
 struct MaterialData {
     vec4 base_color;        // linear rgba
-    uvec4 flags;            // x = kind, y = has base colour texture, z = double sided, w = texcoord set
+    uvec4 flags;            // x = kind, y = base colour texture + 1 (0: none), z = double sided, w = texcoord set
     vec4 params;            // metallic, roughness, transmission, ior
 };
 

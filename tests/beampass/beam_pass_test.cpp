@@ -14,6 +14,7 @@
 #include <cstring>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 using namespace nlbt;
 
@@ -42,7 +43,7 @@ TEST_CASE("the fragment counter counts every rasterized pixel exactly") {
     BeamBatch batch;
     for (int k = 0; k < 2; ++k) {
         batch.beams.push_back(glsl::beam_prepare(c.beam()));
-        batch.ranges.push_back({0, 1});
+        batch.draws.push_back({uint32_t(k), 0, 1});
     }
     batch.regions = {beam_region({5, 3}, {45, 3}, {5, 27}), beam_region({45, 27}, {5, 27}, {45, 3})};
     for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
@@ -97,7 +98,7 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     BeamBatch batch;
     batch.beams = {glsl::beam_prepare(c.beam())};
     batch.regions = {beam_region({0, 0}, {32, 0}, {0, 32})};
-    batch.ranges = {{0, 2}};
+    batch.draws = {{0, 0, 2}};
     for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
     batch.triangle_ids = {10, 20};
     REQUIRE(pass->upload(batch).has_value());
@@ -109,7 +110,7 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     const auto hits = pass->read_hits(*targets);
     ImageF color(32, 32);
     device->read_texture(*targets->color, {0, 0, 32, 32}, color.rgba.data());
-    int near = 0, far = 0, bad = 0;
+    int near = 0, far = 0, bad = 0, backs = 0;
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 32; ++x) {
             const glm::uvec4 h = hits[size_t(y) * 32 + size_t(x)];
@@ -123,6 +124,9 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
             }
             float t, u, v;
             std::memcpy(&t, &h.y, 4);
+            // Both triangles face +z, along the rays: the hits are on their backs, t negated.
+            backs += t < 0.0f;
+            t = -t;
             std::memcpy(&u, &h.z, 4);
             std::memcpy(&v, &h.w, 4);
             // The world point is (px, py) on the base: z = 2 for the near triangle (x + y ≤ 0.5), else 3.
@@ -138,6 +142,7 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     CHECK(near > 100);
     CHECK(far > 250);
     CHECK(bad == 0);
+    CHECK(backs == near + far);
     Image8 png = encode_srgb(color);
     CHECK(write_png(test::artifact_dir() + "/beampass_hits." + test::backend_label() + ".png", png).has_value());
     test::check_no_messages();
@@ -264,8 +269,8 @@ TEST_CASE("an atlas of random beams: the colour target is written exactly where 
             if (hits[i].x != 0u) {
                 const int owner = layout->owner_of_texel(x, y);
                 const uint32_t id = hits[i].x - 1u;
-                foreign += owner < 0 || id < batch.ranges[size_t(owner)].first ||
-                           id >= batch.ranges[size_t(owner)].first + batch.ranges[size_t(owner)].count;
+                foreign += owner < 0 || id < batch.draws[size_t(owner)].first ||
+                           id >= batch.draws[size_t(owner)].first + batch.draws[size_t(owner)].count;
             }
         }
     MESSAGE("S3 atlas " << layout->width << "x" << layout->height << ": " << hit << " hit pixels");
@@ -277,6 +282,47 @@ TEST_CASE("an atlas of random beams: the colour target is written exactly where 
     test::check_no_messages();
 }
 
+TEST_CASE("split draws and submissions render the same atlas as one draw per beam in one submission") {
+    gpu::Device& device = test::shared_device();
+    BeamPass& pass = test::shared_pass();
+    auto cases = test::random_beam_cases(91, NLBT_BEAM_C0, 12, 32, 6);
+    BeamBatch batch = test::timing_batch(cases, 32);
+    auto layout = layout_atlas(cases.size(), {4 * 37, 2 * 37, 1, 4});
+    REQUIRE(layout.has_value());
+    for (size_t k = 0; k < cases.size(); ++k) batch.regions[k] = beam_region(layout->regions[k]);
+    auto targets = BeamTargets::create(device, uint32_t(layout->width), uint32_t(layout->height), false);
+    REQUIRE(targets.has_value());
+    auto render = [&](const BeamBatch& b, size_t limit) {
+        pass.limit_pairs_per_submission(limit);
+        REQUIRE(pass.upload(b).has_value());
+        const size_t submissions = pass.submissions();
+        auto st = pass.render(BeamDraw{}, *targets);
+        REQUIRE(st.has_value());
+        pass.limit_pairs_per_submission(BeamPass::kMaxPairsPerSubmission);
+        return std::make_tuple(pass.read_hits(*targets), st->bounding_px, st->polygons, submissions);
+    };
+    const auto [hits1, px1, poly1, n1] = render(batch, BeamPass::kMaxPairsPerSubmission);
+    // Every beam's range as one draw per triangle, in reverse order, in submissions of 5 pairs.
+    BeamBatch split = batch;
+    split.draws.clear();
+    for (const BeamBatch::Draw& d : batch.draws)
+        for (uint32_t k = d.count; k-- > 0;) split.draws.push_back({d.beam, d.first + k, 1});
+    const auto [hits2, px2, poly2, n2] = render(split, 5);
+    CHECK(n1 == 1u);
+    CHECK(n2 == (split.draws.size() + 4) / 5);
+    CHECK(px1 == px2);
+    size_t covered = 0, differ = 0;
+    for (size_t i = 0; i < hits1.size(); ++i) {
+        covered += hits1[i].x != 0u;
+        // Equal t keeps the earlier triangle, so only exact ties may differ; random cases have none.
+        differ += hits1[i] != hits2[i];
+    }
+    CHECK(covered > 500u);
+    CHECK(differ == 0u);
+    REQUIRE(poly1.size() == poly2.size());
+    test::check_no_messages();
+}
+
 TEST_CASE("bad input comes back as errors that say what and where") {
     gpu::Device& device = test::shared_device();
     BeamPass& pass = test::shared_pass();
@@ -285,12 +331,14 @@ TEST_CASE("bad input comes back as errors that say what and where") {
     BeamBatch batch;
     batch.beams = {glsl::beam_prepare(c.beam())};
     batch.regions = {beam_region({0, 0}, {16, 0}, {0, 16})};
-    batch.ranges = {{0, 2}};
+    batch.draws = {{0, 0, 2}};
     for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
     batch.triangle_ids = {0};
     auto r1 = pass.upload(batch);
-    CHECK(message(r1).find("beam 0 draws triangles 0..2 of 1") != std::string::npos);
-    batch.ranges = {{0, 1}};
+    CHECK(message(r1).find("draw 0 (beam 0) draws triangles 0..2 of 1") != std::string::npos);
+    batch.draws = {{1, 0, 1}};
+    CHECK(message(pass.upload(batch)).find("draw 0 names beam 1 of 1") != std::string::npos);
+    batch.draws = {{0, 0, 1}};
     batch.triangle_ids = {0xffffffffu};
     CHECK(message(pass.upload(batch)).find("triangle id of triangle 0") != std::string::npos);
     batch.triangle_ids = {3};

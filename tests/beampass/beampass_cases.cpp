@@ -73,7 +73,8 @@ BeamBatch timing_batch(const std::vector<BeamCase>& cases, int resolution) {
     for (const BeamCase& c : cases) {
         batch.beams.push_back(glsl::beam_prepare(c.beam()));
         batch.regions.push_back(beam_region({0, 0}, {r, 0}, {0, r}));
-        batch.ranges.push_back({uint32_t(batch.triangle_ids.size()), uint32_t(c.triangles.size() / 3)});
+        batch.draws.push_back(
+            {uint32_t(batch.beams.size() - 1), uint32_t(batch.triangle_ids.size()), uint32_t(c.triangles.size() / 3)});
         for (const glm::vec3& v : c.triangles) batch.triangles.emplace_back(v, 1.0f);
         for (size_t t = 0; t < c.triangles.size() / 3; ++t)
             batch.triangle_ids.push_back(uint32_t(batch.triangle_ids.size()));

@@ -1,0 +1,365 @@
+// The frame loop of the method: beam tree → culled beam passes → atlas shading → composite.
+#include "render/beam_renderer.hpp"
+
+#include "beam/beam_pass.hpp"
+#include "bt/fine_mapping.hpp"
+#include "render/atlas_shade.hpp"
+#include "render/eye_pass.hpp"
+
+#include "shared/composite_data.h"
+
+#include <chrono>
+#include <map>
+#include <string>
+
+namespace nlbt {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// A mirror primitive of the scene: its BT mesh and the map that textures it, and where they sit in the
+// composite's static buffers.
+struct MirrorPrimitive {
+    int mesh = -1, primitive = -1;
+    BtMesh bt;
+    FineToBtMap map;
+    uint32_t fine_base = 0;    // its offset table in the candidate buffer
+    uint32_t bt_triangle_base = 0;
+};
+
+}  // namespace
+
+Status validate(const BeamRenderOptions& o) {
+    if (o.bt_triangles < 1)
+        return Error::invalid("--bt-triangles " + std::to_string(o.bt_triangles) +
+                              ": a mirror needs at least 1 BT triangle");
+    if (o.atlas_size < 16 || o.atlas_size > 16384)
+        return Error::invalid("--atlas " + std::to_string(o.atlas_size) + ": the atlas side must be within 16..16384");
+    if (o.max_beams < 1) return Error::invalid("beam budget 0: at least one beam must be allowed");
+    if (o.bounding > NLBT_BOUND_TIGHT)
+        return Error::invalid("--bounding: unknown bounding mode " + std::to_string(o.bounding));
+    if (o.parameterization == BeamParameterization::Bump)
+        return Error::invalid("--param: bump-mapped beams are not part of the mirror renderer yet (use c0 or s3)");
+    return ok();
+}
+
+struct BeamRenderer::Impl {
+    gpu::Device* device = nullptr;
+    const Scene* scene = nullptr;
+    BeamRenderOptions options;
+    std::unique_ptr<EyePass> eye;
+    std::unique_ptr<BeamPass> beams;
+    std::unique_ptr<AtlasShadePass> shade;
+    std::vector<MirrorPrimitive> mirrors;
+    std::map<std::pair<int, int>, size_t> mirror_of;  // (mesh, primitive) → mirrors index
+    std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;        // static
+    std::unique_ptr<gpu::Buffer> mirror_draws, bt_regions, eye_counters;  // per frame
+    std::unique_ptr<gpu::Texture> atlas_color;
+    std::unique_ptr<gpu::Sampler> nearest;
+    BeamTargets targets;
+
+    Status build_mirrors();
+    Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
+        bytes = std::max<size_t>(bytes, 16);
+        if (b && b->desc().size >= bytes) return ok();
+        auto r = device->create_buffer({bytes + bytes / 4, gpu::BufferUsageStorage, name});
+        if (!r) return r.error();
+        b = std::move(r).value();
+        return ok();
+    }
+    Status upload(std::unique_ptr<gpu::Buffer>& b, const void* data, size_t bytes, const char* name) {
+        NLBT_TRY(ensure_buffer(b, bytes, name));
+        if (bytes) device->write_buffer(*b, 0, data, bytes);
+        return ok();
+    }
+};
+
+Status BeamRenderer::Impl::build_mirrors() {
+    mirrors.clear();
+    mirror_of.clear();
+    std::vector<uint32_t> fine_data;
+    std::vector<glm::vec4> vertices;
+    std::vector<glm::uvec4> triangles;
+    for (size_t m = 0; m < scene->meshes.size(); ++m) {
+        const Mesh& mesh = scene->meshes[m];
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const Primitive& prim = mesh.primitives[p];
+            // Refractors get BT meshes too (the tree asks for them), but no beams until refraction lands.
+            const SurfaceKind kind = scene->material(prim.material).kind();
+            if (kind != SurfaceKind::Mirror && kind != SurfaceKind::Refractor) continue;
+            MirrorPrimitive mp;
+            mp.mesh = int(m);
+            mp.primitive = int(p);
+            const size_t fine_triangles = prim.indices.size() / 3;
+            if (fine_triangles <= size_t(options.bt_triangles)) {
+                mp.bt = bt_mesh_from_procedural(prim);  // coarse enough already: its own BT mesh
+            } else {
+                auto bt = build_bt_mesh(prim, options.bt_triangles);
+                if (!bt)
+                    return Error::invalid("mirror mesh '" + mesh.name + "' primitive " + std::to_string(p) + ": " +
+                                          bt.error().message);
+                mp.bt = std::move(bt).value();
+            }
+            auto map = map_fine_to_bt(prim, mp.bt);
+            if (!map)
+                return Error::invalid("mirror mesh '" + mesh.name + "' primitive " + std::to_string(p) + ": " +
+                                      map.error().message);
+            mp.map = std::move(map).value();
+            // Candidate buffer: the offset table (absolute indices), then the candidates.
+            mp.fine_base = uint32_t(fine_data.size());
+            const uint32_t list_base = mp.fine_base + uint32_t(mp.map.candidate_offset.size());
+            for (uint32_t o : mp.map.candidate_offset) fine_data.push_back(list_base + o);
+            fine_data.insert(fine_data.end(), mp.map.candidates.begin(), mp.map.candidates.end());
+            const uint32_t vbase = uint32_t(vertices.size() / 2);
+            for (size_t v = 0; v < mp.bt.positions.size(); ++v) {
+                vertices.emplace_back(mp.bt.positions[v], 1.0f);
+                vertices.emplace_back(mp.bt.normals[v], 0.0f);
+            }
+            mp.bt_triangle_base = uint32_t(triangles.size());
+            for (size_t t = 0; t < mp.bt.triangle_count(); ++t)
+                triangles.emplace_back(vbase + mp.bt.indices[3 * t], vbase + mp.bt.indices[3 * t + 1],
+                                       vbase + mp.bt.indices[3 * t + 2], 0u);
+            mirror_of[{mp.mesh, mp.primitive}] = mirrors.size();
+            mirrors.push_back(std::move(mp));
+        }
+    }
+    NLBT_TRY(upload(fine, fine_data.data(), fine_data.size() * sizeof(uint32_t), "fine-to-BT candidates"));
+    NLBT_TRY(upload(bt_vertices, vertices.data(), vertices.size() * sizeof(glm::vec4), "BT vertices"));
+    NLBT_TRY(upload(bt_triangles, triangles.data(), triangles.size() * sizeof(glm::uvec4), "BT triangles"));
+    return ok();
+}
+
+BeamRenderer::BeamRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+BeamRenderer::~BeamRenderer() = default;
+
+const BeamRenderOptions& BeamRenderer::options() const {
+    return impl_->options;
+}
+
+Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, const Scene& scene,
+                                                         const BeamRenderOptions& options) {
+    NLBT_TRY(validate(options));
+    const uint32_t max_size = device.info().max_texture_size;
+    if (max_size && uint32_t(options.atlas_size) > max_size)
+        return Error::invalid("--atlas " + std::to_string(options.atlas_size) + ": this device's textures end at " +
+                              std::to_string(max_size));
+    auto im = std::make_unique<Impl>();
+    im->device = &device;
+    im->scene = &scene;
+    im->options = options;
+    auto eye = EyePass::create(device, scene);
+    if (!eye) return eye.error();
+    im->eye = std::move(eye).value();
+    NLBT_TRY(im->build_mirrors());
+    if (!im->mirrors.empty()) {
+        auto bp = BeamPass::create(device);
+        if (!bp) return bp.error();
+        im->beams = std::move(bp).value();
+        auto sp = AtlasShadePass::create(device, scene);
+        if (!sp) return sp.error();
+        im->shade = std::move(sp).value();
+        const uint32_t a = uint32_t(options.atlas_size);
+        auto t = BeamTargets::create(device, a, a, false);
+        if (!t) return t.error();
+        im->targets = std::move(t).value();
+        auto c = device.create_texture(
+            {a, a, gpu::Format::RGBA32Float, gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "shaded atlas"});
+        if (!c) return c.error();
+        im->atlas_color = std::move(c).value();
+        auto s = device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
+                                        gpu::AddressMode::ClampToEdge});
+        if (!s) return s.error();
+        im->nearest = std::move(s).value();
+    }
+    return std::unique_ptr<BeamRenderer>(new BeamRenderer(std::move(im)));
+}
+
+Status BeamRenderer::update_meshes(std::span<const int> meshes) {
+    Impl& s = *impl_;
+    bool mirror_changed = false;
+    for (int m : meshes) {
+        NLBT_TRY(s.eye->update_mesh(m));
+        for (const MirrorPrimitive& mp : s.mirrors) mirror_changed |= mp.mesh == m;
+    }
+    // A deforming mirror: its BT mesh and fine map follow it (a full rebuild; the paper's water instead
+    // moves a procedural base mesh, which is its own BT mesh).
+    if (mirror_changed) NLBT_TRY(s.build_mirrors());
+    return ok();
+}
+
+Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int height, BeamFrameStats* stats) {
+    Impl& s = *impl_;
+    BeamFrameStats local;
+    BeamFrameStats& st = stats ? *stats : local;
+    st = BeamFrameStats{};
+    const auto t_total = Clock::now();
+    if (width <= 0 || height <= 0) return Error::invalid("image size " + std::to_string(width) + "x" +
+                                                         std::to_string(height) + " is not a picture");
+    for (const DrawItem& d : frame.draws)
+        st.scene_triangles += s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].indices.size() / 3;
+
+    auto interfaces = find_beam_interfaces(*s.scene, frame, [&](int mesh, int primitive) -> const BtMesh* {
+        const auto it = s.mirror_of.find({mesh, primitive});
+        return it == s.mirror_of.end() ? nullptr : &s.mirrors[it->second].bt;
+    });
+    if (!interfaces) return interfaces.error();
+    // One bounce of mirrors for now: refractors keep the eye pass's placeholder.
+    std::erase_if(*interfaces, [](const BeamInterface& in) { return in.kind != SurfaceKind::Mirror; });
+    if (interfaces->empty()) {
+        const auto t0 = Clock::now();
+        auto image = s.eye->render(frame, width, height);
+        st.ms.composite = ms_since(t0);
+        st.ms.total = ms_since(t_total);
+        return image;
+    }
+
+    // 1. The beam tree (CPU), with the culling.
+    BeamTreeOptions topt;
+    topt.max_depth = 1;
+    topt.parameterization = s.options.parameterization;
+    topt.max_beams_per_level = s.options.max_beams;
+    topt.atlas.width = topt.atlas.height = s.options.atlas_size;
+    topt.aspect = float(width) / float(height);
+    auto tree = build_beam_tree(*s.scene, frame, *interfaces, topt);
+    if (!tree) {
+        std::string msg = tree.error().message;
+        if (msg.find("atlas") != std::string::npos) msg = "--atlas " + std::to_string(s.options.atlas_size) + ": " + msg;
+        return Error{tree.error().kind, msg};
+    }
+    st.ms.tree = tree->stats.build_ms;
+    st.ms.cull = tree->stats.cull_ms;
+
+    // 2. The frame's scene triangles in world space, per draw, for the beam pass and the shading.
+    const auto t_beams = Clock::now();
+    BeamBatch batch;
+    std::vector<glsl::ShadeTriangle> shade_triangles;
+    std::vector<uint32_t> first_triangle(frame.draws.size() + 1, 0);
+    batch.triangles.reserve(3 * st.scene_triangles);
+    shade_triangles.reserve(st.scene_triangles);
+    for (size_t i = 0; i < frame.draws.size(); ++i) {
+        const DrawItem& d = frame.draws[i];
+        const Primitive& p = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        const uint32_t material = p.material < 0 ? uint32_t(s.scene->materials.size()) : uint32_t(p.material);
+        // Single-sided surfaces are seen from their front only, in reflections too (the reference culls alike).
+        const float sides = s.scene->material(p.material).double_sided ? 1.0f : (d.mirrored ? -2.0f : -1.0f);
+        first_triangle[i] = uint32_t(shade_triangles.size());
+        for (size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+            glsl::ShadeTriangle st_tri{};
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t v = p.indices[t + size_t(k)];
+                const glm::vec4 w = d.world * glm::vec4(p.positions[v], 1.0f);
+                batch.triangles.push_back(glm::vec4(glm::vec3(w), k == 0 ? sides : 1.0f));
+                st_tri.p[k] = glm::vec4(glm::vec3(w), 1.0f);
+                const glm::vec3 n = v < p.normals.size() ? d.normal_matrix * p.normals[v] : glm::vec3(0.0f);
+                st_tri.n[k] = glm::vec4(n, 0.0f);
+            }
+            auto uv = [&](size_t k) {
+                const uint32_t v = p.indices[t + k];
+                return v < p.texcoords.size() ? p.texcoords[v] : glm::vec2(0.0f);
+            };
+            st_tri.uv01 = glm::vec4(uv(0), uv(1));
+            st_tri.uv2 = glm::vec4(uv(2), 0.0f, 0.0f);
+            st_tri.info = glm::uvec4(material, uint32_t(i), d.mirrored ? 1u : 0u, 0u);
+            // Without vertex normals: the flat normal (the winding's side).
+            if (p.normals.empty()) {
+                const glm::vec3 fn = glm::cross(glm::vec3(st_tri.p[1] - st_tri.p[0]), glm::vec3(st_tri.p[2] - st_tri.p[0]));
+                for (int k = 0; k < 3; ++k) st_tri.n[k] = glm::vec4(fn, 0.0f);
+            }
+            shade_triangles.push_back(st_tri);
+        }
+    }
+    first_triangle[frame.draws.size()] = uint32_t(shade_triangles.size());
+    batch.triangle_ids.resize(shade_triangles.size());
+    for (size_t i = 0; i < batch.triangle_ids.size(); ++i) batch.triangle_ids[i] = uint32_t(i);
+
+    // 3. The level-1 beams, one region each (a beam's region index is its index in the level), and their
+    // culled draws in the tree's depth-first order.
+    const BeamLevel& level = tree->levels.at(0);
+    batch.beams.resize(size_t(level.count));
+    batch.regions.resize(size_t(level.count));
+    for (int k = 0; k < level.count; ++k) {
+        const TreeBeam& tb = tree->beams[size_t(level.first + k)];
+        batch.beams[size_t(tb.region)] = tb.info;
+        batch.regions[size_t(tb.region)] = beam_region(level.atlas.regions[size_t(tb.region)]);
+    }
+    for (int b : tree->render_order) {
+        const TreeBeam& tb = tree->beams[size_t(b)];
+        if (tb.level != 1) continue;
+        for (uint32_t d : tree->draws_of(size_t(b))) {
+            const uint32_t count = first_triangle[d + 1] - first_triangle[d];
+            if (count == 0) continue;
+            batch.draws.push_back({uint32_t(tb.region), first_triangle[d], count});
+            st.pairs_drawn += count;
+        }
+    }
+    st.beams = size_t(level.count);
+    st.pairs_before_cull = tree->stats.triangle_pairs;
+    NLBT_TRY(s.beams->upload(batch));
+    BeamDraw draw;
+    draw.mode = s.options.bounding;
+    draw.read_polygons = false;
+    auto rendered = s.beams->render(draw, s.targets);
+    if (!rendered) return rendered.error();
+    for (uint64_t px : rendered->bounding_px) st.fragments += px;
+    st.ms.beams = ms_since(t_beams);
+
+    // 4. Shading of the atlas.
+    const auto t_shade = Clock::now();
+    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color);
+    if (!covered) return covered.error();
+    st.covered_px = *covered;
+    st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
+    st.ms.shade = ms_since(t_shade);
+
+    // 5. The composite: every mirror draw's BT triangles → their beams' regions this frame.
+    const auto t_comp = Clock::now();
+    EyeComposite comp;
+    comp.composited.assign(frame.draws.size(), 0);
+    std::vector<glsl::MirrorDrawData> mirror_draws(std::max<size_t>(frame.draws.size(), 1));
+    std::vector<glsl::BeamRegion> regions;
+    std::vector<uint32_t> region_base(frame.draws.size(), 0);
+    for (const BeamInterface& in : *interfaces) {
+        const DrawItem& d = frame.draws[size_t(in.draw)];
+        const auto it = s.mirror_of.find({d.mesh, d.primitive});
+        if (it == s.mirror_of.end()) continue;
+        const MirrorPrimitive& mp = s.mirrors[it->second];
+        region_base[size_t(in.draw)] = uint32_t(regions.size());
+        glsl::BeamRegion none{};
+        none.p3.w = -1.0f;
+        regions.insert(regions.end(), mp.bt.triangle_count(), none);
+        mirror_draws[size_t(in.draw)].info =
+            glm::uvec4(mp.fine_base, mp.bt_triangle_base, region_base[size_t(in.draw)], 1u);
+        comp.composited[size_t(in.draw)] = 1;
+    }
+    for (int k = 0; k < level.count; ++k) {
+        const TreeBeam& tb = tree->beams[size_t(level.first + k)];
+        regions[region_base[size_t(tb.draw)] + size_t(tb.bt_triangle)] = batch.regions[size_t(tb.region)];
+    }
+    NLBT_TRY(s.upload(s.mirror_draws, mirror_draws.data(), mirror_draws.size() * sizeof(glsl::MirrorDrawData),
+                      "mirror draws"));
+    NLBT_TRY(s.upload(s.bt_regions, regions.data(), regions.size() * sizeof(glsl::BeamRegion), "BT regions"));
+    const uint32_t zeros[4] = {0, 0, 0, 0};
+    NLBT_TRY(s.upload(s.eye_counters, zeros, sizeof(zeros), "composite counters"));
+    comp.mirror_draws = s.mirror_draws.get();
+    comp.fine_candidates = s.fine.get();
+    comp.bt_vertices = s.bt_vertices.get();
+    comp.bt_triangles = s.bt_triangles.get();
+    comp.bt_regions = s.bt_regions.get();
+    comp.counters = s.eye_counters.get();
+    comp.atlas = s.atlas_color.get();
+    comp.atlas_sampler = s.nearest.get();
+    auto image = s.eye->render(frame, width, height, nullptr, &comp);
+    if (!image) return image.error();
+    uint32_t unmapped = 0;
+    s.device->read_buffer(*s.eye_counters, 0, sizeof(unmapped), &unmapped);
+    st.unmapped_mirror_px = unmapped;
+    st.ms.composite = ms_since(t_comp);
+    st.ms.total = ms_since(t_total);
+    return image;
+}
+
+}  // namespace nlbt
