@@ -178,7 +178,7 @@ TEST_CASE("the mirror teapot against Embree") {
     const Reference ref = reference_at(frame);
     const Image8 expected = encode_srgb(ref.image);
     for (BeamParameterization p : {BeamParameterization::S3, BeamParameterization::C0}) {
-        const char* name = p == BeamParameterization::S3 ? "s3" : "c0";
+        const std::string name = p == BeamParameterization::S3 ? "s3" : "c0";
         CAPTURE(name);
         auto renderer = make(p);
         REQUIRE(renderer->update_meshes(dynamic_meshes()).has_value());
@@ -200,7 +200,7 @@ TEST_CASE("the mirror teapot against Embree") {
         CHECK(st.unmapped_mirror_px <= mirror_px / 1000);
         CHECK(single16 >= 0.74);
         CHECK(all8 >= 0.97);
-        const std::string base = "mirror_teapot_" + std::string(name) + "." + test::backend_label();
+        const std::string base = "mirror_teapot_" + name + "." + test::backend_label();
         test::expect_images_close(base, actual, expected, 16, 1.0);  // writes nothing unless it fails
         CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
         CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", expected).has_value());

@@ -1,0 +1,37 @@
+// GL against Vulkan on the mirror renderer: the same beams, atlas and composite, so at most 0.5 % of the pixels
+// may differ by more than 2/255 (issue 4).
+#include "test_support.hpp"
+
+#include "mirror_teapot/dynamic_scene.hpp"
+#include "render/beam_renderer.hpp"
+#include "scene/evaluate.hpp"
+
+#include <doctest/doctest.h>
+
+using namespace nlbt;
+
+TEST_CASE("GL and Vulkan render the same mirror teapot") {
+    samples::MirrorTeapotScene scene = samples::build_mirror_teapot_scene();
+    samples::update_mirror_teapot_scene(scene, 0.7f);
+    EvaluateOptions eo;
+    eo.time = 0.7f;
+    eo.aspect = 4.0f / 3.0f;
+    const SceneFrame frame = evaluate_scene(scene.scene, eo);
+    std::vector<Image8> images;
+    for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
+        auto device = gpu::create_device(type, test::test_device_options());
+        REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
+        for (const BeamParameterization p : {BeamParameterization::S3}) {
+            BeamRenderOptions o;
+            o.parameterization = p;
+            o.bt_triangles = 200;
+            auto r = BeamRenderer::create(**device, scene.scene, o);
+            REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
+            auto image = (*r)->render(frame, 256, 192);
+            REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+            images.push_back(encode_srgb(*image));
+        }
+    }
+    CHECK(test::expect_images_close("mirror_cross", images[0], images[1], 2, 0.005));
+    test::check_no_messages();
+}
