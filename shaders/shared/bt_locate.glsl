@@ -18,14 +18,15 @@ struct BtTriangle {
     vec3 n0, n1, n2;  // unit vertex normals
 };
 
-// Barycentrics (x, y, z: of v0, v1, v2) of p in the triangle raised to height h; w = h. A raised triangle that
-// degenerates holds nothing (barycentrics -1).
-NLBT_FN vec4 bt_at_height(BtTriangle t, vec3 p, float h) {
+// Barycentrics (x, y, z: of v0, v1, v2) of p in the triangle raised to height h; w = h. A raised triangle whose
+// squared doubled area is below min_det (a focal sheet of the normals, where it degenerates) holds nothing
+// (barycentrics -1): in float, points near a collapsed triangle would otherwise seem to lie on it.
+NLBT_FN vec4 bt_at_height(BtTriangle t, vec3 p, float h, float min_det) {
     const vec3 a = t.v0 + h * t.n0;
     const vec3 ea = t.v1 + h * t.n1 - a, fa = t.v2 + h * t.n2 - a, x = p - a;
     const float ee = dot(ea, ea), ef = dot(ea, fa), ff = dot(fa, fa);
     const float det = ee * ff - ef * ef;
-    if (!(det > 1e-30f * (ee * ff))) return vec4(-1.0f, -1.0f, -1.0f, h);
+    if (!(det > min_det)) return vec4(-1.0f, -1.0f, -1.0f, h);
     const float xe = dot(x, ea), xf = dot(x, fa);
     const float b1 = (xe * ff - xf * ef) / det, b2 = (xf * ee - xe * ef) / det;
     return vec4(1.0f - b1 - b2, b1, b2, h);
@@ -57,6 +58,7 @@ NLBT_FN vec4 bt_project(BtTriangle t, vec3 p) {
     const vec4 k = vec4(dot(q, c0), dot(q, c1) - dot(t.n0, c0), dot(q, c2) - dot(t.n0, c1), -dot(t.n0, c2));
     const float area2 = length(c0);
     if (!(area2 > 0.0f)) return vec4(-1.0f, -1.0f, -1.0f, 0.0f);
+    const float min_det = 1e-4f * area2 * area2;  // raised triangles of at least 1 % of the base's area
     const float window = 0.5f * max(length(e1), max(length(e2), length(t.v2 - t.v1)));
     float br0 = -window, br1 = window, br2 = window, br3 = window;
     int count = 2;
@@ -110,12 +112,12 @@ NLBT_FN vec4 bt_project(BtTriangle t, vec3 p) {
             else
                 hi = mid;
         }
-        const vec4 l = bt_at_height(t, p, 0.5f * (lo + hi));
+        const vec4 l = bt_at_height(t, p, 0.5f * (lo + hi), min_det);
         if (!found || bt_better(l, best)) best = l;
         found = true;
     }
     // No root nearby (far from the surface): the plain projection onto the triangle's plane.
-    if (!found) best = bt_at_height(t, p, k.x / area2);
+    if (!found) best = bt_at_height(t, p, k.x / area2, min_det);
     return best;
 }
 

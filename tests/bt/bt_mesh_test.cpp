@@ -1,6 +1,7 @@
 // The BT mesh: decimation counts and quality, errors, and the fine-surface → BT mapping.
 #include "bt/bt_mesh.hpp"
 #include "bt/fine_mapping.hpp"
+#include "shared/bt_locate.glsl"
 #include "mesh_checks.hpp"
 #include "scene/teapot.hpp"
 
@@ -279,6 +280,48 @@ TEST_CASE("fine mapping: per-fragment lookups cover every fine triangle and agre
         agree, samples, edge_agree, edge_samples);
     CHECK(shared > 5000);
     CHECK(double(edge_agree) / double(edge_samples) > 0.995);
+}
+
+TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locate.glsl) agrees with the CPU's") {
+    const Primitive& fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 300);
+    REQUIRE(bt.has_value());
+    auto map = map_fine_to_bt(fine, *bt);
+    REQUIRE(map.has_value());
+    int samples = 0, same_triangle = 0, close = 0;
+    float worst = 0.0f;
+    for (size_t t = 0; t < fine.triangle_count(); t += 2) {
+        for (glm::vec3 w : {glm::vec3(1, 1, 1) / 3.0f, glm::vec3(0.7f, 0.2f, 0.1f), glm::vec3(0.05f, 0.05f, 0.9f)}) {
+            const glm::vec3 x = w.x * fine.positions[fine.indices[3 * t]] + w.y * fine.positions[fine.indices[3 * t + 1]] +
+                                w.z * fine.positions[fine.indices[3 * t + 2]];
+            const BtLocation cpu = locate_on_bt(*bt, map->candidates_of(t), map->candidate_count(t), x);
+            // The fragment stage's loop (eye_mirror.frag) over the same candidates.
+            glm::vec4 best(-1.0f);
+            int best_t = -1;
+            for (size_t c = 0; c < map->candidate_count(t); ++c) {
+                const uint32_t k = map->candidates_of(t)[c];
+                glsl::BtTriangle tri{bt->corner(k, 0), bt->corner(k, 1), bt->corner(k, 2),
+                                     bt->normals[bt->indices[3 * k]], bt->normals[bt->indices[3 * k + 1]],
+                                     bt->normals[bt->indices[3 * k + 2]]};
+                const glm::vec4 l = glsl::bt_project(tri, x);
+                if (best_t < 0 || glsl::bt_better(l, best)) best = l, best_t = int(k);
+            }
+            best = glsl::bt_clamped(best);
+            ++samples;
+            same_triangle += best_t == cpu.triangle;
+            BtLocation gpu;
+            gpu.triangle = best_t;
+            gpu.bary = glm::vec3(best.x, best.y, best.z);
+            const float d = glm::distance(bt_surface_point(*bt, gpu), bt_surface_point(*bt, cpu));
+            worst = std::max(worst, d);
+            close += d < 1e-4f;
+        }
+    }
+    MESSAGE(samples << " points: same BT triangle " << same_triangle << ", same point (1e-4) " << close
+                    << ", worst distance " << worst);
+    // Ties between triangles (a point on a BT edge) may go either way; the located point is the same then.
+    CHECK(double(close) / double(samples) > 0.999);
+    CHECK(worst < 1e-3f);
 }
 
 }  // namespace
