@@ -4,9 +4,11 @@
 #include "shared/beam_bounds.glsl"
 #include "shared/bindings.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 
 namespace nlbt {
 
@@ -353,14 +355,37 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     if (keep_polygons) st.polygons.resize(s.pairs);
     if (st.source == BoundSource::Cpu) {
         const auto tb = Clock::now();
-        size_t pair = 0;
-        for (const BeamBatch::Draw& r : batch.draws) {
-            for (uint32_t k = 0; k < r.count; ++k) {
-                const glm::vec4* q = &batch.triangles[3 * size_t(r.first + k)];
-                st.polygons[pair++] = pack(glsl::beam_bound(batch.beams[r.beam], glm::vec3(q[0]), glm::vec3(q[1]),
-                                                            glm::vec3(q[2]), draw.mode));
+        // Draws split over the cores; each pair's polygon has its fixed place, so the result does not depend
+        // on the thread count.
+        std::vector<size_t> first_pair(batch.draws.size() + 1, 0);
+        for (size_t d = 0; d < batch.draws.size(); ++d) first_pair[d + 1] = first_pair[d] + batch.draws[d].count;
+        auto work = [&](size_t begin, size_t end) {
+            for (size_t d = begin; d < end; ++d) {
+                const BeamBatch::Draw& r = batch.draws[d];
+                for (uint32_t k = 0; k < r.count; ++k) {
+                    const glm::vec4* q = &batch.triangles[3 * size_t(r.first + k)];
+                    st.polygons[first_pair[d] + k] = pack(glsl::beam_bound(
+                        batch.beams[r.beam], glm::vec3(q[0]), glm::vec3(q[1]), glm::vec3(q[2]), draw.mode));
+                }
             }
+        };
+        const size_t threads = s.pairs < 256 ? 1 : std::max(1u, std::thread::hardware_concurrency());
+        std::vector<std::thread> pool;
+        size_t begin = 0;
+        for (size_t t = 1; t <= threads; ++t) {
+            // Cut at draw boundaries near equal shares of the pairs.
+            size_t end = begin;
+            while (end < batch.draws.size() && (t == threads || first_pair[end] < s.pairs * t / threads)) ++end;
+            if (t == threads) end = batch.draws.size();
+            if (end > begin) {
+                if (t == threads)
+                    work(begin, end);
+                else
+                    pool.emplace_back(work, begin, end);
+            }
+            begin = end;
         }
+        for (std::thread& th : pool) th.join();
         st.bound_ms = ms_since(tb);
     }
     auto push_for = [&](size_t d) {

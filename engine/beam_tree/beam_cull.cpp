@@ -41,8 +41,7 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
             tree.stats.draw_pairs += 1;
             tree.stats.triangle_pairs += draw_triangles[d];
             if (spheres[d].w < 0.0f) continue;  // nothing to draw
-            if (!glsl::beam_cone_meets_sphere(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
-            if (behind_base(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
+            if (!beam_may_reach(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
             tree.culled_draws.push_back(uint32_t(d));
             tree.stats.draw_pairs_kept += 1;
             tree.stats.triangle_pairs_kept += draw_triangles[d];
@@ -52,3 +51,11 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
 }
 
 }  // namespace nlbt::beam_tree_detail
+
+namespace nlbt {
+
+bool beam_may_reach(const glsl::BeamInfo& info, glm::vec3 centre, float radius) {
+    return glsl::beam_cone_meets_sphere(info, centre, radius) && !beam_tree_detail::behind_base(info, centre, radius);
+}
+
+}  // namespace nlbt

@@ -8,6 +8,7 @@
 
 #include "shared/composite_data.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <string>
@@ -45,6 +46,14 @@ Status validate(const BeamRenderOptions& o) {
     if (o.parameterization == BeamParameterization::Bump)
         return Error::invalid("--param: bump-mapped beams are not part of the mirror renderer yet (use c0 or s3)");
     return ok();
+}
+
+BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::Device& device) {
+    if (options.bound_source) return *options.bound_source;
+    const std::string& name = device.info().device_name;
+    for (const char* software : {"llvmpipe", "lavapipe", "softpipe", "SwiftShader"})
+        if (name.find(software) != std::string::npos) return BoundSource::Cpu;
+    return BoundSource::GpuPrepass;
 }
 
 struct BeamRenderer::Impl {
@@ -286,26 +295,54 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         batch.beams[size_t(tb.region)] = tb.info;
         batch.regions[size_t(tb.region)] = beam_region(level.atlas.regions[size_t(tb.region)]);
     }
+    // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
+    // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
+    // a few of its triangles). Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway,
+    // which costs less than another draw.
+    const auto t_cull = Clock::now();
+    std::vector<glm::vec4> spheres(shade_triangles.size());
+    for (size_t t = 0; t < spheres.size(); ++t) {
+        const glm::vec3 a(shade_triangles[t].p[0]), b(shade_triangles[t].p[1]), c(shade_triangles[t].p[2]);
+        const glm::vec3 m = (a + b + c) / 3.0f;
+        spheres[t] = glm::vec4(m, std::max({glm::distance(m, a), glm::distance(m, b), glm::distance(m, c)}));
+    }
+    constexpr uint32_t kGap = 4;
     for (int b : tree->render_order) {
         const TreeBeam& tb = tree->beams[size_t(b)];
         if (tb.level != 1) continue;
         for (uint32_t d : tree->draws_of(size_t(b))) {
-            const uint32_t count = first_triangle[d + 1] - first_triangle[d];
-            if (count == 0) continue;
-            batch.draws.push_back({uint32_t(tb.region), first_triangle[d], count});
-            st.pairs_drawn += count;
+            const uint32_t end = first_triangle[d + 1];
+            st.pairs_after_object_cull += end - first_triangle[d];
+            uint32_t run = 0, run_end = 0;
+            bool open = false;
+            for (uint32_t t = first_triangle[d]; t < end; ++t) {
+                if (!beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w)) continue;
+                if (open && t - run_end <= kGap) {
+                    run_end = t + 1;
+                    continue;
+                }
+                if (open) batch.draws.push_back({uint32_t(tb.region), run, run_end - run});
+                run = t;
+                run_end = t + 1;
+                open = true;
+            }
+            if (open) batch.draws.push_back({uint32_t(tb.region), run, run_end - run});
         }
     }
+    for (const BeamBatch::Draw& d : batch.draws) st.pairs_drawn += d.count;
+    const double triangle_cull_ms = ms_since(t_cull);
+    st.ms.cull += triangle_cull_ms;
     st.beams = size_t(level.count);
     st.pairs_before_cull = tree->stats.triangle_pairs;
     NLBT_TRY(s.beams->upload(batch));
     BeamDraw draw;
     draw.mode = s.options.bounding;
+    draw.source = resolved_bound_source(s.options, *s.device);
     draw.read_polygons = false;
     auto rendered = s.beams->render(draw, s.targets);
     if (!rendered) return rendered.error();
     for (uint64_t px : rendered->bounding_px) st.fragments += px;
-    st.ms.beams = ms_since(t_beams);
+    st.ms.beams = ms_since(t_beams) - triangle_cull_ms;
 
     // 4. Shading of the atlas.
     const auto t_shade = Clock::now();

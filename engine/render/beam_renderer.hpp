@@ -10,6 +10,7 @@
 // placeholder_color (shared/shading.glsl); the reflector's own surface is absent from its reflection.
 #pragma once
 
+#include "beam/beam_pass.hpp"
 #include "beam_tree/beam_tree.hpp"
 #include "core/error.hpp"
 #include "core/image.hpp"
@@ -18,6 +19,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 
 namespace nlbt {
@@ -32,7 +34,14 @@ struct BeamRenderOptions {
     int atlas_size = 1024;  // texels, square; one atlas per tree level
     // More beams than this in one frame is an error (the tree can grow large with the BT count).
     size_t max_beams = 4096;
+    // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers,
+    // whose vertex stage runs on one thread and is ~10x slower per pair than a CPU core, else the GPU
+    // pre-pass (BeamPass's default).
+    std::optional<BoundSource> bound_source;
 };
+
+// The bound source `options` resolves to on `device`.
+BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::Device& device);
 
 // Validates options (messages name the option: "--bt-triangles 0: ...").
 Status validate(const BeamRenderOptions& options);
@@ -40,8 +49,9 @@ Status validate(const BeamRenderOptions& options);
 struct BeamFrameStats {
     size_t beams = 0;              // level-1 beams rendered
     size_t scene_triangles = 0;    // triangles of the frame's draws
-    size_t pairs_drawn = 0;        // (beam, scene triangle) pairs sent to the beam pass after culling
+    size_t pairs_drawn = 0;        // (beam, scene triangle) pairs sent to the beam pass after all culling
     size_t pairs_before_cull = 0;  // (beam, scene triangle) pairs without culling
+    size_t pairs_after_object_cull = 0;  // after the tree's per-object culling, before the per-triangle one
     uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
     uint64_t covered_px = 0;       // atlas texels holding a hit
     double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
