@@ -1,0 +1,85 @@
+// Parsing of the beam renderer's command-line options and the mirror-teapot presets.
+#include "beam_options.hpp"
+
+#include "beam_case_file.hpp"
+
+namespace nlbt::cli {
+
+const std::set<std::string>& beam_option_names() {
+    static const std::set<std::string> names = {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams"};
+    return names;
+}
+
+const char* const kBeamOptionsHelp =
+    "  --param c0|s3      beam parameterization of curved mirrors (default s3)\n"
+    "  --bounding MODE    beam bounding triangles: paper (Table 2), hou (Hou et al. 2006), tight, full\n"
+    "                     (default tight, the fastest conservative one)\n"
+    "  --bt-triangles N   BT (beam-tracing) triangles per mirror mesh, at least 1 (default 256)\n"
+    "  --atlas SIZE       texels of each tree level's square atlas (default 1024); too small for the\n"
+    "                     beams is an error that names the size needed\n"
+    "  --max-beams N      the beam budget: a frame needing more beams is an error (default 4096)\n";
+
+Result<BeamParameterization> parse_parameterization(const std::string& name) {
+    if (name == "c0" || name == "C0") return BeamParameterization::C0;
+    if (name == "s3" || name == "S3") return BeamParameterization::S3;
+    return Error::invalid("--param " + name + ": unknown parameterization (expected c0 or s3)");
+}
+
+const char* parameterization_name(BeamParameterization p) {
+    switch (p) {
+        case BeamParameterization::C0: return "c0";
+        case BeamParameterization::S3: return "s3";
+        case BeamParameterization::Bump: return "bump";
+    }
+    return "unknown";
+}
+
+Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults) {
+    BeamRenderOptions o = defaults;
+    if (auto p = args.get("--param")) {
+        auto param = parse_parameterization(*p);
+        if (!param) return param.error();
+        o.parameterization = *param;
+    }
+    if (auto b = args.get("--bounding")) {
+        auto mode = parse_bound_mode(*b);
+        if (!mode) return Error::invalid("--bounding " + *b + ": " + mode.error().message);
+        o.bounding = *mode;
+    }
+    // Wide ranges here; validate() owns the real limits and says why a value cannot work.
+    auto bt = args.get_int("--bt-triangles", o.bt_triangles, -1000000000, 1000000000);
+    if (!bt) return bt.error();
+    o.bt_triangles = *bt;
+    auto atlas = args.get_int("--atlas", o.atlas_size, -1000000000, 1000000000);
+    if (!atlas) return atlas.error();
+    o.atlas_size = *atlas;
+    auto max_beams = args.get_int("--max-beams", int(o.max_beams), 1, 1 << 24);
+    if (!max_beams) return max_beams.error();
+    o.max_beams = size_t(*max_beams);
+    if (auto st = validate(o); !st) return st.error();
+    return o;
+}
+
+bool scene_has_mirrors(const Scene& scene) {
+    for (const Mesh& mesh : scene.meshes)
+        for (const Primitive& p : mesh.primitives)
+            if (scene.material(p.material).kind() == SurfaceKind::Mirror) return true;
+    return false;
+}
+
+Result<TeapotPreset> teapot_preset(const std::string& scale) {
+    TeapotPreset preset;
+    if (scale == "small") return preset;
+    if (scale == "paper") {
+        preset.paper = true;
+        preset.width = 1280;
+        preset.height = 1024;
+        // About half of the BT triangles face the eye: 2000 give the paper's ~940 beams.
+        preset.beam.bt_triangles = 2000;
+        preset.beam.atlas_size = 2048;
+        return preset;
+    }
+    return Error::invalid("--scale " + scale + ": unknown scale (expected small or paper)");
+}
+
+}  // namespace nlbt::cli

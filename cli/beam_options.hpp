@@ -1,0 +1,40 @@
+// The beam renderer's options on the command line (--param, --bounding, --bt-triangles, --atlas, --max-beams),
+// shared by `nlbt render`, `nlbt bench` and the samples, and the mirror-teapot scene's presets per scale.
+#pragma once
+
+#include "args.hpp"
+
+#include "core/error.hpp"
+#include "render/beam_renderer.hpp"
+#include "scene/scene.hpp"
+
+#include <set>
+#include <string>
+
+namespace nlbt::cli {
+
+// The option names parse_beam_options reads (add them to parse_args' value options).
+const std::set<std::string>& beam_option_names();
+// Help lines for those options, indented like the commands' other options.
+extern const char* const kBeamOptionsHelp;
+
+Result<BeamParameterization> parse_parameterization(const std::string& name);  // c0 | s3
+const char* parameterization_name(BeamParameterization p);
+
+// `defaults` overridden by the options given, then checked with validate(BeamRenderOptions): every bad value
+// is an InvalidInput error naming the option.
+Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults = {});
+
+// Whether some primitive of the scene has a perfect-mirror material (the scenes BeamRenderer is for).
+bool scene_has_mirrors(const Scene& scene);
+
+// The mirror-teapot scene's sizes and renderer defaults per scale: "small" for tests, "paper" for the
+// paper's Fig. 1 (about 78K triangles, about 940 beams, a 2048² atlas, 1280×1024).
+struct TeapotPreset {
+    bool paper = false;
+    int width = 320, height = 240;
+    BeamRenderOptions beam;
+};
+Result<TeapotPreset> teapot_preset(const std::string& scale);  // small | paper
+
+}  // namespace nlbt::cli
