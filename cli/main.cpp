@@ -1,6 +1,9 @@
 // nlbt: the command-line tool — render a glTF scene with a GPU backend or the Embree reference, compare images.
 #include "args.hpp"
 #include "beam_commands.hpp"
+#include "beam_options.hpp"
+#include "bench_command.hpp"
+#include "beam_case_file.hpp"
 #include "render_job.hpp"
 
 #include "core/image.hpp"
@@ -37,17 +40,19 @@ const char* kMainHelp =
     "commands:\n"
     "  render   render a glTF scene to a PNG\n"
     "  compare  compare two PNG images (PSNR, largest difference, fraction of differing pixels)\n"
-    "  bench    time frames of a glTF scene on a renderer; prints JSON\n"
+    "  bench    time frames of a glTF scene or of the mirror teapot (every bounding mode); prints JSON\n"
     "  beam-case   render one beam case per bounding mode: coverage, overdraw, missed pixels (JSON)\n"
     "  overdraw    the paper's Fig. 5 overdraw sweeps (size, distance), as JSON and a plot\n"
     "\n"
     "Run `nlbt COMMAND --help` for a command's options. Exit codes: 0 success, 1 runtime failure\n"
     "(no driver, out of memory, cannot write), 2 bad input (file, scene or arguments).\n";
 
-const char* kRenderHelp =
+const std::string kRenderHelp = std::string(
     "usage: nlbt render SCENE.gltf|SCENE.glb --backend vulkan|gl|embree --out OUT.png [options]\n"
     "\n"
     "Renders the scene from its first camera (or a default camera framing the scene, said on stderr).\n"
+    "On vulkan and gl a scene with mirrors (metallic 1, roughness 0) is beam traced: one bounce, a mirror seen\n"
+    "in a mirror shows a placeholder colour; the options below tune it (and are checked on every backend).\n"
     "  --backend NAME     vulkan or gl (GPU rasterization), embree (the CPU ray-traced reference)\n"
     "  --width W          image width in pixels (default 512, 1..16384)\n"
     "  --height H         image height in pixels (default 512, 1..16384)\n"
@@ -55,7 +60,7 @@ const char* kRenderHelp =
     "  --time SECONDS     when to sample the scene's animations (default 0)\n"
     "  --max-depth N      embree: reflection/refraction depth (default 8)\n"
     "  --stats STATS.json timings and counts of the render\n"
-    "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n";
+    "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n") + cli::kBeamOptionsHelp;
 
 const char* kCompareHelp =
     "usage: nlbt compare A.png B.png [--diff DIFF.png] [--threshold T]\n"
@@ -63,13 +68,6 @@ const char* kCompareHelp =
     "Prints the PSNR over RGB, the largest per-channel difference (in 1/255) and the fraction of pixels whose\n"
     "largest channel difference exceeds T/255 (default T = 2). --diff writes a difference image (brightness ×8,\n"
     "red where above T). --json prints one JSON object instead of text.\n";
-
-const char* kBenchHelp =
-    "usage: nlbt bench SCENE.gltf|SCENE.glb --backend vulkan|gl|embree [--frames N] [--width W] [--height H] [--json]\n"
-    "\n"
-    "Renders N frames (default 30) of the scene, its animations advancing 1/30 s per frame, with one device and one\n"
-    "upload of the scene, and prints one JSON object: backend, device, size, scene triangles, setup time, and per-frame\n"
-    "times (mean, min, max, in ms) with the frames per second they amount to. Progress goes to stderr.\n";
 
 Status write_text_file(const std::string& path, const std::string& text) {
     const std::string tmp = path + ".tmp-nlbt";
@@ -88,8 +86,10 @@ Status write_text_file(const std::string& path, const std::string& text) {
 }
 
 int cmd_render(const std::vector<std::string>& argv) {
-    auto parsed = cli::parse_args(argv, {"--backend", "--width", "--height", "--out", "--time", "--stats", "--max-depth"},
-                                  {"--help", "--validation"});
+    std::set<std::string> value_options = {"--backend", "--width",  "--height",   "--out",
+                                           "--time",    "--stats", "--max-depth"};
+    value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation"});
     if (!parsed) return fail(parsed.error());
     const cli::Args& args = *parsed;
     if (args.has("--help")) {
@@ -111,6 +111,8 @@ int cmd_render(const std::vector<std::string>& argv) {
     if (!time) return fail(time.error());
     auto depth = args.get_int("--max-depth", 8, 0, 64);
     if (!depth) return fail(depth.error());
+    auto beam = cli::parse_beam_options(args);
+    if (!beam) return fail(beam.error());
 
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> warnings;
@@ -127,6 +129,7 @@ int cmd_render(const std::vector<std::string>& argv) {
     request.height = *height;
     request.time = float(*time);
     request.max_depth = *depth;
+    request.beam = *beam;
     request.validation = args.has("--validation");
     request.on_message = [](gpu::MessageSeverity, const std::string& m) { std::cerr << "nlbt: driver: " << m << "\n"; };
     auto result = cli::render_scene(*scene, request);
@@ -151,68 +154,26 @@ int cmd_render(const std::vector<std::string>& argv) {
                    {"setup", result->setup_ms},
                    {"render", result->render_ms},
                    {"readback", result->readback_ms}};
+        if (result->beam_rendered) {
+            const BeamFrameStats& b = result->beam_stats;
+            j["beam"] = {{"param", cli::parameterization_name(beam->parameterization)},
+                         {"bounding", cli::bound_mode_name(beam->bounding)},
+                         {"bt_triangles", beam->bt_triangles},
+                         {"atlas", beam->atlas_size},
+                         {"beams", b.beams},
+                         {"scene_triangles", b.scene_triangles},
+                         {"pairs_drawn", b.pairs_drawn},
+                         {"pairs_before_cull", b.pairs_before_cull},
+                         {"fragments", b.fragments},
+                         {"covered_px", b.covered_px},
+                         {"overdraw", b.overdraw},
+                         {"unmapped_mirror_px", b.unmapped_mirror_px},
+                         {"ms",
+                          {{"tree", b.ms.tree}, {"cull", b.ms.cull}, {"beams", b.ms.beams}, {"shade", b.ms.shade},
+                           {"composite", b.ms.composite}, {"total", b.ms.total}}}};
+        }
         if (auto st = write_text_file(*stats_path, j.dump(2) + "\n"); !st) return fail(st.error());
     }
-    return kExitOk;
-}
-
-int cmd_bench(const std::vector<std::string>& argv) {
-    auto parsed = cli::parse_args(argv, {"--backend", "--width", "--height", "--frames"}, {"--help", "--json"});
-    if (!parsed) return fail(parsed.error());
-    const cli::Args& args = *parsed;
-    if (args.has("--help")) {
-        std::cout << kBenchHelp;
-        return kExitOk;
-    }
-    if (args.positional.size() != 1) return fail(Error::invalid("bench needs exactly one scene file (see --help)"));
-    auto backend = args.get("--backend");
-    if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
-    auto renderer = cli::parse_renderer(*backend);
-    if (!renderer) return fail(renderer.error());
-    auto width = args.get_int("--width", 1280, 1, 16384);
-    if (!width) return fail(width.error());
-    auto height = args.get_int("--height", 1024, 1, 16384);
-    if (!height) return fail(height.error());
-    auto frames = args.get_int("--frames", 30, 1, 100000);
-    if (!frames) return fail(frames.error());
-    auto scene = load_gltf(args.positional[0]);
-    if (!scene) return fail(scene.error());
-
-    cli::RenderRequest request;
-    request.renderer = *renderer;
-    request.width = *width;
-    request.height = *height;
-    auto session = cli::RenderSession::create(*scene, request);
-    if (!session) return fail(session.error());
-    std::vector<double> ms;
-    size_t triangles = 0;
-    const auto start = std::chrono::steady_clock::now();
-    for (int k = 0; k < *frames; ++k) {
-        const auto t0 = std::chrono::steady_clock::now();
-        auto r = (*session)->render(float(k) / 30.0f);
-        if (!r) return fail(r.error());
-        triangles = r->triangles;
-        const auto t1 = std::chrono::steady_clock::now();
-        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        const double elapsed = std::chrono::duration<double>(t1 - start).count();
-        std::fprintf(stderr, "\rnlbt: frame %d of %d, %.1f s elapsed, %.1f s remaining   ", k + 1, *frames, elapsed,
-                     elapsed / (k + 1) * (*frames - k - 1));
-    }
-    std::fprintf(stderr, "\n");
-    double sum = 0, lo = ms[0], hi = ms[0];
-    for (double v : ms) sum += v, lo = std::min(lo, v), hi = std::max(hi, v);
-    const double mean = sum / double(ms.size());
-    nlohmann::json j;
-    j["backend"] = cli::renderer_name(*renderer);
-    j["device"] = (*session)->device();
-    j["width"] = *width;
-    j["height"] = *height;
-    j["frames"] = *frames;
-    j["scene_triangles"] = triangles;
-    j["setup_ms"] = (*session)->setup_ms();
-    j["frame_ms"] = {{"mean", mean}, {"min", lo}, {"max", hi}};
-    j["fps"] = 1000.0 / mean;
-    std::cout << j.dump() << "\n";
     return kExitOk;
 }
 
@@ -265,7 +226,7 @@ int main(int argc, char** argv) {
     try {
         if (command == "render") return cmd_render(args);
         if (command == "compare") return cmd_compare(args);
-        if (command == "bench") return cmd_bench(args);
+        if (command == "bench") return cli::cmd_bench(args);
         if (command == "beam-case") return cli::cmd_beam_case(args);
         if (command == "overdraw") return cli::cmd_overdraw(args);
     } catch (const std::bad_alloc&) {

@@ -2,6 +2,7 @@
 #include "render_job.hpp"
 
 #include "backends.hpp"
+#include "beam_options.hpp"
 #include "reference/reference_renderer.hpp"
 #include "render/eye_pass.hpp"
 #include "scene/evaluate.hpp"
@@ -38,6 +39,7 @@ struct RenderSession::Impl {
     double setup_ms = 0.0;
     std::unique_ptr<gpu::Device> device;  // GPU renderers
     std::unique_ptr<EyePass> pass;        // destroyed before the device (declared after it)
+    std::unique_ptr<BeamRenderer> beams;  // instead of pass when the scene has mirrors
 };
 
 RenderSession::RenderSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -61,9 +63,15 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const Scene& scene,
         if (!device) return device.error();
         impl->device = std::move(device).value();
         impl->device_name = impl->device->info().device_name + " (" + impl->device->info().api_version + ")";
-        auto pass = EyePass::create(*impl->device, scene);
-        if (!pass) return pass.error();
-        impl->pass = std::move(pass).value();
+        if (scene_has_mirrors(scene)) {
+            auto beams = BeamRenderer::create(*impl->device, scene, request.beam);
+            if (!beams) return beams.error();
+            impl->beams = std::move(beams).value();
+        } else {
+            auto pass = EyePass::create(*impl->device, scene);
+            if (!pass) return pass.error();
+            impl->pass = std::move(pass).value();
+        }
     }
     impl->setup_ms = ms_since(t0);
     return std::unique_ptr<RenderSession>(new RenderSession(std::move(impl)));
@@ -91,6 +99,14 @@ Result<RenderResult> RenderSession::render(float time) {
     out.default_lights = frame.default_lights && any_lit;
 
     const auto t0 = Clock::now();
+    if (impl_->beams) {
+        auto image = impl_->beams->render(frame, request.width, request.height, &out.beam_stats);
+        if (!image) return image.error();
+        out.beam_rendered = true;
+        out.render_ms = ms_since(t0);
+        out.image = std::move(image).value();
+        return out;
+    }
     if (!impl_->pass) {
         reference::ReferenceOptions options;
         options.width = request.width;

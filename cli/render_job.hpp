@@ -1,9 +1,12 @@
 // One render of a loaded scene by a named renderer (vulkan, gl, embree): what `nlbt render` and the image tests share.
+// On a GPU backend a scene with mirrors goes through the beam renderer (beam tree, beam passes, composite), any
+// other scene through the eye pass alone.
 #pragma once
 
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
+#include "render/beam_renderer.hpp"
 #include "scene/scene.hpp"
 
 #include <functional>
@@ -24,6 +27,7 @@ struct RenderRequest {
     float time = 0.0f;
     int max_depth = 8;          // Embree: mirror / refraction recursion
     bool validation = false;    // Vulkan validation layer / GL debug output
+    BeamRenderOptions beam;     // GPU renderers, scenes with mirrors
     gpu::MessageCallback on_message;
 };
 
@@ -37,6 +41,8 @@ struct RenderResult {
     double setup_ms = 0.0;      // device creation and scene upload (Embree: BVH build)
     double render_ms = 0.0;
     double readback_ms = 0.0;
+    bool beam_rendered = false;  // the beam renderer drew it; beam_stats hold its figures
+    BeamFrameStats beam_stats;
 };
 
 // A renderer kept alive over many frames of one scene: the device and the uploaded scene are made once.

@@ -105,6 +105,12 @@ size_t MirrorTeapotScene::triangle_count() const {
     return n;
 }
 
+std::vector<int> MirrorTeapotScene::deforming_meshes() const {
+    std::vector<int> meshes = {creature_mesh};
+    meshes.insert(meshes.end(), butterfly_meshes.begin(), butterfly_meshes.end());
+    return meshes;
+}
+
 MirrorTeapotScene build_mirror_teapot_scene(const TeapotSceneOptions& options) {
     const ScaleSettings settings = settings_for(options.scale);
     MirrorTeapotScene out;

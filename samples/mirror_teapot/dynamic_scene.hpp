@@ -28,6 +28,9 @@ struct MirrorTeapotScene {
     std::vector<ButterflyRig> butterflies;
 
     size_t triangle_count() const;
+    // The meshes whose vertices update_mirror_teapot_scene rewrites (the creature's and the butterflies'):
+    // what a renderer must re-upload after each pose (BeamRenderer::update_meshes).
+    std::vector<int> deforming_meshes() const;
 };
 
 // Builds the scene posed at t = 0. The teapot (Newell's, tessellated) is a perfect mirror (metallic

@@ -1,0 +1,171 @@
+// `nlbt bench`: the eye pass or the Embree reference timed on a glTF scene, or — for scenes with mirrors on a GPU
+// backend — the beam renderer's bounding modes against each other and against Embree in one run.
+#include "bench_command.hpp"
+
+#include "args.hpp"
+#include "beam_options.hpp"
+#include "mirror_bench.hpp"
+#include "progress.hpp"
+#include "render_job.hpp"
+
+#include "mirror_teapot/dynamic_scene.hpp"
+#include "scene/gltf_loader.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <optional>
+
+namespace nlbt::cli {
+
+namespace {
+
+int fail(const Error& e) {
+    std::cerr << "nlbt: error: " << e.message << "\n";
+    return e.kind == ErrorKind::InvalidInput ? 2 : 1;
+}
+
+const std::string kBenchHelp =
+    std::string(
+        "usage: nlbt bench SCENE.gltf|SCENE.glb --backend vulkan|gl|embree [--frames N] [--width W]\n"
+        "                  [--height H] [--json] [options]\n"
+        "       nlbt bench --scene teapot [--scale small|paper] --backend vulkan|gl [--frames N] [--json]\n"
+        "                  [options]\n"
+        "\n"
+        "Renders N frames (default 30) with one device and one upload of the scene, the scene advancing\n"
+        "1/30 s per frame, and prints one JSON object; progress goes to stderr.\n"
+        "Scenes without mirrors (or --backend embree): backend, device, size, scene triangles, setup\n"
+        "time and per-frame times (mean, min, max, in ms) with the frames per second they amount to.\n"
+        "Scenes with mirrors on vulkan or gl: one beam renderer per bounding mode (paper, hou, tight) on\n"
+        "one device, every mode rendering every frame after one untimed warm-up frame; per mode fps (of\n"
+        "the wall time, readback included), per-stage ms (tree, cull, beams, shade, composite, total,\n"
+        "wall), beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw; the Embree\n"
+        "reference's ms per frame (BVH build included); ratio_paper_over_hou, ratio_tight_over_hou.\n"
+        "  --scene teapot     the dynamic mirror teapot of the paper's Fig. 1 instead of a file\n"
+        "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
+        "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
+        "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
+        "  --embree-frames N  frames the reference traces (default 3, at most --frames)\n"
+        "  --validation       Vulkan validation layer / GL debug output\n") +
+    kBeamOptionsHelp;
+
+// Times the eye pass or the reference: the behaviour for scenes without mirrors.
+int bench_plain(const Scene& scene, Renderer renderer, int width, int height, int frames) {
+    RenderRequest request;
+    request.renderer = renderer;
+    request.width = width;
+    request.height = height;
+    auto session = RenderSession::create(scene, request);
+    if (!session) return fail(session.error());
+    std::vector<double> ms;
+    size_t triangles = 0;
+    {
+        Progress progress("nlbt", "frame", frames);
+        for (int k = 0; k < frames; ++k) {
+            const auto t0 = std::chrono::steady_clock::now();
+            auto r = (*session)->render(float(k) / 30.0f);
+            if (!r) return fail(r.error());
+            triangles = r->triangles;
+            ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+            progress.step(k + 1);
+        }
+    }
+    double sum = 0, lo = ms[0], hi = ms[0];
+    for (double v : ms) sum += v, lo = std::min(lo, v), hi = std::max(hi, v);
+    const double mean = sum / double(ms.size());
+    nlohmann::json j;
+    j["backend"] = renderer_name(renderer);
+    j["device"] = (*session)->device();
+    j["width"] = width;
+    j["height"] = height;
+    j["frames"] = frames;
+    j["scene_triangles"] = triangles;
+    j["setup_ms"] = (*session)->setup_ms();
+    j["frame_ms"] = {{"mean", mean}, {"min", lo}, {"max", hi}};
+    j["fps"] = 1000.0 / mean;
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
+}  // namespace
+
+int cmd_bench(const std::vector<std::string>& argv) {
+    std::set<std::string> value_options = {"--backend", "--width", "--height",       "--frames",
+                                           "--scene",   "--scale", "--embree-frames"};
+    value_options.insert(beam_option_names().begin(), beam_option_names().end());
+    auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation"});
+    if (!parsed) return fail(parsed.error());
+    const Args& args = *parsed;
+    if (args.has("--help")) {
+        std::cout << kBenchHelp;
+        return 0;
+    }
+    const auto scene_name = args.get("--scene");
+    if (scene_name && !args.positional.empty())
+        return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
+    if (!scene_name && args.positional.size() != 1)
+        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot (see --help)"));
+    if (scene_name && *scene_name != "teapot")
+        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot)"));
+    if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene teapot only"));
+    auto backend = args.get("--backend");
+    if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
+    auto renderer = parse_renderer(*backend);
+    if (!renderer) return fail(renderer.error());
+    if (scene_name && *renderer == Renderer::Embree)
+        return fail(Error::invalid("bench --scene teapot needs --backend vulkan|gl (Embree is timed in the same run)"));
+    auto preset = teapot_preset(args.get("--scale").value_or("small"));
+    if (!preset) return fail(preset.error());
+    const bool teapot = scene_name.has_value();
+    auto width = args.get_int("--width", teapot ? preset->width : 1280, 1, 16384);
+    if (!width) return fail(width.error());
+    auto height = args.get_int("--height", teapot ? preset->height : 1024, 1, 16384);
+    if (!height) return fail(height.error());
+    auto frames = args.get_int("--frames", 30, 1, 100000);
+    if (!frames) return fail(frames.error());
+    auto embree_frames = args.get_int("--embree-frames", 3, 0, 100000);
+    if (!embree_frames) return fail(embree_frames.error());
+    auto beam = parse_beam_options(args, teapot ? preset->beam : BeamRenderOptions{});
+    if (!beam) return fail(beam.error());
+
+    MirrorBenchRequest request;
+    request.validation = args.has("--validation");
+    request.width = *width;
+    request.height = *height;
+    request.frames = *frames;
+    request.embree_frames = *embree_frames;
+    request.beam = *beam;
+    request.backend = *renderer == Renderer::Vulkan ? gpu::BackendType::Vulkan : gpu::BackendType::OpenGL;
+
+    if (!teapot) {
+        auto scene = load_gltf(args.positional[0]);
+        if (!scene) return fail(scene.error());
+        if (*renderer == Renderer::Embree || !scene_has_mirrors(*scene))
+            return bench_plain(*scene, *renderer, *width, *height, *frames);
+        request.scene_name = args.positional[0];
+        auto report = run_mirror_bench(
+            *scene, [](float) { return std::vector<int>{}; }, request);
+        if (!report) return fail(report.error());
+        std::cout << report->dump() << "\n";
+        return 0;
+    }
+    samples::TeapotSceneOptions scene_options;
+    scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
+    samples::MirrorTeapotScene s = samples::build_mirror_teapot_scene(scene_options);
+    const std::vector<int> deforming = s.deforming_meshes();
+    request.scene_name = preset->paper ? "teapot (paper scale)" : "teapot (small scale)";
+    auto report = run_mirror_bench(
+        s.scene,
+        [&](float t) {
+            samples::update_mirror_teapot_scene(s, t);
+            return deforming;
+        },
+        request);
+    if (!report) return fail(report.error());
+    std::cout << report->dump() << "\n";
+    return 0;
+}
+
+}  // namespace nlbt::cli

@@ -1,0 +1,137 @@
+// The bounding modes of the beam renderer timed side by side, frame by frame, on one device.
+#include "mirror_bench.hpp"
+
+#include "beam_case_file.hpp"
+#include "beam_options.hpp"
+#include "progress.hpp"
+
+#include "backends.hpp"
+#include "reference/reference_renderer.hpp"
+#include "scene/evaluate.hpp"
+
+#include <chrono>
+#include <memory>
+
+namespace nlbt::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr uint32_t kModes[] = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGHT};
+
+// Sums over the timed frames of one mode.
+struct ModeTotals {
+    std::unique_ptr<BeamRenderer> renderer;
+    double wall_ms = 0, tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
+    double beam_count = 0, scene_triangles = 0, pairs_drawn = 0, pairs_before_cull = 0, fragments = 0, covered = 0;
+    int frames = 0;
+
+    void add(const BeamFrameStats& s, double wall) {
+        wall_ms += wall;
+        tree += s.ms.tree, cull += s.ms.cull, beams += s.ms.beams, shade += s.ms.shade;
+        composite += s.ms.composite, total += s.ms.total;
+        beam_count += double(s.beams), scene_triangles += double(s.scene_triangles);
+        pairs_drawn += double(s.pairs_drawn), pairs_before_cull += double(s.pairs_before_cull);
+        fragments += double(s.fragments), covered += double(s.covered_px);
+        ++frames;
+    }
+    double fps() const { return wall_ms > 0 ? 1000.0 * frames / wall_ms : 0.0; }
+    nlohmann::json json() const {
+        const double n = frames;
+        return {{"fps", fps()},
+                {"ms",
+                 {{"tree", tree / n},
+                  {"cull", cull / n},
+                  {"beams", beams / n},
+                  {"shade", shade / n},
+                  {"composite", composite / n},
+                  {"total", total / n},
+                  {"wall", wall_ms / n}}},
+                {"beams", beam_count / n},
+                {"scene_triangles", scene_triangles / n},
+                {"pairs_drawn", pairs_drawn / n},
+                {"pairs_before_cull", pairs_before_cull / n},
+                {"fragments", fragments / n},
+                // Over all frames, as the paper's figure: fragments per covered texel.
+                {"overdraw", covered > 0 ? fragments / covered : 0.0}};
+    }
+};
+
+}  // namespace
+
+Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pose, const MirrorBenchRequest& request) {
+    gpu::DeviceOptions device_options;
+    device_options.validation = request.validation;
+    device_options.on_message = [](gpu::MessageSeverity, const std::string& m) {
+        std::fprintf(stderr, "nlbt: driver: %s\n", m.c_str());
+    };
+    auto device = gpu::create_device(request.backend, device_options);
+    if (!device) return device.error();
+
+    ModeTotals modes[std::size(kModes)];
+    for (size_t m = 0; m < std::size(kModes); ++m) {
+        BeamRenderOptions options = request.beam;
+        options.bounding = kModes[m];
+        auto renderer = BeamRenderer::create(**device, scene, options);
+        if (!renderer) return renderer.error();
+        modes[m].renderer = std::move(renderer).value();
+    }
+
+    EvaluateOptions eval;
+    eval.aspect = float(request.width) / float(request.height);
+    const int embree_frames = std::min(request.embree_frames, request.frames);
+    Progress progress("nlbt", "frame", request.frames + 1);
+    double embree_ms = 0.0;
+    // Frame 0 is a warm-up (pipelines, first uploads), not timed; every mode renders each pose in turn.
+    for (int k = 0; k <= request.frames; ++k) {
+        eval.time = float(k) / 30.0f;
+        const std::vector<int> changed = pose(eval.time);
+        const SceneFrame frame = evaluate_scene(scene, eval);
+        for (ModeTotals& mode : modes) {
+            if (!changed.empty()) {
+                if (auto st = mode.renderer->update_meshes(changed); !st) return st.error();
+            }
+            BeamFrameStats stats;
+            const auto t0 = Clock::now();
+            auto image = mode.renderer->render(frame, request.width, request.height, &stats);
+            if (!image) return image.error();
+            if (k > 0) mode.add(stats, ms_since(t0));
+        }
+        if (k > 0 && k <= embree_frames) {
+            // The reference rebuilds its BVH every frame, as a dynamic scene needs: that is part of its time.
+            const auto t0 = Clock::now();
+            reference::ReferenceOptions options;
+            options.width = request.width;
+            options.height = request.height;
+            options.max_depth = 1;  // the GPU renderer's one bounce, its placeholder beyond
+            options.exceeded_placeholders = true;
+            auto ref = reference::render_reference(scene, frame, options);
+            if (!ref) return ref.error();
+            embree_ms += ms_since(t0);
+        }
+        progress.step(k + 1);
+    }
+
+    nlohmann::json j;
+    j["backend"] = gpu::backend_name(request.backend);
+    j["device"] = (*device)->info().device_name + " (" + (*device)->info().api_version + ")";
+    j["scene"] = request.scene_name;
+    j["width"] = request.width;
+    j["height"] = request.height;
+    j["frames"] = request.frames;
+    j["param"] = parameterization_name(request.beam.parameterization);
+    j["bt_triangles"] = request.beam.bt_triangles;
+    j["atlas"] = request.beam.atlas_size;
+    for (size_t m = 0; m < std::size(kModes); ++m) j["modes"][bound_mode_name(kModes[m])] = modes[m].json();
+    j["embree"] = {{"ms", embree_frames > 0 ? embree_ms / embree_frames : 0.0}, {"frames", embree_frames}};
+    const double hou = modes[1].fps();
+    j["ratio_paper_over_hou"] = hou > 0 ? modes[0].fps() / hou : 0.0;
+    j["ratio_tight_over_hou"] = hou > 0 ? modes[2].fps() / hou : 0.0;
+    return j;
+}
+
+}  // namespace nlbt::cli
