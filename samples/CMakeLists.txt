@@ -5,3 +5,7 @@ add_library(nlbt_sample_scenes STATIC
   mirror_teapot/dynamic_scene.cpp)
 target_include_directories(nlbt_sample_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nlbt_sample_scenes PUBLIC nlbt_core PRIVATE nlbt_warnings)
+
+# The Fig. 1 program: the mirror teapot beam traced on a GPU backend, optionally against the Embree reference.
+add_executable(mirror_teapot mirror_teapot/main.cpp)
+target_link_libraries(mirror_teapot PRIVATE nlbt_sample_scenes nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)

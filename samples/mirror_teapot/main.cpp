@@ -1,0 +1,265 @@
+// mirror_teapot: the paper's Fig. 1 — a mirror teapot reflecting a walking creature and butterflies, all deforming
+// every frame — beam traced on Vulkan or OpenGL, optionally side by side with the Embree reference and an error map.
+#include "dynamic_scene.hpp"
+
+#include "args.hpp"
+#include "beam_case_file.hpp"
+#include "beam_options.hpp"
+#include "mirror_compare.hpp"
+#include "progress.hpp"
+
+#include "backends.hpp"
+#include "core/image.hpp"
+#include "render/beam_renderer.hpp"
+#include "scene/evaluate.hpp"
+#include "scene/gltf_writer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+using namespace nlbt;
+
+namespace {
+
+const std::string kHelp =
+    std::string(
+        "usage: mirror_teapot [--backend vulkan|gl] [--scale small|paper] [--frames N] [--compare]\n"
+        "                     [--out DIR] [options]\n"
+        "\n"
+        "Beam traces the mirror teapot of the paper's Fig. 1: the Newell teapot as a perfect mirror, a\n"
+        "creature walking around it and butterflies flapping over a checkered floor, every deforming\n"
+        "mesh re-posed and re-uploaded each frame.\n"
+        "  --backend NAME     vulkan (default) or gl\n"
+        "  --scale S          small (about 2.4K triangles, 320x240; default) or paper (about 78K\n"
+        "                     triangles, 1280x1024, 2000 BT triangles, a 2048 atlas: the paper's Fig. 1)\n"
+        "  --width W, --height H  image size (default: the scale's)\n"
+        "  --time T           seconds into the animation of the first frame (default 0)\n"
+        "  --frames N         N frames at 30 frames a second, one PNG each (default 1); progress on stderr\n"
+        "  --compare          also trace the Embree reference (one bounce, the same placeholder for a\n"
+        "                     mirror seen in the mirror), write GPU | Embree | error map side by side and\n"
+        "                     print the share of mirror pixels within 16/255 and of all pixels within\n"
+        "                     8/255 (error map: grey = difference x8, red = beyond the pixel's tolerance,\n"
+        "                     blue tint = mirror pixels)\n"
+        "  --out DIR          output folder (default out/mirror_teapot): BACKEND.png (BACKEND_0000.png,\n"
+        "                     ... with --frames), BACKEND_embree.png and BACKEND_compare.png with\n"
+        "                     --compare, BACKEND_stats.json\n"
+        "  --write-gltf FILE  also write the scene, posed at --time, as .gltf or .glb (for nlbt render)\n"
+        "  --validation       Vulkan validation layer / GL debug output\n") +
+    cli::kBeamOptionsHelp + "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
+
+int fail(const Error& e) {
+    std::cerr << "mirror_teapot: error: " << e.message << "\n";
+    return e.kind == ErrorKind::InvalidInput ? 2 : 1;
+}
+
+Status write_text(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp-nlbt";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f << text;
+        if (!f) {
+            std::remove(tmp.c_str());
+            return Error::runtime(path + ": cannot write");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) return Error::runtime(path + ": cannot write (" + ec.message() + ")");
+    return ok();
+}
+
+struct SampleOptions {
+    gpu::BackendType backend = gpu::BackendType::Vulkan;
+    bool paper = false;
+    int width = 0, height = 0, frames = 1;
+    float time = 0.0f;
+    bool compare = false, validation = false;
+    std::string out = "out/mirror_teapot";
+    std::string gltf;
+    BeamRenderOptions beam;
+};
+
+// Every argument checked before anything is built, so a typo costs nothing.
+Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
+    std::set<std::string> value_options = {"--backend", "--scale",  "--width", "--height",
+                                           "--time",    "--frames", "--out",   "--write-gltf"};
+    value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation"});
+    if (!parsed) return parsed.error();
+    const cli::Args& args = *parsed;
+    *help = args.has("--help");
+    SampleOptions o;
+    if (*help) return o;
+    if (!args.positional.empty())
+        return Error::invalid("unexpected argument '" + args.positional[0] + "' (see --help)");
+    const std::string backend = args.get("--backend").value_or("vulkan");
+    if (backend == "vulkan")
+        o.backend = gpu::BackendType::Vulkan;
+    else if (backend == "gl" || backend == "opengl")
+        o.backend = gpu::BackendType::OpenGL;
+    else
+        return Error::invalid("--backend " + backend + ": unknown backend (expected vulkan or gl)");
+    auto preset = cli::teapot_preset(args.get("--scale").value_or("small"));
+    if (!preset) return preset.error();
+    o.paper = preset->paper;
+    auto width = args.get_int("--width", preset->width, 1, 16384);
+    if (!width) return width.error();
+    auto height = args.get_int("--height", preset->height, 1, 16384);
+    if (!height) return height.error();
+    auto frames = args.get_int("--frames", 1, 1, 100000);
+    if (!frames) return frames.error();
+    auto time = args.get_double("--time", 0.0, -1e6, 1e6);
+    if (!time) return time.error();
+    auto beam = cli::parse_beam_options(args, preset->beam);
+    if (!beam) return beam.error();
+    o.width = *width, o.height = *height, o.frames = *frames, o.time = float(*time), o.beam = *beam;
+    o.compare = args.has("--compare");
+    o.validation = args.has("--validation");
+    if (auto out = args.get("--out")) {
+        if (out->empty()) return Error::invalid("--out needs a folder name");
+        o.out = *out;
+    }
+    if (auto gltf = args.get("--write-gltf")) {
+        const std::string ext = std::filesystem::path(*gltf).extension().string();
+        if (ext != ".gltf" && ext != ".glb")
+            return Error::invalid("--write-gltf " + *gltf + ": expected a .gltf or .glb file name");
+        o.gltf = *gltf;
+    }
+    return o;
+}
+
+std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
+    char index[16] = "";
+    if (o.frames > 1) std::snprintf(index, sizeof(index), "_%04d", k);
+    return o.out + "/" + gpu::backend_name(o.backend) + index + suffix;
+}
+
+nlohmann::json stats_json(const BeamFrameStats& s) {
+    return {{"beams", s.beams},
+            {"scene_triangles", s.scene_triangles},
+            {"pairs_drawn", s.pairs_drawn},
+            {"pairs_before_cull", s.pairs_before_cull},
+            {"fragments", s.fragments},
+            {"overdraw", s.overdraw},
+            {"unmapped_mirror_px", s.unmapped_mirror_px},
+            {"ms",
+             {{"tree", s.ms.tree},
+              {"cull", s.ms.cull},
+              {"beams", s.ms.beams},
+              {"shade", s.ms.shade},
+              {"composite", s.ms.composite},
+              {"total", s.ms.total}}}};
+}
+
+int run(const SampleOptions& o) {
+    samples::TeapotSceneOptions scene_options;
+    scene_options.scale = o.paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
+    samples::MirrorTeapotScene teapot = samples::build_mirror_teapot_scene(scene_options);
+    samples::update_mirror_teapot_scene(teapot, o.time);
+    const std::vector<int> deforming = teapot.deforming_meshes();
+
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) return fail(Error::runtime(o.out + ": cannot create the output folder (" + ec.message() + ")"));
+    if (!o.gltf.empty()) {
+        if (auto st = write_gltf(teapot.scene, o.gltf); !st) return fail(st.error());
+        std::cerr << "mirror_teapot: wrote " << o.gltf << "\n";
+    }
+
+    gpu::DeviceOptions device_options;
+    device_options.validation = o.validation;
+    device_options.on_message = [](gpu::MessageSeverity, const std::string& m) {
+        std::cerr << "mirror_teapot: driver: " << m << "\n";
+    };
+    auto device = gpu::create_device(o.backend, device_options);
+    if (!device) return fail(device.error());
+    auto renderer = BeamRenderer::create(**device, teapot.scene, o.beam);
+    if (!renderer) return fail(renderer.error());
+
+    nlohmann::json report;
+    report["backend"] = gpu::backend_name(o.backend);
+    report["device"] = (*device)->info().device_name + " (" + (*device)->info().api_version + ")";
+    report["scale"] = o.paper ? "paper" : "small";
+    report["width"] = o.width;
+    report["height"] = o.height;
+    report["param"] = cli::parameterization_name(o.beam.parameterization);
+    report["bounding"] = cli::bound_mode_name(o.beam.bounding);
+    report["bt_triangles"] = o.beam.bt_triangles;
+    report["atlas"] = o.beam.atlas_size;
+    report["frames"] = nlohmann::json::array();
+
+    EvaluateOptions eval;
+    eval.aspect = float(o.width) / float(o.height);
+    cli::Progress progress("mirror_teapot", "frame", o.frames);
+    for (int k = 0; k < o.frames; ++k) {
+        eval.time = o.time + float(k) / 30.0f;
+        if (k > 0) samples::update_mirror_teapot_scene(teapot, eval.time);
+        if (auto st = (*renderer)->update_meshes(deforming); !st) return fail(st.error());
+        const SceneFrame frame = evaluate_scene(teapot.scene, eval);
+        BeamFrameStats stats;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto image = (*renderer)->render(frame, o.width, o.height, &stats);
+        if (!image) return fail(image.error());
+        const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const Image8 gpu_image = encode_srgb(*image);
+        nlohmann::json entry = stats_json(stats);
+        entry["time"] = eval.time;
+        entry["ms"]["wall"] = wall_ms;
+        entry["file"] = frame_name(o, k, ".png");
+        // Everything of a frame is computed before any of its files is written.
+        Image8 reference_image, strip;
+        if (o.compare) {
+            auto reference = cli::render_mirror_reference(teapot.scene, frame, o.width, o.height);
+            if (!reference) return fail(reference.error());
+            reference_image = encode_srgb(reference->image);
+            const cli::MirrorErrorStats e = cli::mirror_error_stats(gpu_image, reference_image, reference->mirror_mask);
+            strip = cli::comparison_strip(gpu_image, reference_image, reference->mirror_mask);
+            entry["compare"] = {{"mirror_pixels", e.mirror_pixels},
+                                {"mirror_within_16", e.mirror_within},
+                                {"all_within_8", e.all_within},
+                                {"max_mirror_diff", e.max_mirror_diff},
+                                {"psnr_db", std::isinf(e.psnr_db) ? nlohmann::json("inf") : nlohmann::json(e.psnr_db)},
+                                {"embree_ms", reference->ms},
+                                {"file", frame_name(o, k, "_compare.png")}};
+            std::printf(
+                "frame %d (t = %.3f s): mirror pixels within 16/255: %.2f %% of %lld; all pixels within "
+                "8/255: %.2f %%; largest mirror difference %d/255; PSNR %.1f dB\n",
+                k, double(eval.time), 100.0 * e.mirror_within, (long long)e.mirror_pixels, 100.0 * e.all_within,
+                e.max_mirror_diff, e.psnr_db);
+        }
+        if (auto st = write_png(frame_name(o, k, ".png"), gpu_image); !st) return fail(st.error());
+        if (o.compare) {
+            if (auto st = write_png(frame_name(o, k, "_embree.png"), reference_image); !st) return fail(st.error());
+            if (auto st = write_png(frame_name(o, k, "_compare.png"), strip); !st) return fail(st.error());
+        }
+        report["frames"].push_back(entry);
+        if (o.frames > 1) progress.step(k + 1);
+    }
+    const std::string stats_path = o.out + "/" + gpu::backend_name(o.backend) + "_stats.json";
+    if (auto st = write_text(stats_path, report.dump(2) + "\n"); !st) return fail(st.error());
+    std::printf("mirror_teapot: %d frame(s) on %s in %s (stats: %s)\n", o.frames,
+                report["device"].get<std::string>().c_str(), o.out.c_str(), stats_path.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        bool help = false;
+        auto options = parse_options(std::vector<std::string>(argv + 1, argv + argc), &help);
+        if (!options) return fail(options.error());
+        if (help) {
+            std::cout << kHelp;
+            return 0;
+        }
+        return run(*options);
+    } catch (const std::bad_alloc&) {
+        return fail(Error::runtime("out of memory"));
+    }
+}
