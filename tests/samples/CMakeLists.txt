@@ -1,0 +1,16 @@
+# The sample programs and the mirror paths of the nlbt tool, run as a user would.
+# test_mirror_args: bad arguments of mirror_teapot, nlbt render and nlbt bench (exit 2, one line, no output).
+nlbt_add_test(test_mirror_args SOURCES mirror_args_test.cpp)
+target_compile_definitions(test_mirror_args PRIVATE NLBT_EXE="$<TARGET_FILE:nlbt>"
+                                                    MIRROR_TEAPOT_EXE="$<TARGET_FILE:mirror_teapot>")
+add_dependencies(test_mirror_args nlbt mirror_teapot)
+
+# test_mirror_compare: the Fig. 1 comparison's statistics, error map and reference mask.
+nlbt_add_test(test_mirror_compare SOURCES mirror_compare_test.cpp LIBS nlbt_app)
+
+# test_mirror_end_to_end: mirror_teapot --compare, nlbt bench --scene teapot and nlbt render of a mirror scene,
+# small, on each backend.
+nlbt_add_test(test_mirror_end_to_end SOURCES mirror_end_to_end_test.cpp LIBS nlohmann_json::nlohmann_json PER_BACKEND)
+target_compile_definitions(test_mirror_end_to_end PRIVATE NLBT_EXE="$<TARGET_FILE:nlbt>"
+                                                          MIRROR_TEAPOT_EXE="$<TARGET_FILE:mirror_teapot>")
+add_dependencies(test_mirror_end_to_end nlbt mirror_teapot)
