@@ -1,0 +1,130 @@
+// The mirror paths end to end on the backend under test, small: mirror_teapot --compare (two frames),
+// `nlbt bench --scene teapot` and `nlbt render` of a glTF mirror scene, including the errors only a frame can show.
+#include "program_run.hpp"
+
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+using nlbt::test::artifact_dir;
+using nlbt::test::backend_label;
+using nlbt::test::ProgramRun;
+using nlbt::test::run_program;
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream f(path);
+    return nlohmann::json::parse(f, nullptr, false);
+}
+
+std::string log_name() {
+    return "mirror_e2e_" + backend_label() + ".log";
+}
+
+}  // namespace
+
+TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error statistics of every frame") {
+    const std::string out = artifact_dir() + "/mirror_teapot_" + backend_label();
+    std::filesystem::remove_all(out);
+    const std::string gltf = out + "_scene.glb";
+    const ProgramRun r = run_program(MIRROR_TEAPOT_EXE,
+                                     "--backend " + backend_label() +
+                                         " --width 128 --height 96 --frames 2 --time 0.5 "
+                                         "--compare --out " +
+                                         out + " --write-gltf " + gltf,
+                                     log_name());
+    CAPTURE(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string b = out + "/" + backend_label();
+    for (const char* suffix : {"_0000.png", "_0001.png", "_0000_embree.png", "_0001_compare.png", "_stats.json"}) {
+        const std::string file = b + suffix;
+        CHECK_MESSAGE(std::filesystem::exists(file), file);
+    }
+    CHECK(std::filesystem::exists(gltf));
+    CHECK(r.output.find("mirror pixels within 16/255") != std::string::npos);
+    CHECK(r.output.find("frame 2 of 2") != std::string::npos);  // progress
+
+    const nlohmann::json stats = read_json(b + "_stats.json");
+    REQUIRE(stats.is_object());
+    CHECK(stats["backend"] == backend_label());
+    REQUIRE(stats["frames"].size() == 2);
+    for (const auto& frame : stats["frames"]) {
+        CAPTURE(frame.dump());
+        CHECK(frame["beams"].get<int>() > 0);
+        CHECK(frame["pairs_drawn"].get<int>() <= frame["pairs_before_cull"].get<int>());
+        const auto& c = frame["compare"];
+        // The teapot stands in the middle of the view: a good share of the pixels are mirror.
+        CHECK(c["mirror_pixels"].get<int>() > 128 * 96 / 50);
+        CHECK(c["mirror_pixels"].get<int>() < 128 * 96 / 2);
+        CHECK(c["mirror_within_16"].get<double>() >= 0.0);
+        CHECK(c["mirror_within_16"].get<double>() <= 1.0);
+        // Outside the mirror both draw the same eye pass: nearly every pixel agrees.
+        CHECK(c["all_within_8"].get<double>() > 0.8);
+    }
+    // The frames differ: the scene moves.
+    CHECK(stats["frames"][0]["time"] != stats["frames"][1]["time"]);
+
+    // The written scene loads and renders through `nlbt render` (beam traced: it has a mirror).
+    const std::string png = out + "/from_gltf.png", json = out + "/from_gltf.json";
+    const ProgramRun render = run_program(NLBT_EXE,
+                                          "render " + gltf + " --backend " + backend_label() +
+                                              " --width 96 --height 64 --out " + png + " --stats " + json,
+                                          log_name());
+    CAPTURE(render.output);
+    REQUIRE(render.exit_code == 0);
+    CHECK(std::filesystem::exists(png));
+    const nlohmann::json render_stats = read_json(json);
+    REQUIRE(render_stats.contains("beam"));
+    CHECK(render_stats["beam"]["beams"].get<int>() > 0);
+    CHECK(render_stats["beam"]["param"] == "s3");
+    CHECK(render_stats["beam"]["bounding"] == "tight");
+}
+
+TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
+    const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
+    const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
+                            " --frames 2 --embree-frames 1 --width 96 --height 64 --json > " + path + " 2>/dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const nlohmann::json j = read_json(path);
+    REQUIRE(j.is_object());
+    CAPTURE(j.dump());
+    CHECK(j["backend"] == backend_label());
+    CHECK(j["width"] == 96);
+    CHECK(j["height"] == 64);
+    for (const char* mode : {"paper", "hou", "tight"}) {
+        CAPTURE(mode);
+        const auto& m = j["modes"][mode];
+        CHECK(m["fps"].get<double>() > 0.0);
+        for (const char* stage : {"tree", "cull", "beams", "composite", "total"}) CHECK(m["ms"].contains(stage));
+        CHECK(m["beams"].get<double>() > 0.0);
+        CHECK(m["scene_triangles"].get<double>() > 2000.0);
+        CHECK(m["pairs_drawn"].get<double>() > 0.0);
+        CHECK(m["fragments"].get<double>() > 0.0);
+        CHECK(m["overdraw"].get<double>() >= 1.0);
+    }
+    // The same beams in every mode: only the bounding triangles differ.
+    CHECK(j["modes"]["paper"]["beams"] == j["modes"]["hou"]["beams"]);
+    CHECK(j["embree"]["ms"].get<double>() > 0.0);
+    CHECK(j["ratio_paper_over_hou"].get<double>() > 0.0);
+    CHECK(j["ratio_tight_over_hou"].get<double>() > 0.0);
+}
+
+TEST_CASE("beam budget and atlas size are checked on the frame: exit code 2, the option named, no image") {
+    const std::string out = artifact_dir() + "/mirror_budget_" + backend_label();
+    std::filesystem::remove_all(out);
+    const std::string base = "--backend " + backend_label() + " --width 64 --height 48 --out " + out;
+    const ProgramRun beams = run_program(MIRROR_TEAPOT_EXE, base + " --max-beams 3", log_name());
+    CAPTURE(beams.output);
+    CHECK(beams.exit_code == 2);
+    CHECK(beams.output.find("mirror_teapot: error: ") != std::string::npos);
+    CHECK(beams.output.find("beams") != std::string::npos);
+    const ProgramRun atlas = run_program(MIRROR_TEAPOT_EXE, base + " --atlas 32", log_name());
+    CAPTURE(atlas.output);
+    CHECK(atlas.exit_code == 2);
+    CHECK(atlas.output.find("atlas") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out + "/" + backend_label() + ".png"));
+}
