@@ -25,6 +25,9 @@ std::string log_name() {
     return "mirror_e2e_" + backend_label() + ".log";
 }
 
+// Few BT triangles and a small atlas keep the beam passes short on a software rasterizer.
+const std::string kSmallBeams = " --bt-triangles 64 --atlas 128";
+
 }  // namespace
 
 TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error statistics of every frame") {
@@ -35,7 +38,7 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
                                      "--backend " + backend_label() +
                                          " --width 128 --height 96 --frames 2 --time 0.5 "
                                          "--compare --out " +
-                                         out + " --write-gltf " + gltf,
+                                         out + " --write-gltf " + gltf + kSmallBeams,
                                      log_name());
     CAPTURE(r.output);
     REQUIRE(r.exit_code == 0);
@@ -72,7 +75,7 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
     const std::string png = out + "/from_gltf.png", json = out + "/from_gltf.json";
     const ProgramRun render = run_program(NLBT_EXE,
                                           "render " + gltf + " --backend " + backend_label() +
-                                              " --width 96 --height 64 --out " + png + " --stats " + json,
+                                              " --width 96 --height 64 --out " + png + " --stats " + json + kSmallBeams,
                                           log_name());
     CAPTURE(render.output);
     REQUIRE(render.exit_code == 0);
@@ -87,7 +90,8 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
 TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
-                            " --frames 2 --embree-frames 1 --width 96 --height 64 --json > " + path + " 2>/dev/null";
+                            " --frames 1 --embree-frames 1 --width 96 --height 64 --json" + kSmallBeams + " > " + path +
+                            " 2>/dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     const nlohmann::json j = read_json(path);
     REQUIRE(j.is_object());
@@ -116,7 +120,7 @@ TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON
 TEST_CASE("beam budget and atlas size are checked on the frame: exit code 2, the option named, no image") {
     const std::string out = artifact_dir() + "/mirror_budget_" + backend_label();
     std::filesystem::remove_all(out);
-    const std::string base = "--backend " + backend_label() + " --width 64 --height 48 --out " + out;
+    const std::string base = "--backend " + backend_label() + " --width 64 --height 48 --bt-triangles 64 --out " + out;
     const ProgramRun beams = run_program(MIRROR_TEAPOT_EXE, base + " --max-beams 3", log_name());
     CAPTURE(beams.output);
     CHECK(beams.exit_code == 2);
