@@ -190,6 +190,11 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
     const size_t target = size_t(target_triangles);
     // Parts before decimation: collapses never join or remove one.
     const std::vector<int32_t> parts = vertex_parts(mesh);
+    // Each vertex's index before decimation, which the per-vertex tables (parts, sources, normal sums) use:
+    // the garbage collection between the two passes renumbers the vertices.
+    OpenMesh::VPropHandleT<int> original;
+    mesh.add_property(original);
+    for (auto v : mesh.vertices()) mesh.property(original, v) = v.idx();
     if (mesh.n_faces() > target) {
         mesh.request_vertex_status();
         mesh.request_edge_status();
@@ -197,8 +202,12 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
         mesh.request_face_normals();
         mesh.update_face_normals();
         decimate(mesh, target, options, /*shape_constraints=*/true);
-        // Well-shaped triangles are preferred, not required: finish without the shape limit.
-        if (live_faces(mesh) > target) decimate(mesh, target, options, /*shape_constraints=*/false);
+        // Well-shaped triangles are preferred, not required: finish without the shape limit. A new decimater
+        // must not see the deleted elements of the first pass (its quadric set-up walks every face).
+        if (live_faces(mesh) > target) {
+            mesh.garbage_collection();
+            decimate(mesh, target, options, /*shape_constraints=*/false);
+        }
         const size_t reached = live_faces(mesh);
         if (reached > target)
             return Error::invalid("build_bt_mesh: the fine mesh (" + std::to_string(fine_triangles) +
@@ -215,9 +224,10 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
         if (mesh.is_isolated(v)) continue;
         remap[size_t(v.idx())] = int64_t(bt.positions.size());
         const auto p = mesh.point(v);
+        const size_t o = size_t(mesh.property(original, v));
         bt.positions.emplace_back(p[0], p[1], p[2]);
-        bt.normals.push_back(converted->normal_sum[size_t(v.idx())]);
-        bt.source_vertex.push_back(converted->source[size_t(v.idx())]);
+        bt.normals.push_back(converted->normal_sum[o]);
+        bt.source_vertex.push_back(converted->source[o]);
     }
     std::vector<glm::vec3> face_normal_sum(bt.positions.size(), glm::vec3(0.0f));
     for (auto f : mesh.faces()) {
@@ -226,7 +236,7 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
         int k = 0;
         int32_t part = -1;
         for (auto v : mesh.fv_range(f)) {
-            if (k == 0) part = parts[size_t(v.idx())];
+            if (k == 0) part = parts[size_t(mesh.property(original, v))];
             tri[k++] = uint32_t(remap[size_t(v.idx())]);
         }
         const glm::vec3 area2 =

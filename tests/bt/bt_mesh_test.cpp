@@ -122,6 +122,22 @@ TEST_CASE("bt mesh: requests it cannot meet are errors with the numbers") {
     CHECK_FALSE(build_bt_mesh(bad, 4).has_value());
 }
 
+TEST_CASE("bt mesh: very coarse targets finish in the unconstrained pass or say why they cannot") {
+    // Below ~64 triangles the aspect-ratio limit stops the first pass early and the second one finishes.
+    for (int target : {1, 2, 8, 16, 24, 32, 48, 63}) {
+        CAPTURE(target);
+        auto bt = build_bt_mesh(fine_teapot(), target);
+        if (bt) {
+            CHECK(bt->triangle_count() <= size_t(target));
+            CHECK(bt->triangle_count() + 1 >= size_t(target));
+            CHECK(bt->normals.size() == bt->positions.size());
+            CHECK(bt->triangle_part.size() == bt->triangle_count());
+        } else {
+            CHECK(bt.error().message.find("can be simplified only to") != std::string::npos);
+        }
+    }
+}
+
 TEST_CASE("bt mesh: a procedural mesh serves as its own BT mesh") {
     // A 4x4 grid of quads written with duplicated corners per quad, as a simulation might.
     Primitive grid;
