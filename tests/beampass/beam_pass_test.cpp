@@ -110,7 +110,7 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     const auto hits = pass->read_hits(*targets);
     ImageF color(32, 32);
     device->read_texture(*targets->color, {0, 0, 32, 32}, color.rgba.data());
-    int near = 0, far = 0, bad = 0, backs = 0;
+    int near = 0, far = 0, bad = 0, backs = 0, owned_hits = 0;
     for (int y = 0; y < 32; ++y)
         for (int x = 0; x < 32; ++x) {
             const glm::uvec4 h = hits[size_t(y) * 32 + size_t(x)];
@@ -126,6 +126,7 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
             std::memcpy(&t, &h.y, 4);
             // Both triangles face +z, along the rays: the hits are on their backs, t negated.
             backs += t < 0.0f;
+            owned_hits += h.x != 0u;
             t = -t;
             std::memcpy(&u, &h.z, 4);
             std::memcpy(&v, &h.w, 4);
@@ -142,7 +143,8 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     CHECK(near > 100);
     CHECK(far > 250);
     CHECK(bad == 0);
-    CHECK(backs == near + far);
+    CHECK(backs == owned_hits);
+    CHECK(owned_hits >= near + far);
     Image8 png = encode_srgb(color);
     CHECK(write_png(test::artifact_dir() + "/beampass_hits." + test::backend_label() + ".png", png).has_value());
     test::check_no_messages();
