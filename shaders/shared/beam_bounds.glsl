@@ -16,6 +16,10 @@
 #ifndef NLBT_BEAM_TIGHT_PLANES
 #define NLBT_BEAM_TIGHT_PLANES 5
 #endif
+// Refinement rounds of `tight` along the sub-cone of the polygon found so far (C0 beams).
+#ifndef NLBT_BEAM_TIGHT_ROUNDS
+#define NLBT_BEAM_TIGHT_ROUNDS 1
+#endif
 
 NLBT_GLSL_NAMESPACE_BEGIN
 
@@ -252,31 +256,14 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
     return poly;
 }
 
-NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
-    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
-    const vec3 nb = beam_xyz(b.normal);
-    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
-    // Behind the base: rays leave their origins upwards (all cone directions have d·nb > 0), and S3
-    // origins sit at most `below` under Πb.
-    float below = 0.0f;
-    if (b.info.x == NLBT_BEAM_S3) {
-        for (int i = 3; i < 10; ++i) {
-            below =
-                max(below, -dot(beam_xyz(b.ctrl_pos[i]) - beam_linear_point(i, b.base[0], b.base[1], b.base[2]), nb));
-        }
-    }
-    const float h0 = dot(beam_xyz(b.base[0]) - beam_centroid(b), nb);
-    const float tol = 1e-6f * t.world;
-    if (dot(t.q[0], nb) - h0 < -below - tol && dot(t.q[1], nb) - h0 < -below - tol &&
-        dot(t.q[2], nb) - h0 < -below - tol) {
-        return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
-    }
-    // Candidate planes: the base plane, then a plane through the centroid and through each vertex. Of a
-    // point's (up to three) planes the one at the steepest angle to the cone is taken: its transfers
-    // spread least and lose least precision. Any valid plane is conservative (docs/BEAM_MATH.md).
-    BeamPoly poly = beam_poly_base();
-    int planes = 0;
-    for (int c = 0; c < NLBT_BEAM_TIGHT_PLANES; ++c) {
+// One round of `tight`: clips poly by the transfer hulls along the cone e1..e3 on the candidate planes
+// c = first .. NLBT_BEAM_TIGHT_PLANES − 1 (0: the base plane, 1: through the centroid, 2–4: through the
+// vertices, 5–7: through the edge midpoints). Of a point's (up to three) planes the one at the steepest
+// angle to the cone is taken: its transfers spread least and lose least precision. Any valid plane is
+// conservative (docs/BEAM_MATH.md). `planes` counts the planes used.
+NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first,
+                                  NLBT_INOUT(int) planes) {
+    for (int c = first; c < NLBT_BEAM_TIGHT_PLANES; ++c) {
         float s = 0.0f;
         bool have = c == 0;
         if (c > 0) {
@@ -307,7 +294,46 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
         planes += 1;
         if (poly.count < 3) break;
     }
+    return poly;
+}
+
+NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    const vec3 nb = beam_xyz(b.normal);
+    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
+    // Behind the base: rays leave their origins upwards (all cone directions have d·nb > 0), and S3
+    // origins sit at most `below` under Πb.
+    float below = 0.0f;
+    if (b.info.x == NLBT_BEAM_S3) {
+        for (int i = 3; i < 10; ++i) {
+            below =
+                max(below, -dot(beam_xyz(b.ctrl_pos[i]) - beam_linear_point(i, b.base[0], b.base[1], b.base[2]), nb));
+        }
+    }
+    const float h0 = dot(beam_xyz(b.base[0]) - beam_centroid(b), nb);
+    const float tol = 1e-6f * t.world;
+    if (dot(t.q[0], nb) - h0 < -below - tol && dot(t.q[1], nb) - h0 < -below - tol &&
+        dot(t.q[2], nb) - h0 < -below - tol) {
+        return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+    }
+    int planes = 0;
+    BeamPoly poly = beam_tight_round(b, t, beam_poly_base(), e1, e2, e3, 0, planes);
     if (planes == 0) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    // Refinement (C0): every ray that hits the triangle starts inside poly, hence inside its per-coordinate
+    // bounding triangle {ω ≥ m}, whose directions are the positive combinations of the C0 directions at its
+    // corners (d is linear in ω). That sub-cone is much narrower than the whole beam's for a triangle that
+    // sees a small part of the base, and the transfer hulls along it shrink with it.
+    for (int round = 0; round < NLBT_BEAM_TIGHT_ROUNDS && b.info.x == NLBT_BEAM_C0 && poly.count >= 3; ++round) {
+        vec3 m = vec3(3.0e38f);
+        for (int i = 0; i < poly.count; ++i) m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
+        vec3 f[3];
+        for (int i = 0; i < 3; ++i) {
+            vec3 w = m;
+            w[i] = 1.0f - (m.x + m.y + m.z - m[i]);
+            f[i] = beam_linear(b.dirs[0], b.dirs[1], b.dirs[2], w);
+        }
+        poly = beam_tight_round(b, t, poly, f[0], f[1], f[2], 1, planes);
+    }
     poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
 }
