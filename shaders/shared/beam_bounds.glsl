@@ -16,9 +16,10 @@
 #ifndef NLBT_BEAM_TIGHT_PLANES
 #define NLBT_BEAM_TIGHT_PLANES 5
 #endif
-// Refinement rounds of `tight` along the sub-cone of the polygon found so far (C0 beams).
-#ifndef NLBT_BEAM_TIGHT_ROUNDS
-#define NLBT_BEAM_TIGHT_ROUNDS 1
+// 1: `tight` refines C0 bounds on the four midpoint sub-triangles along narrower cones (beam_tight_refine);
+// 0 stops after the first round (about half the work, Fig. 5 overdraw 1.37 instead of about 1.1).
+#ifndef NLBT_BEAM_TIGHT_REFINE
+#define NLBT_BEAM_TIGHT_REFINE 1
 #endif
 
 NLBT_GLSL_NAMESPACE_BEGIN
@@ -261,9 +262,9 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
 // vertices, 5–7: through the edge midpoints). Of a point's (up to three) planes the one at the steepest
 // angle to the cone is taken: its transfers spread least and lose least precision. Any valid plane is
 // conservative (docs/BEAM_MATH.md). `planes` counts the planes used.
-NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first,
+NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first, int last,
                                   NLBT_INOUT(int) planes) {
-    for (int c = first; c < NLBT_BEAM_TIGHT_PLANES; ++c) {
+    for (int c = first; c <= last; ++c) {
         float s = 0.0f;
         bool have = c == 0;
         if (c > 0) {
@@ -297,6 +298,67 @@ NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1,
     return poly;
 }
 
+// The cone of the C0 directions over the per-coordinate bounding triangle {ω ≥ m} of poly: d is linear in
+// ω, so every d(ω) with ω in poly is a positive combination of the directions at that triangle's corners.
+struct BeamCone {
+    vec3 e[3];
+};
+
+NLBT_FN BeamCone beam_sub_cone(BeamInfo b, BeamPoly poly) {
+    vec3 m = vec3(3.0e38f);
+    for (int i = 0; i < poly.count; ++i) m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
+    BeamCone cone;
+    for (int i = 0; i < 3; ++i) {
+        vec3 w = m;
+        w[i] = 1.0f - (m.x + m.y + m.z - m[i]);
+        cone.e[i] = beam_linear(b.dirs[0], b.dirs[1], b.dirs[2], w);
+    }
+    return cone;
+}
+
+// C0 refinement of the first polygon. The transfer hulls along the whole beam's cone spread by (depth range
+// of the triangle) × (width of the cone), a fixed fraction of a tilted triangle's size at any distance
+// (Fig. 5: 1.37 flat). Every ray that hits the triangle starts inside poly, so its direction is in the
+// sub-cone of poly, and a point of the triangle is in one of its four midpoint sub-triangles, whose
+// projections lie in their own bounds. Per sub-triangle: the plane through its centroid along poly's
+// sub-cone, then along the sub-cone of the polygon that gave; the result is the hull of the four.
+// Both the depth range and the cone width halve or better, so the spread drops to a quarter or less.
+NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
+    const BeamCone cone = beam_sub_cone(b, poly);
+    const vec3 mab = 0.5f * (t.q[0] + t.q[1]), mbc = 0.5f * (t.q[1] + t.q[2]), mca = 0.5f * (t.q[2] + t.q[0]);
+    BeamPoly acc = beam_poly_empty();
+    int used = 0;
+    for (int k = 0; k < 4; ++k) {
+        BeamTri st = t;
+        if (k == 0) {
+            st.q[1] = mab;
+            st.q[2] = mca;
+        } else if (k == 1) {
+            st.q[0] = mab;
+            st.q[2] = mbc;
+        } else if (k == 2) {
+            st.q[0] = mca;
+            st.q[1] = mbc;
+        } else {
+            st.q[0] = mbc;
+            st.q[1] = mca;
+            st.q[2] = mab;
+        }
+        int sub = 0;
+        BeamPoly pk = beam_tight_round(b, st, poly, cone.e[0], cone.e[1], cone.e[2], 1, 1, sub);
+        if (sub == 0) {
+            pk = poly;  // no valid plane: the sub-triangle keeps the whole first polygon
+        } else if (pk.count >= 3) {
+            const BeamCone own = beam_sub_cone(b, pk);
+            pk = beam_tight_round(b, st, pk, own.e[0], own.e[1], own.e[2], 1, 1, sub);
+        }
+        used += sub;
+        acc = beam_poly_union_hull(acc, beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(pk)), 8));
+    }
+    planes += used;
+    return acc;
+}
+
 NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const vec3 nb = beam_xyz(b.normal);
@@ -317,23 +379,11 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
         return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
     }
     int planes = 0;
-    BeamPoly poly = beam_tight_round(b, t, beam_poly_base(), e1, e2, e3, 0, planes);
+    BeamPoly poly = beam_tight_round(b, t, beam_poly_base(), e1, e2, e3, 0, NLBT_BEAM_TIGHT_PLANES - 1, planes);
     if (planes == 0) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
-    // Refinement (C0): every ray that hits the triangle starts inside poly, hence inside its per-coordinate
-    // bounding triangle {ω ≥ m}, whose directions are the positive combinations of the C0 directions at its
-    // corners (d is linear in ω). That sub-cone is much narrower than the whole beam's for a triangle that
-    // sees a small part of the base, and the transfer hulls along it shrink with it.
-    for (int round = 0; round < NLBT_BEAM_TIGHT_ROUNDS && b.info.x == NLBT_BEAM_C0 && poly.count >= 3; ++round) {
-        vec3 m = vec3(3.0e38f);
-        for (int i = 0; i < poly.count; ++i) m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
-        vec3 f[3];
-        for (int i = 0; i < 3; ++i) {
-            vec3 w = m;
-            w[i] = 1.0f - (m.x + m.y + m.z - m[i]);
-            f[i] = beam_linear(b.dirs[0], b.dirs[1], b.dirs[2], w);
-        }
-        poly = beam_tight_round(b, t, poly, f[0], f[1], f[2], 1, planes);
-    }
+#if NLBT_BEAM_TIGHT_REFINE
+    if (b.info.x == NLBT_BEAM_C0 && poly.count >= 3) poly = beam_tight_refine(b, t, poly, planes);
+#endif
     poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
 }

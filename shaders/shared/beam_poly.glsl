@@ -248,6 +248,47 @@ NLBT_FN BeamPoly beam_hull(BeamPoints pts) {
     return hull;
 }
 
+// Convex hull of the corners of two convex polygons of at most 8 corners each (either may be empty).
+NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
+    vec2 s[16];
+    int n = 0;
+    for (int i = 0; i < a.count && n < 16; ++i) {
+        s[n] = a.v[i];
+        n += 1;
+    }
+    for (int i = 0; i < b.count && n < 16; ++i) {
+        s[n] = b.v[i];
+        n += 1;
+    }
+    for (int i = 1; i < n; ++i) {
+        const vec2 key = s[i];
+        int j = i - 1;
+        while (j >= 0 && (s[j].x > key.x || (s[j].x == key.x && s[j].y > key.y))) {
+            s[j + 1] = s[j];
+            j -= 1;
+        }
+        s[j + 1] = key;
+    }
+    vec2 h[32];
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+        while (k >= 2 && beam_cross2(h[k - 1] - h[k - 2], s[i] - h[k - 2]) <= 0.0f) k -= 1;
+        h[k] = s[i];
+        k += 1;
+    }
+    const int lower = k + 1;
+    for (int i = n - 2; i >= 0; --i) {
+        while (k >= lower && beam_cross2(h[k - 1] - h[k - 2], s[i] - h[k - 2]) <= 0.0f) k -= 1;
+        h[k] = s[i];
+        k += 1;
+    }
+    BeamPoly outp = beam_poly_empty();
+    const int count = min(k - 1, NLBT_BEAM_POLY_WORK);
+    for (int i = 0; i < count; ++i) outp.v[i] = h[i];
+    outp.count = count >= 3 ? count : 0;
+    return beam_poly_reduce(outp, 8);
+}
+
 NLBT_GLSL_NAMESPACE_END
 
 #endif
