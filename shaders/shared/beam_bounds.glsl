@@ -353,7 +353,7 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
             pk = beam_tight_round(b, st, pk, own.e[0], own.e[1], own.e[2], 1, 1, sub);
         }
         used += sub;
-        acc = beam_poly_union_hull(acc, beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(pk)), 8));
+        acc = beam_poly_union_hull(acc, beam_poly_convex(beam_poly_dedupe(pk)));
     }
     planes += used;
     return acc;

@@ -248,15 +248,17 @@ NLBT_FN BeamPoly beam_hull(BeamPoints pts) {
     return hull;
 }
 
-// Convex hull of the corners of two convex polygons of at most 8 corners each (either may be empty).
+// Convex hull of the corners of two polygons (either may be empty). A hull of more than
+// NLBT_BEAM_POLY_WORK corners, which the callers' inputs practically never give, becomes the
+// per-coordinate hexagon of all the corners: larger, never smaller.
 NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
-    vec2 s[16];
+    vec2 s[2 * NLBT_BEAM_POLY_WORK];
     int n = 0;
-    for (int i = 0; i < a.count && n < 16; ++i) {
+    for (int i = 0; i < a.count; ++i) {
         s[n] = a.v[i];
         n += 1;
     }
-    for (int i = 0; i < b.count && n < 16; ++i) {
+    for (int i = 0; i < b.count; ++i) {
         s[n] = b.v[i];
         n += 1;
     }
@@ -269,7 +271,7 @@ NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
         }
         s[j + 1] = key;
     }
-    vec2 h[32];
+    vec2 h[4 * NLBT_BEAM_POLY_WORK + 2];
     int k = 0;
     for (int i = 0; i < n; ++i) {
         while (k >= 2 && beam_cross2(h[k - 1] - h[k - 2], s[i] - h[k - 2]) <= 0.0f) k -= 1;
@@ -283,10 +285,25 @@ NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
         k += 1;
     }
     BeamPoly outp = beam_poly_empty();
-    const int count = min(k - 1, NLBT_BEAM_POLY_WORK);
+    const int count = k - 1;
+    if (count > NLBT_BEAM_POLY_WORK) {
+        vec3 lo = vec3(3.0e38f), hi = vec3(-3.0e38f);
+        for (int i = 0; i < n; ++i) {
+            const vec3 w = vec3(s[i].x, s[i].y, -s[i].x - s[i].y);
+            lo = min(lo, w);
+            hi = max(hi, w);
+        }
+        outp = beam_poly_base();
+        outp = beam_poly_clip(outp, vec2(1.0f, 0.0f), lo.x);
+        outp = beam_poly_clip(outp, vec2(0.0f, 1.0f), lo.y);
+        outp = beam_poly_clip(outp, vec2(-1.0f, -1.0f), lo.z);
+        outp = beam_poly_clip(outp, vec2(-1.0f, 0.0f), -hi.x);
+        outp = beam_poly_clip(outp, vec2(0.0f, -1.0f), -hi.y);
+        return beam_poly_clip(outp, vec2(1.0f, 1.0f), -hi.z);
+    }
     for (int i = 0; i < count; ++i) outp.v[i] = h[i];
     outp.count = count >= 3 ? count : 0;
-    return beam_poly_reduce(outp, 8);
+    return outp;
 }
 
 NLBT_GLSL_NAMESPACE_END
