@@ -145,8 +145,9 @@ TEST_CASE("overdraw of the bounding modes in Fig. 5-style sweeps") {
     CHECK(median(c0.overdraw[0]) > 10.0);
     CHECK(*std::max_element(c0.overdraw[0].begin(), c0.overdraw[0].end()) > 100.0);
     CHECK(median(c0.overdraw[1]) < 5.0);
-    CHECK(median(c0.overdraw[2]) < 1.5);
-    CHECK(*std::max_element(c0.overdraw[2].begin(), c0.overdraw[2].end()) < 2.5);
+    // Measured 1.05 / 1.39 with the C0 refinement (1.22 / 1.99 without).
+    CHECK(median(c0.overdraw[2]) < 1.12);
+    CHECK(*std::max_element(c0.overdraw[2].begin(), c0.overdraw[2].end()) < 1.6);
     for (const SweepResult* r : {&c0, &s3, &s3b, &bump}) {
         CHECK(median(r->overdraw[2]) <= median(r->overdraw[1]) + 1e-9);
         CHECK(*std::min_element(r->overdraw[2].begin(), r->overdraw[2].end()) >= 0.97);  // sampling noise only
