@@ -353,7 +353,14 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
             pk = beam_tight_round(b, st, pk, own.e[0], own.e[1], own.e[2], 1, 1, sub);
         }
         used += sub;
-        acc = beam_poly_union_hull(acc, beam_poly_convex(beam_poly_dedupe(pk)));
+        pk = beam_poly_convex(beam_poly_dedupe(pk));
+        // The hull of at most NLBT_BEAM_POLY_WORK corners never takes the union's (much larger) overflow
+        // fallback, which made the bound jump with the last bit of the input; reducing only enlarges.
+        if (acc.count + pk.count > NLBT_BEAM_POLY_WORK) {
+            acc = beam_poly_reduce(acc, NLBT_BEAM_POLY_WORK / 2);
+            pk = beam_poly_reduce(pk, NLBT_BEAM_POLY_WORK / 2);
+        }
+        acc = beam_poly_union_hull(acc, pk);
     }
     planes += used;
     return acc;
