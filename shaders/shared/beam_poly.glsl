@@ -1,5 +1,6 @@
 // Convex polygons in the base triangle's barycentric plane (ω1, ω2): half-plane clipping, a 2D convex hull
-// for choosing clip directions, the hull of two polygons, and a corner-count reduction that only ever enlarges the polygon.
+// for choosing clip directions, the hull of two polygons, and a corner-count reduction that only ever enlarges the
+// polygon.
 #ifndef NLBT_BEAM_POLY_GLSL
 #define NLBT_BEAM_POLY_GLSL
 
