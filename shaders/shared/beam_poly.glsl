@@ -1,5 +1,6 @@
 // Convex polygons in the base triangle's barycentric plane (ω1, ω2): half-plane clipping, a 2D convex hull
-// for choosing clip directions, and a corner-count reduction that only ever enlarges the polygon.
+// for choosing clip directions, the hull of two polygons, and a corner-count reduction that only ever enlarges the
+// polygon.
 #ifndef NLBT_BEAM_POLY_GLSL
 #define NLBT_BEAM_POLY_GLSL
 
@@ -246,6 +247,64 @@ NLBT_FN BeamPoly beam_hull(BeamPoints pts) {
     for (int i = 0; i < count; ++i) hull.v[i] = h[i];
     hull.count = count;
     return hull;
+}
+
+// Convex hull of the corners of two polygons (either may be empty). A hull of more than
+// NLBT_BEAM_POLY_WORK corners, which the callers' inputs practically never give, becomes the
+// per-coordinate hexagon of all the corners: larger, never smaller.
+NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
+    vec2 s[2 * NLBT_BEAM_POLY_WORK];
+    int n = 0;
+    for (int i = 0; i < a.count; ++i) {
+        s[n] = a.v[i];
+        n += 1;
+    }
+    for (int i = 0; i < b.count; ++i) {
+        s[n] = b.v[i];
+        n += 1;
+    }
+    for (int i = 1; i < n; ++i) {
+        const vec2 key = s[i];
+        int j = i - 1;
+        while (j >= 0 && (s[j].x > key.x || (s[j].x == key.x && s[j].y > key.y))) {
+            s[j + 1] = s[j];
+            j -= 1;
+        }
+        s[j + 1] = key;
+    }
+    vec2 h[4 * NLBT_BEAM_POLY_WORK + 2];
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+        while (k >= 2 && beam_cross2(h[k - 1] - h[k - 2], s[i] - h[k - 2]) <= 0.0f) k -= 1;
+        h[k] = s[i];
+        k += 1;
+    }
+    const int lower = k + 1;
+    for (int i = n - 2; i >= 0; --i) {
+        while (k >= lower && beam_cross2(h[k - 1] - h[k - 2], s[i] - h[k - 2]) <= 0.0f) k -= 1;
+        h[k] = s[i];
+        k += 1;
+    }
+    BeamPoly outp = beam_poly_empty();
+    const int count = k - 1;
+    if (count > NLBT_BEAM_POLY_WORK) {
+        vec3 lo = vec3(3.0e38f), hi = vec3(-3.0e38f);
+        for (int i = 0; i < n; ++i) {
+            const vec3 w = vec3(s[i].x, s[i].y, -s[i].x - s[i].y);
+            lo = min(lo, w);
+            hi = max(hi, w);
+        }
+        outp = beam_poly_base();
+        outp = beam_poly_clip(outp, vec2(1.0f, 0.0f), lo.x);
+        outp = beam_poly_clip(outp, vec2(0.0f, 1.0f), lo.y);
+        outp = beam_poly_clip(outp, vec2(-1.0f, -1.0f), lo.z);
+        outp = beam_poly_clip(outp, vec2(-1.0f, 0.0f), -hi.x);
+        outp = beam_poly_clip(outp, vec2(0.0f, -1.0f), -hi.y);
+        return beam_poly_clip(outp, vec2(1.0f, 1.0f), -hi.z);
+    }
+    for (int i = 0; i < count; ++i) outp.v[i] = h[i];
+    outp.count = count >= 3 ? count : 0;
+    return outp;
 }
 
 NLBT_GLSL_NAMESPACE_END
