@@ -307,27 +307,55 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         spheres[t] = glm::vec4(m, std::max({glm::distance(m, a), glm::distance(m, b), glm::distance(m, c)}));
     }
     constexpr uint32_t kGap = 4;
+    // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
+    auto emit_runs = [&](uint32_t region, uint32_t first, uint32_t end, const auto& keep) {
+        uint32_t run = 0, run_end = 0;
+        bool open = false;
+        for (uint32_t t = first; t < end; ++t) {
+            const int k = keep(t);
+            if (k == 2 && open) {
+                batch.draws.push_back({region, run, run_end - run});
+                open = false;
+            }
+            if (k != 1) continue;
+            if (open && t - run_end <= kGap) {
+                run_end = t + 1;
+                continue;
+            }
+            if (open) batch.draws.push_back({region, run, run_end - run});
+            run = t;
+            run_end = t + 1;
+            open = true;
+        }
+        if (open) batch.draws.push_back({region, run, run_end - run});
+    };
     for (int b : tree->render_order) {
         const TreeBeam& tb = tree->beams[size_t(b)];
         if (tb.level != 1) continue;
+        const uint32_t region = uint32_t(tb.region);
         for (uint32_t d : tree->draws_of(size_t(b))) {
-            const uint32_t end = first_triangle[d + 1];
-            st.pairs_after_object_cull += end - first_triangle[d];
-            uint32_t run = 0, run_end = 0;
-            bool open = false;
-            for (uint32_t t = first_triangle[d]; t < end; ++t) {
-                if (!beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w)) continue;
-                if (open && t - run_end <= kGap) {
-                    run_end = t + 1;
-                    continue;
-                }
-                if (open) batch.draws.push_back({uint32_t(tb.region), run, run_end - run});
-                run = t;
-                run_end = t + 1;
-                open = true;
-            }
-            if (open) batch.draws.push_back({uint32_t(tb.region), run, run_end - run});
+            st.pairs_after_object_cull += first_triangle[d + 1] - first_triangle[d];
+            emit_runs(region, first_triangle[d], first_triangle[d + 1], [&](uint32_t t) {
+                return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+            });
         }
+        // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
+        // lid) as a mirror in a mirror — the placeholder, like the reference at one bounce — rather than what
+        // lies behind them. Rays start on the coarse BT triangle, under the fine surface that bulges over it,
+        // so the fine triangles that may land on the base itself are left out: those the beam's rays would
+        // cross at t ≈ 0. (Leaving out the base's whole vertex ring too loses the knob seen in the lid and gains
+        // nothing: no false hit showed on the teapot with the base alone.)
+        const DrawItem& own = frame.draws[size_t(tb.draw)];
+        const MirrorPrimitive& mp = s.mirrors[s.mirror_of.at({own.mesh, own.primitive})];
+        const uint32_t base = uint32_t(tb.bt_triangle);
+        const uint32_t own_first = first_triangle[size_t(tb.draw)];
+        st.pairs_after_object_cull += first_triangle[size_t(tb.draw) + 1] - own_first;
+        emit_runs(region, own_first, first_triangle[size_t(tb.draw) + 1], [&](uint32_t t) {
+            const size_t f = t - own_first;
+            for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
+                if (mp.map.candidates_of(f)[c] == base) return 2;
+            return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+        });
     }
     for (const BeamBatch::Draw& d : batch.draws) st.pairs_drawn += d.count;
     const double triangle_cull_ms = ms_since(t_cull);

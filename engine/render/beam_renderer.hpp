@@ -6,8 +6,9 @@
 // render order); a shading pass turns the atlas's hits into colours with the shared shading model; the
 // eye pass finally draws the scene, texturing every mirror fragment from the atlas through the fine→BT
 // map (fine_mapping.hpp), evaluated per fragment so that BT borders leave no crack. A scene without
-// mirrors costs one eye pass. One bounce for now: a mirror seen in a mirror shows
-// placeholder_color (shared/shading.glsl); the reflector's own surface is absent from its reflection.
+// mirrors costs one eye pass. One bounce for now: a mirror seen in a mirror — another one, or another part of
+// the same one (the teapot's spout in its body) — shows placeholder_color (shared/shading.glsl), as the Embree
+// reference does with max_depth 1 and exceeded_placeholders.
 #pragma once
 
 #include "beam/beam_pass.hpp"

@@ -199,6 +199,7 @@ TEST_CASE("the mirror teapot against Embree") {
         CHECK(mirror_px > 2000u);
         CHECK(st.unmapped_mirror_px <= mirror_px / 1000);
         CHECK(single16 >= 0.74);
+        CHECK(within16 >= 0.72);
         CHECK(all8 >= 0.97);
         const std::string base = "mirror_teapot_" + name + "." + test::backend_label();
         test::expect_images_close(base, actual, expected, 16, 1.0);  // writes nothing unless it fails
