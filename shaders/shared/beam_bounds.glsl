@@ -366,6 +366,9 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
     return acc;
 }
 
+// S3 refinement on sub-beams over sub-triangles of the base (shared/beam_s3_refine.glsl, included below).
+NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes);
+
 NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const vec3 nb = beam_xyz(b.normal);
@@ -391,6 +394,7 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
 #if NLBT_BEAM_TIGHT_REFINE
     if (b.info.x == NLBT_BEAM_C0 && poly.count >= 3) poly = beam_tight_refine(b, t, poly, planes);
 #endif
+    if (b.info.x == NLBT_BEAM_S3 && poly.count >= 3) poly = beam_s3_refine(b, t, poly, planes);
     poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
 }
@@ -416,5 +420,7 @@ NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
 }
 
 NLBT_GLSL_NAMESPACE_END
+
+#include "shared/beam_s3_refine.glsl"
 
 #endif

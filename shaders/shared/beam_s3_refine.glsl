@@ -1,0 +1,162 @@
+// `tight` refinement for S3 beams: the bound so far is re-bounded on the S3 sub-beam over a small sub-triangle
+// of the base (blossomed control points), whose offsets from its own linear part shrink with the square of the
+// sub-triangle's size. Included by beam_bounds.glsl after beam_tight_round; why it is conservative: BEAM_MATH §4.
+#ifndef NLBT_BEAM_S3_REFINE_GLSL
+#define NLBT_BEAM_S3_REFINE_GLSL
+
+// Rounds of S3 refinement (0: off). Each round re-bounds on the sub-beam over the previous bound's
+// per-coordinate bounding triangle; a second round still halves the teapot's overdraw, a third gains little.
+#ifndef NLBT_BEAM_S3_REFINE_ROUNDS
+#define NLBT_BEAM_S3_REFINE_ROUNDS 2
+#endif
+// Sub-triangles narrower than this (in base barycentrics) are not refined further: the float sub-beam's
+// corner differences would carry too little precision for its ε to mean anything.
+#define NLBT_BEAM_S3_MIN_SPAN 1e-3f
+
+NLBT_GLSL_NAMESPACE_BEGIN
+
+NLBT_FN BeamControl beam_control_of(vec4 c0, vec4 c1, vec4 c2, vec4 c3, vec4 c4, vec4 c5, vec4 c6, vec4 c7, vec4 c8,
+                                    vec4 c9) {
+    BeamControl k;
+    k.c[0] = beam_xyz(c0);
+    k.c[1] = beam_xyz(c1);
+    k.c[2] = beam_xyz(c2);
+    k.c[3] = beam_xyz(c3);
+    k.c[4] = beam_xyz(c4);
+    k.c[5] = beam_xyz(c5);
+    k.c[6] = beam_xyz(c6);
+    k.c[7] = beam_xyz(c7);
+    k.c[8] = beam_xyz(c8);
+    k.c[9] = beam_xyz(c9);
+    return k;
+}
+
+// The blossom f(u, v, w) of a cubic Bézier triangle (order 300 030 003 210 120 021 012 102 201 111): three
+// de Casteljau rounds with three different barycentric points. f(u, u, u) is the cubic at u.
+NLBT_FN vec3 beam_blossom(BeamControl k, vec3 u, vec3 v, vec3 w) {
+    // Cubic → quadratic at u: 200 020 002 110 011 101.
+    const vec3 q200 = u.x * k.c[0] + u.y * k.c[3] + u.z * k.c[8];
+    const vec3 q020 = u.x * k.c[4] + u.y * k.c[1] + u.z * k.c[5];
+    const vec3 q002 = u.x * k.c[7] + u.y * k.c[6] + u.z * k.c[2];
+    const vec3 q110 = u.x * k.c[3] + u.y * k.c[4] + u.z * k.c[9];
+    const vec3 q011 = u.x * k.c[9] + u.y * k.c[5] + u.z * k.c[6];
+    const vec3 q101 = u.x * k.c[8] + u.y * k.c[9] + u.z * k.c[7];
+    // Quadratic → linear at v, then the point at w.
+    const vec3 l100 = v.x * q200 + v.y * q110 + v.z * q101;
+    const vec3 l010 = v.x * q110 + v.y * q020 + v.z * q011;
+    const vec3 l001 = v.x * q101 + v.y * q011 + v.z * q002;
+    return w.x * l100 + w.y * l010 + w.z * l001;
+}
+
+// The same cubic restricted to the triangle with corners a, b, c (base barycentrics), as Bézier control points
+// over that triangle's own barycentrics: control point ijk is the blossom with i a's, j b's and k c's.
+NLBT_FN BeamControl beam_sub_control(BeamControl k, vec3 a, vec3 b, vec3 c) {
+    BeamControl s;
+    s.c[0] = beam_blossom(k, a, a, a);
+    s.c[1] = beam_blossom(k, b, b, b);
+    s.c[2] = beam_blossom(k, c, c, c);
+    s.c[3] = beam_blossom(k, a, a, b);
+    s.c[4] = beam_blossom(k, a, b, b);
+    s.c[5] = beam_blossom(k, b, b, c);
+    s.c[6] = beam_blossom(k, b, c, c);
+    s.c[7] = beam_blossom(k, a, c, c);
+    s.c[8] = beam_blossom(k, a, a, c);
+    s.c[9] = beam_blossom(k, a, b, c);
+    return s;
+}
+
+// The S3 sub-beam of b over the triangle {ω ≥ m}: the rays of b from that triangle, with corners O(ck),
+// directions d(ck) and the blossomed control points, so that its ray at sub-barycentrics λ is b's ray at
+// ω = Σ λk ck. Only what beam_tight_round reads is filled (base, dirs, extremal, normal, control points,
+// kind); false when the sub-base is degenerate or a control direction does not point above it (no cone).
+NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 m, NLBT_OUT(BeamInfo) sub) {
+    const vec3 a = beam_frame_corner(0, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
+    const vec3 bc = beam_frame_corner(1, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
+    const vec3 c = beam_frame_corner(2, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
+    const BeamControl pos = beam_sub_control(beam_control_of(b.ctrl_pos[0], b.ctrl_pos[1], b.ctrl_pos[2],
+                                                             b.ctrl_pos[3], b.ctrl_pos[4], b.ctrl_pos[5],
+                                                             b.ctrl_pos[6], b.ctrl_pos[7], b.ctrl_pos[8], b.ctrl_pos[9]),
+                                             a, bc, c);
+    const BeamControl dir = beam_sub_control(beam_control_of(b.ctrl_dir[0], b.ctrl_dir[1], b.ctrl_dir[2],
+                                                             b.ctrl_dir[3], b.ctrl_dir[4], b.ctrl_dir[5],
+                                                             b.ctrl_dir[6], b.ctrl_dir[7], b.ctrl_dir[8], b.ctrl_dir[9]),
+                                             a, bc, c);
+    sub = b;
+    const vec3 p1 = pos.c[0], p2 = pos.c[1], p3 = pos.c[2];
+    const vec3 n0 = cross(p2 - p1, p3 - p1);
+    const float area2 = length(n0);
+    if (!(area2 > 1e-10f * (dot(p2 - p1, p2 - p1) + dot(p3 - p1, p3 - p1)))) return false;
+    vec3 nb = n0 / area2;
+    if (dot(dir.c[0] + dir.c[1] + dir.c[2], nb) < 0.0f) nb = -nb;
+    // The convex hull argument needs every control direction strictly above the sub-base.
+    for (int i = 0; i < 10; ++i) {
+        if (!(dot(dir.c[i], nb) >= NLBT_BEAM_MIN_SIN * length(dir.c[i]))) return false;
+    }
+    sub.base[0] = vec4(p1, area2 / max(length(p3 - p2), 1e-30f));
+    sub.base[1] = vec4(p2, area2 / max(length(p1 - p3), 1e-30f));
+    sub.base[2] = vec4(p3, area2 / max(length(p2 - p1), 1e-30f));
+    for (int i = 0; i < 3; ++i) sub.dirs[i] = vec4(dir.c[i], dot(dir.c[i], nb));
+    for (int i = 0; i < 10; ++i) {
+        sub.ctrl_pos[i] = vec4(pos.c[i], 0.0f);
+        sub.ctrl_dir[i] = vec4(dir.c[i], 0.0f);
+    }
+    sub.normal = vec4(nb, 0.0f);
+    sub.info = uvec4(NLBT_BEAM_S3, 0u, 0u, 0u);
+    beam_extremal(sub, dir, 0.0f);
+    float sin_min = 1.0f;
+    for (int i = 0; i < 3; ++i) sin_min = min(sin_min, 1.0f / length(beam_xyz(sub.extremal[i])));
+    sub.offsets = vec4(0.0f, 0.0f, sin_min, 0.0f);
+    return true;
+}
+
+// Refines an S3 `tight` polygon: per round, the sub-beam over its per-coordinate bounding triangle T (grown by a
+// rounding margin) bounds the scene triangle by the same planes as the first round, and poly is clipped by the
+// edges of that bound mapped back to base barycentrics (ω = m + span λ, affine). Every ray that hits the
+// triangle starts in poly ⊂ T, and is the sub-beam's ray at λ(ω), so it starts in the sub-bound as well.
+NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
+    for (int r = 0; r < NLBT_BEAM_S3_REFINE_ROUNDS; ++r) {
+        if (poly.count < 3) break;
+        vec3 m = vec3(3.0e38f);
+        for (int i = 0; i < poly.count; ++i) {
+            m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
+        }
+        // The margin keeps poly's corners inside T after rounding of the corners and of the λ ↔ ω maps.
+        m -= vec3(2e-6f);
+        const float span = 1.0f - m.x - m.y - m.z;
+        if (span < NLBT_BEAM_S3_MIN_SPAN) break;
+        BeamInfo sub;
+        if (!beam_s3_sub_beam(b, m, sub)) break;
+        // The scene triangle relative to the sub-beam's centroid; world also covers the rounding of the
+        // blossoms, which is relative to the control points' coordinates.
+        const vec3 shift = beam_centroid(sub) - beam_centroid(b);
+        BeamTri st = t;
+        for (int i = 0; i < 3; ++i) st.q[i] = t.q[i] - shift;
+        float radius = 0.0f;
+        for (int i = 0; i < 10; ++i) radius = max(radius, length(beam_xyz(b.ctrl_pos[i]) - beam_centroid(b)));
+        st.world = t.world + length(beam_centroid(b)) + radius;
+        int used = 0;
+        BeamPoly sp = beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
+                                       beam_xyz(sub.extremal[2]), 0, NLBT_BEAM_TIGHT_PLANES - 1, used);
+        if (used == 0) break;
+        planes += used;
+        sp = beam_poly_convex(beam_poly_dedupe(sp));
+        if (sp.count < 3) return beam_poly_empty();
+        // λ-space half-plane g·λ ≥ c through edge (v_i, v_i+1) is g·ω ≥ span c + g·(m1, m2) in ω, less a
+        // margin for the rounding of this map (ω coordinates are O(1)).
+        for (int i = 0; i < sp.count; ++i) {
+            const vec2 e = sp.v[(i + 1) % sp.count] - sp.v[i];
+            const float len = length(e);
+            if (len <= 0.0f) continue;
+            const vec2 g = vec2(-e.y, e.x) / len;
+            const float c = min(dot(g, sp.v[i]), dot(g, sp.v[(i + 1) % sp.count]));
+            const float cw = span * c + dot(g, vec2(m.x, m.y));
+            poly = beam_poly_clip(poly, g, cw - 5e-7f * (1.0f + abs(span * c) + abs(dot(g, vec2(m.x, m.y)))));
+            if (poly.count < 3) return beam_poly_empty();
+        }
+    }
+    return poly;
+}
+
+NLBT_GLSL_NAMESPACE_END
+
+#endif
