@@ -4,14 +4,18 @@
 #ifndef NLBT_BEAM_S3_REFINE_GLSL
 #define NLBT_BEAM_S3_REFINE_GLSL
 
-// Rounds of S3 refinement (0: off). Each round re-bounds on the sub-beam over the previous bound's
-// per-coordinate bounding triangle; a second round still halves the teapot's overdraw, a third gains little.
+// Rounds of S3 refinement (0: off). On the curved-mirror test (beam_s3_refine_test) overdraw goes 255 → 4.1 with
+// two rounds, 1.9 with three (bounding triangles wider than 0.3 split in four), so three.
 #ifndef NLBT_BEAM_S3_REFINE_ROUNDS
-#define NLBT_BEAM_S3_REFINE_ROUNDS 2
+#define NLBT_BEAM_S3_REFINE_ROUNDS 3
 #endif
 // Sub-triangles narrower than this (in base barycentrics) are not refined further: the float sub-beam's
 // corner differences would carry too little precision for its ε to mean anything.
 #define NLBT_BEAM_S3_MIN_SPAN 1e-3f
+// Bounding triangles wider than this (of the base's 1) are split into four sub-beams rather than one.
+#ifndef NLBT_BEAM_S3_SPLIT
+#define NLBT_BEAM_S3_SPLIT 0.3f
+#endif
 
 NLBT_GLSL_NAMESPACE_BEGIN
 
@@ -65,22 +69,35 @@ NLBT_FN BeamControl beam_sub_control(BeamControl k, vec3 a, vec3 b, vec3 c) {
     return s;
 }
 
-// The S3 sub-beam of b over the triangle {ω ≥ m}: the rays of b from that triangle, with corners O(ck),
-// directions d(ck) and the blossomed control points, so that its ray at sub-barycentrics λ is b's ray at
-// ω = Σ λk ck. Only what beam_tight_round reads is filled (base, dirs, extremal, normal, control points,
-// kind); false when the sub-base is degenerate or a control direction does not point above it (no cone).
-NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 m, NLBT_OUT(BeamInfo) sub) {
-    const vec3 a = beam_frame_corner(0, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
-    const vec3 bc = beam_frame_corner(1, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
-    const vec3 c = beam_frame_corner(2, m, vec3(1.0f, 0.0f, 0.0f), vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
-    const BeamControl pos = beam_sub_control(beam_control_of(b.ctrl_pos[0], b.ctrl_pos[1], b.ctrl_pos[2],
-                                                             b.ctrl_pos[3], b.ctrl_pos[4], b.ctrl_pos[5],
-                                                             b.ctrl_pos[6], b.ctrl_pos[7], b.ctrl_pos[8], b.ctrl_pos[9]),
-                                             a, bc, c);
-    const BeamControl dir = beam_sub_control(beam_control_of(b.ctrl_dir[0], b.ctrl_dir[1], b.ctrl_dir[2],
-                                                             b.ctrl_dir[3], b.ctrl_dir[4], b.ctrl_dir[5],
-                                                             b.ctrl_dir[6], b.ctrl_dir[7], b.ctrl_dir[8], b.ctrl_dir[9]),
-                                             a, bc, c);
+// The S3 sub-beam of b over the triangle with corners M + σ ei (σ = 1 − ΣM; σ < 0 is a triangle turned upside
+// down, {ω ≤ M}): the rays of b from that triangle, with corners O(ck), directions d(ck) and the blossomed control
+// points, so that its ray at sub-barycentrics λ is b's ray at ω = M + σ λ. Only what beam_tight_round reads is
+// filled (base, dirs, extremal, normal, control points, kind); false when the sub-base is degenerate or a
+// control direction does not point above it (then there is no cone for the convex hull argument).
+NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub) {
+    const float sigma = 1.0f - (corner_m.x + corner_m.y + corner_m.z);
+    const vec3 a = corner_m + vec3(sigma, 0.0f, 0.0f);
+    const vec3 bc = corner_m + vec3(0.0f, sigma, 0.0f);
+    const vec3 c = corner_m + vec3(0.0f, 0.0f, sigma);
+    // Blossomed relative to P1 and d1: rounding then scales with the beam's size and spread, not with its
+    // distance from the world origin (a sub-beam far away would otherwise be distorted by more than its ε).
+    const vec3 p0 = beam_xyz(b.ctrl_pos[0]), d0 = beam_xyz(b.ctrl_dir[0]);
+    BeamControl pos = beam_sub_control(
+        beam_control_of(vec4(0.0f), b.ctrl_pos[1] - vec4(p0, 0.0f), b.ctrl_pos[2] - vec4(p0, 0.0f),
+                        b.ctrl_pos[3] - vec4(p0, 0.0f), b.ctrl_pos[4] - vec4(p0, 0.0f), b.ctrl_pos[5] - vec4(p0, 0.0f),
+                        b.ctrl_pos[6] - vec4(p0, 0.0f), b.ctrl_pos[7] - vec4(p0, 0.0f), b.ctrl_pos[8] - vec4(p0, 0.0f),
+                        b.ctrl_pos[9] - vec4(p0, 0.0f)),
+        a, bc, c);
+    BeamControl dir = beam_sub_control(
+        beam_control_of(vec4(0.0f), b.ctrl_dir[1] - vec4(d0, 0.0f), b.ctrl_dir[2] - vec4(d0, 0.0f),
+                        b.ctrl_dir[3] - vec4(d0, 0.0f), b.ctrl_dir[4] - vec4(d0, 0.0f), b.ctrl_dir[5] - vec4(d0, 0.0f),
+                        b.ctrl_dir[6] - vec4(d0, 0.0f), b.ctrl_dir[7] - vec4(d0, 0.0f), b.ctrl_dir[8] - vec4(d0, 0.0f),
+                        b.ctrl_dir[9] - vec4(d0, 0.0f)),
+        a, bc, c);
+    for (int i = 0; i < 10; ++i) {
+        pos.c[i] += p0;
+        dir.c[i] += d0;
+    }
     sub = b;
     const vec3 p1 = pos.c[0], p2 = pos.c[1], p3 = pos.c[2];
     const vec3 n0 = cross(p2 - p1, p3 - p1);
@@ -88,7 +105,6 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 m, NLBT_OUT(BeamInfo) sub) {
     if (!(area2 > 1e-10f * (dot(p2 - p1, p2 - p1) + dot(p3 - p1, p3 - p1)))) return false;
     vec3 nb = n0 / area2;
     if (dot(dir.c[0] + dir.c[1] + dir.c[2], nb) < 0.0f) nb = -nb;
-    // The convex hull argument needs every control direction strictly above the sub-base.
     for (int i = 0; i < 10; ++i) {
         if (!(dot(dir.c[i], nb) >= NLBT_BEAM_MIN_SIN * length(dir.c[i]))) return false;
     }
@@ -102,17 +118,72 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 m, NLBT_OUT(BeamInfo) sub) {
     }
     sub.normal = vec4(nb, 0.0f);
     sub.info = uvec4(NLBT_BEAM_S3, 0u, 0u, 0u);
-    beam_extremal(sub, dir, 0.0f);
+    // Extremal directions: the triangle on {x·nb = 1} with edges parallel to the parent's extremal triangle
+    // (lifted onto that plane) through the support lines of the ten control directions (App. A's S3 rule with
+    // another frame). beam_extremal's frames are the sub-beam's own D, nearly a point for a narrow sub-beam, or
+    // its base shape, which float cannot put on that plane when the sub-base is tiny and far from the origin.
+    vec3 f[3];
+    for (int i = 0; i < 3; ++i) {
+        const float e = dot(beam_xyz(b.extremal[i]), nb);
+        if (!(e >= NLBT_BEAM_MIN_SIN * length(beam_xyz(b.extremal[i])))) return false;
+        f[i] = beam_xyz(b.extremal[i]) / e;
+    }
+    vec3 lo = vec3(3.0e38f);
+    for (int i = 0; i < 10; ++i) lo = min(lo, beam_plane_bary(dir.c[i] / dot(dir.c[i], nb), f[0], f[1], f[2], nb));
+    for (int i = 0; i < 3; ++i) sub.extremal[i] = vec4(beam_frame_corner(i, lo, f[0], f[1], f[2]), 0.0f);
     float sin_min = 1.0f;
     for (int i = 0; i < 3; ++i) sin_min = min(sin_min, 1.0f / length(beam_xyz(sub.extremal[i])));
     sub.offsets = vec4(0.0f, 0.0f, sin_min, 0.0f);
     return true;
 }
 
-// Refines an S3 `tight` polygon: per round, the sub-beam over its per-coordinate bounding triangle T (grown by a
-// rounding margin) bounds the scene triangle by the same planes as the first round, and poly is clipped by the
-// edges of that bound mapped back to base barycentrics (ω = m + span λ, affine). Every ray that hits the
-// triangle starts in poly ⊂ T, and is the sub-beam's ray at λ(ω), so it starts in the sub-bound as well.
+// poly clipped by the `tight` bound of the scene triangle on the sub-beam over the triangle of corner_m (see
+// beam_s3_sub_beam), mapped back to base barycentrics: λ-space half-plane g·λ ≥ c through a bound edge is
+// g'·ω ≥ |σ| c + g'·M with g' = sign(σ) g, less a margin for this map's rounding (ω coordinates are O(1)).
+// ok = false (poly returned unchanged) when the sub-beam or every one of its planes is unusable.
+NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner_m, NLBT_INOUT(int) planes,
+                               NLBT_OUT(bool) ok) {
+    ok = false;
+    BeamInfo sub;
+    if (!beam_s3_sub_beam(b, corner_m, sub)) return poly;
+    // The scene triangle relative to the sub-beam's centroid; `world` also covers the rounding of the blossoms,
+    // which is relative to the control points' coordinates.
+    const vec3 pg = beam_centroid(b);
+    const vec3 shift = beam_centroid(sub) - pg;
+    BeamTri st = t;
+    for (int i = 0; i < 3; ++i) st.q[i] = t.q[i] - shift;
+    float radius = 0.0f;
+    for (int i = 0; i < 10; ++i) radius = max(radius, length(beam_xyz(b.ctrl_pos[i]) - pg));
+    st.world = t.world + length(pg) + radius;
+    int used = 0;
+    BeamPoly sp = beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
+                                   beam_xyz(sub.extremal[2]), 0, NLBT_BEAM_TIGHT_PLANES - 1, used);
+    if (used == 0) return poly;
+    ok = true;
+    planes += used;
+    sp = beam_poly_convex(beam_poly_dedupe(sp));
+    if (sp.count < 3) return beam_poly_empty();
+    const float sigma = 1.0f - (corner_m.x + corner_m.y + corner_m.z);
+    const vec2 mm = vec2(corner_m.x, corner_m.y);
+    for (int i = 0; i < sp.count; ++i) {
+        const vec2 e = sp.v[(i + 1) % sp.count] - sp.v[i];
+        const float len = length(e);
+        if (len <= 0.0f) continue;
+        const vec2 g = (sigma > 0.0f ? 1.0f : -1.0f) * vec2(-e.y, e.x) / len;
+        const float c = abs(sigma) * min(dot(vec2(-e.y, e.x) / len, sp.v[i]),
+                                         dot(vec2(-e.y, e.x) / len, sp.v[(i + 1) % sp.count]));
+        const float gm = dot(g, mm);
+        poly = beam_poly_clip(poly, g, c + gm - 5e-7f * (1.0f + abs(c) + abs(gm)));
+        if (poly.count < 3) return beam_poly_empty();
+    }
+    return poly;
+}
+
+// Refines an S3 `tight` polygon. Per round, T = the polygon's per-coordinate bounding triangle {ω ≥ m}; every
+// ray that hits the scene triangle starts in poly ⊂ T and is the sub-beam's ray at λ(ω), so it starts in the
+// sub-bound as well. A wide T (span > NLBT_BEAM_S3_SPLIT) gains little from its own sub-beam, so it is split
+// at its edge midpoints into four (three corner triangles and the middle one, upside down) and the result is
+// the hull of the four pieces; each piece's triangle is grown by a rounding margin, so they overlap.
 NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
     for (int r = 0; r < NLBT_BEAM_S3_REFINE_ROUNDS; ++r) {
         if (poly.count < 3) break;
@@ -120,39 +191,35 @@ NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT
         for (int i = 0; i < poly.count; ++i) {
             m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
         }
-        // The margin keeps poly's corners inside T after rounding of the corners and of the λ ↔ ω maps.
-        m -= vec3(2e-6f);
         const float span = 1.0f - m.x - m.y - m.z;
         if (span < NLBT_BEAM_S3_MIN_SPAN) break;
-        BeamInfo sub;
-        if (!beam_s3_sub_beam(b, m, sub)) break;
-        // The scene triangle relative to the sub-beam's centroid; world also covers the rounding of the
-        // blossoms, which is relative to the control points' coordinates.
-        const vec3 shift = beam_centroid(sub) - beam_centroid(b);
-        BeamTri st = t;
-        for (int i = 0; i < 3; ++i) st.q[i] = t.q[i] - shift;
-        float radius = 0.0f;
-        for (int i = 0; i < 10; ++i) radius = max(radius, length(beam_xyz(b.ctrl_pos[i]) - beam_centroid(b)));
-        st.world = t.world + length(beam_centroid(b)) + radius;
-        int used = 0;
-        BeamPoly sp = beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
-                                       beam_xyz(sub.extremal[2]), 0, NLBT_BEAM_TIGHT_PLANES - 1, used);
-        if (used == 0) break;
-        planes += used;
-        sp = beam_poly_convex(beam_poly_dedupe(sp));
-        if (sp.count < 3) return beam_poly_empty();
-        // λ-space half-plane g·λ ≥ c through edge (v_i, v_i+1) is g·ω ≥ span c + g·(m1, m2) in ω, less a
-        // margin for the rounding of this map (ω coordinates are O(1)).
-        for (int i = 0; i < sp.count; ++i) {
-            const vec2 e = sp.v[(i + 1) % sp.count] - sp.v[i];
-            const float len = length(e);
-            if (len <= 0.0f) continue;
-            const vec2 g = vec2(-e.y, e.x) / len;
-            const float c = min(dot(g, sp.v[i]), dot(g, sp.v[(i + 1) % sp.count]));
-            const float cw = span * c + dot(g, vec2(m.x, m.y));
-            poly = beam_poly_clip(poly, g, cw - 5e-7f * (1.0f + abs(span * c) + abs(dot(g, vec2(m.x, m.y)))));
-            if (poly.count < 3) return beam_poly_empty();
+        // The margin keeps poly's corners inside T after rounding of the corners and of the λ ↔ ω maps.
+        const float margin = 2e-6f;
+        bool ok = false;
+        if (span <= NLBT_BEAM_S3_SPLIT) {
+            poly = beam_s3_piece(b, t, poly, m - vec3(margin), planes, ok);
+            if (!ok) break;
+            continue;
         }
+        BeamPoly acc = beam_poly_empty();
+        for (int k = 0; k < 4; ++k) {
+            vec3 corner_m = m + vec3(0.5f * span + margin);  // k == 3: the middle triangle, {ω ≤ M}
+            if (k < 3) {
+                corner_m = m - vec3(margin);
+                corner_m[k] += 0.5f * span;
+            }
+            BeamPoly pk = beam_s3_piece(b, t, poly, corner_m, planes, ok);
+            if (!ok) pk = poly;  // no usable sub-beam: the piece keeps the whole polygon
+            // No merging of near corners here: a piece ends on the base's edges, where the base slack (1e-6)
+            // is the only margin, and merging moved such an edge inwards by up to that much.
+            pk = beam_poly_convex(pk);
+            if (acc.count + pk.count > NLBT_BEAM_POLY_WORK) {
+                acc = beam_poly_reduce(acc, NLBT_BEAM_POLY_WORK / 2);
+                pk = beam_poly_reduce(pk, NLBT_BEAM_POLY_WORK / 2);
+            }
+            acc = beam_poly_union_hull(acc, pk);
+        }
+        poly = acc;
     }
     return poly;
 }

@@ -105,7 +105,7 @@ TEST_CASE("S3 tight refinement on curved mirrors: conservative and much tighter"
             const Coverage c = check_coverage(s, b.poly);
             if (c.missed > 0) ++missed, worst = std::max(worst, c.worst);
             const glsl::BeamPoly r0 = first_round(info, q);
-            const double a_true = projection_area(oracle, q, r0, 4096);
+            const double a_true = projection_area(oracle, q, b.poly, 4096);
             if (a_true <= 0.0) continue;
             area_refined += polygon_area(b.poly);
             area_first += polygon_area(r0);
