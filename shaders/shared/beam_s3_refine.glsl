@@ -118,15 +118,22 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub)
     }
     sub.normal = vec4(nb, 0.0f);
     sub.info = uvec4(NLBT_BEAM_S3, 0u, 0u, 0u);
-    // Extremal directions: the triangle on {x·nb = 1} with edges parallel to the parent's extremal triangle
-    // (lifted onto that plane) through the support lines of the ten control directions (App. A's S3 rule with
-    // another frame). beam_extremal's frames are the sub-beam's own D, nearly a point for a narrow sub-beam, or
-    // its base shape, which float cannot put on that plane when the sub-base is tiny and far from the origin.
+    // Extremal directions (App. A's S3 rule): a triangle on {x·nb = 1} through the support lines of the ten
+    // control directions, with edges parallel to the frame D of the corner directions, or, when D is nearly a
+    // point or a line, to a unit equilateral triangle on that plane about D's centre. (beam_extremal's fallback
+    // frame, the base's shape, is not on that plane in float when the sub-base is tiny and far from the origin.)
     vec3 f[3];
-    for (int i = 0; i < 3; ++i) {
-        const float e = dot(beam_xyz(b.extremal[i]), nb);
-        if (!(e >= NLBT_BEAM_MIN_SIN * length(beam_xyz(b.extremal[i])))) return false;
-        f[i] = beam_xyz(b.extremal[i]) / e;
+    for (int i = 0; i < 3; ++i) f[i] = dir.c[i] / dot(dir.c[i], nb);
+    const float d_area = length(cross(f[1] - f[0], f[2] - f[0]));
+    const float d_edge2 =
+        max(max(dot(f[1] - f[0], f[1] - f[0]), dot(f[2] - f[1], f[2] - f[1])), dot(f[0] - f[2], f[0] - f[2]));
+    if (!(d_area > 1e-2f * d_edge2 && d_area > 1e-6f)) {
+        const vec3 u = normalize(cross(nb, abs(nb.x) < 0.9f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 1.0f, 0.0f)));
+        const vec3 v = cross(nb, u);
+        const vec3 dg = (f[0] + f[1] + f[2]) / 3.0f;
+        f[0] = dg + u;
+        f[1] = dg - 0.5f * u + 0.8660254f * v;
+        f[2] = dg - 0.5f * u - 0.8660254f * v;
     }
     vec3 lo = vec3(3.0e38f);
     for (int i = 0; i < 10; ++i) lo = min(lo, beam_plane_bary(dir.c[i] / dot(dir.c[i], nb), f[0], f[1], f[2], nb));
