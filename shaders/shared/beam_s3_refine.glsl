@@ -105,8 +105,14 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub)
     if (!(area2 > 1e-10f * (dot(p2 - p1, p2 - p1) + dot(p3 - p1, p3 - p1)))) return false;
     vec3 nb = n0 / area2;
     if (dot(dir.c[0] + dir.c[1] + dir.c[2], nb) < 0.0f) nb = -nb;
+    // The cone is cut by {x·na = 1} for the mean control direction na rather than the sub-base normal: on a
+    // curved mirror a sub-base can tilt so far that some rays leave it grazing or below it. Every control
+    // direction must be strictly on na's side (the convex hull argument); the round checks each plane itself.
+    vec3 na = vec3(0.0f);
+    for (int i = 0; i < 10; ++i) na += normalize(dir.c[i]);
+    na = normalize(na);
     for (int i = 0; i < 10; ++i) {
-        if (!(dot(dir.c[i], nb) >= NLBT_BEAM_MIN_SIN * length(dir.c[i]))) return false;
+        if (!(dot(dir.c[i], na) >= NLBT_BEAM_MIN_SIN * length(dir.c[i]))) return false;
     }
     sub.base[0] = vec4(p1, area2 / max(length(p3 - p2), 1e-30f));
     sub.base[1] = vec4(p2, area2 / max(length(p1 - p3), 1e-30f));
@@ -118,29 +124,27 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub)
     }
     sub.normal = vec4(nb, 0.0f);
     sub.info = uvec4(NLBT_BEAM_S3, 0u, 0u, 0u);
-    // Extremal directions (App. A's S3 rule): a triangle on {x·nb = 1} through the support lines of the ten
+    // Extremal directions (App. A's S3 rule): a triangle on {x·na = 1} through the support lines of the ten
     // control directions, with edges parallel to the frame D of the corner directions, or, when D is nearly a
     // point or a line, to a unit equilateral triangle on that plane about D's centre. (beam_extremal's fallback
     // frame, the base's shape, is not on that plane in float when the sub-base is tiny and far from the origin.)
     vec3 f[3];
-    for (int i = 0; i < 3; ++i) f[i] = dir.c[i] / dot(dir.c[i], nb);
+    for (int i = 0; i < 3; ++i) f[i] = dir.c[i] / dot(dir.c[i], na);
     const float d_area = length(cross(f[1] - f[0], f[2] - f[0]));
     const float d_edge2 =
         max(max(dot(f[1] - f[0], f[1] - f[0]), dot(f[2] - f[1], f[2] - f[1])), dot(f[0] - f[2], f[0] - f[2]));
     if (!(d_area > 1e-2f * d_edge2 && d_area > 1e-6f)) {
-        const vec3 u = normalize(cross(nb, abs(nb.x) < 0.9f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 1.0f, 0.0f)));
-        const vec3 v = cross(nb, u);
+        const vec3 u = normalize(cross(na, abs(na.x) < 0.9f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 1.0f, 0.0f)));
+        const vec3 v = cross(na, u);
         const vec3 dg = (f[0] + f[1] + f[2]) / 3.0f;
         f[0] = dg + u;
         f[1] = dg - 0.5f * u + 0.8660254f * v;
         f[2] = dg - 0.5f * u - 0.8660254f * v;
     }
     vec3 lo = vec3(3.0e38f);
-    for (int i = 0; i < 10; ++i) lo = min(lo, beam_plane_bary(dir.c[i] / dot(dir.c[i], nb), f[0], f[1], f[2], nb));
+    for (int i = 0; i < 10; ++i) lo = min(lo, beam_plane_bary(dir.c[i] / dot(dir.c[i], na), f[0], f[1], f[2], na));
     for (int i = 0; i < 3; ++i) sub.extremal[i] = vec4(beam_frame_corner(i, lo, f[0], f[1], f[2]), 0.0f);
-    float sin_min = 1.0f;
-    for (int i = 0; i < 3; ++i) sin_min = min(sin_min, 1.0f / length(beam_xyz(sub.extremal[i])));
-    sub.offsets = vec4(0.0f, 0.0f, sin_min, 0.0f);
+    sub.offsets = vec4(0.0f);  // µb, µd, sin θmin: read by paper and hou only, which never see a sub-beam
     return true;
 }
 
@@ -202,23 +206,24 @@ NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT
         if (span < NLBT_BEAM_S3_MIN_SPAN) break;
         // The margin keeps poly's corners inside T after rounding of the corners and of the λ ↔ ω maps.
         const float margin = 2e-6f;
-        bool ok = false;
-        if (span <= NLBT_BEAM_S3_SPLIT) {
-            poly = beam_s3_piece(b, t, poly, m - vec3(margin), planes, ok);
-            if (!ok) break;
-            continue;
-        }
+        const int pieces = span > NLBT_BEAM_S3_SPLIT ? 4 : 1;
         BeamPoly acc = beam_poly_empty();
-        for (int k = 0; k < 4; ++k) {
-            vec3 corner_m = m + vec3(0.5f * span + margin);  // k == 3: the middle triangle, {ω ≤ M}
-            if (k < 3) {
-                corner_m = m - vec3(margin);
-                corner_m[k] += 0.5f * span;
-            }
+        bool any = false;
+        // One call site of beam_s3_piece for both cases: shader compilers inline it, and it is large.
+        for (int k = 0; k < pieces; ++k) {
+            vec3 corner_m = m - vec3(margin);
+            if (pieces == 4 && k < 3) corner_m[k] += 0.5f * span;
+            if (k == 3) corner_m = m + vec3(0.5f * span + margin);  // the middle triangle, {ω ≤ M}
+            bool ok = false;
             BeamPoly pk = beam_s3_piece(b, t, poly, corner_m, planes, ok);
-            if (!ok) pk = poly;  // no usable sub-beam: the piece keeps the whole polygon
+            any = any || ok;
+            if (pieces == 1) {
+                acc = pk;
+                continue;
+            }
             // No merging of near corners here: a piece ends on the base's edges, where the base slack (1e-6)
-            // is the only margin, and merging moved such an edge inwards by up to that much.
+            // is the only margin, and merging moved such an edge inwards by up to that much. A piece without a
+            // usable sub-beam (ok false) came back as the whole polygon.
             pk = beam_poly_convex(pk);
             if (acc.count + pk.count > NLBT_BEAM_POLY_WORK) {
                 acc = beam_poly_reduce(acc, NLBT_BEAM_POLY_WORK / 2);
@@ -227,6 +232,7 @@ NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT
             acc = beam_poly_union_hull(acc, pk);
         }
         poly = acc;
+        if (!any) break;
     }
     return poly;
 }
