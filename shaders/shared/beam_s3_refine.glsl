@@ -4,10 +4,19 @@
 #ifndef NLBT_BEAM_S3_REFINE_GLSL
 #define NLBT_BEAM_S3_REFINE_GLSL
 
-// Rounds of S3 refinement (0: off). On the curved-mirror test (beam_s3_refine_test) overdraw goes 255 → 4.1 with
-// two rounds, 1.9 with three (bounding triangles wider than 0.3 split in four), so three.
+// Rounds of S3 refinement (0: off). On the curved-mirror test (beam_s3_refine_test, all five planes per round)
+// overdraw goes 255 → 4.1 with two rounds, 1.9 with three (bounding triangles wider than 0.3 split in four).
 #ifndef NLBT_BEAM_S3_REFINE_ROUNDS
 #define NLBT_BEAM_S3_REFINE_ROUNDS 3
+#endif
+// Planes of each sub-beam round (beam_tight_round's numbering: 0 base, 1 centroid, 2–4 vertices). Base and
+// centroid: curved-mirror test overdraw 2.30 at 68 µs a pair (CPU, random S3 pairs); all five: 1.90 at 118 µs;
+// the centroid alone: 3.60 at 53 µs. Fewer planes also keep the shaders that inline this smaller.
+#ifndef NLBT_BEAM_S3_REFINE_FIRST
+#define NLBT_BEAM_S3_REFINE_FIRST 0
+#endif
+#ifndef NLBT_BEAM_S3_REFINE_LAST
+#define NLBT_BEAM_S3_REFINE_LAST 1
 #endif
 // Sub-triangles narrower than this (in base barycentrics) are not refined further: the float sub-beam's
 // corner differences would carry too little precision for its ε to mean anything.
@@ -168,7 +177,7 @@ NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner
     st.world = t.world + length(pg) + radius;
     int used = 0;
     BeamPoly sp = beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
-                                   beam_xyz(sub.extremal[2]), 0, NLBT_BEAM_TIGHT_PLANES - 1, used);
+                                   beam_xyz(sub.extremal[2]), NLBT_BEAM_S3_REFINE_FIRST, NLBT_BEAM_S3_REFINE_LAST, used);
     if (used == 0) return poly;
     ok = true;
     planes += used;
