@@ -176,8 +176,9 @@ NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner
     for (int i = 0; i < 10; ++i) radius = max(radius, length(beam_xyz(b.ctrl_pos[i]) - pg));
     st.world = t.world + length(pg) + radius;
     int used = 0;
-    BeamPoly sp = beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
-                                   beam_xyz(sub.extremal[2]), NLBT_BEAM_S3_REFINE_FIRST, NLBT_BEAM_S3_REFINE_LAST, used);
+    BeamPoly sp =
+        beam_tight_round(sub, st, beam_poly_base(), beam_xyz(sub.extremal[0]), beam_xyz(sub.extremal[1]),
+                         beam_xyz(sub.extremal[2]), NLBT_BEAM_S3_REFINE_FIRST, NLBT_BEAM_S3_REFINE_LAST, used);
     if (used == 0) return poly;
     ok = true;
     planes += used;
@@ -190,8 +191,8 @@ NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner
         const float len = length(e);
         if (len <= 0.0f) continue;
         const vec2 g = (sigma > 0.0f ? 1.0f : -1.0f) * vec2(-e.y, e.x) / len;
-        const float c = abs(sigma) * min(dot(vec2(-e.y, e.x) / len, sp.v[i]),
-                                         dot(vec2(-e.y, e.x) / len, sp.v[(i + 1) % sp.count]));
+        const float c =
+            abs(sigma) * min(dot(vec2(-e.y, e.x) / len, sp.v[i]), dot(vec2(-e.y, e.x) / len, sp.v[(i + 1) % sp.count]));
         const float gm = dot(g, mm);
         poly = beam_poly_clip(poly, g, c + gm - 5e-7f * (1.0f + abs(c) + abs(gm)));
         if (poly.count < 3) return beam_poly_empty();
