@@ -367,7 +367,17 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
 }
 
 // S3 refinement on sub-beams over sub-triangles of the base (shared/beam_s3_refine.glsl, included below).
+// Compiled into the C++ (the CPU bound source) always, into shaders only with NLBT_BEAM_S3_REFINE_GPU: it makes
+// the bound shaders take ~10 minutes and ~3 GB to compile on LLVM-based drivers (lavapipe, llvmpipe). Without
+// it, GPU-computed S3 bounds are the unrefined tight ones: conservative too, only looser.
+#if defined(__cplusplus) || defined(NLBT_BEAM_S3_REFINE_GPU)
+#define NLBT_BEAM_S3_REFINE 1
+#else
+#define NLBT_BEAM_S3_REFINE 0
+#endif
+#if NLBT_BEAM_S3_REFINE
 NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes);
+#endif
 
 NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
@@ -394,7 +404,9 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
 #if NLBT_BEAM_TIGHT_REFINE
     if (b.info.x == NLBT_BEAM_C0 && poly.count >= 3) poly = beam_tight_refine(b, t, poly, planes);
 #endif
+#if NLBT_BEAM_S3_REFINE
     if (b.info.x == NLBT_BEAM_S3 && poly.count >= 3) poly = beam_s3_refine(b, t, poly, planes);
+#endif
     poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
 }
@@ -421,6 +433,8 @@ NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
 
 NLBT_GLSL_NAMESPACE_END
 
+#if NLBT_BEAM_S3_REFINE
 #include "shared/beam_s3_refine.glsl"
+#endif
 
 #endif

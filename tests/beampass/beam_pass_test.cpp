@@ -164,7 +164,7 @@ TEST_CASE("the three bound sources draw the same images") {
             results[int(source)] = test::run_cases(pass, cases, o, &st);
             CHECK(st.source == source);
         }
-        uint64_t cpu_bounding_diff = 0, bounding = 0;
+        uint64_t cpu_bounding_diff = 0, bounding = 0, refined_gpu = 0, refined_cpu = 0;
         for (size_t i = 0; i < cases.size(); ++i) {
             const BeamCaseResult& a = results[0][i];
             for (int s = 1; s < 3; ++s) {
@@ -179,18 +179,31 @@ TEST_CASE("the three bound sources draw the same images") {
                     }
                     // The GPU runs one shader for both GPU sources; the CPU's float code may differ in last bits.
                     if (s == 1) CHECK(a.modes[m].bounding_px == b.modes[m].bounding_px);
+                    // S3 tight is refined on the CPU only (beam_bounds.glsl, NLBT_BEAM_S3_REFINE): a subset there.
+                    const bool refined = s == 2 && p == NLBT_BEAM_S3 && a.modes[m].mode == NLBT_BOUND_TIGHT;
+                    if (refined) {
+                        refined_gpu += a.modes[m].bounding_px;
+                        refined_cpu += b.modes[m].bounding_px;
+                        continue;
+                    }
                     if (s == 2) {
                         const uint64_t x = a.modes[m].bounding_px, y = b.modes[m].bounding_px;
                         cpu_bounding_diff += x > y ? x - y : y - x;
                         bounding += x;
                     }
-                    CHECK(a.modes[m].table2_cases == b.modes[m].table2_cases);
+                    // (per-vertex runs take the cases from the CPU's bound, refined for S3 tight)
+                    if (p != NLBT_BEAM_S3 || a.modes[m].mode != NLBT_BOUND_TIGHT)
+                        CHECK(a.modes[m].table2_cases == b.modes[m].table2_cases);
                 }
             }
         }
         MESSAGE(std::string(params[p]) << ": CPU polygons rasterize " << cpu_bounding_diff
                                        << " fragments differently of " << bounding);
         CHECK(cpu_bounding_diff * 1000 <= bounding);
+        if (p == NLBT_BEAM_S3) {
+            MESSAGE("S3 tight: GPU (unrefined) " << refined_gpu << " fragments, CPU (refined) " << refined_cpu);
+            CHECK(refined_cpu <= refined_gpu);
+        }
     }
     test::check_no_messages();
 }
