@@ -69,21 +69,6 @@ const char* kCompareHelp =
     "largest channel difference exceeds T/255 (default T = 2). --diff writes a difference image (brightness ×8,\n"
     "red where above T). --json prints one JSON object instead of text.\n";
 
-Status write_text_file(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp-nlbt";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        if (!f) {
-            std::remove(tmp.c_str());
-            return Error::runtime(path + ": cannot write");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) return Error::runtime(path + ": cannot write (" + ec.message() + ")");
-    return ok();
-}
 
 int cmd_render(const std::vector<std::string>& argv) {
     std::set<std::string> value_options = {"--backend", "--width",  "--height",   "--out",

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 namespace nlbt {
@@ -61,6 +62,25 @@ Status write_png(const std::string& path, const Image8& image) {
     if (ec) {
         std::remove(tmp.c_str());
         return Error::runtime(path + ": cannot write PNG (" + ec.message() + ")");
+    }
+    return ok();
+}
+
+Status write_text_file(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp-nlbt";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f << text;
+        if (!f) {
+            std::remove(tmp.c_str());
+            return Error::runtime(path + ": cannot write");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        return Error::runtime(path + ": cannot write (" + ec.message() + ")");
     }
     return ok();
 }

@@ -42,6 +42,8 @@ Image8 encode_srgb(const ImageF& image);
 // PNG files. Writing goes through a temporary file and a rename, so a failure leaves no partial file.
 Result<Image8> read_png(const std::string& path);
 Status write_png(const std::string& path, const Image8& image);
+// A text file (JSON reports), written beside the target and renamed like write_png: never a partial file.
+Status write_text_file(const std::string& path, const std::string& text);
 
 struct ImageDifference {
     double psnr_db = 0.0;          // over RGB; infinity when identical

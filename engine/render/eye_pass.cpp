@@ -62,14 +62,17 @@ struct EyePass::Impl {
     std::vector<std::unique_ptr<gpu::Sampler>> samplers;  // per SceneTexture
     std::unique_ptr<gpu::Texture> white;
     std::unique_ptr<gpu::Sampler> white_sampler;
-    std::unique_ptr<gpu::Shader> vert, frag;
+    std::unique_ptr<gpu::Shader> shaders[2];      // vertex, fragment
     std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
-    std::unique_ptr<gpu::Shader> mirror_vert, mirror_frag;
+    std::unique_ptr<gpu::Shader> mirror_shaders[2];
     std::unique_ptr<gpu::Pipeline> mirror_pipelines[3];  // the composite's, by gpu::CullMode; made on first use
     std::unique_ptr<gpu::Texture> color, depth;
 
     Status upload_geometry();
     Status upload_materials();
+    Status make_pipelines(const char* vert_name, const char* frag_name, std::vector<gpu::BindingDesc> bindings,
+                          const char* name, std::unique_ptr<gpu::Shader> (&shaders)[2],
+                          std::unique_ptr<gpu::Pipeline> (&out)[3]);
     Status create_pipelines();
     Status create_mirror_pipelines();
     Status ensure_targets(int width, int height);
@@ -158,24 +161,21 @@ Status EyePass::Impl::upload_materials() {
     return ok();
 }
 
-Status EyePass::Impl::create_pipelines() {
-    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye.vert", ""});
+// The eye pass's pipelines over one shader pair: one per cull mode, depth-tested, into RGBA32F + D32.
+Status EyePass::Impl::make_pipelines(const char* vert_name, const char* frag_name, std::vector<gpu::BindingDesc> bindings,
+                                     const char* name, std::unique_ptr<gpu::Shader> (&shaders)[2],
+                                     std::unique_ptr<gpu::Pipeline> (&out)[3]) {
+    auto v = device->create_shader({gpu::ShaderStage::Vertex, vert_name, ""});
     if (!v) return v.error();
-    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye.frag", ""});
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, frag_name, ""});
     if (!f) return f.error();
-    vert = std::move(v).value();
-    frag = std::move(f).value();
+    shaders[0] = std::move(v).value();
+    shaders[1] = std::move(f).value();
     for (gpu::CullMode cull : {gpu::CullMode::None, gpu::CullMode::Back, gpu::CullMode::Front}) {
         gpu::GraphicsPipelineDesc desc;
-        desc.vertex = vert.get();
-        desc.fragment = frag.get();
-        desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
-                         {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_TEXCOORDS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture}};
+        desc.vertex = shaders[0].get();
+        desc.fragment = shaders[1].get();
+        desc.bindings = bindings;
         desc.push_constant_bytes = sizeof(PushData);
         desc.cull = cull;
         desc.depth_test = true;
@@ -184,52 +184,42 @@ Status EyePass::Impl::create_pipelines() {
         desc.color_formats = {gpu::Format::RGBA32Float};
         desc.has_depth = true;
         desc.depth_format = gpu::Format::D32Float;
-        desc.debug_name = "eye pass";
+        desc.debug_name = name;
         auto p = device->create_pipeline(desc);
         if (!p) return p.error();
-        pipelines[int(cull)] = std::move(p).value();
+        out[int(cull)] = std::move(p).value();
     }
     return ok();
 }
 
+Status EyePass::Impl::create_pipelines() {
+    return make_pipelines("passes/eye.vert", "passes/eye.frag",
+                          {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                           {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_TEXCOORDS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture}},
+                          "eye pass", shaders, pipelines);
+}
+
 Status EyePass::Impl::create_mirror_pipelines() {
     if (mirror_pipelines[0]) return ok();
-    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye_mirror.vert", ""});
-    if (!v) return v.error();
-    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye_mirror.frag", ""});
-    if (!f) return f.error();
-    mirror_vert = std::move(v).value();
-    mirror_frag = std::move(f).value();
-    for (gpu::CullMode cull : {gpu::CullMode::None, gpu::CullMode::Back, gpu::CullMode::Front}) {
-        gpu::GraphicsPipelineDesc desc;
-        desc.vertex = mirror_vert.get();
-        desc.fragment = mirror_frag.get();
-        desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
-                         {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_INDICES, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_MIRROR_DRAWS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_FINE_CANDIDATES, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_BT_VERTICES, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_BT_REGIONS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_COMPOSITE_COUNTERS, gpu::BindingType::StorageBuffer},
-                         {NLBT_SLOT_ATLAS, gpu::BindingType::SampledTexture}};
-        desc.push_constant_bytes = sizeof(PushData);
-        desc.cull = cull;
-        desc.depth_test = true;
-        desc.depth_write = true;
-        desc.depth_compare = gpu::CompareOp::Less;
-        desc.color_formats = {gpu::Format::RGBA32Float};
-        desc.has_depth = true;
-        desc.depth_format = gpu::Format::D32Float;
-        desc.debug_name = "eye pass, mirrors from the atlas";
-        auto p = device->create_pipeline(desc);
-        if (!p) return p.error();
-        mirror_pipelines[int(cull)] = std::move(p).value();
-    }
-    return ok();
+    return make_pipelines("passes/eye_mirror.vert", "passes/eye_mirror.frag",
+                          {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                           {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_INDICES, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_MIRROR_DRAWS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_FINE_CANDIDATES, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_BT_VERTICES, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_BT_REGIONS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_COMPOSITE_COUNTERS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_ATLAS, gpu::BindingType::SampledTexture}},
+                          "eye pass, mirrors from the atlas", mirror_shaders, mirror_pipelines);
 }
 
 Status EyePass::Impl::ensure_targets(int width, int height) {

@@ -57,21 +57,6 @@ int fail(const Error& e) {
     return e.kind == ErrorKind::InvalidInput ? 2 : 1;
 }
 
-Status write_text(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp-nlbt";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        if (!f) {
-            std::remove(tmp.c_str());
-            return Error::runtime(path + ": cannot write");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) return Error::runtime(path + ": cannot write (" + ec.message() + ")");
-    return ok();
-}
 
 struct SampleOptions {
     gpu::BackendType backend = gpu::BackendType::Vulkan;
@@ -241,7 +226,7 @@ int run(const SampleOptions& o) {
         if (o.frames > 1) progress.step(k + 1);
     }
     const std::string stats_path = o.out + "/" + gpu::backend_name(o.backend) + "_stats.json";
-    if (auto st = write_text(stats_path, report.dump(2) + "\n"); !st) return fail(st.error());
+    if (auto st = write_text_file(stats_path, report.dump(2) + "\n"); !st) return fail(st.error());
     std::printf("mirror_teapot: %d frame(s) on %s in %s (stats: %s)\n", o.frames,
                 report["device"].get<std::string>().c_str(), o.out.c_str(), stats_path.c_str());
     return 0;
