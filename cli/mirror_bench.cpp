@@ -1,5 +1,6 @@
 // The bounding modes of the beam renderer timed side by side, frame by frame, on one device.
 #include "mirror_bench.hpp"
+#include "core/clock.hpp"
 
 #include "beam_case_file.hpp"
 #include "beam_options.hpp"
@@ -16,10 +17,6 @@ namespace nlbt::cli {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 constexpr uint32_t kModes[] = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGHT};
 

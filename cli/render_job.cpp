@@ -1,5 +1,6 @@
 // Renders a scene with the GPU eye pass on a chosen backend, or with the Embree reference.
 #include "render_job.hpp"
+#include "core/clock.hpp"
 
 #include "backends.hpp"
 #include "beam_options.hpp"
@@ -11,10 +12,6 @@
 
 namespace nlbt::cli {
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-}  // namespace
 
 Result<Renderer> parse_renderer(const std::string& name) {
     if (name == "vulkan") return Renderer::Vulkan;

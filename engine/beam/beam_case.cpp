@@ -1,5 +1,6 @@
 // Beam cases on the GPU: batches of (beam, triangles) cases in one atlas, every mode's image against full's.
 #include "beam/beam_case.hpp"
+#include "core/clock.hpp"
 
 #include "shared/beam_bounds.glsl"
 #include "shared/beam_prepare.glsl"
@@ -14,10 +15,6 @@ namespace nlbt {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 constexpr int kGuard = 1;
 constexpr int kMaxResolution = 1024;

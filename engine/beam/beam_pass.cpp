@@ -1,5 +1,6 @@
 // The beam pass: buffers of one batch, the three pipelines (fan, fan + colour, bound prepass), one draw per beam.
 #include "beam/beam_pass.hpp"
+#include "core/clock.hpp"
 
 #include "shared/beam_bounds.glsl"
 #include "shared/bindings.h"
@@ -14,10 +15,6 @@ namespace nlbt {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 template <typename T>
 Result<std::unique_ptr<T>> named(Result<std::unique_ptr<T>> r, const std::string& what) {

@@ -1,5 +1,6 @@
 // build_beam_tree: input checks, BT meshes to world space, the levels, atlases, culling and the depth-first order.
 #include "beam_tree/beam_tree_impl.hpp"
+#include "core/clock.hpp"
 
 #include "shared/beam_prepare.glsl"
 
@@ -18,9 +19,6 @@ namespace {
 constexpr int kMaxDepth = 16;
 constexpr float kMaxBumpDelta = 0.5235988f;  // 30°, the paper's cap
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string where(const Scene& scene, const SceneFrame& frame, size_t i, int draw) {
     std::string s = "build_beam_tree: interface " + std::to_string(i) + " (draw " + std::to_string(draw);

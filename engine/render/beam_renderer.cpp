@@ -1,5 +1,6 @@
 // The frame loop of the method: beam tree → culled beam passes → atlas shading → composite.
 #include "render/beam_renderer.hpp"
+#include "core/clock.hpp"
 
 #include "beam/beam_pass.hpp"
 #include "bt/fine_mapping.hpp"
@@ -17,10 +18,6 @@ namespace nlbt {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // A mirror primitive of the scene: its BT mesh and the map that textures it, and where they sit in the
 // composite's static buffers.

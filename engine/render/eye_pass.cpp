@@ -1,5 +1,6 @@
 // Eye pass: uploads a scene once (vertex pulling buffers, materials, sRGB textures) and draws frames.
 #include "render/eye_pass.hpp"
+#include "core/clock.hpp"
 
 #include "render/shading_data.hpp"
 
@@ -16,10 +17,6 @@ namespace nlbt {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct PushData {
     glm::uvec4 draw;  // x = draw index, y = 1 when the world transform mirrors (front faces flip)
