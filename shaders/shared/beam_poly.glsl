@@ -138,6 +138,17 @@ NLBT_FN bool beam_in_base(vec2 x, float tol) {
     return x.x >= -tol && x.y >= -tol && x.x + x.y <= 1.0f + tol;
 }
 
+// The base clipped to lo ≤ ω ≤ hi per coordinate (ω3 = 1 − ω1 − ω2): a hexagon at most.
+NLBT_FN BeamPoly beam_poly_box(vec3 lo, vec3 hi) {
+    BeamPoly outp = beam_poly_base();
+    outp = beam_poly_clip(outp, vec2(1.0f, 0.0f), lo.x);
+    outp = beam_poly_clip(outp, vec2(0.0f, 1.0f), lo.y);
+    outp = beam_poly_clip(outp, vec2(-1.0f, -1.0f), lo.z);
+    outp = beam_poly_clip(outp, vec2(-1.0f, 0.0f), -hi.x);
+    outp = beam_poly_clip(outp, vec2(0.0f, -1.0f), -hi.y);
+    return beam_poly_clip(outp, vec2(1.0f, 1.0f), -hi.z);
+}
+
 // The polygon's per-coordinate bounds (min and max of ω1, ω2, ω3 over its corners): a hexagon with at most
 // six corners that contains it, inside the base when the corners are.
 NLBT_FN BeamPoly beam_poly_hexagon(BeamPoly poly) {
@@ -147,13 +158,7 @@ NLBT_FN BeamPoly beam_poly_hexagon(BeamPoly poly) {
         lo = min(lo, w);
         hi = max(hi, w);
     }
-    BeamPoly outp = beam_poly_base();
-    outp = beam_poly_clip(outp, vec2(1.0f, 0.0f), lo.x);
-    outp = beam_poly_clip(outp, vec2(0.0f, 1.0f), lo.y);
-    outp = beam_poly_clip(outp, vec2(-1.0f, -1.0f), lo.z);
-    outp = beam_poly_clip(outp, vec2(-1.0f, 0.0f), -hi.x);
-    outp = beam_poly_clip(outp, vec2(0.0f, -1.0f), -hi.y);
-    return beam_poly_clip(outp, vec2(1.0f, 1.0f), -hi.z);
+    return beam_poly_box(lo, hi);
 }
 
 // Brings the corner count down to max_count by removing runs of consecutive edges: the edges before and
@@ -294,13 +299,7 @@ NLBT_FN BeamPoly beam_poly_union_hull(BeamPoly a, BeamPoly b) {
             lo = min(lo, w);
             hi = max(hi, w);
         }
-        outp = beam_poly_base();
-        outp = beam_poly_clip(outp, vec2(1.0f, 0.0f), lo.x);
-        outp = beam_poly_clip(outp, vec2(0.0f, 1.0f), lo.y);
-        outp = beam_poly_clip(outp, vec2(-1.0f, -1.0f), lo.z);
-        outp = beam_poly_clip(outp, vec2(-1.0f, 0.0f), -hi.x);
-        outp = beam_poly_clip(outp, vec2(0.0f, -1.0f), -hi.y);
-        return beam_poly_clip(outp, vec2(1.0f, 1.0f), -hi.z);
+        return beam_poly_box(lo, hi);
     }
     for (int i = 0; i < count; ++i) outp.v[i] = h[i];
     outp.count = count >= 3 ? count : 0;
