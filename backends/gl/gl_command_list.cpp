@@ -10,6 +10,7 @@ void GlCommandList::begin_render_pass(const RenderPassDesc& desc) {
     assert(!in_pass_ && "begin_render_pass inside a render pass");
     assert(desc.colors.size() <= FramebufferCache::kMaxColors);
     in_pass_ = true;
+    compute_bound_ = false;
     std::memset(push_shadow_, 0, sizeof push_shadow_);  // push constants are forgotten between passes
 
     PassRecord pass;
@@ -72,7 +73,7 @@ void GlCommandList::bind_pipeline(const Pipeline& pipeline) {
 }
 
 void GlCommandList::bind_buffer(uint32_t slot, const Buffer& buffer, uint64_t offset, uint64_t size) {
-    assert(in_pass_ && slot < kMaxBindingSlots);
+    assert((in_pass_ || compute_bound_) && slot < kMaxBindingSlots);
     const auto& b = static_cast<const GlBuffer&>(buffer);
     assert(offset < b.desc().size && offset + size <= b.desc().size);
     if (size == 0) size = b.desc().size - offset;
@@ -87,7 +88,7 @@ void GlCommandList::bind_texture(uint32_t slot, const Texture& texture, const Sa
 }
 
 void GlCommandList::push_constants(const void* data, uint32_t bytes) {
-    assert(in_pass_ && bytes <= kMaxPushConstantBytes);
+    assert((in_pass_ || compute_bound_) && bytes <= kMaxPushConstantBytes);
     std::memcpy(push_shadow_, data, bytes);
     const size_t offset = push_data_.size();
     push_data_.resize(offset + push_stride_, 0);
@@ -130,6 +131,32 @@ void GlCommandList::reset_queries(QueryPool& pool, [[maybe_unused]] uint32_t fir
     // GL query objects start over at every glBeginQuery: nothing to record.
     assert(!in_pass_ && first + count <= pool.desc().count);
     (void)pool;
+}
+
+void GlCommandList::bind_compute_pipeline(const ComputePipeline& pipeline) {
+    assert(!in_pass_ && "bind_compute_pipeline inside a render pass");
+    if (!compute_bound_) std::memset(push_shadow_, 0, sizeof push_shadow_);
+    compute_bound_ = true;
+    ops_.push_back(op::BindComputePipeline{static_cast<const GlComputePipeline*>(&pipeline)});
+}
+
+void GlCommandList::dispatch(uint32_t groups_x, uint32_t groups_y, uint32_t groups_z) {
+    assert(!in_pass_ && compute_bound_ && "dispatch needs a compute pipeline, outside render passes");
+    ops_.push_back(op::Dispatch{groups_x, groups_y, groups_z, 0, 0});
+}
+
+void GlCommandList::dispatch_indirect(const Buffer& args, uint64_t offset) {
+    assert(!in_pass_ && compute_bound_ && "dispatch_indirect needs a compute pipeline, outside render passes");
+    assert((args.desc().usage & BufferUsageIndirect) && offset % 4 == 0 &&
+           offset + sizeof(DispatchIndirectArgs) <= args.desc().size);
+    ops_.push_back(op::Dispatch{0, 0, 0, static_cast<const GlBuffer&>(args).id(), offset});
+}
+
+void GlCommandList::fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) {
+    assert(!in_pass_ && "fill_buffer inside a render pass");
+    if (bytes == 0) bytes = buffer.desc().size - offset;
+    assert(offset % 4 == 0 && bytes % 4 == 0 && offset + bytes <= buffer.desc().size);
+    ops_.push_back(op::FillBuffer{static_cast<const GlBuffer&>(buffer).id(), offset, bytes, value});
 }
 
 }  // namespace nlbt::gpu::gl

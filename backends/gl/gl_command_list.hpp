@@ -69,10 +69,24 @@ struct Query {
     GLuint id;
     bool begin;
 };
+struct BindComputePipeline {
+    const GlComputePipeline* pipeline;
+};
+struct Dispatch {
+    uint32_t x, y, z;
+    GLuint indirect;  // non-zero: read the counts from this buffer at `offset`
+    uint64_t offset;
+};
+struct FillBuffer {
+    GLuint buffer;
+    uint64_t offset, bytes;
+    uint32_t value;
+};
 }  // namespace op
 
 using Op = std::variant<op::BeginPass, op::EndPass, op::SetViewport, op::SetScissor, op::BindPipeline, op::BindBuffer,
-                        op::BindTexture, op::PushConstants, op::BindIndexBuffer, op::Draw, op::DrawIndexed, op::Query>;
+                        op::BindTexture, op::PushConstants, op::BindIndexBuffer, op::Draw, op::DrawIndexed, op::Query,
+                        op::BindComputePipeline, op::Dispatch, op::FillBuffer>;
 
 class GlCommandList final : public CommandList {
 public:
@@ -94,6 +108,10 @@ public:
     void begin_query(QueryPool& pool, uint32_t index) override;
     void end_query(QueryPool& pool, uint32_t index) override;
     void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) override;
+    void bind_compute_pipeline(const ComputePipeline& pipeline) override;
+    void dispatch(uint32_t groups_x, uint32_t groups_y, uint32_t groups_z) override;
+    void dispatch_indirect(const Buffer& args, uint64_t offset) override;
+    void fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) override;
 
     const std::vector<Op>& ops() const { return ops_; }
     const std::vector<PassRecord>& passes() const { return passes_; }
@@ -108,6 +126,7 @@ private:
     std::vector<uint8_t> push_data_;  // one push_stride_ block per push_constants call
     uint8_t push_shadow_[kMaxPushConstantBytes] = {};
     bool in_pass_ = false;
+    bool compute_bound_ = false;  // a compute pipeline is bound outside passes
 };
 
 // GL objects and limits that replay needs from the device.

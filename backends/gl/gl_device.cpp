@@ -56,6 +56,17 @@ public:
         GLint value = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &value);
         info_.max_texture_size = uint32_t(value);
+        // GL 4.5 core has compute and storage writes in every stage; 64-bit atomics are an extension
+        // (GL_NV_shader_atomic_int64) that Mesa's software drivers lack.
+        info_.features.compute = true;
+        info_.features.vertex_storage_writes = true;
+        info_.features.fragment_storage_writes = true;
+        info_.features.int64_atomics = epoxy_has_gl_extension("GL_NV_shader_atomic_int64");
+        // GL cannot be asked for a device type; Mesa's CPU drivers name themselves.
+        for (const char* software : {"llvmpipe", "softpipe", "SwiftShader"})
+            if (info_.device_name.find(software) != std::string::npos) info_.features.software = true;
+        glGetIntegeri_v(GL_MAX_COMPUTE_WORK_GROUP_COUNT, 0, &value);
+        info_.features.max_compute_groups_x = uint32_t(value);
         glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &value);
         const uint32_t align = uint32_t(std::max(value, 1));
         push_stride_ = (kMaxPushConstantBytes + align - 1) / align * align;
@@ -66,7 +77,7 @@ public:
         glCreateVertexArrays(1, &resources_.vao);
         glCreateBuffers(1, &resources_.push_buffer);
         resources_.borrowed_context = !context_->owned();
-        if (info_.device_name.find("llvmpipe") != std::string::npos) resources_.passes_per_flush = 4;
+        if (info_.features.software) resources_.passes_per_flush = 4;
     }
 
     ~GlDevice() override {
@@ -143,6 +154,11 @@ public:
     Result<std::unique_ptr<Pipeline>> create_pipeline(const GraphicsPipelineDesc& desc) override {
         shared_->ensure_current();
         return create_gl_pipeline(shared_, desc);
+    }
+
+    Result<std::unique_ptr<ComputePipeline>> create_compute_pipeline(const ComputePipelineDesc& desc) override {
+        shared_->ensure_current();
+        return create_gl_compute_pipeline(shared_, desc);
     }
 
     Result<std::unique_ptr<QueryPool>> create_query_pool(const QueryPoolDesc& desc) override {

@@ -114,6 +114,12 @@ GlPipeline::~GlPipeline() {
     glDeleteProgram(program_);
 }
 
+GlComputePipeline::~GlComputePipeline() {
+    if (!shared_->alive) return;
+    shared_->ensure_current();
+    glDeleteProgram(program_);
+}
+
 GlQueryPool::~GlQueryPool() {
     if (!shared_->alive) return;
     shared_->ensure_current();

@@ -149,6 +149,20 @@ private:
     bool writes_storage_;
 };
 
+class GlComputePipeline final : public ComputePipeline {
+public:
+    GlComputePipeline(std::shared_ptr<GlShared> shared, const ComputePipelineDesc& desc, GLuint program)
+        : shared_(std::move(shared)), desc_(desc), program_(program) {}
+    ~GlComputePipeline() override;
+    const ComputePipelineDesc& desc() const override { return desc_; }
+    GLuint program() const { return program_; }
+
+private:
+    std::shared_ptr<GlShared> shared_;
+    ComputePipelineDesc desc_;
+    GLuint program_;
+};
+
 class GlQueryPool final : public QueryPool {
 public:
     GlQueryPool(std::shared_ptr<GlShared> shared, const QueryPoolDesc& desc, GLenum target, std::vector<GLuint> ids)
@@ -171,5 +185,7 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
 // Links a program and checks its resources against the pipeline's declared bindings.
 Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlShared>& shared,
                                                      const GraphicsPipelineDesc& desc);
+Result<std::unique_ptr<ComputePipeline>> create_gl_compute_pipeline(const std::shared_ptr<GlShared>& shared,
+                                                                   const ComputePipelineDesc& desc);
 
 }  // namespace nlbt::gpu::gl

@@ -158,8 +158,54 @@ public:
             glEndQuery(o.target);
     }
 
+    void operator()(const op::BindComputePipeline& o) {
+        compute_ = o.pipeline;
+        for (auto& b : buffers_) b = BufferRange{0};
+        push_offset_ = -1;
+    }
+
+    void operator()(const op::Dispatch& o) {
+        assert(compute_ && "dispatch without a compute pipeline");
+        if (!compute_) return;
+        const ComputePipelineDesc& d = compute_->desc();
+        if (applied_program_ != compute_->program()) {
+            glUseProgram(compute_->program());
+            applied_program_ = compute_->program();
+        }
+        for (const BindingDesc& b : d.bindings) {
+            if (b.type == BindingType::UniformBuffer)
+                bind_range(GL_UNIFORM_BUFFER, applied_ubo_[b.slot], buffers_[b.slot], b.slot);
+            else if (b.type == BindingType::StorageBuffer)
+                bind_range(GL_SHADER_STORAGE_BUFFER, applied_ssbo_[b.slot], buffers_[b.slot], b.slot);
+        }
+        bind_push(d.push_constant_bytes);
+        if (o.indirect) {
+            glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, o.indirect);
+            glDispatchComputeIndirect(GLintptr(o.offset));
+            glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, 0);
+        } else if (o.x && o.y && o.z) {
+            glDispatchCompute(o.x, o.y, o.z);
+        }
+        // Storage writes are incoherent in GL: make them visible to everything recorded after.
+        glMemoryBarrier(GL_ALL_BARRIER_BITS);
+    }
+
+    void operator()(const op::FillBuffer& o) {
+        glClearNamedBufferSubData(o.buffer, GL_R32UI, GLintptr(o.offset), GLsizeiptr(o.bytes), GL_RED_INTEGER,
+                                  GL_UNSIGNED_INT, &o.value);
+        glMemoryBarrier(GL_ALL_BARRIER_BITS);
+    }
+
 private:
     bool skipping() const { return !pass_ || pass_->fbo == 0; }
+
+    void bind_push(uint32_t push_constant_bytes) {
+        if (push_constant_bytes > 0 && push_offset_ >= 0 && applied_push_ != push_offset_) {
+            glBindBufferRange(GL_UNIFORM_BUFFER, kPushConstantSlot, res_.push_buffer, GLintptr(push_offset_),
+                              kMaxPushConstantBytes);
+            applied_push_ = push_offset_;
+        }
+    }
 
     void upload_push_constants() {
         const auto& data = list_.push_data();
@@ -265,11 +311,7 @@ private:
                 }
             }
         }
-        if (d.push_constant_bytes > 0 && push_offset_ >= 0 && applied_push_ != push_offset_) {
-            glBindBufferRange(GL_UNIFORM_BUFFER, kPushConstantSlot, res_.push_buffer, GLintptr(push_offset_),
-                              kMaxPushConstantBytes);
-            applied_push_ = push_offset_;
-        }
+        bind_push(d.push_constant_bytes);
         if (p.writes_storage()) pass_writes_storage_ = true;
         return true;
     }
@@ -281,6 +323,7 @@ private:
     // What the list asked for in the current pass.
     const PassRecord* pass_ = nullptr;
     const GlPipeline* pipeline_ = nullptr;
+    const GlComputePipeline* compute_ = nullptr;
     BufferRange buffers_[kMaxBindingSlots];
     GlTexture* textures_[kMaxBindingSlots] = {};
     GLuint samplers_[kMaxBindingSlots] = {};

@@ -62,9 +62,10 @@ const char* type_name(BindingType type) {
 
 // Every resource the linked program uses must be declared by the pipeline with the same type, as
 // Vulkan's pipeline layout demands; this catches on GL what Vulkan's validation layer would.
-Status check_program_resources(GLuint program, const GraphicsPipelineDesc& desc, const std::string& where) {
+Status check_program_resources(GLuint program, const std::vector<BindingDesc>& bindings, uint32_t push_constant_bytes,
+                               const std::string& where) {
     auto declared = [&](GLint slot) -> std::optional<BindingType> {
-        for (const BindingDesc& b : desc.bindings)
+        for (const BindingDesc& b : bindings)
             if (GLint(b.slot) == slot) return b.type;
         return std::nullopt;
     };
@@ -83,7 +84,7 @@ Status check_program_resources(GLuint program, const GraphicsPipelineDesc& desc,
         GLint values[2] = {};
         glGetProgramResourceiv(program, GL_UNIFORM_BLOCK, GLuint(i), 2, props, 2, nullptr, values);
         if (values[0] == GLint(kPushConstantSlot)) {
-            if (desc.push_constant_bytes == 0)
+            if (push_constant_bytes == 0)
                 return Error::invalid(where + ": the shaders use push constants but push_constant_bytes is 0");
             if (uint32_t(values[1]) > kMaxPushConstantBytes)
                 return Error::invalid(where + ": the push-constant block is " + std::to_string(values[1]) +
@@ -166,7 +167,10 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
     auto compiled = shader::compile(desc.stage, desc.name, desc.source, target);
     if (!compiled) return compiled.error();
 
-    const GLuint id = glCreateShader(desc.stage == ShaderStage::Vertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);
+    const GLenum type = desc.stage == ShaderStage::Vertex     ? GL_VERTEX_SHADER
+                        : desc.stage == ShaderStage::Fragment ? GL_FRAGMENT_SHADER
+                                                              : GL_COMPUTE_SHADER;
+    const GLuint id = glCreateShader(type);
     if (id == 0) return Error::runtime("shader " + desc.name + ": glCreateShader failed");
     SpirvFacts facts;
     if (use_spirv) {
@@ -217,7 +221,7 @@ Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlSha
         glDeleteProgram(program);
         return Error::invalid(where + ": link failed: " + log);
     }
-    if (auto checked = check_program_resources(program, desc, where); !checked) {
+    if (auto checked = check_program_resources(program, desc.bindings, desc.push_constant_bytes, where); !checked) {
         glDeleteProgram(program);
         return checked.error();
     }
@@ -225,6 +229,42 @@ Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlSha
         glObjectLabel(GL_PROGRAM, program, GLsizei(desc.debug_name.size()), desc.debug_name.c_str());
     const bool writes = vertex->writes_storage() || fragment->writes_storage();
     return std::unique_ptr<Pipeline>(std::make_unique<GlPipeline>(shared, desc, program, writes));
+}
+
+Result<std::unique_ptr<ComputePipeline>> create_gl_compute_pipeline(const std::shared_ptr<GlShared>& shared,
+                                                                   const ComputePipelineDesc& desc) {
+    std::string where = "compute pipeline '" + desc.debug_name + "'";
+    if (!desc.compute || desc.compute->stage() != ShaderStage::Compute)
+        return Error::invalid(where + ": needs a compute shader");
+    if (desc.push_constant_bytes > kMaxPushConstantBytes)
+        return Error::invalid(where + ": push_constant_bytes " + std::to_string(desc.push_constant_bytes) +
+                              " exceeds " + std::to_string(kMaxPushConstantBytes));
+    std::set<uint32_t> slots;
+    for (const BindingDesc& b : desc.bindings)
+        if (b.slot >= kMaxBindingSlots || !slots.insert(b.slot).second)
+            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) +
+                                  " is out of range or declared twice");
+    const auto* shader = static_cast<const GlShader*>(desc.compute);
+    where += " (" + shader->name() + ")";
+    const GLuint program = glCreateProgram();
+    if (program == 0) return Error::runtime(where + ": glCreateProgram failed");
+    glAttachShader(program, shader->id());
+    glLinkProgram(program);
+    glDetachShader(program, shader->id());
+    GLint status = GL_FALSE;
+    glGetProgramiv(program, GL_LINK_STATUS, &status);
+    if (status != GL_TRUE) {
+        const std::string log = program_log(program);
+        glDeleteProgram(program);
+        return Error::invalid(where + ": link failed: " + log);
+    }
+    if (auto checked = check_program_resources(program, desc.bindings, desc.push_constant_bytes, where); !checked) {
+        glDeleteProgram(program);
+        return checked.error();
+    }
+    if (!desc.debug_name.empty())
+        glObjectLabel(GL_PROGRAM, program, GLsizei(desc.debug_name.size()), desc.debug_name.c_str());
+    return std::unique_ptr<ComputePipeline>(std::make_unique<GlComputePipeline>(shared, desc, program));
 }
 
 }  // namespace nlbt::gpu::gl

@@ -37,6 +37,7 @@ void VulkanCommandList::begin_render_pass(const RenderPassDesc& desc) {
     pass_begin_ = commands.size();
     commands.push_back(cmd::BeginPass{uint32_t(passes.size() - 1), 0});
     in_pass_ = true;
+    compute_bound_ = false;
 }
 
 void VulkanCommandList::end_render_pass() {
@@ -62,7 +63,7 @@ void VulkanCommandList::bind_pipeline(const Pipeline& pipeline) {
 }
 
 void VulkanCommandList::bind_buffer(uint32_t slot, const Buffer& buffer, uint64_t offset, uint64_t size) {
-    assert(in_pass_ && slot < kMaxBindingSlots);
+    assert((in_pass_ || compute_bound_) && slot < kMaxBindingSlots);
     commands.push_back(cmd::BindBuffer{slot, static_cast<const VulkanBuffer*>(&buffer), offset, size});
 }
 
@@ -74,7 +75,7 @@ void VulkanCommandList::bind_texture(uint32_t slot, const Texture& texture, cons
 }
 
 void VulkanCommandList::push_constants(const void* bytes, uint32_t count) {
-    assert(in_pass_ && count <= kMaxPushConstantBytes && count % 4 == 0);
+    assert((in_pass_ || compute_bound_) && count <= kMaxPushConstantBytes && count % 4 == 0);
     count = std::min(count, kMaxPushConstantBytes);
     const uint32_t at = uint32_t(data.size());
     data.resize(at + count);
@@ -113,6 +114,31 @@ void VulkanCommandList::reset_queries(QueryPool& pool, uint32_t first, uint32_t 
     assert(!in_pass_ && "reset_queries inside a render pass");
     assert(uint64_t(first) + count <= pool.desc().count);
     commands.push_back(cmd::ResetQueries{static_cast<VulkanQueryPool*>(&pool), first, count});
+}
+
+void VulkanCommandList::bind_compute_pipeline(const ComputePipeline& pipeline) {
+    assert(!in_pass_ && "bind_compute_pipeline inside a render pass");
+    commands.push_back(cmd::BindComputePipeline{static_cast<const VulkanComputePipeline*>(&pipeline)});
+    compute_bound_ = true;
+}
+
+void VulkanCommandList::dispatch(uint32_t groups_x, uint32_t groups_y, uint32_t groups_z) {
+    assert(!in_pass_ && compute_bound_ && "dispatch needs a compute pipeline, outside render passes");
+    commands.push_back(cmd::Dispatch{groups_x, groups_y, groups_z, nullptr, 0});
+}
+
+void VulkanCommandList::dispatch_indirect(const Buffer& args, uint64_t offset) {
+    assert(!in_pass_ && compute_bound_ && "dispatch_indirect needs a compute pipeline, outside render passes");
+    assert((args.desc().usage & BufferUsageIndirect) && offset % 4 == 0 &&
+           offset + sizeof(DispatchIndirectArgs) <= args.desc().size);
+    commands.push_back(cmd::Dispatch{0, 0, 0, static_cast<const VulkanBuffer*>(&args), offset});
+}
+
+void VulkanCommandList::fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) {
+    assert(!in_pass_ && "fill_buffer inside a render pass");
+    if (bytes == 0) bytes = buffer.desc().size - offset;
+    assert(offset % 4 == 0 && bytes % 4 == 0 && offset + bytes <= buffer.desc().size);
+    commands.push_back(cmd::FillBuffer{static_cast<const VulkanBuffer*>(&buffer), offset, bytes, value});
 }
 
 }  // namespace nlbt::gpu::vk

@@ -65,11 +65,25 @@ struct ResetQueries {
     VulkanQueryPool* pool;
     uint32_t first, count;
 };
+struct BindComputePipeline {
+    const VulkanComputePipeline* pipeline;
+};
+struct Dispatch {
+    uint32_t x, y, z;
+    const VulkanBuffer* indirect;  // non-null: read the counts from it at `offset`
+    uint64_t offset;
+};
+struct FillBuffer {
+    const VulkanBuffer* buffer;
+    uint64_t offset, bytes;
+    uint32_t value;
+};
 }  // namespace cmd
 
 using Command = std::variant<cmd::BeginPass, cmd::EndPass, cmd::SetViewport, cmd::SetScissor, cmd::BindPipeline,
                              cmd::BindBuffer, cmd::BindTexture, cmd::PushConstants, cmd::BindIndexBuffer, cmd::Draw,
-                             cmd::DrawIndexed, cmd::BeginQuery, cmd::EndQuery, cmd::ResetQueries>;
+                             cmd::DrawIndexed, cmd::BeginQuery, cmd::EndQuery, cmd::ResetQueries,
+                             cmd::BindComputePipeline, cmd::Dispatch, cmd::FillBuffer>;
 
 // A render pass as encoded: the targets and the area, already clipped to them.
 struct PassTargets {
@@ -94,6 +108,10 @@ public:
     void begin_query(QueryPool& pool, uint32_t index) override;
     void end_query(QueryPool& pool, uint32_t index) override;
     void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) override;
+    void bind_compute_pipeline(const ComputePipeline& pipeline) override;
+    void dispatch(uint32_t groups_x, uint32_t groups_y, uint32_t groups_z) override;
+    void dispatch_indirect(const Buffer& args, uint64_t offset) override;
+    void fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) override;
 
     std::vector<Command> commands;
     std::vector<PassTargets> passes;
@@ -102,6 +120,7 @@ public:
 
 private:
     bool in_pass_ = false;
+    bool compute_bound_ = false;  // a compute pipeline is bound outside passes
     size_t pass_begin_ = 0;
 };
 

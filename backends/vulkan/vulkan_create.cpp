@@ -141,6 +141,11 @@ Result<std::unique_ptr<Device>> finish(std::shared_ptr<Context> ctx, bool core_1
     info.spirv_shaders = true;
     info.max_texture_size = ctx->properties.limits.maxImageDimension2D;
     info.owns_context = owns;
+    info.features.compute = true;
+    info.features.vertex_storage_writes = ctx->features.vertex_stores;
+    info.features.fragment_storage_writes = ctx->features.fragment_stores;
+    info.features.software = ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    info.features.max_compute_groups_x = ctx->properties.limits.maxComputeWorkGroupCount[0];
     auto device = std::make_unique<vk::VulkanDevice>(std::move(ctx), std::move(info));
     NLBT_TRY(device->init());
     return std::unique_ptr<Device>(std::move(device));

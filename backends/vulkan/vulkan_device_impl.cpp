@@ -44,6 +44,9 @@ Result<std::unique_ptr<Shader>> VulkanDevice::create_shader(const ShaderDesc& d)
 Result<std::unique_ptr<Pipeline>> VulkanDevice::create_pipeline(const GraphicsPipelineDesc& d) {
     return create_vk_pipeline(ctx_, d);
 }
+Result<std::unique_ptr<ComputePipeline>> VulkanDevice::create_compute_pipeline(const ComputePipelineDesc& d) {
+    return create_vk_compute_pipeline(ctx_, d);
+}
 Result<std::unique_ptr<QueryPool>> VulkanDevice::create_query_pool(const QueryPoolDesc& d) {
     return create_vk_query_pool(ctx_, d);
 }

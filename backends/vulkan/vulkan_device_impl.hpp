@@ -23,6 +23,7 @@ public:
     Result<std::unique_ptr<Sampler>> create_sampler(const SamplerDesc& desc) override;
     Result<std::unique_ptr<Shader>> create_shader(const ShaderDesc& desc) override;
     Result<std::unique_ptr<Pipeline>> create_pipeline(const GraphicsPipelineDesc& desc) override;
+    Result<std::unique_ptr<ComputePipeline>> create_compute_pipeline(const ComputePipelineDesc& desc) override;
     Result<std::unique_ptr<QueryPool>> create_query_pool(const QueryPoolDesc& desc) override;
 
     void write_buffer(Buffer& buffer, uint64_t offset, const void* data, uint64_t bytes) override;

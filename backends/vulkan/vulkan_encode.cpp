@@ -380,9 +380,119 @@ void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size
     vk.vkCmdEndRendering(cb);
 }
 
+// Compute state outside render passes: the pipeline, its slots and push constants, applied at each dispatch
+// after one barrier batch for what that dispatch reads and writes.
+class ComputeState {
+public:
+    ComputeState(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb) : ctx_(ctx), list_(list), cb_(cb) {}
+
+    void bind_pipeline(const VulkanComputePipeline* p) {
+        if (p == pipeline_) return;
+        pipeline_ = p;
+        pipeline_dirty_ = descriptors_dirty_ = push_dirty_ = true;
+    }
+    void bind(uint32_t slot, const SlotBinding& b) {
+        slots_[slot] = b;
+        descriptors_dirty_ = true;
+    }
+    void push(const cmd::PushConstants& c) {
+        std::memcpy(push_.data(), list_.data.data() + c.data_offset, c.bytes);
+        push_bytes_ = std::max(push_bytes_, c.bytes);
+        push_dirty_ = true;
+    }
+    // A render pass rebinds the graphics state only, but its push descriptors and push constants are
+    // recorded against another layout: re-push after one.
+    void after_render_pass() { descriptors_dirty_ = push_dirty_ = true; }
+
+    void dispatch(const cmd::Dispatch& c) {
+        const auto& vk = ctx_.vk;
+        if (!pipeline_) {
+            ctx_.report(MessageSeverity::Error, "nlbt Vulkan: dispatch without bind_compute_pipeline; skipped");
+            return;
+        }
+        BarrierBatch batch;
+        for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
+            if (!pipeline_->used[s]) continue;
+            const SlotBinding& b = slots_[s];
+            if (pipeline_->types[s] == BindingType::SampledTexture || !b.buffer) {
+                ctx_.report(MessageSeverity::Error, "nlbt Vulkan: dispatch with no buffer bound at slot " +
+                                                        std::to_string(s) + name() + "; skipped");
+                return;
+            }
+            const bool uniform = pipeline_->types[s] == BindingType::UniformBuffer;
+            batch.use_buffer(b.buffer->state,
+                             {VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                              uniform ? VkAccessFlags(VK_ACCESS_UNIFORM_READ_BIT) : VK_ACCESS_SHADER_READ_BIT,
+                              pipeline_->writable[s] ? VkAccessFlags(VK_ACCESS_SHADER_WRITE_BIT) : 0});
+        }
+        if (c.indirect)
+            batch.use_buffer(c.indirect->state,
+                             {VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, VK_ACCESS_INDIRECT_COMMAND_READ_BIT, 0});
+        batch.record(vk, cb_);
+        if (pipeline_dirty_) {
+            vk.vkCmdBindPipeline(cb_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_->pipeline);
+            pipeline_dirty_ = false;
+        }
+        if (descriptors_dirty_) {
+            std::array<VkWriteDescriptorSet, kMaxBindingSlots> writes{};
+            std::array<VkDescriptorBufferInfo, kMaxBindingSlots> buffers{};
+            uint32_t n = 0;
+            for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
+                if (!pipeline_->used[s]) continue;
+                const SlotBinding& b = slots_[s];
+                buffers[n] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
+                VkWriteDescriptorSet& w = writes[n];
+                w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+                w.dstBinding = s;
+                w.descriptorCount = 1;
+                w.descriptorType = pipeline_->types[s] == BindingType::UniformBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                                                     : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w.pBufferInfo = &buffers[n];
+                ++n;
+            }
+            if (n)
+                vk.vkCmdPushDescriptorSetKHR(cb_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_->layout, 0, n,
+                                             writes.data());
+            descriptors_dirty_ = false;
+        }
+        const uint32_t range = pipeline_->desc().push_constant_bytes;
+        if (push_dirty_ && range && push_bytes_)
+            vk.vkCmdPushConstants(cb_, pipeline_->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, std::min(range, push_bytes_),
+                                  push_.data());
+        push_dirty_ = false;
+        if (c.indirect)
+            vk.vkCmdDispatchIndirect(cb_, c.indirect->buffer, c.offset);
+        else if (c.x && c.y && c.z)
+            vk.vkCmdDispatch(cb_, c.x, c.y, c.z);
+    }
+
+private:
+    std::string name() const {
+        return pipeline_ && !pipeline_->desc().debug_name.empty() ? " (pipeline '" + pipeline_->desc().debug_name + "')"
+                                                                  : std::string();
+    }
+
+    Context& ctx_;
+    const VulkanCommandList& list_;
+    VkCommandBuffer cb_;
+    const VulkanComputePipeline* pipeline_ = nullptr;
+    std::array<SlotBinding, kMaxBindingSlots> slots_{};
+    std::array<uint8_t, kMaxPushConstantBytes> push_{};
+    uint32_t push_bytes_ = 0;
+    bool pipeline_dirty_ = true, descriptors_dirty_ = true, push_dirty_ = false;
+};
+
+void fill_buffer(Context& ctx, const cmd::FillBuffer& c, VkCommandBuffer cb) {
+    BarrierBatch batch;
+    batch.use_buffer(c.buffer->state, {VK_PIPELINE_STAGE_TRANSFER_BIT, 0, VK_ACCESS_TRANSFER_WRITE_BIT});
+    batch.record(ctx.vk, cb);
+    ctx.vk.vkCmdFillBuffer(cb, c.buffer->buffer, c.offset, c.bytes, c.value);
+}
+
 }  // namespace
 
 void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb, uint64_t fence) {
+    ComputeState compute(ctx, list, cb);
     for (size_t i = 0; i < list.commands.size(); ++i) {
         const Command& c = list.commands[i];
         if (const auto* begin = std::get_if<cmd::BeginPass>(&c)) {
@@ -391,11 +501,23 @@ void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffe
                 return;
             }
             encode_pass(ctx, list, i, begin->end, cb, fence);
+            compute.after_render_pass();
             i = begin->end;
-        } else if (const auto* reset = std::get_if<cmd::ResetQueries>(&c)) {
-            ctx.vk.vkCmdResetQueryPool(cb, reset->pool->pool, reset->first, reset->count);
-            reset->pool->last_use = fence;
+            continue;
         }
+        std::visit(Overloaded{
+                       [&](const cmd::ResetQueries& r) {
+                           ctx.vk.vkCmdResetQueryPool(cb, r.pool->pool, r.first, r.count);
+                           r.pool->last_use = fence;
+                       },
+                       [&](const cmd::BindComputePipeline& b) { compute.bind_pipeline(b.pipeline); },
+                       [&](const cmd::BindBuffer& b) { compute.bind(b.slot, {b.buffer, b.offset, b.size}); },
+                       [&](const cmd::PushConstants& p) { compute.push(p); },
+                       [&](const cmd::Dispatch& d) { compute.dispatch(d); },
+                       [&](const cmd::FillBuffer& f) { fill_buffer(ctx, f, cb); },
+                       [](const auto&) {},
+                   },
+                   c);
     }
 }
 

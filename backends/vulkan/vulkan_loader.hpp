@@ -61,6 +61,7 @@ namespace nlbt::gpu::vk {
     X(vkCreatePipelineLayout)        \
     X(vkDestroyPipelineLayout)       \
     X(vkCreateGraphicsPipelines)     \
+    X(vkCreateComputePipelines)      \
     X(vkDestroyPipeline)             \
     X(vkCreateQueryPool)             \
     X(vkDestroyQueryPool)            \
@@ -86,6 +87,9 @@ namespace nlbt::gpu::vk {
     X(vkCmdPushConstants)            \
     X(vkCmdDraw)                     \
     X(vkCmdDrawIndexed)              \
+    X(vkCmdDispatch)                 \
+    X(vkCmdDispatchIndirect)         \
+    X(vkCmdFillBuffer)               \
     X(vkCmdBeginQuery)               \
     X(vkCmdEndQuery)                 \
     X(vkCmdResetQueryPool)

@@ -36,37 +36,27 @@ const char* type_name(BindingType type) {
     return "?";
 }
 
-// Checks the description against itself and against what the shaders declare, so that a mismatch is
-// an error naming the slot instead of a validation-layer message at draw time.
-Status check(const Context& ctx, const GraphicsPipelineDesc& d, const std::string& where, VulkanPipeline& out) {
-    auto& used = out.used;
-    auto& writable = out.writable;
-    if (!d.vertex || !d.fragment) return Error::invalid(where + ": needs a vertex and a fragment shader");
-    if (d.vertex->stage() != ShaderStage::Vertex || d.fragment->stage() != ShaderStage::Fragment)
-        return Error::invalid(where + ": shader stages swapped");
-    if (d.push_constant_bytes > kMaxPushConstantBytes || d.push_constant_bytes % 4 != 0)
-        return Error::invalid(where + ": push_constant_bytes " + std::to_string(d.push_constant_bytes) + " (at most " +
+// The slots of a pipeline against what its shaders declare, so that a mismatch is an error naming the
+// slot instead of a validation-layer message at draw time. Fills used / types / writable per slot.
+template <class P>
+Status check_slots(const Context& ctx, const std::vector<BindingDesc>& bindings, std::initializer_list<const Shader*> shaders,
+                   uint32_t push_constant_bytes, const std::string& where, P& out) {
+    if (push_constant_bytes > kMaxPushConstantBytes || push_constant_bytes % 4 != 0)
+        return Error::invalid(where + ": push_constant_bytes " + std::to_string(push_constant_bytes) + " (at most " +
                               std::to_string(kMaxPushConstantBytes) + ", a multiple of 4)");
-    if (d.color_formats.size() > ctx.properties.limits.maxColorAttachments)
-        return Error::invalid(where + ": more colour attachments than the device's " +
-                              std::to_string(ctx.properties.limits.maxColorAttachments));
-    for (Format f : d.color_formats)
-        if (is_depth_format(f)) return Error::invalid(where + ": a depth format among the colour formats");
-    if (d.has_depth && !is_depth_format(d.depth_format))
-        return Error::invalid(where + ": depth_format is not a depth format");
     std::array<const BindingDesc*, kMaxBindingSlots> slots{};
-    for (const BindingDesc& b : d.bindings) {
+    for (const BindingDesc& b : bindings) {
         if (b.slot >= kMaxBindingSlots)
             return Error::invalid(where + ": slot " + std::to_string(b.slot) + " out of range (< " +
                                   std::to_string(kMaxBindingSlots) + ")");
         if (slots[b.slot]) return Error::invalid(where + ": slot " + std::to_string(b.slot) + " given twice");
         slots[b.slot] = &b;
-        used[b.slot] = true;
+        out.used[b.slot] = true;
         out.types[b.slot] = b.type;
     }
-    for (const Shader* s : {d.vertex, d.fragment}) {
+    for (const Shader* s : shaders) {
         const auto& shader = static_cast<const VulkanShader&>(*s);
-        if (shader.interface.push_constants && d.push_constant_bytes == 0)
+        if (shader.interface.push_constants && push_constant_bytes == 0)
             return Error::invalid(where + ": shader " + shader.name +
                                   " declares push constants but push_constant_bytes is 0");
         for (const ShaderBinding& b : shader.interface.bindings) {
@@ -80,15 +70,56 @@ Status check(const Context& ctx, const GraphicsPipelineDesc& d, const std::strin
                 return Error::invalid(where + ": " + slot + " is " + type_name(b.type) + " in the shader but " +
                                       type_name(slots[b.binding]->type) + " in the pipeline");
             if (b.writable) {
-                const bool vertex = s == d.vertex;
-                if (vertex ? !ctx.features.vertex_stores : !ctx.features.fragment_stores)
+                const ShaderStage stage = s->stage();
+                if ((stage == ShaderStage::Vertex && !ctx.features.vertex_stores) ||
+                    (stage == ShaderStage::Fragment && !ctx.features.fragment_stores))
                     return Error::runtime(where + ": " + slot + " is a writable storage buffer, which needs " +
-                                          (vertex ? "vertexPipelineStoresAndAtomics" : "fragmentStoresAndAtomics") +
+                                          (stage == ShaderStage::Vertex ? "vertexPipelineStoresAndAtomics"
+                                                                        : "fragmentStoresAndAtomics") +
                                           " (absent or not enabled); declare it readonly if it is only read");
-                writable[b.binding] = true;
+                out.writable[b.binding] = true;
             }
         }
     }
+    return ok();
+}
+
+Status check(const Context& ctx, const GraphicsPipelineDesc& d, const std::string& where, VulkanPipeline& out) {
+    if (!d.vertex || !d.fragment) return Error::invalid(where + ": needs a vertex and a fragment shader");
+    if (d.vertex->stage() != ShaderStage::Vertex || d.fragment->stage() != ShaderStage::Fragment)
+        return Error::invalid(where + ": shader stages swapped");
+    if (d.color_formats.size() > ctx.properties.limits.maxColorAttachments)
+        return Error::invalid(where + ": more colour attachments than the device's " +
+                              std::to_string(ctx.properties.limits.maxColorAttachments));
+    for (Format f : d.color_formats)
+        if (is_depth_format(f)) return Error::invalid(where + ": a depth format among the colour formats");
+    if (d.has_depth && !is_depth_format(d.depth_format))
+        return Error::invalid(where + ": depth_format is not a depth format");
+    return check_slots(ctx, d.bindings, {d.vertex, d.fragment}, d.push_constant_bytes, where, out);
+}
+
+// One push-descriptor set layout at set 0 and the push-constant range, for `stages`.
+Status make_layout(const Context& ctx, const std::vector<BindingDesc>& slots, uint32_t push_constant_bytes,
+                   VkShaderStageFlags stages, const std::string& where, VkDescriptorSetLayout& set_layout,
+                   VkPipelineLayout& layout) {
+    const auto& vk = ctx.vk;
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (const BindingDesc& b : slots) bindings.push_back({b.slot, to_vk(b.type), 1, stages, nullptr});
+    VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+    set_info.bindingCount = uint32_t(bindings.size());
+    set_info.pBindings = bindings.data();
+    VkResult r = vk.vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, &set_layout);
+    if (r != VK_SUCCESS) return vk_error("vkCreateDescriptorSetLayout", r, where);
+
+    const VkPushConstantRange push{stages, 0, push_constant_bytes};
+    VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layout_info.setLayoutCount = 1;
+    layout_info.pSetLayouts = &set_layout;
+    layout_info.pushConstantRangeCount = push_constant_bytes ? 1 : 0;
+    layout_info.pPushConstantRanges = &push;
+    r = vk.vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &layout);
+    if (r != VK_SUCCESS) return vk_error("vkCreatePipelineLayout", r, where);
     return ok();
 }
 
@@ -100,25 +131,9 @@ Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Conte
     auto out = std::make_unique<VulkanPipeline>(ctx, d);
     NLBT_TRY(check(*ctx, d, where, *out));
     const auto& vk = ctx->vk;
-    const VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-
-    std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (const BindingDesc& b : d.bindings) bindings.push_back({b.slot, to_vk(b.type), 1, stages, nullptr});
-    VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
-    set_info.bindingCount = uint32_t(bindings.size());
-    set_info.pBindings = bindings.data();
-    VkResult r = vk.vkCreateDescriptorSetLayout(ctx->device, &set_info, nullptr, &out->set_layout);
-    if (r != VK_SUCCESS) return vk_error("vkCreateDescriptorSetLayout", r, where);
-
-    const VkPushConstantRange push{stages, 0, d.push_constant_bytes};
-    VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &out->set_layout;
-    layout_info.pushConstantRangeCount = d.push_constant_bytes ? 1 : 0;
-    layout_info.pPushConstantRanges = &push;
-    r = vk.vkCreatePipelineLayout(ctx->device, &layout_info, nullptr, &out->layout);
-    if (r != VK_SUCCESS) return vk_error("vkCreatePipelineLayout", r, where);
+    NLBT_TRY(make_layout(*ctx, d.bindings, d.push_constant_bytes, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                         where, out->set_layout, out->layout));
+    VkResult r = VK_SUCCESS;
 
     VkPipelineShaderStageCreateInfo shader_stages[2]{};
     shader_stages[0] = {
@@ -184,6 +199,26 @@ Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Conte
     if (r != VK_SUCCESS) return vk_error("vkCreateGraphicsPipelines", r, where);
     ctx->set_name(VK_OBJECT_TYPE_PIPELINE, uint64_t(out->pipeline), d.debug_name);
     return std::unique_ptr<Pipeline>(std::move(out));
+}
+
+Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::shared_ptr<Context>& ctx,
+                                                                   const ComputePipelineDesc& d) {
+    const std::string where =
+        "create_compute_pipeline" + (d.debug_name.empty() ? std::string() : " '" + d.debug_name + "'");
+    if (!d.compute || d.compute->stage() != ShaderStage::Compute)
+        return Error::invalid(where + ": needs a compute shader");
+    auto out = std::make_unique<VulkanComputePipeline>(ctx, d);
+    NLBT_TRY(check_slots(*ctx, d.bindings, {d.compute}, d.push_constant_bytes, where, *out));
+    NLBT_TRY(make_layout(*ctx, d.bindings, d.push_constant_bytes, VK_SHADER_STAGE_COMPUTE_BIT, where, out->set_layout,
+                         out->layout));
+    VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT,
+                  static_cast<const VulkanShader*>(d.compute)->module, "main", nullptr};
+    info.layout = out->layout;
+    const VkResult r = ctx->vk.vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &info, nullptr, &out->pipeline);
+    if (r != VK_SUCCESS) return vk_error("vkCreateComputePipelines", r, where);
+    ctx->set_name(VK_OBJECT_TYPE_PIPELINE, uint64_t(out->pipeline), d.debug_name);
+    return std::unique_ptr<ComputePipeline>(std::move(out));
 }
 
 }  // namespace nlbt::gpu::vk

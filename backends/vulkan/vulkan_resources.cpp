@@ -63,6 +63,14 @@ VulkanShader::~VulkanShader() {
     ctx_->vk.vkDestroyShaderModule(ctx_->device, module, nullptr);
 }
 
+VulkanComputePipeline::~VulkanComputePipeline() {
+    ctx_->defer([ctx = ctx_.get(), p = pipeline, l = layout, s = set_layout] {
+        ctx->vk.vkDestroyPipeline(ctx->device, p, nullptr);
+        ctx->vk.vkDestroyPipelineLayout(ctx->device, l, nullptr);
+        ctx->vk.vkDestroyDescriptorSetLayout(ctx->device, s, nullptr);
+    });
+}
+
 VulkanPipeline::~VulkanPipeline() {
     ctx_->defer([ctx = ctx_.get(), p = pipeline, l = layout, s = set_layout] {
         ctx->vk.vkDestroyPipeline(ctx->device, p, nullptr);
@@ -78,7 +86,7 @@ VulkanQueryPool::~VulkanQueryPool() {
 Result<std::unique_ptr<Buffer>> create_vk_buffer(const std::shared_ptr<Context>& ctx, const BufferDesc& desc) {
     const std::string what = "buffer" + quoted(desc.debug_name) + " of " + std::to_string(desc.size) + " bytes";
     if (desc.size == 0) return Error::invalid("create_buffer: " + what + ": size is 0");
-    if ((desc.usage & (BufferUsageStorage | BufferUsageUniform | BufferUsageIndex)) == 0)
+    if ((desc.usage & (BufferUsageStorage | BufferUsageUniform | BufferUsageIndex | BufferUsageIndirect)) == 0)
         return Error::invalid("create_buffer: " + what + ": no usage given");
     auto out = std::make_unique<VulkanBuffer>(ctx, desc);
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -87,6 +95,7 @@ Result<std::unique_ptr<Buffer>> create_vk_buffer(const std::shared_ptr<Context>&
     if (desc.usage & BufferUsageStorage) info.usage |= VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     if (desc.usage & BufferUsageUniform) info.usage |= VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT;
     if (desc.usage & BufferUsageIndex) info.usage |= VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
+    if (desc.usage & BufferUsageIndirect) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     VkResult r = ctx->vk.vkCreateBuffer(ctx->device, &info, nullptr, &out->buffer);
     if (r != VK_SUCCESS) return vk_error("vkCreateBuffer", r, what);

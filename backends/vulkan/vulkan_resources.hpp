@@ -91,6 +91,25 @@ private:
     GraphicsPipelineDesc desc_;
 };
 
+class VulkanComputePipeline final : public ComputePipeline {
+public:
+    VulkanComputePipeline(std::shared_ptr<Context> ctx, const ComputePipelineDesc& desc)
+        : ctx_(std::move(ctx)), desc_(desc) {}
+    ~VulkanComputePipeline() override;
+    const ComputePipelineDesc& desc() const override { return desc_; }
+
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    std::array<bool, kMaxBindingSlots> used{};
+    std::array<BindingType, kMaxBindingSlots> types{};
+    std::array<bool, kMaxBindingSlots> writable{};
+
+private:
+    std::shared_ptr<Context> ctx_;
+    ComputePipelineDesc desc_;
+};
+
 class VulkanQueryPool final : public QueryPool {
 public:
     VulkanQueryPool(std::shared_ptr<Context> ctx, const QueryPoolDesc& desc) : ctx_(std::move(ctx)), desc_(desc) {}
@@ -113,5 +132,7 @@ Result<std::unique_ptr<QueryPool>> create_vk_query_pool(const std::shared_ptr<Co
 // In vulkan_pipeline.cpp.
 Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Context>& ctx,
                                                      const GraphicsPipelineDesc& desc);
+Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::shared_ptr<Context>& ctx,
+                                                                   const ComputePipelineDesc& desc);
 
 }  // namespace nlbt::gpu::vk

@@ -40,6 +40,12 @@ enum BufferUsage : uint32_t {
     BufferUsageStorage = 1u << 0,  // read (and written) by shaders, including the vertex stage (vertex pulling)
     BufferUsageUniform = 1u << 1,
     BufferUsageIndex = 1u << 2,    // 32-bit indices
+    BufferUsageIndirect = 1u << 3, // arguments of dispatch_indirect (DispatchIndirectArgs)
+};
+
+// What dispatch_indirect reads at its offset (the layout of VkDispatchIndirectCommand and GL's).
+struct DispatchIndirectArgs {
+    uint32_t x = 0, y = 1, z = 1;
 };
 
 struct BufferDesc {
@@ -72,7 +78,7 @@ struct SamplerDesc {
     AddressMode address_v = AddressMode::Repeat;
 };
 
-enum class ShaderStage { Vertex, Fragment };
+enum class ShaderStage { Vertex, Fragment, Compute };
 
 // A shader is named by its file in shaders/ (e.g. "passes/eye.vert"); the backend adds its prelude,
 // resolves #include from the shader library and compiles with glslang (see shader/shader_compiler.hpp).
@@ -111,6 +117,14 @@ struct GraphicsPipelineDesc {
     std::vector<Format> color_formats;  // one per colour attachment, in order
     Format depth_format = Format::D32Float;
     bool has_depth = false;
+    std::string debug_name;
+};
+
+// A compute pipeline: one compute shader, its bindings (the same flat slot space) and push constants.
+struct ComputePipelineDesc {
+    const Shader* compute = nullptr;
+    std::vector<BindingDesc> bindings;
+    uint32_t push_constant_bytes = 0;  // <= kMaxPushConstantBytes
     std::string debug_name;
 };
 
@@ -167,6 +181,12 @@ public:
     virtual const GraphicsPipelineDesc& desc() const = 0;
 };
 
+class ComputePipeline {
+public:
+    virtual ~ComputePipeline() = default;
+    virtual const ComputePipelineDesc& desc() const = 0;
+};
+
 class QueryPool {
 public:
     virtual ~QueryPool() = default;
@@ -193,6 +213,10 @@ struct RenderPassDesc {
 // Records GPU work. Draw state (pipeline, bindings, push constants, viewport, scissor) is set inside
 // a render pass and forgotten at its end. Setting the viewport does not set the scissor; a pass starts
 // with both covering its area.
+// Compute work is recorded outside render passes: bind_compute_pipeline, then bind_buffer and
+// push_constants as for draws (that state lasts until the next render pass or compute pipeline), then
+// dispatches. Work is ordered as recorded: a dispatch sees every storage write of the dispatches, draws
+// and fills recorded before it, and later work sees its writes (the backends place the barriers).
 class CommandList {
 public:
     virtual ~CommandList() = default;
@@ -220,11 +244,33 @@ public:
     virtual void end_query(QueryPool& pool, uint32_t index) = 0;
     // Outside a render pass.
     virtual void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) = 0;
+
+    // Outside a render pass: compute. Groups of the shader's local size; counts within the device's limits.
+    virtual void bind_compute_pipeline(const ComputePipeline& pipeline) = 0;
+    virtual void dispatch(uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) = 0;
+    // The group counts are read on the GPU from `args` (BufferUsageIndirect) at `offset` (a multiple of 4),
+    // as written by earlier work: no CPU round trip.
+    virtual void dispatch_indirect(const Buffer& args, uint64_t offset = 0) = 0;
+    // Outside a render pass: sets `bytes` (a multiple of 4; 0: to the end) from `offset` to copies of `value`.
+    virtual void fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) = 0;
 };
 
 enum class MessageSeverity { Info, Warning, Error };
 // Receives driver and validation-layer messages. Tests count them: the suite expects none.
 using MessageCallback = std::function<void(MessageSeverity, const std::string&)>;
+
+// What a device can do beyond the interface's baseline, asked once at creation (instead of probing or
+// matching device names).
+struct DeviceFeatures {
+    bool compute = false;                // compute pipelines, dispatch, dispatch_indirect, fill_buffer
+    bool vertex_storage_writes = false;  // vertex shaders may write storage buffers (and use atomics)
+    bool fragment_storage_writes = false;
+    bool int64_atomics = false;          // 64-bit atomics on storage buffers
+    // The device is a CPU (a software rasterizer such as llvmpipe or lavapipe): its vertex stage is slow
+    // and single-threaded, compute and fragments use every core.
+    bool software = false;
+    uint32_t max_compute_groups_x = 0;   // largest dispatch in x
+};
 
 struct DeviceInfo {
     BackendType backend = BackendType::Vulkan;
@@ -233,6 +279,7 @@ struct DeviceInfo {
     bool spirv_shaders = true; // GL: false when the driver's own GLSL compiler is used
     uint32_t max_texture_size = 0;
     bool owns_context = true;  // false when created over an application's own GPU objects
+    DeviceFeatures features;
 };
 
 using Fence = uint64_t;
@@ -249,6 +296,8 @@ public:
     // A compile error names the shader file and line, as glslang reports them.
     virtual Result<std::unique_ptr<Shader>> create_shader(const ShaderDesc& desc) = 0;
     virtual Result<std::unique_ptr<Pipeline>> create_pipeline(const GraphicsPipelineDesc& desc) = 0;
+    // Needs features.compute.
+    virtual Result<std::unique_ptr<ComputePipeline>> create_compute_pipeline(const ComputePipelineDesc& desc) = 0;
     virtual Result<std::unique_ptr<QueryPool>> create_query_pool(const QueryPoolDesc& desc) = 0;
 
     // Uploads happen in order with submitted work: the data is visible to work submitted afterwards.

@@ -55,7 +55,12 @@ private:
 };
 
 EShLanguage language(gpu::ShaderStage stage) {
-    return stage == gpu::ShaderStage::Vertex ? EShLangVertex : EShLangFragment;
+    switch (stage) {
+        case gpu::ShaderStage::Vertex: return EShLangVertex;
+        case gpu::ShaderStage::Fragment: return EShLangFragment;
+        case gpu::ShaderStage::Compute: return EShLangCompute;
+    }
+    return EShLangVertex;
 }
 
 // glslang's messages start with "ERROR: " and carry "file:line:"; keep the useful lines only.

@@ -1,5 +1,5 @@
 # Backend tests. device_test is the shared conformance suite, run once per backend.
-nlbt_add_test(test_device SOURCES device_test.cpp PER_BACKEND)
+nlbt_add_test(test_device SOURCES device_test.cpp compute_test.cpp PER_BACKEND)
 
 # Vulkan
 if(TARGET nlbt_vulkan)
