@@ -422,7 +422,7 @@ public:
             const bool uniform = pipeline_->types[s] == BindingType::UniformBuffer;
             batch.use_buffer(b.buffer->state,
                              {VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                              uniform ? VkAccessFlags(VK_ACCESS_UNIFORM_READ_BIT) : VK_ACCESS_SHADER_READ_BIT,
+                              uniform ? VkAccessFlags(VK_ACCESS_UNIFORM_READ_BIT) : VkAccessFlags(VK_ACCESS_SHADER_READ_BIT),
                               pipeline_->writable[s] ? VkAccessFlags(VK_ACCESS_SHADER_WRITE_BIT) : 0});
         }
         if (c.indirect)
