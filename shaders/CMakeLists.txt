@@ -1,6 +1,7 @@
 # Embeds every shader file into nlbt_shader_library, so the one GLSL source travels with the binary.
 file(GLOB_RECURSE NLBT_SHADER_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/*.vert ${CMAKE_CURRENT_SOURCE_DIR}/*.frag
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.comp
      ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 set(abs_files "")
 foreach(f IN LISTS NLBT_SHADER_FILES)

@@ -258,8 +258,7 @@ size_t BeamPass::submissions() const {
     return std::max<size_t>(impl_->chunks.size(), 1);
 }
 
-Status BeamPass::upload(const BeamBatch& batch) {
-    Impl& s = *impl_;
+Status validate(const BeamBatch& batch) {
     const size_t n = batch.beams.size();
     if (batch.regions.size() != n)
         return Error::invalid("beam pass: " + std::to_string(n) + " beams need as many regions, got " +
@@ -278,6 +277,27 @@ Status BeamPass::upload(const BeamBatch& batch) {
     for (size_t b = 0; b < n; ++b)
         if (!finite(batch.regions[b].p12) || !finite(batch.regions[b].p3))
             return Error::invalid("beam pass: region of beam " + std::to_string(b) + " is not finite");
+    for (size_t d = 0; d < batch.draws.size(); ++d) {
+        const BeamBatch::Draw r = batch.draws[d];
+        if (r.beam >= n)
+            return Error::invalid("beam pass: draw " + std::to_string(d) + " names beam " + std::to_string(r.beam) +
+                                  " of " + std::to_string(n));
+        if (size_t(r.first) + r.count > batch.triangle_ids.size())
+            return Error::invalid("beam pass: draw " + std::to_string(d) + " (beam " + std::to_string(r.beam) +
+                                  ") draws triangles " + std::to_string(r.first) + ".." +
+                                  std::to_string(size_t(r.first) + r.count) + " of " +
+                                  std::to_string(batch.triangle_ids.size()));
+    }
+    return ok();
+}
+
+Status BeamPass::upload(const BeamBatch& batch) {
+    Impl& s = *impl_;
+    NLBT_TRY(validate(batch));
+    const size_t n = batch.beams.size();
+    for (const BeamBatch::Draw& d : batch.draws)
+        if (d.cull || d.exclude_bt != BeamBatch::kNoExclusion)
+            return Error::invalid("beam pass: draws that cull or exclude triangles need the pair pipeline (PairPipeline)");
     // Draws larger than one submission's polygon buffer are split; then submissions are cut between draws.
     BeamBatch stored;
     stored.beams = batch.beams;
@@ -289,14 +309,6 @@ Status BeamPass::upload(const BeamBatch& batch) {
     size_t pairs = 0;
     for (size_t d = 0; d < batch.draws.size(); ++d) {
         const BeamBatch::Draw r = batch.draws[d];
-        if (r.beam >= n)
-            return Error::invalid("beam pass: draw " + std::to_string(d) + " names beam " + std::to_string(r.beam) +
-                                  " of " + std::to_string(n));
-        if (size_t(r.first) + r.count > batch.triangle_ids.size())
-            return Error::invalid("beam pass: draw " + std::to_string(d) + " (beam " + std::to_string(r.beam) +
-                                  ") draws triangles " + std::to_string(r.first) + ".." +
-                                  std::to_string(size_t(r.first) + r.count) + " of " +
-                                  std::to_string(batch.triangle_ids.size()));
         for (uint32_t done = 0; done < r.count || (r.count == 0 && done == 0);) {
             const uint32_t count = uint32_t(std::min<size_t>(r.count - done, s.max_pairs));
             if (chunks.empty() || chunks.back().pairs + count > s.max_pairs)

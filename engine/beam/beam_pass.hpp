@@ -37,10 +37,18 @@ glsl::BeamRegion beam_region(const AtlasRegion& region);
 // One batch of work. Triangles are world-space; every draw renders a range of them into one beam's
 // region (a beam may have several draws: one per scene object its culling kept).
 struct BeamBatch {
+    static constexpr uint32_t kNoExclusion = 0xffffffffu;
     struct Draw {
         uint32_t beam = 0;
         uint32_t first = 0;  // scene triangles [first, first + count)
         uint32_t count = 0;
+        // Pair pipeline only (BeamPass rejects them): cone-cull each triangle on the GPU, and leave out the
+        // triangles whose fine→BT candidate list (PairPipeline's exclusion buffer, offset table at
+        // exclude_lists, first fine triangle = scene triangle `first`) holds BT triangle exclude_bt: the fine
+        // triangles that may land on the beam's own base, which its rays would cross at t ≈ 0.
+        bool cull = false;
+        uint32_t exclude_bt = kNoExclusion;
+        uint32_t exclude_lists = 0;
     };
     std::vector<glsl::BeamInfo> beams;      // from glsl::beam_prepare
     std::vector<glsl::BeamRegion> regions;  // per beam
@@ -50,6 +58,9 @@ struct BeamBatch {
     std::vector<glm::vec4> triangles;
     std::vector<uint32_t> triangle_ids;     // per scene triangle; the hit target stores id + 1 (< 2^32 - 1)
 };
+
+// Checks a batch's sizes, draws, ids and values (messages name the draw or triangle).
+Status validate(const BeamBatch& batch);
 
 // The atlas one render writes: hits (RGBA32Uint: id + 1 or 0, then t, u, v as float bits; t is negated
 // where the ray meets the triangle's back, the side its counter-clockwise winding faces away from; u, v

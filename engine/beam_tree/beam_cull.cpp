@@ -5,22 +5,6 @@
 #include "shared/beam_prepare.glsl"
 
 namespace nlbt::beam_tree_detail {
-namespace {
-
-// Eq. 6's cone reaches back from the base to its apex, behind the reflector (for a planar mirror, to
-// near the virtual eye), so it keeps objects behind the mirror. Every ray, though, starts within µb of
-// the base plane (the origins' offset bound, 0 for C0 and bump) and goes to the side nb points to (the
-// clamp keeps every direction, S3 control directions included, above Πb; bump beams with a valid
-// extremal cone stay inside it). So a sphere wholly more than µb behind the base plane cannot be hit.
-bool behind_base(const glsl::BeamInfo& info, glm::vec3 centre, float radius) {
-    if ((info.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return false;
-    const glm::vec3 p1 = glsl::beam_xyz(info.base[0]);
-    const float h = glm::dot(centre - p1, glsl::beam_xyz(info.normal));
-    const float slack = 1e-5f * (glm::length(p1) + glm::length(centre) + radius);
-    return h < -(radius + info.offsets.x + slack);
-}
-
-}  // namespace
 
 void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
                 const std::vector<size_t>& draw_triangles) {
@@ -41,7 +25,7 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
             tree.stats.draw_pairs += 1;
             tree.stats.triangle_pairs += draw_triangles[d];
             if (spheres[d].w < 0.0f) continue;  // nothing to draw
-            if (!beam_may_reach(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
+            if (!glsl::beam_may_reach(beam.info, glm::vec3(spheres[d]), spheres[d].w)) continue;
             tree.culled_draws.push_back(uint32_t(d));
             tree.stats.draw_pairs_kept += 1;
             tree.stats.triangle_pairs_kept += draw_triangles[d];
@@ -55,7 +39,7 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
 namespace nlbt {
 
 bool beam_may_reach(const glsl::BeamInfo& info, glm::vec3 centre, float radius) {
-    return glsl::beam_cone_meets_sphere(info, centre, radius) && !beam_tree_detail::behind_base(info, centre, radius);
+    return glsl::beam_may_reach(info, centre, radius);  // the GPU's pair culling runs the same code
 }
 
 }  // namespace nlbt

@@ -3,6 +3,7 @@
 #include "core/clock.hpp"
 
 #include "beam/beam_pass.hpp"
+#include "beam/pair_pipeline.hpp"
 #include "bt/fine_mapping.hpp"
 #include "render/atlas_shade.hpp"
 #include "render/eye_pass.hpp"
@@ -47,10 +48,7 @@ Status validate(const BeamRenderOptions& o) {
 
 BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::Device& device) {
     if (options.bound_source) return *options.bound_source;
-    const std::string& name = device.info().device_name;
-    for (const char* software : {"llvmpipe", "lavapipe", "softpipe", "SwiftShader"})
-        if (name.find(software) != std::string::npos) return BoundSource::Cpu;
-    return BoundSource::GpuPrepass;
+    return device.info().features.software ? BoundSource::Cpu : BoundSource::GpuPrepass;
 }
 
 struct BeamRenderer::Impl {
@@ -59,6 +57,7 @@ struct BeamRenderer::Impl {
     BeamRenderOptions options;
     std::unique_ptr<EyePass> eye;
     std::unique_ptr<BeamPass> beams;
+    std::unique_ptr<PairPipeline> pairs;
     std::unique_ptr<AtlasShadePass> shade;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;  // (mesh, primitive) → mirrors index
@@ -69,6 +68,13 @@ struct BeamRenderer::Impl {
     BeamTargets targets;
 
     Status build_mirrors();
+    // The level-1 beams' draws in the tree's depth-first order: whole culled objects (the pair pipeline culls
+    // their triangles on the GPU), or runs of the triangles that the CPU's per-triangle test keeps.
+    void whole_object_draws(const BeamTree& tree, const SceneFrame& frame, const std::vector<uint32_t>& first_triangle,
+                            BeamBatch& batch, BeamFrameStats& st) const;
+    void cull_triangles(const BeamTree& tree, const SceneFrame& frame, const std::vector<uint32_t>& first_triangle,
+                        const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
+                        BeamFrameStats& st) const;
     Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
         bytes = std::max<size_t>(bytes, 16);
         if (b && b->desc().size >= bytes) return ok();
@@ -139,6 +145,98 @@ Status BeamRenderer::Impl::build_mirrors() {
     return ok();
 }
 
+void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFrame& frame,
+                                            const std::vector<uint32_t>& first_triangle, BeamBatch& batch,
+                                            BeamFrameStats& st) const {
+    for (int b : tree.render_order) {
+        const TreeBeam& tb = tree.beams[size_t(b)];
+        if (tb.level != 1) continue;
+        const uint32_t region = uint32_t(tb.region);
+        for (uint32_t d : tree.draws_of(size_t(b))) {
+            const uint32_t count = first_triangle[d + 1] - first_triangle[d];
+            st.pairs_after_object_cull += count;
+            BeamBatch::Draw draw{region, first_triangle[d], count};
+            draw.cull = true;
+            batch.draws.push_back(draw);
+        }
+        // The beam's own reflector, without the fine triangles that may land on its base (see cull_triangles).
+        const DrawItem& own = frame.draws[size_t(tb.draw)];
+        const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
+        const uint32_t own_first = first_triangle[size_t(tb.draw)];
+        BeamBatch::Draw draw{region, own_first, first_triangle[size_t(tb.draw) + 1] - own_first};
+        draw.cull = true;
+        draw.exclude_bt = uint32_t(tb.bt_triangle);
+        draw.exclude_lists = mp.fine_base;
+        st.pairs_after_object_cull += draw.count;
+        batch.draws.push_back(draw);
+    }
+}
+
+void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& frame,
+                                        const std::vector<uint32_t>& first_triangle,
+                                        const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
+                                        BeamFrameStats& st) const {
+    // Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway, which costs less than
+    // another draw.
+    std::vector<glm::vec4> spheres(shade_triangles.size());
+    for (size_t t = 0; t < spheres.size(); ++t) {
+        const glm::vec3 a(shade_triangles[t].p[0]), b(shade_triangles[t].p[1]), c(shade_triangles[t].p[2]);
+        const glm::vec3 m = (a + b + c) / 3.0f;
+        spheres[t] = glm::vec4(m, std::max({glm::distance(m, a), glm::distance(m, b), glm::distance(m, c)}));
+    }
+    constexpr uint32_t kGap = 4;
+    // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
+    auto emit_runs = [&](uint32_t region, uint32_t first, uint32_t end, const auto& keep) {
+        uint32_t run = 0, run_end = 0;
+        bool open = false;
+        for (uint32_t t = first; t < end; ++t) {
+            const int k = keep(t);
+            if (k == 2 && open) {
+                batch.draws.push_back({region, run, run_end - run});
+                open = false;
+            }
+            if (k != 1) continue;
+            if (open && t - run_end <= kGap) {
+                run_end = t + 1;
+                continue;
+            }
+            if (open) batch.draws.push_back({region, run, run_end - run});
+            run = t;
+            run_end = t + 1;
+            open = true;
+        }
+        if (open) batch.draws.push_back({region, run, run_end - run});
+    };
+    for (int b : tree.render_order) {
+        const TreeBeam& tb = tree.beams[size_t(b)];
+        if (tb.level != 1) continue;
+        const uint32_t region = uint32_t(tb.region);
+        for (uint32_t d : tree.draws_of(size_t(b))) {
+            st.pairs_after_object_cull += first_triangle[d + 1] - first_triangle[d];
+            emit_runs(region, first_triangle[d], first_triangle[d + 1], [&](uint32_t t) {
+                return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+            });
+        }
+        // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
+        // lid) as a mirror in a mirror — the placeholder, like the reference at one bounce — rather than what
+        // lies behind them. Rays start on the coarse BT triangle, under the fine surface that bulges over it,
+        // so the fine triangles that may land on the base itself are left out: those the beam's rays would
+        // cross at t ≈ 0. (Leaving out the base's whole vertex ring too loses the knob seen in the lid and gains
+        // nothing: no false hit showed on the teapot with the base alone.)
+        const DrawItem& own = frame.draws[size_t(tb.draw)];
+        const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
+        const uint32_t base = uint32_t(tb.bt_triangle);
+        const uint32_t own_first = first_triangle[size_t(tb.draw)];
+        st.pairs_after_object_cull += first_triangle[size_t(tb.draw) + 1] - own_first;
+        emit_runs(region, own_first, first_triangle[size_t(tb.draw) + 1], [&](uint32_t t) {
+            const size_t f = t - own_first;
+            for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
+                if (mp.map.candidates_of(f)[c] == base) return 2;
+            return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+        });
+    }
+}
+
 BeamRenderer::BeamRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 BeamRenderer::~BeamRenderer() = default;
 
@@ -162,9 +260,16 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
     im->eye = std::move(eye).value();
     NLBT_TRY(im->build_mirrors());
     if (!im->mirrors.empty()) {
-        auto bp = BeamPass::create(device);
-        if (!bp) return bp.error();
-        im->beams = std::move(bp).value();
+        const bool pair_pipeline = options.raster == BeamRenderOptions::Raster::PairPipeline;
+        if (pair_pipeline) {
+            auto pp = PairPipeline::create(device);
+            if (!pp) return pp.error();
+            im->pairs = std::move(pp).value();
+        } else {
+            auto bp = BeamPass::create(device);
+            if (!bp) return bp.error();
+            im->beams = std::move(bp).value();
+        }
         auto sp = AtlasShadePass::create(device, scene);
         if (!sp) return sp.error();
         im->shade = std::move(sp).value();
@@ -294,79 +399,39 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     }
     // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
     // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
-    // a few of its triangles). Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway,
-    // which costs less than another draw.
+    // a few of its triangles): on the GPU by the pair pipeline, else here.
     const auto t_cull = Clock::now();
-    std::vector<glm::vec4> spheres(shade_triangles.size());
-    for (size_t t = 0; t < spheres.size(); ++t) {
-        const glm::vec3 a(shade_triangles[t].p[0]), b(shade_triangles[t].p[1]), c(shade_triangles[t].p[2]);
-        const glm::vec3 m = (a + b + c) / 3.0f;
-        spheres[t] = glm::vec4(m, std::max({glm::distance(m, a), glm::distance(m, b), glm::distance(m, c)}));
-    }
-    constexpr uint32_t kGap = 4;
-    // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
-    auto emit_runs = [&](uint32_t region, uint32_t first, uint32_t end, const auto& keep) {
-        uint32_t run = 0, run_end = 0;
-        bool open = false;
-        for (uint32_t t = first; t < end; ++t) {
-            const int k = keep(t);
-            if (k == 2 && open) {
-                batch.draws.push_back({region, run, run_end - run});
-                open = false;
-            }
-            if (k != 1) continue;
-            if (open && t - run_end <= kGap) {
-                run_end = t + 1;
-                continue;
-            }
-            if (open) batch.draws.push_back({region, run, run_end - run});
-            run = t;
-            run_end = t + 1;
-            open = true;
-        }
-        if (open) batch.draws.push_back({region, run, run_end - run});
-    };
-    for (int b : tree->render_order) {
-        const TreeBeam& tb = tree->beams[size_t(b)];
-        if (tb.level != 1) continue;
-        const uint32_t region = uint32_t(tb.region);
-        for (uint32_t d : tree->draws_of(size_t(b))) {
-            st.pairs_after_object_cull += first_triangle[d + 1] - first_triangle[d];
-            emit_runs(region, first_triangle[d], first_triangle[d + 1], [&](uint32_t t) {
-                return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
-            });
-        }
-        // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
-        // lid) as a mirror in a mirror — the placeholder, like the reference at one bounce — rather than what
-        // lies behind them. Rays start on the coarse BT triangle, under the fine surface that bulges over it,
-        // so the fine triangles that may land on the base itself are left out: those the beam's rays would
-        // cross at t ≈ 0. (Leaving out the base's whole vertex ring too loses the knob seen in the lid and gains
-        // nothing: no false hit showed on the teapot with the base alone.)
-        const DrawItem& own = frame.draws[size_t(tb.draw)];
-        const MirrorPrimitive& mp = s.mirrors[s.mirror_of.at({own.mesh, own.primitive})];
-        const uint32_t base = uint32_t(tb.bt_triangle);
-        const uint32_t own_first = first_triangle[size_t(tb.draw)];
-        st.pairs_after_object_cull += first_triangle[size_t(tb.draw) + 1] - own_first;
-        emit_runs(region, own_first, first_triangle[size_t(tb.draw) + 1], [&](uint32_t t) {
-            const size_t f = t - own_first;
-            for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
-                if (mp.map.candidates_of(f)[c] == base) return 2;
-            return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
-        });
+    if (s.pairs) {
+        s.whole_object_draws(*tree, frame, first_triangle, batch, st);
+    } else {
+        s.cull_triangles(*tree, frame, first_triangle, shade_triangles, batch, st);
     }
     for (const BeamBatch::Draw& d : batch.draws) st.pairs_drawn += d.count;
     const double triangle_cull_ms = ms_since(t_cull);
     st.ms.cull += triangle_cull_ms;
     st.beams = size_t(level.count);
     st.pairs_before_cull = tree->stats.triangle_pairs;
-    NLBT_TRY(s.beams->upload(batch));
-    BeamDraw draw;
-    draw.mode = s.options.bounding;
-    draw.source = resolved_bound_source(s.options, *s.device);
-    draw.read_polygons = false;
-    auto rendered = s.beams->render(draw, s.targets);
-    if (!rendered) return rendered.error();
-    for (uint64_t px : rendered->bounding_px) st.fragments += px;
+    if (s.pairs) {
+        PairDraw draw;
+        draw.mode = s.options.bounding;
+        draw.quick = s.options.quick_bound;
+        auto rendered = s.pairs->render(batch, s.fine.get(), draw, s.targets);
+        if (!rendered) return rendered.error();
+        for (uint64_t px : rendered->bounding_px) st.fragments += px;
+        st.pairs_drawn = rendered->pairs;  // after the GPU's culling
+        st.pairs_quick = rendered->quick;
+        st.pairs_large = rendered->large;
+        st.pair_pipeline = true;
+    } else {
+        NLBT_TRY(s.beams->upload(batch));
+        BeamDraw draw;
+        draw.mode = s.options.bounding;
+        draw.source = resolved_bound_source(s.options, *s.device);
+        draw.read_polygons = false;
+        auto rendered = s.beams->render(draw, s.targets);
+        if (!rendered) return rendered.error();
+        for (uint64_t px : rendered->bounding_px) st.fragments += px;
+    }
     st.ms.beams = ms_since(t_beams) - triangle_cull_ms;
 
     // 4. Shading of the atlas.

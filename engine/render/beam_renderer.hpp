@@ -39,6 +39,15 @@ struct BeamRenderOptions {
     // whose vertex stage runs on one thread and is ~10x slower per pair than a CPU core, else the GPU
     // pre-pass (BeamPass's default).
     std::optional<BoundSource> bound_source;
+    // How beams are rasterized: the GPU-driven pair pipeline (PairPipeline: culling, bounds and rasterization
+    // of small projections in compute, no CPU wait inside the frame), or the fan polygons of BeamPass through
+    // the hardware rasterizer (bounds from bound_source, triangles culled on the CPU). Auto: the hardware
+    // path for now — on lavapipe the pair pipeline is slower at the small scale (docs/PERFORMANCE.md), and it
+    // has not yet run on a hardware GPU.
+    enum class Raster { Auto, PairPipeline, Hardware };
+    Raster raster = Raster::Auto;
+    // Pair pipeline: `tight` may use the quick bound for small projections.
+    bool quick_bound = true;
 };
 
 // The bound source `options` resolves to on `device`.
@@ -55,6 +64,9 @@ struct BeamFrameStats {
     size_t pairs_after_object_cull = 0;  // after the tree's per-object culling, before the per-triangle one
     uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
     uint64_t covered_px = 0;       // atlas texels holding a hit
+    bool pair_pipeline = false;    // the beams went through the pair pipeline (else BeamPass)
+    size_t pairs_quick = 0;        // pair pipeline: pairs rasterized from the quick bound
+    size_t pairs_large = 0;        // pair pipeline: pairs bounded by the mode's polygon
     double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
     size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
     struct {

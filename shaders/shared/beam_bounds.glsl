@@ -411,6 +411,66 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
 }
 
+// ---- quick: tight's per-coordinate half-planes on one plane (small projections, GPU pair pipeline) -------
+
+// Result of beam_bound_quick: ω in [lo, hi] per coordinate (ω3 = 1 − ω1 − ω2).
+#define NLBT_QUICK_EMPTY 0    // no ray of the beam can hit the triangle
+#define NLBT_QUICK_BOUNDED 1  // every ray that hits it has lo ≤ ω ≤ hi
+#define NLBT_QUICK_UNKNOWN 2  // no usable plane (or a bump beam): ask beam_bound
+struct BeamQuick {
+    vec3 lo;
+    vec3 hi;
+    int state;
+};
+
+// A cheap bound for pairs whose projection is small, where a pixel costs less than tight's planes, cubics and
+// hulls: the six coordinate half-planes of tight's first round on a single valid plane Πa(s). Conservative by
+// tight's argument (docs/BEAM_MATH.md §4: any valid plane, any half-plane that holds the expanded transfers),
+// so s needs no cubic: it is the depth of the triangle's centroid along the beam's mean direction, and a
+// plane that misses the centroid only costs tightness. C0 and S3 only.
+NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
+    BeamQuick r;
+    r.lo = vec3(0.0f);
+    r.hi = vec3(1.0f);
+    r.state = NLBT_QUICK_UNKNOWN;
+    if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) {
+        r.state = NLBT_QUICK_EMPTY;
+        return r;
+    }
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u || b.info.x == NLBT_BEAM_BUMP) return r;
+    const BeamTri t = beam_tri(b, q1, q2, q3);
+    const vec3 nb = beam_xyz(b.normal);
+    // Behind the base (tight's step 2, with µb bounding how far S3 origins sit below Πb).
+    const float below = b.info.x == NLBT_BEAM_S3 ? b.offsets.x : 0.0f;
+    const float h0 = dot(beam_xyz(b.base[0]) - beam_centroid(b), nb);
+    const float tol = 1e-6f * t.world;
+    if (dot(t.q[0], nb) - h0 < -below - tol && dot(t.q[1], nb) - h0 < -below - tol &&
+        dot(t.q[2], nb) - h0 < -below - tol) {
+        r.state = NLBT_QUICK_EMPTY;
+        return r;
+    }
+    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
+    const vec3 dm = beam_xyz(b.dirs[0]) + beam_xyz(b.dirs[1]) + beam_xyz(b.dirs[2]);
+    const vec3 x = (t.q[0] + t.q[1] + t.q[2]) / 3.0f;
+    BeamPlane pl = beam_affine_plane(b, 3.0f * (dot(x, nb) - h0) / dot(dm, nb), e1, e2, e3);
+    if (!pl.valid) pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
+    if (!pl.valid) return r;
+    const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
+    if (beam_points_size(pts) > 1e4f) return r;
+    const float eps = b.info.x == NLBT_BEAM_S3 ? beam_s3_eps(b, pl) : 0.0f;
+    const float err = beam_round_off(pl, beam_reach(pl, t), t.world);
+    r.lo = vec3(beam_support(pl, pts, beam_axis(0), eps, err), beam_support(pl, pts, beam_axis(1), eps, err),
+                beam_support(pl, pts, beam_axis(2), eps, err) + 1.0f);
+    r.hi = vec3(-beam_support(pl, pts, beam_axis(3), eps, err), -beam_support(pl, pts, beam_axis(4), eps, err),
+                1.0f - beam_support(pl, pts, beam_axis(5), eps, err));
+    r.lo = max(r.lo, vec3(0.0f));
+    r.hi = min(r.hi, vec3(1.0f));
+    const bool empty = r.lo.x > r.hi.x || r.lo.y > r.hi.y || r.lo.z > r.hi.z || r.lo.x + r.lo.y + r.lo.z > 1.0f ||
+                       r.hi.x + r.hi.y + r.hi.z < 1.0f;
+    r.state = empty ? NLBT_QUICK_EMPTY : NLBT_QUICK_BOUNDED;
+    return r;
+}
+
 // ---- entry point ---------------------------------------------------------------------------------------
 
 // Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*.

@@ -246,6 +246,21 @@ NLBT_FN bool beam_cone_meets_sphere(BeamInfo b, vec3 o, float r) {
     return dot(v / dist, beam_xyz(b.cone_axis)) > cos(angle) - 1e-6f;
 }
 
+// §4.7.1 per object or triangle: can a ray of the beam hit something inside the sphere? The Eq. 6 cone
+// reaches back from the base to its apex, behind the reflector (for a planar mirror, to near the virtual
+// eye), so it keeps things behind the mirror. Every ray, though, starts within µb of the base plane (the
+// origins' offset bound, 0 for C0 and bump) and goes to the side nb points to (the clamp keeps every
+// direction, S3 control directions included, above Πb; bump beams with a valid extremal cone stay inside
+// it). So a sphere wholly more than µb behind the base plane cannot be hit.
+NLBT_FN bool beam_may_reach(BeamInfo b, vec3 centre, float radius) {
+    if (!beam_cone_meets_sphere(b, centre, radius)) return false;
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
+    const vec3 p1 = beam_xyz(b.base[0]);
+    const float h = dot(centre - p1, beam_xyz(b.normal));
+    const float slack = 1e-5f * (length(p1) + length(centre) + radius);
+    return h >= -(radius + b.offsets.x + slack);
+}
+
 NLBT_GLSL_NAMESPACE_END
 
 #endif

@@ -262,3 +262,46 @@ TEST_CASE("parameters that cannot work are errors that name the option") {
     MESSAGE(budget);
     test::check_no_messages();
 }
+
+// The GPU-driven pair pipeline (culling, quick bounds and the compute raster) gives the hardware path's
+// image: the same rays, the same nearest hits. `full` through it holds every hit, so a bound that lost one
+// would show as a difference between its tight and full images.
+TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bounds miss nothing against full") {
+    test::TestScene room = sphere_room();
+    auto render_with = [&](BeamRenderOptions::Raster raster, unsigned bounding, BeamFrameStats& st) {
+        BeamRenderOptions ro;
+        ro.parameterization = BeamParameterization::C0;
+        ro.bounding = bounding;
+        ro.bt_triangles = 100;
+        ro.atlas_size = 512;
+        ro.raster = raster;
+        auto renderer = BeamRenderer::create(*shared().device, room.scene, ro);
+        REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
+        auto image = (*renderer)->render(room.frame, kWidth, kHeight, &st);
+        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+        return encode_srgb(*image);
+    };
+    BeamFrameStats hw, tight, full;
+    const Image8 hardware = render_with(BeamRenderOptions::Raster::Hardware, NLBT_BOUND_TIGHT, hw);
+    const Image8 pair_tight = render_with(BeamRenderOptions::Raster::PairPipeline, NLBT_BOUND_TIGHT, tight);
+    const Image8 pair_full = render_with(BeamRenderOptions::Raster::PairPipeline, NLBT_BOUND_FULL, full);
+    CHECK(tight.pair_pipeline);
+    CHECK_FALSE(hw.pair_pipeline);
+    std::vector<uint8_t> all(size_t(kWidth) * kHeight, 1);
+    const double same_hw = fraction_within(pair_tight, hardware, all, 1);
+    const double same_full = fraction_within(pair_tight, pair_full, all, 0);
+    MESSAGE("pair pipeline: " << 100.0 * same_hw << " % of pixels within 1/255 of the hardware path; tight vs full "
+                              << 100.0 * same_full << " % identical; pairs " << tight.pairs_drawn << " (quick "
+                              << tight.pairs_quick << ", large " << tight.pairs_large << "), fragments "
+                              << tight.fragments << " (full " << full.fragments << ", hardware " << hw.fragments << ")");
+    CHECK(same_hw >= 0.999);
+    CHECK(same_full == 1.0);
+    CHECK(tight.covered_px == full.covered_px);
+    CHECK(tight.covered_px == hw.covered_px);
+    CHECK(tight.fragments < full.fragments);
+    CHECK(tight.pairs_quick > 0u);
+    const std::string base = "mirror_pair_pipeline." + test::backend_label();
+    CHECK(write_png(test::artifact_dir() + "/" + base + ".png", pair_tight).has_value());
+    CHECK(write_png(test::artifact_dir() + "/" + base + ".hardware.png", hardware).has_value());
+    test::check_no_messages();
+}

@@ -1,0 +1,42 @@
+// Shared by the pair pipeline's stages (pair_*.comp, pair_resolve.frag): the 2D group layout, dispatch
+// arguments grown on the GPU, and the per-pixel hit test. Expects Beams, Regions and Triangles declared.
+#include "shared/beam_pass.h"
+#include "shared/pair_pass.h"
+#include "shared/beam_ray.glsl"
+
+// A linear index over 2D-laid-out groups (NLBT_PAIR_GROUPS_X wide).
+uint pair_group() {
+    return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+}
+
+// The dispatch arguments at counts[at..at+2] cover at least `groups` groups after this call (atomicMax is
+// monotone, so concurrent growers agree on the largest).
+#define PAIR_GROW_ARGS(counts, at, groups)                                                      \
+    {                                                                                           \
+        const uint g_ = (groups);                                                               \
+        atomicMax(counts[(at)], min(g_, NLBT_PAIR_GROUPS_X));                                   \
+        atomicMax(counts[(at) + 1u], (g_ + NLBT_PAIR_GROUPS_X - 1u) / NLBT_PAIR_GROUPS_X);      \
+    }
+
+// The pixel's ray (§4.2: ω from the pixel centre, so every stage and every mode casts the very same ray)
+// against scene triangle tri, with ownership (the centre inside the beam's base) and the side rules of the
+// triangle's first corner (w ≥ 0 both sides, -1 the counter-clockwise side only, -2 the other).
+bool pair_hit(BeamInfo b, BeamRegion r, uint tri, uvec2 px, out BeamHit h, out bool back) {
+    back = false;
+    h.hit = false;
+    const vec3 w = beam_omega_2d(vec2(px) + vec2(0.5), r.p12.xy, r.p12.zw, r.p3.xy);
+    if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) return false;
+    const BeamRay ray = beam_ray(b, w);
+    const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
+    h = beam_intersect(ray, q1, q2, q3);
+    if (!h.hit) return false;
+    back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
+    const float sides = corners[3u * tri].w;
+    return !((sides == -1.0 && back) || (sides == -2.0 && !back));
+}
+
+// The pixels of the region's triangle (centres inside it may belong to the beam): an inclusive box.
+ivec4 pair_region_box(BeamRegion r, uint atlas_width) {
+    const vec2 lo = min(min(r.p12.xy, r.p12.zw), r.p3.xy), hi = max(max(r.p12.xy, r.p12.zw), r.p3.xy);
+    return ivec4(max(ivec2(floor(lo - 0.5)), ivec2(0)), ivec2(ceil(hi - 0.5)));
+}

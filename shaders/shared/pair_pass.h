@@ -1,0 +1,57 @@
+// Records of the GPU-driven pair pipeline (passes/pair_*.comp, engine/beam/pair_pipeline.*) shared by C++
+// and GLSL: the culling work list, the pairs and hit lists between the stages, counters, push constants.
+// vec4 / uvec4 members only (std430 and GL's std140 push-constant block match the C++ layout).
+#ifndef NLBT_PAIR_PASS_H
+#define NLBT_PAIR_PASS_H
+
+#include "shared/glsl_cpp.h"
+
+// Invocations per workgroup of every pair stage; groups are laid out 2D (x < NLBT_PAIR_GROUPS_X) so that
+// millions of pairs fit the guaranteed 65,535 groups per dimension.
+#define NLBT_PAIR_GROUP 64u
+#define NLBT_PAIR_GROUPS_X 32768u
+// A pair's pixels are rasterized by its own invocation when its quick bound's pixel box is at most this wide
+// and high (the box's pixels are one 64-bit mask); larger boxes go to the large-pair stages.
+#define NLBT_PAIR_SMALL_BOX 8u
+#define NLBT_PAIR_NO_HIT 0xffffffffu
+// Large list entry .z before the bound stage: the polygon is already in the polygon buffer (the quick hexagon).
+#define NLBT_PAIR_POLY_READY 0xfffffffeu
+
+// Counters (one uvec4 array): list sizes, then the dispatch arguments of the stages that read them.
+#define NLBT_PAIR_COUNT_PAIRS 0u   // pairs kept by culling
+#define NLBT_PAIR_COUNT_SMALL 1u   // hit records of small pairs
+#define NLBT_PAIR_COUNT_LARGE 2u   // large pairs
+#define NLBT_PAIR_COUNT_QUICK 3u   // pairs bounded by the quick bound (statistics)
+#define NLBT_PAIR_ARGS_PAIRS 4u    // uints 4..6: groups over the pairs
+#define NLBT_PAIR_ARGS_SMALL 8u    // 8..10: groups over the small hit records
+#define NLBT_PAIR_ARGS_LARGE 12u   // 12..14: one group per large pair
+#define NLBT_PAIR_ARGS_LARGE_BOUND 16u  // 16..18: groups over the large pairs (their bounds)
+#define NLBT_PAIR_COUNTER_UINTS 20u
+
+NLBT_GLSL_NAMESPACE_BEGIN
+
+// Up to NLBT_PAIR_GROUP consecutive scene triangles one beam may draw: one workgroup of the culling stage.
+struct PairChunk {
+    uvec4 draw;     // x: beam, y: first scene triangle, z: count (≤ NLBT_PAIR_GROUP), w: flags (NLBT_PAIR_CHUNK_*)
+    uvec4 exclude;  // with NLBT_PAIR_CHUNK_EXCLUDE: x: BT triangle, y: offset table of the draw's fine→BT
+                    // candidate lists, z: scene triangle of the draw's first fine triangle
+};
+#define NLBT_PAIR_CHUNK_CULL 1u     // cone-cull each triangle (beam_may_reach on its bounding sphere)
+#define NLBT_PAIR_CHUNK_EXCLUDE 2u  // leave out triangles whose candidate list holds exclude.x (own base)
+
+// A small pair that hit something: its pixel box and which of the box's pixels hold one of its hits.
+struct PairHit {
+    uvec4 pair;  // x: beam, y: scene triangle, z: box x0 | y0 << 16, w: box width | height << 8
+    uvec4 mask;  // x, y: bits of the box's pixels (row-major) where the pair's ray hit
+};
+
+struct PairPush {
+    uvec4 sizes;   // x: chunks, y: pair capacity, z: small hit capacity, w: large capacity
+    uvec4 mode;    // x: NLBT_BOUND_* mode, y: atlas width, z: 1 = quick bound allowed, w: id pass
+    vec4 raster;   // x: margin in pixels by which polygons grow, y: shrink factor (1: none; test hook),
+                   // z: 1 = large tight pairs get the full tight polygon, 0 = they keep the quick hexagon
+};
+
+NLBT_GLSL_NAMESPACE_END
+
+#endif
