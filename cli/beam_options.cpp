@@ -6,7 +6,8 @@
 namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
-    static const std::set<std::string> names = {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams"};
+    static const std::set<std::string> names = {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams",
+                                                "--raster"};
     return names;
 }
 
@@ -17,7 +18,10 @@ const char* const kBeamOptionsHelp =
     "  --bt-triangles N   BT (beam-tracing) triangles per mirror mesh, at least 1 (default 256)\n"
     "  --atlas SIZE       texels of each tree level's square atlas (default 1024); too small for the\n"
     "                     beams is an error that names the size needed\n"
-    "  --max-beams N      the beam budget: a frame needing more beams is an error (default 4096)\n";
+    "  --max-beams N      the beam budget: a frame needing more beams is an error (default 4096)\n"
+    "  --raster hardware|pair\n"
+    "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
+    "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n";
 
 Result<BeamParameterization> parse_parameterization(const std::string& name) {
     if (name == "c0" || name == "C0") return BeamParameterization::C0;
@@ -56,6 +60,15 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     auto max_beams = args.get_int("--max-beams", int(o.max_beams), 1, 1 << 24);
     if (!max_beams) return max_beams.error();
     o.max_beams = size_t(*max_beams);
+    if (auto r = args.get("--raster")) {
+        if (*r == "hardware") {
+            o.raster = BeamRenderOptions::Raster::Hardware;
+        } else if (*r == "pair") {
+            o.raster = BeamRenderOptions::Raster::PairPipeline;
+        } else {
+            return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
+        }
+    }
     if (auto st = validate(o); !st) return st.error();
     return o;
 }
