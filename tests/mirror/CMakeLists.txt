@@ -5,3 +5,12 @@ target_include_directories(test_mirror PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../re
 if(TARGET nlbt_gl AND TARGET nlbt_vulkan)
   nlbt_add_test(test_mirror_cross SOURCES mirror_cross_test.cpp LIBS nlbt_sample_scenes)
 endif()
+# The pair pipeline's case compiles its compute shaders, which takes LLVM-based drivers minutes on a cold Mesa
+# cache: it is skipped by default (doctest::skip) and runs as its own ctest entries labelled slow (ctest -L slow).
+foreach(backend IN ITEMS gl vulkan)
+  if(TEST test_mirror.${backend})
+    get_test_property(test_mirror.${backend} ENVIRONMENT env)
+    add_test(NAME test_mirror_pair.${backend} COMMAND test_mirror --no-skip "--test-case=the pair pipeline*")
+    set_tests_properties(test_mirror_pair.${backend} PROPERTIES ENVIRONMENT "${env}" LABELS "slow;${backend}")
+  endif()
+endforeach()

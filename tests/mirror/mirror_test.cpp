@@ -266,7 +266,9 @@ TEST_CASE("parameters that cannot work are errors that name the option") {
 // The GPU-driven pair pipeline (culling, quick bounds and the compute raster) gives the hardware path's
 // image: the same rays, the same nearest hits. `full` through it holds every hit, so a bound that lost one
 // would show as a difference between its tight and full images.
-TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bounds miss nothing against full") {
+// Skipped by default: its compute shaders take minutes to compile on a cold Mesa cache (test_mirror_pair.*, ctest -L slow).
+TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bounds miss nothing against full" *
+          doctest::skip()) {
     test::TestScene room = sphere_room();
     auto render_with = [&](BeamRenderOptions::Raster raster, unsigned bounding, BeamFrameStats& st) {
         BeamRenderOptions ro;
