@@ -133,6 +133,41 @@ Status check_interface(const GlShader& vertex, const GlShader& fragment, const s
     return ok();
 }
 
+Status check_slots(const std::vector<BindingDesc>& bindings, const std::string& where) {
+    std::set<uint32_t> slots;
+    for (const BindingDesc& b : bindings) {
+        if (b.slot >= kMaxBindingSlots)
+            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) + " is not below " +
+                                  std::to_string(kMaxBindingSlots));
+        if (!slots.insert(b.slot).second)
+            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) + " is declared twice");
+    }
+    return ok();
+}
+
+// Links the shaders into a program checked against the pipeline's bindings (graphics and compute alike).
+Result<GLuint> link_program(std::initializer_list<const GlShader*> shaders, const std::vector<BindingDesc>& bindings,
+                            uint32_t push_constant_bytes, const std::string& debug_name, const std::string& where) {
+    const GLuint program = glCreateProgram();
+    if (program == 0) return Error::runtime(where + ": glCreateProgram failed");
+    for (const GlShader* sh : shaders) glAttachShader(program, sh->id());
+    glLinkProgram(program);
+    for (const GlShader* sh : shaders) glDetachShader(program, sh->id());
+    GLint status = GL_FALSE;
+    glGetProgramiv(program, GL_LINK_STATUS, &status);
+    if (status != GL_TRUE) {
+        const std::string log = program_log(program);
+        glDeleteProgram(program);
+        return Error::invalid(where + ": link failed: " + log);
+    }
+    if (auto checked = check_program_resources(program, bindings, push_constant_bytes, where); !checked) {
+        glDeleteProgram(program);
+        return checked.error();
+    }
+    if (!debug_name.empty()) glObjectLabel(GL_PROGRAM, program, GLsizei(debug_name.size()), debug_name.c_str());
+    return program;
+}
+
 Status check_pipeline_desc(const GraphicsPipelineDesc& desc, const std::string& where) {
     if (!desc.vertex || !desc.fragment) return Error::invalid(where + ": needs a vertex and a fragment shader");
     if (desc.vertex->stage() != ShaderStage::Vertex) return Error::invalid(where + ": `vertex` is not a vertex shader");
@@ -148,15 +183,7 @@ Status check_pipeline_desc(const GraphicsPipelineDesc& desc, const std::string& 
         if (is_depth_format(f)) return Error::invalid(where + ": a depth format among the colour formats");
     if (desc.has_depth && !is_depth_format(desc.depth_format))
         return Error::invalid(where + ": depth_format is not a depth format");
-    std::set<uint32_t> slots;
-    for (const BindingDesc& b : desc.bindings) {
-        if (b.slot >= kMaxBindingSlots)
-            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) + " is not below " +
-                                  std::to_string(kMaxBindingSlots));
-        if (!slots.insert(b.slot).second)
-            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) + " is declared twice");
-    }
-    return ok();
+    return check_slots(desc.bindings, where);
 }
 
 }  // namespace
@@ -207,28 +234,10 @@ Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlSha
     where += " (" + vertex->name() + " + " + fragment->name() + ")";
     NLBT_TRY(check_interface(*vertex, *fragment, where));
 
-    const GLuint program = glCreateProgram();
-    if (program == 0) return Error::runtime(where + ": glCreateProgram failed");
-    glAttachShader(program, vertex->id());
-    glAttachShader(program, fragment->id());
-    glLinkProgram(program);
-    glDetachShader(program, vertex->id());
-    glDetachShader(program, fragment->id());
-    GLint status = GL_FALSE;
-    glGetProgramiv(program, GL_LINK_STATUS, &status);
-    if (status != GL_TRUE) {
-        const std::string log = program_log(program);
-        glDeleteProgram(program);
-        return Error::invalid(where + ": link failed: " + log);
-    }
-    if (auto checked = check_program_resources(program, desc.bindings, desc.push_constant_bytes, where); !checked) {
-        glDeleteProgram(program);
-        return checked.error();
-    }
-    if (!desc.debug_name.empty())
-        glObjectLabel(GL_PROGRAM, program, GLsizei(desc.debug_name.size()), desc.debug_name.c_str());
+    auto program = link_program({vertex, fragment}, desc.bindings, desc.push_constant_bytes, desc.debug_name, where);
+    if (!program) return program.error();
     const bool writes = vertex->writes_storage() || fragment->writes_storage();
-    return std::unique_ptr<Pipeline>(std::make_unique<GlPipeline>(shared, desc, program, writes));
+    return std::unique_ptr<Pipeline>(std::make_unique<GlPipeline>(shared, desc, *program, writes));
 }
 
 Result<std::unique_ptr<ComputePipeline>> create_gl_compute_pipeline(const std::shared_ptr<GlShared>& shared,
@@ -239,32 +248,12 @@ Result<std::unique_ptr<ComputePipeline>> create_gl_compute_pipeline(const std::s
     if (desc.push_constant_bytes > kMaxPushConstantBytes)
         return Error::invalid(where + ": push_constant_bytes " + std::to_string(desc.push_constant_bytes) +
                               " exceeds " + std::to_string(kMaxPushConstantBytes));
-    std::set<uint32_t> slots;
-    for (const BindingDesc& b : desc.bindings)
-        if (b.slot >= kMaxBindingSlots || !slots.insert(b.slot).second)
-            return Error::invalid(where + ": binding slot " + std::to_string(b.slot) +
-                                  " is out of range or declared twice");
+    NLBT_TRY(check_slots(desc.bindings, where));
     const auto* shader = static_cast<const GlShader*>(desc.compute);
     where += " (" + shader->name() + ")";
-    const GLuint program = glCreateProgram();
-    if (program == 0) return Error::runtime(where + ": glCreateProgram failed");
-    glAttachShader(program, shader->id());
-    glLinkProgram(program);
-    glDetachShader(program, shader->id());
-    GLint status = GL_FALSE;
-    glGetProgramiv(program, GL_LINK_STATUS, &status);
-    if (status != GL_TRUE) {
-        const std::string log = program_log(program);
-        glDeleteProgram(program);
-        return Error::invalid(where + ": link failed: " + log);
-    }
-    if (auto checked = check_program_resources(program, desc.bindings, desc.push_constant_bytes, where); !checked) {
-        glDeleteProgram(program);
-        return checked.error();
-    }
-    if (!desc.debug_name.empty())
-        glObjectLabel(GL_PROGRAM, program, GLsizei(desc.debug_name.size()), desc.debug_name.c_str());
-    return std::unique_ptr<ComputePipeline>(std::make_unique<GlComputePipeline>(shared, desc, program));
+    auto program = link_program({shader}, desc.bindings, desc.push_constant_bytes, desc.debug_name, where);
+    if (!program) return program.error();
+    return std::unique_ptr<ComputePipeline>(std::make_unique<GlComputePipeline>(shared, desc, *program));
 }
 
 }  // namespace nlbt::gpu::gl

@@ -71,6 +71,44 @@ struct SlotBinding {
     const VulkanSampler* sampler = nullptr;
 };
 
+// The push-descriptor writes of every slot a pipeline declares, from what is bound.
+struct DescriptorWrites {
+    std::array<VkWriteDescriptorSet, kMaxBindingSlots> writes{};
+    std::array<VkDescriptorBufferInfo, kMaxBindingSlots> buffers{};
+    std::array<VkDescriptorImageInfo, kMaxBindingSlots> images{};
+    uint32_t count = 0;
+
+    // Returns the first declared slot with nothing bound, or -1.
+    int gather(const PipelineObjects& p, const std::array<SlotBinding, kMaxBindingSlots>& slots) {
+        for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
+            if (!p.used[s]) continue;
+            const SlotBinding& b = slots[s];
+            VkWriteDescriptorSet& w = writes[count];
+            w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            w.dstBinding = s;
+            w.descriptorCount = 1;
+            const BindingType type = p.types[s];
+            if (type == BindingType::SampledTexture) {
+                if (!b.texture) return int(s);
+                images[count] = {b.sampler->sampler, b.texture->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+                w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+                w.pImageInfo = &images[count];
+            } else {
+                if (!b.buffer) return int(s);
+                buffers[count] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
+                w.descriptorType = type == BindingType::UniformBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w.pBufferInfo = &buffers[count];
+            }
+            ++count;
+        }
+        return -1;
+    }
+    void push(const Functions& vk, VkCommandBuffer cb, VkPipelineBindPoint point, VkPipelineLayout layout) const {
+        if (count) vk.vkCmdPushDescriptorSetKHR(cb, point, layout, 0, count, writes.data());
+    }
+};
+
 // Walks the pass's commands as the GPU will see them and notes each resource a draw really uses
 // (through the pipeline bound at that draw), with the access that pipeline's slot implies.
 void gather_uses(const VulkanCommandList& list, size_t begin, size_t end, PassUses& uses) {
@@ -261,43 +299,18 @@ bool DrawState::before_draw(bool indexed) {
         return false;
     }
     if (descriptors_dirty_) {
-        std::array<VkWriteDescriptorSet, kMaxBindingSlots> writes{};
-        std::array<VkDescriptorBufferInfo, kMaxBindingSlots> buffers{};
-        std::array<VkDescriptorImageInfo, kMaxBindingSlots> images{};
-        uint32_t n = 0;
-        for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
-            if (!pipeline_->used[s]) continue;
-            const SlotBinding& b = slots_[s];
-            VkWriteDescriptorSet& w = writes[n];
-            w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-            w.dstBinding = s;
-            w.descriptorCount = 1;
-            const BindingType type = pipeline_->types[s];
-            if (type == BindingType::SampledTexture) {
-                if (!b.texture) {
-                    ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no texture bound at slot " +
-                                                            std::to_string(s) + " (pipeline" + name() + "); skipped");
-                    return false;
-                }
-                images[n] = {b.sampler->sampler, b.texture->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-                w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-                w.pImageInfo = &images[n];
-            } else {
-                if (!b.buffer) {
-                    ctx_.report(MessageSeverity::Error, "nlbt Vulkan: draw with no buffer bound at slot " +
-                                                            std::to_string(s) + " (pipeline" + name() + "); skipped");
-                    return false;
-                }
-                buffers[n] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
-                w.descriptorType = type == BindingType::UniformBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                w.pBufferInfo = &buffers[n];
-            }
-            ++n;
+        DescriptorWrites w;
+        const int missing = w.gather(*pipeline_, slots_);
+        if (missing >= 0) {
+            ctx_.report(MessageSeverity::Error, std::string("nlbt Vulkan: draw with no ") +
+                                                    (pipeline_->types[size_t(missing)] == BindingType::SampledTexture
+                                                         ? "texture"
+                                                         : "buffer") +
+                                                    " bound at slot " + std::to_string(missing) + " (pipeline" +
+                                                    name() + "); skipped");
+            return false;
         }
-        if (n)
-            ctx_.vk.vkCmdPushDescriptorSetKHR(cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_->layout, 0, n,
-                                              writes.data());
+        w.push(ctx_.vk, cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_->layout);
         descriptors_dirty_ = false;
     }
     const uint32_t range = pipeline_->desc().push_constant_bytes;
@@ -434,25 +447,9 @@ public:
             pipeline_dirty_ = false;
         }
         if (descriptors_dirty_) {
-            std::array<VkWriteDescriptorSet, kMaxBindingSlots> writes{};
-            std::array<VkDescriptorBufferInfo, kMaxBindingSlots> buffers{};
-            uint32_t n = 0;
-            for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
-                if (!pipeline_->used[s]) continue;
-                const SlotBinding& b = slots_[s];
-                buffers[n] = {b.buffer->buffer, b.offset, b.size ? b.size : VK_WHOLE_SIZE};
-                VkWriteDescriptorSet& w = writes[n];
-                w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-                w.dstBinding = s;
-                w.descriptorCount = 1;
-                w.descriptorType = pipeline_->types[s] == BindingType::UniformBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                                                                     : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                w.pBufferInfo = &buffers[n];
-                ++n;
-            }
-            if (n)
-                vk.vkCmdPushDescriptorSetKHR(cb_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_->layout, 0, n,
-                                             writes.data());
+            DescriptorWrites w;
+            w.gather(*pipeline_, slots_);  // every slot was checked above
+            w.push(vk, cb_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_->layout);
             descriptors_dirty_ = false;
         }
         const uint32_t range = pipeline_->desc().push_constant_bytes;

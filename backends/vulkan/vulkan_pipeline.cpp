@@ -38,9 +38,8 @@ const char* type_name(BindingType type) {
 
 // The slots of a pipeline against what its shaders declare, so that a mismatch is an error naming the
 // slot instead of a validation-layer message at draw time. Fills used / types / writable per slot.
-template <class P>
 Status check_slots(const Context& ctx, const std::vector<BindingDesc>& bindings, std::initializer_list<const Shader*> shaders,
-                   uint32_t push_constant_bytes, const std::string& where, P& out) {
+                   uint32_t push_constant_bytes, const std::string& where, PipelineObjects& out) {
     if (push_constant_bytes > kMaxPushConstantBytes || push_constant_bytes % 4 != 0)
         return Error::invalid(where + ": push_constant_bytes " + std::to_string(push_constant_bytes) + " (at most " +
                               std::to_string(kMaxPushConstantBytes) + ", a multiple of 4)");

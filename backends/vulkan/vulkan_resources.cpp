@@ -63,15 +63,7 @@ VulkanShader::~VulkanShader() {
     ctx_->vk.vkDestroyShaderModule(ctx_->device, module, nullptr);
 }
 
-VulkanComputePipeline::~VulkanComputePipeline() {
-    ctx_->defer([ctx = ctx_.get(), p = pipeline, l = layout, s = set_layout] {
-        ctx->vk.vkDestroyPipeline(ctx->device, p, nullptr);
-        ctx->vk.vkDestroyPipelineLayout(ctx->device, l, nullptr);
-        ctx->vk.vkDestroyDescriptorSetLayout(ctx->device, s, nullptr);
-    });
-}
-
-VulkanPipeline::~VulkanPipeline() {
+PipelineObjects::~PipelineObjects() {
     ctx_->defer([ctx = ctx_.get(), p = pipeline, l = layout, s = set_layout] {
         ctx->vk.vkDestroyPipeline(ctx->device, p, nullptr);
         ctx->vk.vkDestroyPipelineLayout(ctx->device, l, nullptr);

@@ -71,42 +71,43 @@ private:
     ShaderStage stage_;
 };
 
-class VulkanPipeline final : public Pipeline {
+// What graphics and compute pipelines share: their Vulkan objects, destroyed once the GPU is done with them,
+// and per slot whether the pipeline declares it, its type, and whether a shader may write the buffer there.
+class PipelineObjects {
 public:
-    VulkanPipeline(std::shared_ptr<Context> ctx, const GraphicsPipelineDesc& desc)
-        : ctx_(std::move(ctx)), desc_(desc) {}
-    ~VulkanPipeline() override;
-    const GraphicsPipelineDesc& desc() const override { return desc_; }
+    explicit PipelineObjects(std::shared_ptr<Context> ctx) : ctx_(std::move(ctx)) {}
+    ~PipelineObjects();
+    PipelineObjects(const PipelineObjects&) = delete;
+    PipelineObjects& operator=(const PipelineObjects&) = delete;
 
     VkPipeline pipeline = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-    // Per slot: declared by the pipeline, and whether a shader may write the storage buffer bound there.
     std::array<bool, kMaxBindingSlots> used{};
     std::array<BindingType, kMaxBindingSlots> types{};
     std::array<bool, kMaxBindingSlots> writable{};
 
 private:
     std::shared_ptr<Context> ctx_;
+};
+
+class VulkanPipeline final : public Pipeline, public PipelineObjects {
+public:
+    VulkanPipeline(std::shared_ptr<Context> ctx, const GraphicsPipelineDesc& desc)
+        : PipelineObjects(std::move(ctx)), desc_(desc) {}
+    const GraphicsPipelineDesc& desc() const override { return desc_; }
+
+private:
     GraphicsPipelineDesc desc_;
 };
 
-class VulkanComputePipeline final : public ComputePipeline {
+class VulkanComputePipeline final : public ComputePipeline, public PipelineObjects {
 public:
     VulkanComputePipeline(std::shared_ptr<Context> ctx, const ComputePipelineDesc& desc)
-        : ctx_(std::move(ctx)), desc_(desc) {}
-    ~VulkanComputePipeline() override;
+        : PipelineObjects(std::move(ctx)), desc_(desc) {}
     const ComputePipelineDesc& desc() const override { return desc_; }
 
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    VkPipelineLayout layout = VK_NULL_HANDLE;
-    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-    std::array<bool, kMaxBindingSlots> used{};
-    std::array<BindingType, kMaxBindingSlots> types{};
-    std::array<bool, kMaxBindingSlots> writable{};
-
 private:
-    std::shared_ptr<Context> ctx_;
     ComputePipelineDesc desc_;
 };
 
