@@ -35,11 +35,3 @@ void cull_level(BeamTree& tree, const BeamLevel& level, const SceneFrame& frame,
 }
 
 }  // namespace nlbt::beam_tree_detail
-
-namespace nlbt {
-
-bool beam_may_reach(const glsl::BeamInfo& info, glm::vec3 centre, float radius) {
-    return glsl::beam_may_reach(info, centre, radius);  // the GPU's pair culling runs the same code
-}
-
-}  // namespace nlbt

@@ -160,9 +160,8 @@ struct BeamProjection {
     bool exact = false;            // false: no projection found, ω is the nearest point of the base plane
 };
 
-// The culling test (Eq. 6 plus the base plane): false only when no ray of the beam can reach the sphere.
-// The tree applies it to draws; the renderer also to single triangles of the draws it keeps.
-bool beam_may_reach(const glsl::BeamInfo& info, glm::vec3 centre, float radius);
+// The culling test (Eq. 6 plus the base plane) is glsl::beam_may_reach (shared/beam_prepare.glsl): the tree
+// applies it to draws, the renderer and the GPU's pair culling to single triangles of the draws it keeps.
 
 // Projects q onto the beam along its rays: C0 by the affine planes through q (the cubic of
 // glsl::beam_planes_through); S3 and bump by Newton's method from the C0 answer. Of several

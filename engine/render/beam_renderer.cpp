@@ -8,6 +8,7 @@
 #include "render/atlas_shade.hpp"
 #include "render/eye_pass.hpp"
 
+#include "shared/beam_prepare.glsl"
 #include "shared/composite_data.h"
 
 #include <algorithm>
@@ -179,11 +180,9 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
     // Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway, which costs less than
     // another draw.
     std::vector<glm::vec4> spheres(shade_triangles.size());
-    for (size_t t = 0; t < spheres.size(); ++t) {
-        const glm::vec3 a(shade_triangles[t].p[0]), b(shade_triangles[t].p[1]), c(shade_triangles[t].p[2]);
-        const glm::vec3 m = (a + b + c) / 3.0f;
-        spheres[t] = glm::vec4(m, std::max({glm::distance(m, a), glm::distance(m, b), glm::distance(m, c)}));
-    }
+    for (size_t t = 0; t < spheres.size(); ++t)
+        spheres[t] = glsl::beam_triangle_sphere(glm::vec3(shade_triangles[t].p[0]), glm::vec3(shade_triangles[t].p[1]),
+                                                glm::vec3(shade_triangles[t].p[2]));
     constexpr uint32_t kGap = 4;
     // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
     auto emit_runs = [&](uint32_t region, uint32_t first, uint32_t end, const auto& keep) {
@@ -214,7 +213,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         for (uint32_t d : tree.draws_of(size_t(b))) {
             st.pairs_after_object_cull += first_triangle[d + 1] - first_triangle[d];
             emit_runs(region, first_triangle[d], first_triangle[d + 1], [&](uint32_t t) {
-                return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+                return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
             });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
@@ -232,7 +231,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
-            return beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+            return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
         });
     }
 }

@@ -37,10 +37,9 @@ void main() {
     if (gl_LocalInvocationIndex >= c.draw.z) return;
     const uint tri = c.draw.y + gl_LocalInvocationIndex;
     if ((c.draw.w & NLBT_PAIR_CHUNK_CULL) != 0u) {
-        const vec3 a = corners[3u * tri].xyz, b = corners[3u * tri + 1u].xyz, d = corners[3u * tri + 2u].xyz;
-        const vec3 m = (a + b + d) / 3.0;
-        const float r = max(max(distance(m, a), distance(m, b)), distance(m, d));
-        if (!beam_may_reach(beams[c.draw.x], m, r)) return;
+        const vec4 sphere = beam_triangle_sphere(corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
+                                                 corners[3u * tri + 2u].xyz);
+        if (!beam_may_reach(beams[c.draw.x], sphere.xyz, sphere.w)) return;
     }
     if (excluded(c, tri)) return;
     const uint at = atomicAdd(counts[NLBT_PAIR_COUNT_PAIRS], 1u);

@@ -252,6 +252,12 @@ NLBT_FN bool beam_cone_meets_sphere(BeamInfo b, vec3 o, float r) {
 // origins' offset bound, 0 for C0 and bump) and goes to the side nb points to (the clamp keeps every
 // direction, S3 control directions included, above Πb; bump beams with a valid extremal cone stay inside
 // it). So a sphere wholly more than µb behind the base plane cannot be hit.
+// The sphere that per-triangle culling tests: centred on the triangle's centroid, through its farthest corner.
+NLBT_FN vec4 beam_triangle_sphere(vec3 a, vec3 b, vec3 c) {
+    const vec3 m = (a + b + c) / 3.0f;
+    return vec4(m, max(max(distance(m, a), distance(m, b)), distance(m, c)));
+}
+
 NLBT_FN bool beam_may_reach(BeamInfo b, vec3 centre, float radius) {
     if (!beam_cone_meets_sphere(b, centre, radius)) return false;
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
