@@ -69,6 +69,7 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--bt-triangles -3", "--bt-triangles -3");
     expect_sample_refuses("--atlas 0", "--atlas 0");
     expect_sample_refuses("--max-beams 0", "--max-beams 0");
+    expect_sample_refuses("--raster software", "--raster software");
     expect_sample_refuses("--write-gltf scene.obj", "--write-gltf scene.obj");
     expect_sample_refuses("--frobnicate", "unknown option --frobnicate");
     expect_sample_refuses("teapot.gltf", "unexpected argument 'teapot.gltf'");
@@ -84,10 +85,11 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
         expect_render_refuses(b + " --bounding loose", "--bounding loose");
         expect_render_refuses(b + " --atlas 0", "--atlas 0");
         expect_render_refuses(b + " --max-beams 0", "--max-beams 0");
+        expect_render_refuses(b + " --raster fast", "--raster fast");
     }
     const ProgramRun help = run_program(NLBT_EXE, "render --help", "mirror_args.log");
     CHECK(help.exit_code == 0);
-    for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams"})
+    for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 
