@@ -27,14 +27,7 @@ bool finite(glm::vec4 v) {
 }
 
 glsl::BeamPairPoly pack(const glsl::BeamBound& r) {
-    glsl::BeamPairPoly rec{};
-    for (int k = 0; k < 5; ++k) {
-        const int a = std::min(2 * k, NLBT_BEAM_POLY_WORK - 1), c = std::min(2 * k + 1, NLBT_BEAM_POLY_WORK - 1);
-        rec.v[k] = glm::vec4(r.poly.v[a], r.poly.v[c]);
-    }
-    rec.info =
-        glm::uvec4(uint32_t(std::max(r.poly.count, 0)), uint32_t(r.table2_case), uint32_t(r.planes), uint32_t(r.flags));
-    return rec;
+    return glsl::beam_pair_poly(r.poly, r.table2_case, r.planes, r.flags);
 }
 
 }  // namespace

@@ -27,13 +27,13 @@ glm::uvec2 group_grid(size_t groups) {
 
 struct PairPipeline::Impl {
     gpu::Device* device = nullptr;
-    std::unique_ptr<gpu::Shader> cull_cs, small_cs, bound_cs, raster_cs, resolve_vs, resolve_fs;
-    std::unique_ptr<gpu::ComputePipeline> cull, small, bound, raster;
+    std::unique_ptr<gpu::Shader> cull_cs, bound_cs, raster_cs, resolve_vs, resolve_fs;
+    std::unique_ptr<gpu::ComputePipeline> cull, bound, raster;
     std::unique_ptr<gpu::Pipeline> resolve;
     std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, chunks, pairs, counts, small_hits, large, polys,
-        fragments, depth, winner, owner, no_exclusions;
+        tiles, fragments, depth, winner, owner, no_exclusions;
     // List capacities (entries); grown when a frame's counts exceed them.
-    size_t pair_cap = 0, small_cap = 0, large_cap = 0;
+    size_t pair_cap = 0, small_cap = 0, large_cap = 0, tile_cap = 0;
 
     Status ensure(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name, uint32_t usage = kStorage) {
         bytes = std::max<size_t>((bytes + 15) / 16 * 16, 16);
@@ -76,21 +76,16 @@ Result<std::unique_ptr<PairPipeline>> PairPipeline::create(gpu::Device& device) 
                          NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_EXCLUDE});
     if (!cull) return cull.error();
     s->cull = std::move(cull).value();
-    auto small = s->make(s->small_cs, "passes/pair_small.comp",
-                         {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_COUNTERS,
-                          NLBT_SLOT_PAIR_LIST, NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_SMALL, NLBT_SLOT_PAIR_LARGE,
-                          NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_PAIR_OWNER, NLBT_SLOT_BEAM_POLYS});
-    if (!small) return small.error();
-    s->small = std::move(small).value();
     auto bound = s->make(s->bound_cs, "passes/pair_bound.comp",
                          {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_POLYS,
-                          NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_LARGE});
+                          NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_LARGE, NLBT_SLOT_PAIR_TILES});
     if (!bound) return bound.error();
     s->bound = std::move(bound).value();
     auto raster = s->make(s->raster_cs, "passes/pair_raster.comp",
-                          {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_POLYS,
-                           NLBT_SLOT_BEAM_COUNTERS, NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_LARGE, NLBT_SLOT_PAIR_DEPTH,
-                           NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_PAIR_OWNER});
+                          {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_COUNTERS,
+                           NLBT_SLOT_BEAM_POLYS, NLBT_SLOT_PAIR_LIST, NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_SMALL,
+                           NLBT_SLOT_PAIR_LARGE, NLBT_SLOT_PAIR_TILES, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
+                           NLBT_SLOT_PAIR_OWNER});
     if (!raster) return raster.error();
     s->raster = std::move(raster).value();
 
@@ -172,6 +167,7 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     initial(s.pair_cap, size_t(1) << 22);
     initial(s.small_cap, size_t(1) << 20);
     initial(s.large_cap, quick ? size_t(1) << 16 : size_t(1) << 22);
+    s.tile_cap = std::max(s.tile_cap, size_t(1) << 18);
     std::array<uint32_t, NLBT_PAIR_COUNTER_UINTS> counts{};
     st.record_ms = ms_since(t_record);
 
@@ -181,8 +177,9 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         NLBT_TRY(s.ensure(s.small_hits, std::max<size_t>(s.small_cap, 1) * sizeof(glsl::PairHit), "pair small hits"));
         NLBT_TRY(s.ensure(s.large, std::max<size_t>(s.large_cap, 1) * 16, "pair large list"));
         NLBT_TRY(s.ensure(s.polys, std::max<size_t>(s.large_cap, 1) * sizeof(glsl::BeamPairPoly), "pair polygons"));
+        NLBT_TRY(s.ensure(s.tiles, s.tile_cap * 8, "pair tiles"));
         std::array<uint32_t, NLBT_PAIR_COUNTER_UINTS> init{};
-        for (uint32_t at : {NLBT_PAIR_ARGS_PAIRS, NLBT_PAIR_ARGS_SMALL, NLBT_PAIR_ARGS_LARGE, NLBT_PAIR_ARGS_LARGE_BOUND})
+        for (uint32_t at : {NLBT_PAIR_ARGS_PAIRS, NLBT_PAIR_ARGS_SMALL, NLBT_PAIR_ARGS_TILES, NLBT_PAIR_ARGS_LARGE_BOUND})
             init[at + 2] = 1;  // z of each dispatch; x and y grow on the GPU
         dev.write_buffer(*s.counts, 0, init.data(), sizeof init);
 
@@ -192,6 +189,7 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         const bool refine = draw.refine_large == PairDraw::Refine::Always ||
                             (draw.refine_large == PairDraw::Refine::Auto && !dev.info().features.software);
         push.raster = glm::vec4(draw.margin_px, draw.shrink, refine ? 1.0f : 0.0f, 0.0f);
+        push.tiles = glm::uvec4(uint32_t(s.tile_cap), 0u, 0u, 0u);
         auto cl = dev.create_command_list();
         cl->fill_buffer(*s.depth, 0, texels * 4, NLBT_PAIR_NO_HIT);
         cl->fill_buffer(*s.winner, 0, texels * 4, NLBT_PAIR_NO_HIT);
@@ -210,48 +208,37 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
             const glm::uvec2 g = group_grid(chunks.size());
             cl->dispatch(g.x, g.y);
         }
-        // Stages 2–4, then their id passes.
-        auto bind_raster = [&](const gpu::ComputePipeline& p) {
+        // 2. Raster of the pairs whose quick box fits a tile, 3. polygons and tiles of the large pairs,
+        // 4. raster of those tiles, 5. the nearest hit's triangle per texel.
+        auto bind_common = [&](const gpu::ComputePipeline& p) {
             cl->bind_compute_pipeline(p);
             cl->bind_buffer(NLBT_SLOT_BEAMS, *s.beams);
             cl->bind_buffer(NLBT_SLOT_BEAM_REGIONS, *s.regions);
             cl->bind_buffer(NLBT_SLOT_BEAM_TRIANGLES, *s.triangles);
+            cl->bind_buffer(NLBT_SLOT_BEAM_POLYS, *s.polys);
             cl->bind_buffer(NLBT_SLOT_PAIR_COUNTS, *s.counts);
             cl->bind_buffer(NLBT_SLOT_PAIR_LARGE, *s.large);
+            cl->bind_buffer(NLBT_SLOT_PAIR_TILES, *s.tiles);
         };
-        auto bind_vis = [&] {
+        auto raster_pass = [&](uint32_t pass, uint32_t args) {
+            bind_common(*s.raster);
             cl->bind_buffer(NLBT_SLOT_BEAM_COUNTERS, *s.fragments);
+            cl->bind_buffer(NLBT_SLOT_PAIR_LIST, *s.pairs);
+            cl->bind_buffer(NLBT_SLOT_PAIR_SMALL, *s.small_hits);
             cl->bind_buffer(NLBT_SLOT_PAIR_DEPTH, *s.depth);
             cl->bind_buffer(NLBT_SLOT_PAIR_WINNER, *s.winner);
             cl->bind_buffer(NLBT_SLOT_PAIR_OWNER, *s.owner);
-        };
-        auto small_pass = [&](uint32_t id_pass) {
-            bind_raster(*s.small);
-            bind_vis();
-            cl->bind_buffer(NLBT_SLOT_PAIR_LIST, *s.pairs);
-            cl->bind_buffer(NLBT_SLOT_PAIR_SMALL, *s.small_hits);
-            cl->bind_buffer(NLBT_SLOT_BEAM_POLYS, *s.polys);
-            push.mode.w = id_pass;
+            push.mode.w = pass;
             cl->push_constants(&push, sizeof push);
-            cl->dispatch_indirect(*s.counts, 4 * (id_pass ? NLBT_PAIR_ARGS_SMALL : NLBT_PAIR_ARGS_PAIRS));
+            cl->dispatch_indirect(*s.counts, 4 * args);
         };
-        auto large_pass = [&](uint32_t id_pass) {
-            bind_raster(*s.raster);
-            bind_vis();
-            cl->bind_buffer(NLBT_SLOT_BEAM_POLYS, *s.polys);
-            push.mode.w = id_pass;
-            cl->push_constants(&push, sizeof push);
-            cl->dispatch_indirect(*s.counts, 4 * NLBT_PAIR_ARGS_LARGE);
-        };
-        small_pass(0);
-        bind_raster(*s.bound);
-        cl->bind_buffer(NLBT_SLOT_BEAM_POLYS, *s.polys);
+        raster_pass(NLBT_PAIR_PASS_PAIRS, NLBT_PAIR_ARGS_PAIRS);
+        bind_common(*s.bound);
         push.mode.w = 0;
         cl->push_constants(&push, sizeof push);
         cl->dispatch_indirect(*s.counts, 4 * NLBT_PAIR_ARGS_LARGE_BOUND);
-        large_pass(0);
-        small_pass(1);
-        large_pass(1);
+        raster_pass(NLBT_PAIR_PASS_TILES, NLBT_PAIR_ARGS_TILES);
+        raster_pass(NLBT_PAIR_PASS_IDS, NLBT_PAIR_ARGS_SMALL);
         // 5. The visibility buffer into the hit target.
         gpu::RenderPassDesc rp;
         rp.colors = {{targets.hits.get(), gpu::LoadOp::DontCare}};
@@ -275,8 +262,9 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         st.gpu_ms += ms_since(t_gpu);
         // A list that outgrew its buffer lost entries: grow it and render the frame again (never a partial image).
         const size_t pairs = counts[NLBT_PAIR_COUNT_PAIRS], small_n = counts[NLBT_PAIR_COUNT_SMALL],
-                     large_n = counts[NLBT_PAIR_COUNT_LARGE];
-        if (pairs <= s.pair_cap && small_n <= s.small_cap && large_n <= s.large_cap) break;
+                     large_n = counts[NLBT_PAIR_COUNT_LARGE], tiles_n = counts[NLBT_PAIR_COUNT_TILES];
+        if (pairs <= s.pair_cap && small_n <= s.small_cap && large_n <= s.large_cap && tiles_n <= s.tile_cap) break;
+        s.tile_cap = std::max(s.tile_cap, tiles_n + tiles_n / 4);
         s.pair_cap = std::max(s.pair_cap, pairs);
         s.small_cap = std::max(s.small_cap, small_n + small_n / 4);
         s.large_cap = std::max(s.large_cap, large_n + large_n / 4);
@@ -286,6 +274,7 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     st.quick = counts[NLBT_PAIR_COUNT_QUICK];
     st.small_hits = counts[NLBT_PAIR_COUNT_SMALL];
     st.large = counts[NLBT_PAIR_COUNT_LARGE];
+    st.tiles = counts[NLBT_PAIR_COUNT_TILES];
     std::vector<uint32_t> fragments(batch.beams.size());
     if (!fragments.empty()) dev.read_buffer(*s.fragments, 0, fragments.size() * 4, fragments.data());
     st.bounding_px.assign(fragments.begin(), fragments.end());

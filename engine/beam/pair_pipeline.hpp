@@ -39,7 +39,8 @@ struct PairRenderStats {
     uint32_t pairs = 0;     // kept by the GPU's culling
     uint32_t quick = 0;     // rasterized from the quick bound by their own invocation
     uint32_t small_hits = 0;  // of those, pairs that hit something
-    uint32_t large = 0;       // bounded by the mode's polygon and rasterized by a workgroup each
+    uint32_t large = 0;       // bounded by a polygon (the mode's, or the quick hexagon) cut into tiles
+    uint32_t tiles = 0;       // tiles of those polygons' pixel boxes
     int resubmits = 0;        // a list outgrew its buffer: buffers grown, frame rendered again
     double record_ms = 0.0;   // CPU: chunks, uploads, recording, submission
     double gpu_ms = 0.0;      // wait for the GPU, and the counters' readback

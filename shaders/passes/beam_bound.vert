@@ -20,11 +20,5 @@ void main() {
     const uint tri = push.p.draw.y + pair;
     const BeamBound r = beam_bound(beams[push.p.draw.x], corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
                                    corners[3u * tri + 2u].xyz, push.p.draw.w);
-    BeamPairPoly rec;
-    for (int k = 0; k < 5; ++k) {
-        const int a = min(2 * k, NLBT_BEAM_POLY_WORK - 1), c = min(2 * k + 1, NLBT_BEAM_POLY_WORK - 1);
-        rec.v[k] = vec4(r.poly.v[a], r.poly.v[c]);
-    }
-    rec.info = uvec4(uint(max(r.poly.count, 0)), uint(r.table2_case), uint(r.planes), uint(r.flags));
-    polys[push.p.select.z + pair] = rec;
+    polys[push.p.select.z + pair] = beam_pair_poly(r.poly, r.table2_case, r.planes, r.flags);
 }

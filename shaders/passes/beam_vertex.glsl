@@ -56,17 +56,6 @@ vec2 grown_corner(BeamPoly poly, int c, BeamRegion r, float margin) {
     return p + kMaxMiter * dir;
 }
 
-BeamPoly read_poly(uint index) {
-    const BeamPairPoly rec = polys[index];
-    BeamPoly poly;
-    poly.count = int(min(rec.info.x, uint(NLBT_BEAM_POLY_MAX)));
-    for (int k = 0; k < NLBT_BEAM_POLY_MAX; ++k) {
-        const vec4 q = rec.v[k >> 1];
-        poly.v[k] = (k & 1) == 0 ? q.xy : q.zw;
-    }
-    return poly;
-}
-
 void main() {
     const uint vid = uint(NLBT_VERTEX_INDEX);
     const uint pair = vid / NLBT_BEAM_FAN_VERTICES;
@@ -82,10 +71,10 @@ void main() {
         poly = beam_bound(b, corners[3u * tri].xyz, corners[3u * tri + 1u].xyz, corners[3u * tri + 2u].xyz,
                           push.p.draw.w).poly;
     } else {
-        poly = read_poly(push.p.select.z + pair);
+        poly = beam_pair_poly_read(polys[push.p.select.z + pair]);
     }
 #else
-    BeamPoly poly = read_poly(push.p.select.z + pair);
+    BeamPoly poly = beam_pair_poly_read(polys[push.p.select.z + pair]);
 #endif
     const bool no_raster = (push.p.select.w & NLBT_BEAM_DRAW_NO_RASTER) != 0u;
     if (fan + 2 >= poly.count) {

@@ -36,7 +36,45 @@ bool pair_hit(BeamInfo b, BeamRegion r, uint tri, uvec2 px, out BeamHit h, out b
 }
 
 // The pixels of the region's triangle (centres inside it may belong to the beam): an inclusive box.
-ivec4 pair_region_box(BeamRegion r, uint atlas_width) {
+ivec4 pair_region_box(BeamRegion r) {
     const vec2 lo = min(min(r.p12.xy, r.p12.zw), r.p3.xy), hi = max(max(r.p12.xy, r.p12.zw), r.p3.xy);
     return ivec4(max(ivec2(floor(lo - 0.5)), ivec2(0)), ivec2(ceil(hi - 0.5)));
+}
+
+vec2 pair_pixel(BeamRegion r, vec2 w12) {
+    const vec3 w = beam_omega(w12);
+    return w.x * r.p12.xy + w.y * r.p12.zw + w.z * r.p3.xy;
+}
+
+// The inclusive pixel box (x0, y0, x1, y1) of the pixels whose centres the polygon, grown by `margin` pixels,
+// may hold, inside the region's box; empty when x1 < x0 or y1 < y0.
+ivec4 pair_poly_box(BeamPoly poly, BeamRegion r, float margin) {
+    vec2 pmin = vec2(3.0e38), pmax = vec2(-3.0e38);
+    for (int k = 0; k < poly.count; ++k) {
+        const vec2 q = pair_pixel(r, poly.v[k]);
+        pmin = min(pmin, q);
+        pmax = max(pmax, q);
+    }
+    const ivec4 rb = pair_region_box(r);
+    return ivec4(max(ivec2(floor(pmin - margin - 0.5)), rb.xy), min(ivec2(ceil(pmax + margin - 0.5)), rb.zw));
+}
+
+// The polygon's edges in pixels as inward half-planes moved out by `margin`: a pixel centre c is inside the
+// grown polygon when dot(e.xy, c) ≥ e.z for every edge (the fan path's miter-grown polygon, without snapping).
+int pair_poly_edges(BeamPoly poly, BeamRegion r, float margin, out vec3 edges[NLBT_BEAM_POLY_MAX]) {
+    const int n = min(poly.count, NLBT_BEAM_POLY_MAX);
+    if (n < 3) return -1;  // nothing inside
+    // Corners are counter-clockwise in (ω1, ω2); the atlas map may mirror them.
+    const float area = (r.p12.z - r.p12.x) * (r.p3.y - r.p12.y) - (r.p12.w - r.p12.y) * (r.p3.x - r.p12.x);
+    const float side = area >= 0.0 ? 1.0 : -1.0;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+        const vec2 a = pair_pixel(r, poly.v[k]), d = pair_pixel(r, poly.v[(k + 1) % n]) - a;
+        const float len = length(d);
+        if (len <= 0.0) continue;
+        const vec2 inward = side * vec2(-d.y, d.x) / len;
+        edges[m] = vec3(inward, dot(inward, a) - margin);
+        m += 1;
+    }
+    return m;
 }

@@ -257,6 +257,20 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
     return poly;
 }
 
+// Of the (up to three) affine planes through x (relative to the base centroid), the valid one at the steepest
+// angle to the cone e1..e3: its transfers spread least and lose least precision. Invalid when none is.
+NLBT_FN BeamPlane beam_plane_through(BeamInfo b, vec3 x, vec3 e1, vec3 e2, vec3 e3) {
+    const BeamRoots r = beam_planes_through(b, x);
+    BeamPlane best = beam_affine_plane(b, 0.0f, e1, e2, e3);
+    best.valid = false;
+    for (int k = 0; k < r.count; ++k) {
+        if (r.r[k] == 0.0f) continue;
+        const BeamPlane cand = beam_affine_plane(b, r.r[k], e1, e2, e3);
+        if (cand.valid && (!best.valid || cand.sin_min > best.sin_min)) best = cand;
+    }
+    return best;
+}
+
 // One round of `tight`: clips poly by the transfer hulls along the cone e1..e3 on the candidate planes
 // c = first .. NLBT_BEAM_TIGHT_PLANES − 1 (0: the base plane, 1: through the centroid, 2–4: through the
 // vertices, 5–7: through the edge midpoints). Of a point's (up to three) planes the one at the steepest
@@ -265,32 +279,20 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
 NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first, int last,
                                   NLBT_INOUT(int) planes) {
     for (int c = first; c <= last; ++c) {
-        float s = 0.0f;
-        bool have = c == 0;
+        BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
         if (c > 0) {
             vec3 x = (t.q[0] + t.q[1] + t.q[2]) / 3.0f;
             if (c >= 2 && c <= 4) x = t.q[c - 2];
             if (c >= 5) x = 0.5f * (t.q[c - 5] + t.q[(c - 4) % 3]);
-            const BeamRoots r = beam_planes_through(b, x);
-            float best = 0.0f;
-            for (int k = 0; k < r.count; ++k) {
-                const BeamPlane cand = beam_affine_plane(b, r.r[k], e1, e2, e3);
-                if (r.r[k] != 0.0f && cand.valid && cand.sin_min > best) {
-                    best = cand.sin_min;
-                    s = r.r[k];
-                    have = true;
-                }
-            }
+            pl = beam_plane_through(b, x, e1, e2, e3);
         }
-        if (!have) continue;
-        const BeamPlane pl = beam_affine_plane(b, s, e1, e2, e3);
         if (!pl.valid) continue;
         const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
         // Transfers thousands of base sizes away resolve nothing in float: such a plane is skipped.
         if (c > 0 && beam_points_size(pts) > 1e4f) continue;
         float eps = 0.0f;
         if (b.info.x == NLBT_BEAM_S3) eps = beam_s3_eps(b, pl);
-        if (b.info.x == NLBT_BEAM_BUMP) eps = abs(s) * sin(b.offsets.w) / pl.sin_min;
+        if (b.info.x == NLBT_BEAM_BUMP) eps = abs(pl.s) * sin(b.offsets.w) / pl.sin_min;
         poly = beam_clip_plane(poly, pl, pts, eps, beam_round_off(pl, beam_reach(pl, t), t.world));
         planes += 1;
         if (poly.count < 3) break;
@@ -423,11 +425,13 @@ struct BeamQuick {
     int state;
 };
 
-// A cheap bound for pairs whose projection is small, where a pixel costs less than tight's planes, cubics and
-// hulls: the six coordinate half-planes of tight's first round on a single valid plane Πa(s). Conservative by
-// tight's argument (docs/BEAM_MATH.md §4: any valid plane, any half-plane that holds the expanded transfers),
-// so s needs no cubic: it is the depth of the triangle's centroid along the beam's mean direction, and a
-// plane that misses the centroid only costs tightness. C0 and S3 only.
+// A cheap bound for pairs whose projection is small, where a pixel costs less than tight's five planes, hulls
+// and refinement: the six coordinate half-planes of tight's first round on one plane, the valid plane through
+// the triangle's centroid (or the base plane). Conservative by tight's argument (docs/BEAM_MATH.md §4: any
+// valid plane, any half-plane that holds the expanded transfers). A plane that only approximately passes
+// through the centroid (its depth along the mean direction, without the cubic) was tried: on diverging beams
+// it lies a fraction of the depth away from far triangles, whose transfers then spread over much of the base
+// (paper-scale teapot: 126 tested pixels a pair). C0 and S3 only.
 NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
     BeamQuick r;
     r.lo = vec3(0.0f);
@@ -450,9 +454,7 @@ NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
         return r;
     }
     const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
-    const vec3 dm = beam_xyz(b.dirs[0]) + beam_xyz(b.dirs[1]) + beam_xyz(b.dirs[2]);
-    const vec3 x = (t.q[0] + t.q[1] + t.q[2]) / 3.0f;
-    BeamPlane pl = beam_affine_plane(b, 3.0f * (dot(x, nb) - h0) / dot(dm, nb), e1, e2, e3);
+    BeamPlane pl = beam_plane_through(b, (t.q[0] + t.q[1] + t.q[2]) / 3.0f, e1, e2, e3);
     if (!pl.valid) pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
     if (!pl.valid) return r;
     const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
@@ -463,10 +465,10 @@ NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
                 beam_support(pl, pts, beam_axis(2), eps, err) + 1.0f);
     r.hi = vec3(-beam_support(pl, pts, beam_axis(3), eps, err), -beam_support(pl, pts, beam_axis(4), eps, err),
                 1.0f - beam_support(pl, pts, beam_axis(5), eps, err));
-    r.lo = max(r.lo, vec3(0.0f));
-    r.hi = min(r.hi, vec3(1.0f));
-    const bool empty = r.lo.x > r.hi.x || r.lo.y > r.hi.y || r.lo.z > r.hi.z || r.lo.x + r.lo.y + r.lo.z > 1.0f ||
-                       r.hi.x + r.hi.y + r.hi.z < 1.0f;
+    // Not clamped to the base: clipping the base at exactly its own edges would move them by a rounding.
+    const vec3 lo = max(r.lo, vec3(0.0f)), hi = min(r.hi, vec3(1.0f));
+    const bool empty =
+        lo.x > hi.x || lo.y > hi.y || lo.z > hi.z || lo.x + lo.y + lo.z > 1.0f || hi.x + hi.y + hi.z < 1.0f;
     r.state = empty ? NLBT_QUICK_EMPTY : NLBT_QUICK_BOUNDED;
     return r;
 }

@@ -4,7 +4,7 @@
 #ifndef NLBT_BEAM_PASS_H
 #define NLBT_BEAM_PASS_H
 
-#include "shared/glsl_cpp.h"
+#include "shared/beam_types.h"
 
 // A pair's bounding polygon (≤ 9 corners) is drawn as a fan of ≤ 7 triangles: 21 vertices per pair.
 #define NLBT_BEAM_FAN_VERTICES 21u
@@ -34,6 +34,27 @@ struct BeamPairPoly {
     vec4 v[5];
     uvec4 info;  // x: corner count (< 3: nothing to draw), y: NLBT_CASE_*, z: planes used, w: NLBT_BOUND_FLAG_*
 };
+
+// A polygon into its stored record and back (corners beyond the count are padding).
+NLBT_FN BeamPairPoly beam_pair_poly(BeamPoly poly, int table2_case, int planes, int flags) {
+    BeamPairPoly rec;
+    for (int k = 0; k < 5; ++k) {
+        const int a = min(2 * k, NLBT_BEAM_POLY_WORK - 1), c = min(2 * k + 1, NLBT_BEAM_POLY_WORK - 1);
+        rec.v[k] = vec4(poly.v[a].x, poly.v[a].y, poly.v[c].x, poly.v[c].y);
+    }
+    rec.info = uvec4(uint(max(poly.count, 0)), uint(table2_case), uint(planes), uint(flags));
+    return rec;
+}
+
+NLBT_FN BeamPoly beam_pair_poly_read(BeamPairPoly rec) {
+    BeamPoly poly;
+    poly.count = int(min(rec.info.x, uint(NLBT_BEAM_POLY_MAX)));
+    for (int k = 0; k < NLBT_BEAM_POLY_MAX; ++k) {
+        const vec4 q = rec.v[k / 2];
+        poly.v[k] = k % 2 == 0 ? vec2(q.x, q.y) : vec2(q.z, q.w);
+    }
+    return poly;
+}
 
 struct BeamPush {
     uvec4 draw;    // x: beam index, y: first scene triangle, z: triangle count, w: NLBT_BOUND_* mode

@@ -27,13 +27,14 @@
 #define NLBT_SLOT_PAIR_CHUNKS 1          // storage: PairChunk work list of the culling stage
 #define NLBT_SLOT_PAIR_LIST 2            // storage: uvec2 (beam, triangle) per kept pair
 #define NLBT_SLOT_PAIR_COUNTS 3          // storage: uint counters and dispatch arguments (NLBT_PAIR_*)
-#define NLBT_SLOT_PAIR_SMALL 4           // storage: PairHit per small pair with a hit
+#define NLBT_SLOT_PAIR_SMALL 4           // storage: PairHit per tile with a hit
 #define NLBT_SLOT_PAIR_LARGE 5           // storage: uvec4 (beam, triangle, box x0|y0<<16, box x1|y1<<16) per large pair
 #define NLBT_SLOT_PAIR_DEPTH 14          // storage: uint per atlas texel, the nearest t's bits (atomicMin)
 #define NLBT_SLOT_PAIR_WINNER 1          // storage: uint per atlas texel, the nearest hit's triangle (atomicMin)
 #define NLBT_SLOT_PAIR_OWNER 0           // storage: uint per atlas texel, the beam whose hit it holds (the one
                                          // storage use of slot 0, FRAME's; they never share a pipeline)
 #define NLBT_SLOT_PAIR_EXCLUDE 4         // storage: uint fine→BT candidate lists (NLBT_PAIR_CHUNK_EXCLUDE)
+#define NLBT_SLOT_PAIR_TILES 10          // storage: uvec2 (large pair, tile x0 | y0 << 16) per tile
 
 // The passes below reuse storage slots of passes they never share a pipeline with (slots end at 14; each
 // number keeps one resource type).

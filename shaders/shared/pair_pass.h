@@ -10,23 +10,29 @@
 // millions of pairs fit the guaranteed 65,535 groups per dimension.
 #define NLBT_PAIR_GROUP 64u
 #define NLBT_PAIR_GROUPS_X 32768u
-// A pair's pixels are rasterized by its own invocation when its quick bound's pixel box is at most this wide
-// and high (the box's pixels are one 64-bit mask); larger boxes go to the large-pair stages.
+// Every rasterization is a tile of at most this many pixels square, tested by one invocation (its pixels are
+// one 64-bit mask): a pair whose quick bound's box fits one tile, or a tile of a large pair's polygon box.
 #define NLBT_PAIR_SMALL_BOX 8u
 #define NLBT_PAIR_NO_HIT 0xffffffffu
 // Large list entry .z before the bound stage: the polygon is already in the polygon buffer (the quick hexagon).
 #define NLBT_PAIR_POLY_READY 0xfffffffeu
 
-// Counters (one uvec4 array): list sizes, then the dispatch arguments of the stages that read them.
-#define NLBT_PAIR_COUNT_PAIRS 0u   // pairs kept by culling
-#define NLBT_PAIR_COUNT_SMALL 1u   // hit records of small pairs
-#define NLBT_PAIR_COUNT_LARGE 2u   // large pairs
-#define NLBT_PAIR_COUNT_QUICK 3u   // pairs bounded by the quick bound (statistics)
-#define NLBT_PAIR_ARGS_PAIRS 4u    // uints 4..6: groups over the pairs
-#define NLBT_PAIR_ARGS_SMALL 8u    // 8..10: groups over the small hit records
-#define NLBT_PAIR_ARGS_LARGE 12u   // 12..14: one group per large pair
+// Counters (one uint array): list sizes, then the dispatch arguments of the stages that read them.
+#define NLBT_PAIR_COUNT_PAIRS 0u        // pairs kept by culling
+#define NLBT_PAIR_COUNT_SMALL 1u        // hit records (small pairs and tiles of large ones that hit something)
+#define NLBT_PAIR_COUNT_LARGE 2u        // large pairs
+#define NLBT_PAIR_COUNT_QUICK 3u        // pairs rasterized from the quick bound (statistics)
+#define NLBT_PAIR_ARGS_PAIRS 4u         // uints 4..6: groups over the pairs
+#define NLBT_PAIR_COUNT_TILES 7u        // tiles of large pairs
+#define NLBT_PAIR_ARGS_SMALL 8u         // 8..10: groups over the hit records
+#define NLBT_PAIR_ARGS_TILES 12u        // 12..14: groups over the tiles
 #define NLBT_PAIR_ARGS_LARGE_BOUND 16u  // 16..18: groups over the large pairs (their bounds)
 #define NLBT_PAIR_COUNTER_UINTS 20u
+
+// PairPush.mode.w: what the raster stage (pair_raster.comp) reads.
+#define NLBT_PAIR_PASS_PAIRS 0u  // kept pairs: quick bound, then a small box or the large list
+#define NLBT_PAIR_PASS_TILES 1u  // tiles of large pairs' polygons
+#define NLBT_PAIR_PASS_IDS 2u    // hit records: the nearest hit's triangle per texel
 
 NLBT_GLSL_NAMESPACE_BEGIN
 
@@ -39,15 +45,17 @@ struct PairChunk {
 #define NLBT_PAIR_CHUNK_CULL 1u     // cone-cull each triangle (beam_may_reach on its bounding sphere)
 #define NLBT_PAIR_CHUNK_EXCLUDE 2u  // leave out triangles whose candidate list holds exclude.x (own base)
 
-// A small pair that hit something: its pixel box and which of the box's pixels hold one of its hits.
+// A tile (a small pair's box, or a tile of a large pair's) that hit something: the box, and which of its
+// pixels hold one of the pair's hits.
 struct PairHit {
     uvec4 pair;  // x: beam, y: scene triangle, z: box x0 | y0 << 16, w: box width | height << 8
     uvec4 mask;  // x, y: bits of the box's pixels (row-major) where the pair's ray hit
 };
 
 struct PairPush {
-    uvec4 sizes;   // x: chunks, y: pair capacity, z: small hit capacity, w: large capacity
-    uvec4 mode;    // x: NLBT_BOUND_* mode, y: atlas width, z: 1 = quick bound allowed, w: id pass
+    uvec4 sizes;   // x: chunks, y: pair capacity, z: hit record capacity, w: large capacity
+    uvec4 mode;    // x: NLBT_BOUND_* mode, y: atlas width, z: 1 = quick bound allowed, w: NLBT_PAIR_PASS_*
+    uvec4 tiles;   // x: tile capacity
     vec4 raster;   // x: margin in pixels by which polygons grow, y: shrink factor (1: none; test hook),
                    // z: 1 = large tight pairs get the full tight polygon, 0 = they keep the quick hexagon
 };

@@ -30,6 +30,8 @@ struct KindStats {
     // Bump, paper: missed samples whose scene point has an unperturbed (C0) projection inside the base
     // (the case App. B.6 proves) and those without one (the case it leaves open).
     long eq4_proven_missed = 0, eq4_open_missed = 0;
+    // The pair pipeline's quick bound (C0, S3): cases it bounded (or found empty), and those it missed.
+    long quick_bounded = 0, quick_empty = 0, quick_missed = 0, quick_larger_than_tight = 0;
 };
 
 bool poly_ok(const glsl::BeamPoly& p) {
@@ -81,6 +83,22 @@ Sweep run_sweep(int beams, int tris_per_beam, uint64_t seed) {
             }
             const CoverageSamples s = true_projection(oracle, q, kind == NLBT_BEAM_C0 ? 12 : 7, 16);
             if (!s.points.empty()) ++ks.projected;
+            if (kind != NLBT_BEAM_BUMP) {
+                const glsl::BeamQuick quick = glsl::beam_bound_quick(info, fv(q[0]), fv(q[1]), fv(q[2]));
+                if (quick.state != NLBT_QUICK_UNKNOWN) {
+                    // As the raster stage reads it: the hexagon lo ≤ ω ≤ hi (ω3's bounds as −ω1 − ω2).
+                    const glsl::BeamPoly hex =
+                        quick.state == NLBT_QUICK_EMPTY
+                            ? glsl::beam_poly_empty()
+                            : glsl::beam_poly_box(glm::vec3(quick.lo.x, quick.lo.y, quick.lo.z - 1.0f),
+                                                  glm::vec3(quick.hi.x, quick.hi.y, quick.hi.z - 1.0f));
+                    ++(quick.state == NLBT_QUICK_EMPTY ? ks.quick_empty : ks.quick_bounded);
+                    if (check_coverage(s, hex).missed > 0) ++ks.quick_missed;
+                    // Tight's first round holds the same six half-planes on its own planes, then more.
+                    if (kind == NLBT_BEAM_C0 && polygon_area(b[2].poly) > polygon_area(hex) * (1.0 + 1e-3) + 1e-7)
+                        ++ks.quick_larger_than_tight;
+                }
+            }
             ks.samples += long(s.points.size());
             for (int m = 0; m < 3; ++m) {
                 const Coverage c = check_coverage(s, b[m].poly);
@@ -147,6 +165,10 @@ std::string report(const Sweep& s) {
         std::snprintf(line, sizeof line, "\n  malformed polygons %ld, most corners %ld, tight larger than paper %ld\n",
                       ks.bad_poly, ks.max_corners, ks.tight_above_paper);
         o << line;
+        std::snprintf(line, sizeof line,
+                      "  quick bound: %ld bounded, %ld empty, %ld missed, %ld where tight is larger (C0)\n",
+                      ks.quick_bounded, ks.quick_empty, ks.quick_missed, ks.quick_larger_than_tight);
+        o << line;
     }
     return o.str();
 }
@@ -169,6 +191,8 @@ void expect_conservative(const Sweep& s) {
         // the base) is where the published method is not conservative.
         if (k == NLBT_BEAM_BUMP) CHECK(ks.eq4_proven_missed == 0);
         if (k == NLBT_BEAM_C0) CHECK(ks.tight_above_paper == 0);
+        CHECK(ks.quick_missed == 0);  // the quick bound of the pair pipeline
+        if (k != NLBT_BEAM_BUMP) CHECK(ks.quick_bounded > ks.cases / 4);  // it is used, not always unknown
     }
 }
 
