@@ -126,6 +126,10 @@ std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
 
 nlohmann::json stats_json(const BeamFrameStats& s) {
     return {{"beams", s.beams},
+            {"raster", s.pair_pipeline ? "pair" : "hardware"},
+            {"pairs_after_object_cull", s.pairs_after_object_cull},
+            {"pairs_quick", s.pairs_quick},
+            {"pairs_large", s.pairs_large},
             {"scene_triangles", s.scene_triangles},
             {"pairs_drawn", s.pairs_drawn},
             {"pairs_before_cull", s.pairs_before_cull},
