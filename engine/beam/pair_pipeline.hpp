@@ -4,14 +4,14 @@
 // Per (beam, draw) the CPU hands over whole objects (the tree's per-object culling); on the GPU, in one
 // submission: (1) every triangle of a draw is cone-culled (beam_may_reach) and the survivors appended to a
 // pair list; (2) `tight` pairs get the quick bound (one plane, six half-planes, shared/beam_bounds.glsl) and,
-// when its pixel box is small, are rasterized by their own invocation — per pixel the ray test, the nearest
-// t kept per texel by a 32-bit atomicMin (a visibility buffer); (3) the other pairs ("large") get the mode's
-// full bounding polygon, and (4) one workgroup each rasterizes it; then a second pass of (2) and (4) keeps,
-// per texel, the triangle of that nearest t, and (5) a full-atlas draw turns the visibility buffer into the
-// hit target that atlas shading reads. Every stage's size comes from the previous one through GPU-written
-// dispatch arguments (dispatch_indirect). The same rays as BeamPass (ω from the pixel centre), so both
-// paths give the same hits; the modes paper / hou / full go through (3)–(4) with their own polygons.
-// Shaders: shaders/passes/pair_*.comp, pair_resolve.frag. Notes: docs/BEAM_PASS.md.
+// when its pixel box fits one 8×8 tile, are rasterized by their own invocation — per pixel the ray test, the
+// nearest t kept per texel by a 32-bit atomicMin (a visibility buffer); (3) the other pairs ("large") get a
+// polygon (the mode's, or the quick hexagon) cut into tiles, and (4) each tile is rasterized the same way;
+// (5) a pass over the tiles that hit keeps, per texel, the triangle of that nearest t, and (6) a full-atlas
+// draw turns the visibility buffer into the hit target that atlas shading reads. Every stage's size comes
+// from the previous one through GPU-written dispatch arguments (dispatch_indirect). The same rays as BeamPass
+// (ω from the pixel centre), so both paths give the same hits; paper / hou / full go through (3)–(4) with
+// their own polygons. Shaders: shaders/passes/pair_*.comp, pair_resolve.frag. Notes: docs/BEAM_PASS.md.
 #pragma once
 
 #include "beam/beam_pass.hpp"
@@ -35,7 +35,7 @@ struct PairDraw {
 struct PairRenderStats {
     std::vector<uint64_t> bounding_px;  // per beam: pixels tested against the ray (inside the bound)
     size_t candidates = 0;  // (beam, triangle) pairs handed over, before the GPU's per-triangle culling
-    size_t chunks = 0;      // culling workgroups
+    size_t chunks = 0;      // culling workgroups (≤ 64 triangles of one draw each)
     uint32_t pairs = 0;     // kept by the GPU's culling
     uint32_t quick = 0;     // rasterized from the quick bound by their own invocation
     uint32_t small_hits = 0;  // of those, pairs that hit something
