@@ -223,11 +223,42 @@ void begin_rendering(const Functions& vk, VkCommandBuffer cb, const PassTargets&
     vk.vkCmdBeginRendering(cb, &info);
 }
 
+// Slots and push constants as recorded, with what changed since they were last handed to Vulkan: shared by
+// the draw state of a pass and the compute state outside passes.
+class BoundSlots {
+public:
+    explicit BoundSlots(const VulkanCommandList& list) : list_(list) {}
+    void bind(uint32_t slot, const SlotBinding& b) {
+        slots_[slot] = b;
+        descriptors_dirty_ = true;
+    }
+    void push(const cmd::PushConstants& c) {
+        std::memcpy(push_.data(), list_.data.data() + c.data_offset, c.bytes);
+        push_bytes_ = std::max(push_bytes_, c.bytes);
+        push_dirty_ = true;
+    }
+
+protected:
+    // vkCmdPushConstants of what changed, up to the pipeline's range.
+    void flush_push(const Functions& vk, VkCommandBuffer cb, VkPipelineLayout layout, VkShaderStageFlags stages,
+                    uint32_t range) {
+        if (push_dirty_ && range && push_bytes_)
+            vk.vkCmdPushConstants(cb, layout, stages, 0, std::min(range, push_bytes_), push_.data());
+        push_dirty_ = false;
+    }
+
+    const VulkanCommandList& list_;
+    std::array<SlotBinding, kMaxBindingSlots> slots_{};
+    std::array<uint8_t, kMaxPushConstantBytes> push_{};
+    uint32_t push_bytes_ = 0;
+    bool descriptors_dirty_ = true, push_dirty_ = false;
+};
+
 // The draw state of one pass, applied lazily at each draw (descriptors are pushed only when changed).
-class DrawState {
+class DrawState : public BoundSlots {
 public:
     DrawState(Context& ctx, const VulkanCommandList& list, const PassTargets& pass, VkCommandBuffer cb)
-        : ctx_(ctx), list_(list), pass_(pass), cb_(cb) {}
+        : BoundSlots(list), ctx_(ctx), pass_(pass), cb_(cb) {}
 
     void bind_pipeline(const VulkanPipeline* p) {
         if (p == pipeline_) return;
@@ -241,15 +272,6 @@ public:
         }
         ctx_.vk.vkCmdBindPipeline(cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, p->pipeline);
         descriptors_dirty_ = push_dirty_ = true;
-    }
-    void bind(uint32_t slot, const SlotBinding& b) {
-        slots_[slot] = b;
-        descriptors_dirty_ = true;
-    }
-    void push(const cmd::PushConstants& c) {
-        std::memcpy(push_.data(), list_.data.data() + c.data_offset, c.bytes);
-        push_bytes_ = std::max(push_bytes_, c.bytes);
-        push_dirty_ = true;
     }
     void index(const cmd::BindIndexBuffer& c) {
         ctx_.vk.vkCmdBindIndexBuffer(cb_, c.buffer->buffer, c.offset, VK_INDEX_TYPE_UINT32);
@@ -276,15 +298,11 @@ private:
     }
 
     Context& ctx_;
-    const VulkanCommandList& list_;
     const PassTargets& pass_;
     VkCommandBuffer cb_;
     bool matches_pass_ = false;
     const VulkanPipeline* pipeline_ = nullptr;
-    std::array<SlotBinding, kMaxBindingSlots> slots_{};
-    std::array<uint8_t, kMaxPushConstantBytes> push_{};
-    uint32_t push_bytes_ = 0;
-    bool descriptors_dirty_ = true, push_dirty_ = false, has_index_ = false;
+    bool has_index_ = false;
 };
 
 bool DrawState::before_draw(bool indexed) {
@@ -313,12 +331,8 @@ bool DrawState::before_draw(bool indexed) {
         w.push(ctx_.vk, cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_->layout);
         descriptors_dirty_ = false;
     }
-    const uint32_t range = pipeline_->desc().push_constant_bytes;
-    if (push_dirty_ && range && push_bytes_) {
-        ctx_.vk.vkCmdPushConstants(cb_, pipeline_->layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                                   std::min(range, push_bytes_), push_.data());
-    }
-    push_dirty_ = false;
+    flush_push(ctx_.vk, cb_, pipeline_->layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+               pipeline_->desc().push_constant_bytes);
     return true;
 }
 
@@ -395,23 +409,15 @@ void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size
 
 // Compute state outside render passes: the pipeline, its slots and push constants, applied at each dispatch
 // after one barrier batch for what that dispatch reads and writes.
-class ComputeState {
+class ComputeState : public BoundSlots {
 public:
-    ComputeState(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb) : ctx_(ctx), list_(list), cb_(cb) {}
+    ComputeState(Context& ctx, const VulkanCommandList& list, VkCommandBuffer cb)
+        : BoundSlots(list), ctx_(ctx), cb_(cb) {}
 
     void bind_pipeline(const VulkanComputePipeline* p) {
         if (p == pipeline_) return;
         pipeline_ = p;
         pipeline_dirty_ = descriptors_dirty_ = push_dirty_ = true;
-    }
-    void bind(uint32_t slot, const SlotBinding& b) {
-        slots_[slot] = b;
-        descriptors_dirty_ = true;
-    }
-    void push(const cmd::PushConstants& c) {
-        std::memcpy(push_.data(), list_.data.data() + c.data_offset, c.bytes);
-        push_bytes_ = std::max(push_bytes_, c.bytes);
-        push_dirty_ = true;
     }
     // A render pass rebinds the graphics state only, but its push descriptors and push constants are
     // recorded against another layout: re-push after one.
@@ -452,11 +458,7 @@ public:
             w.push(vk, cb_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_->layout);
             descriptors_dirty_ = false;
         }
-        const uint32_t range = pipeline_->desc().push_constant_bytes;
-        if (push_dirty_ && range && push_bytes_)
-            vk.vkCmdPushConstants(cb_, pipeline_->layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, std::min(range, push_bytes_),
-                                  push_.data());
-        push_dirty_ = false;
+        flush_push(vk, cb_, pipeline_->layout, VK_SHADER_STAGE_COMPUTE_BIT, pipeline_->desc().push_constant_bytes);
         if (c.indirect)
             vk.vkCmdDispatchIndirect(cb_, c.indirect->buffer, c.offset);
         else if (c.x && c.y && c.z)
@@ -470,13 +472,9 @@ private:
     }
 
     Context& ctx_;
-    const VulkanCommandList& list_;
     VkCommandBuffer cb_;
     const VulkanComputePipeline* pipeline_ = nullptr;
-    std::array<SlotBinding, kMaxBindingSlots> slots_{};
-    std::array<uint8_t, kMaxPushConstantBytes> push_{};
-    uint32_t push_bytes_ = 0;
-    bool pipeline_dirty_ = true, descriptors_dirty_ = true, push_dirty_ = false;
+    bool pipeline_dirty_ = true;
 };
 
 void fill_buffer(Context& ctx, const cmd::FillBuffer& c, VkCommandBuffer cb) {
