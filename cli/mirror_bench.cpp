@@ -121,6 +121,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["height"] = request.height;
     j["frames"] = request.frames;
     j["param"] = parameterization_name(request.beam.parameterization);
+    j["raster"] = request.beam.raster == BeamRenderOptions::Raster::PairPipeline ? "pair" : "hardware";
     j["bt_triangles"] = request.beam.bt_triangles;
     j["atlas"] = request.beam.atlas_size;
     for (size_t m = 0; m < std::size(kModes); ++m) j["modes"][bound_mode_name(kModes[m])] = modes[m].json();
