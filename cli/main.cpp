@@ -153,6 +153,7 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"pairs_after_object_cull", b.pairs_after_object_cull},
                          {"pairs_quick", b.pairs_quick},
                          {"pairs_large", b.pairs_large},
+                         {"pair_resubmits", b.pair_resubmits},
                          {"fragments", b.fragments},
                          {"covered_px", b.covered_px},
                          {"overdraw", b.overdraw},

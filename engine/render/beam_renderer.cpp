@@ -420,6 +420,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.pairs_drawn = rendered->pairs;  // after the GPU's culling
         st.pairs_quick = rendered->quick;
         st.pairs_large = rendered->large;
+        st.pair_resubmits = rendered->resubmits;
         st.pair_pipeline = true;
     } else {
         NLBT_TRY(s.beams->upload(batch));

@@ -66,7 +66,8 @@ struct BeamFrameStats {
     uint64_t covered_px = 0;       // atlas texels holding a hit
     bool pair_pipeline = false;    // the beams went through the pair pipeline (else BeamPass)
     size_t pairs_quick = 0;        // pair pipeline: pairs rasterized from the quick bound
-    size_t pairs_large = 0;        // pair pipeline: pairs bounded by the mode's polygon
+    size_t pairs_large = 0;        // pair pipeline: pairs bounded by a polygon cut into tiles
+    int pair_resubmits = 0;        // pair pipeline: renders repeated because a list outgrew its buffer
     double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
     size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
     struct {

@@ -130,6 +130,7 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
             {"pairs_after_object_cull", s.pairs_after_object_cull},
             {"pairs_quick", s.pairs_quick},
             {"pairs_large", s.pairs_large},
+            {"pair_resubmits", s.pair_resubmits},
             {"scene_triangles", s.scene_triangles},
             {"pairs_drawn", s.pairs_drawn},
             {"pairs_before_cull", s.pairs_before_cull},
