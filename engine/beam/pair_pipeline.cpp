@@ -167,7 +167,9 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     initial(s.pair_cap, size_t(1) << 22);
     initial(s.small_cap, size_t(1) << 20);
     initial(s.large_cap, quick ? size_t(1) << 16 : size_t(1) << 22);
-    s.tile_cap = std::max(s.tile_cap, size_t(1) << 18);
+    // Tiles: the paper-scale teapot needs ~6 M (218 K large pairs of ~27 tiles); a first frame that outgrows the
+    // list renders again, so start where such scenes land (8 bytes a tile, 64 MiB at most).
+    initial(s.tile_cap, size_t(1) << 23);
     std::array<uint32_t, NLBT_PAIR_COUNTER_UINTS> counts{};
     st.record_ms = ms_since(t_record);
 
