@@ -164,11 +164,12 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     // First capacities: every candidate may survive culling; few are large under `tight`.
     const bool quick = draw.quick && draw.mode == NLBT_BOUND_TIGHT;
     auto initial = [&](size_t& cap, size_t limit) { cap = std::max(cap, std::min(st.candidates, limit)); };
-    initial(s.pair_cap, size_t(1) << 22);
-    initial(s.small_cap, size_t(1) << 20);
-    initial(s.large_cap, quick ? size_t(1) << 16 : size_t(1) << 22);
-    // Tiles: the paper-scale teapot needs ~6 M (218 K large pairs of ~27 tiles); a first frame that outgrows the
-    // list renders again, so start where such scenes land (8 bytes a tile, 64 MiB at most).
+    // Near the paper-scale teapot's sizes (5.05 M kept pairs, 218 K large); its first frame still renders once
+    // more while one list grows (pair_resubmits 1; 2 with smaller starts). Later frames keep the grown buffers.
+    initial(s.pair_cap, size_t(1) << 23);
+    initial(s.small_cap, size_t(1) << 22);
+    initial(s.large_cap, quick ? size_t(1) << 18 : size_t(1) << 22);
+    // Tiles: the paper-scale teapot needs ~6 M (218 K large pairs of ~27 tiles); 8 bytes a tile, 64 MiB at most.
     initial(s.tile_cap, size_t(1) << 23);
     std::array<uint32_t, NLBT_PAIR_COUNTER_UINTS> counts{};
     st.record_ms = ms_since(t_record);
