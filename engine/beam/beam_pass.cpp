@@ -30,6 +30,46 @@ glsl::BeamPairPoly pack(const glsl::BeamBound& r) {
     return glsl::beam_pair_poly(r.poly, r.table2_case, r.planes, r.flags);
 }
 
+glm::vec2 pixel_of(const glsl::BeamRegion& r, glm::vec2 w) {
+    return w.x * glm::vec2(r.p12.x, r.p12.y) + w.y * glm::vec2(r.p12.z, r.p12.w) +
+           (1.0f - w.x - w.y) * glm::vec2(r.p3.x, r.p3.y);
+}
+
+// One pair's bound on the CPU: tight's quick hexagon where it is small (BeamDraw::quick), else beam_bound.
+glsl::BeamBound cpu_bound(const glsl::BeamInfo& b, const glsl::BeamRegion& region, const glm::vec4* q, unsigned mode,
+                          bool quick) {
+    const glm::vec3 q1(q[0]), q2(q[1]), q3(q[2]);
+    if (quick && mode == NLBT_BOUND_TIGHT) {
+        const glsl::BeamQuick k = glsl::beam_bound_quick(b, q1, q2, q3);
+        if (k.state == NLBT_QUICK_EMPTY) return glsl::beam_bound_of(glsl::beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+        if (k.state == NLBT_QUICK_BOUNDED) {
+            // beam_poly_box takes ω3's bounds as bounds of −ω1 − ω2.
+            const glsl::BeamPoly hex =
+                glsl::beam_poly_box(glm::vec3(k.lo.x, k.lo.y, k.lo.z - 1.0f), glm::vec3(k.hi.x, k.hi.y, k.hi.z - 1.0f));
+            if (hex.count < 3) return glsl::beam_bound_of(glsl::beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
+            glm::vec2 lo(INFINITY), hi(-INFINITY);
+            for (int c = 0; c < hex.count; ++c) {
+                const glm::vec2 px = pixel_of(region, hex.v[c]);
+                lo = glm::min(lo, px);
+                hi = glm::max(hi, px);
+            }
+            if (hi.x - lo.x <= BeamDraw::kQuickBoxPx && hi.y - lo.y <= BeamDraw::kQuickBoxPx)
+                return glsl::beam_bound_of(hex, NLBT_CASE_GENERAL, 1, 0);
+        }
+    }
+    return glsl::beam_bound(b, q1, q2, q3, mode);
+}
+
+// The test hook of BeamDraw::shrink, as the fan's vertex stage applies it.
+glsl::BeamPoly shrunk(glsl::BeamPoly poly, float factor) {
+    if (factor == 1.0f || poly.count < 3) return poly;
+    glm::vec2 mean(0.0f);
+    for (int k = 0; k < poly.count; ++k) mean += poly.v[k];
+    mean /= float(poly.count);
+    for (int k = 0; k < poly.count; ++k) poly.v[k] = mean + factor * (poly.v[k] - mean);
+    return poly;
+}
+
 }  // namespace
 
 const char* bound_source_name(BoundSource source) {
@@ -37,6 +77,7 @@ const char* bound_source_name(BoundSource source) {
         case BoundSource::PerVertex: return "per-vertex";
         case BoundSource::GpuPrepass: return "gpu-prepass";
         case BoundSource::Cpu: return "cpu";
+        case BoundSource::CpuTriangle: return "cpu-triangle";
     }
     return "?";
 }
@@ -49,6 +90,40 @@ const char* bound_mode_name(unsigned mode) {
         case NLBT_BOUND_TIGHT: return "tight";
     }
     return "?";
+}
+
+std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
+                                                 float margin_px) {
+    if (poly.count < 3) return {glm::vec2(0.0f), glm::vec2(0.0f), glm::vec2(0.0f)};
+    glm::vec2 px[NLBT_BEAM_POLY_WORK];
+    glm::vec2 lo(INFINITY), hi(-INFINITY);
+    for (int c = 0; c < poly.count; ++c) {
+        px[c] = pixel_of(region, poly.v[c]);
+        lo = glm::min(lo, px[c]);
+        hi = glm::max(hi, px[c]);
+    }
+    const float m = std::max(margin_px, 0.0f);
+    lo -= m;
+    hi += m;
+    // Legs along two sides of the grown box, so every corner lies ≥ m inside them; the hypotenuse
+    // x'/w + y'/h = s, moved out until every corner lies ≥ m inside it too.
+    const float w = std::max(hi.x - lo.x, 1e-3f), h = std::max(hi.y - lo.y, 1e-3f);
+    const float hyp = std::sqrt(1.0f / (w * w) + 1.0f / (h * h));
+    std::array<glm::vec2, 3> best{};
+    float best_s = INFINITY;
+    for (int k = 0; k < 4; ++k) {
+        const glm::vec2 sign(k & 1 ? -1.0f : 1.0f, k & 2 ? -1.0f : 1.0f);
+        const glm::vec2 o(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y);
+        float s = 0.0f;
+        for (int c = 0; c < poly.count; ++c)
+            s = std::max(s, sign.x * (px[c].x - o.x) / w + sign.y * (px[c].y - o.y) / h);
+        s += m * hyp;
+        if (s < best_s) {
+            best_s = s;
+            best = {o, o + glm::vec2(sign.x * s * w, 0.0f), o + glm::vec2(0.0f, sign.y * s * h)};
+        }
+    }
+    return best;
 }
 
 glsl::BeamRegion beam_region(glm::vec2 p1, glm::vec2 p2, glm::vec2 p3) {
@@ -90,8 +165,9 @@ struct BeamPass::Impl {
     gpu::Device* device = nullptr;
     // Pipelines are created on first use: with every bound mode inlined a vertex shader takes seconds to
     // compile on a software rasterizer, and most callers use one bound source.
-    std::unique_ptr<gpu::Shader> shaders[6];    // by ShaderId
+    std::unique_ptr<gpu::Shader> shaders[9];    // by ShaderId
     std::unique_ptr<gpu::Pipeline> fans[2][2];  // [inline bound][colour target]
+    std::unique_ptr<gpu::Pipeline> triangle_fans[2];  // CpuTriangle, [colour target]
     std::unique_ptr<gpu::Pipeline> prepass;
     bool prepass_tried = false;
     std::string prepass_error;
@@ -107,10 +183,11 @@ struct BeamPass::Impl {
     size_t max_pairs = BeamPass::kMaxPairsPerSubmission;
     std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, polys, counters;
 
-    enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag };
+    enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag, TriangleVert, TriangleHitFrag,
+                    TriangleColorFrag };
     Result<gpu::Shader*> shader(ShaderId id);
     gpu::GraphicsPipelineDesc base_desc() const;
-    Result<gpu::Pipeline*> fan(bool inline_bound, bool color);
+    Result<gpu::Pipeline*> fan(bool inline_bound, bool color, bool triangles = false);
     Status ensure_prepass();
     Status make_buffer(std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes, const char* name);
     void bind_all(gpu::CommandList& cmd) const;
@@ -118,9 +195,10 @@ struct BeamPass::Impl {
 
 Result<gpu::Shader*> BeamPass::Impl::shader(ShaderId id) {
     static const char* names[] = {"passes/beam.vert",       "passes/beam_inline.vert", "passes/beam.frag",
-                                  "passes/beam_color.frag", "passes/beam_bound.vert",  "passes/beam_bound.frag"};
+                                  "passes/beam_color.frag", "passes/beam_bound.vert",  "passes/beam_bound.frag",
+                                  "passes/beam_tri.vert",   "passes/beam_tri.frag",    "passes/beam_tri_color.frag"};
     if (!shaders[id]) {
-        const bool vertex = id == FanVert || id == FanInlineVert || id == BoundVert;
+        const bool vertex = id == FanVert || id == FanInlineVert || id == BoundVert || id == TriangleVert;
         auto s = named(
             device->create_shader({vertex ? gpu::ShaderStage::Vertex : gpu::ShaderStage::Fragment, names[id], ""}),
             names[id]);
@@ -144,12 +222,12 @@ gpu::GraphicsPipelineDesc BeamPass::Impl::base_desc() const {
     return desc;
 }
 
-Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color) {
-    std::unique_ptr<gpu::Pipeline>& slot = fans[inline_bound][color];
+Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color, bool triangles) {
+    std::unique_ptr<gpu::Pipeline>& slot = triangles ? triangle_fans[color] : fans[inline_bound][color];
     if (!slot) {
-        auto v = shader(inline_bound ? FanInlineVert : FanVert);
+        auto v = shader(triangles ? TriangleVert : inline_bound ? FanInlineVert : FanVert);
         if (!v) return v.error();
-        auto f = shader(color ? ColorFrag : HitFrag);
+        auto f = shader(triangles ? (color ? TriangleColorFrag : TriangleHitFrag) : (color ? ColorFrag : HitFrag));
         if (!f) return f.error();
         gpu::GraphicsPipelineDesc desc = base_desc();
         desc.vertex = *v;
@@ -160,8 +238,8 @@ Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color) {
         if (color) desc.color_formats.push_back(gpu::Format::RGBA32Float);
         desc.has_depth = true;
         desc.depth_format = gpu::Format::D32Float;
-        desc.debug_name =
-            std::string("beam pass") + (inline_bound ? ", per-vertex bounds" : "") + (color ? ", colour" : "");
+        desc.debug_name = std::string("beam pass") + (triangles ? ", enclosing triangles" : "") +
+                          (inline_bound ? ", per-vertex bounds" : "") + (color ? ", colour" : "");
         auto p = named(device->create_pipeline(desc), desc.debug_name);
         if (!p) return p.error();
         slot = std::move(p).value();
@@ -323,7 +401,8 @@ Status BeamPass::upload(const BeamBatch& batch) {
                            "beam triangle ids"));
     NLBT_TRY(s.make_buffer(s.polys, nullptr, std::min(pairs, s.max_pairs) * sizeof(glsl::BeamPairPoly),
                            "beam pair polygons"));
-    NLBT_TRY(s.make_buffer(s.counters, nullptr, n * sizeof(uint32_t), "beam fragment counters"));
+    NLBT_TRY(s.make_buffer(s.counters, nullptr, n * NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE * sizeof(uint32_t),
+                           "beam fragment counters"));
     s.batch = std::move(stored);
     s.pair_offset = std::move(offsets);
     s.chunks = std::move(chunks);
@@ -338,7 +417,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         return Error::invalid("beam pass: unknown bounding mode " + std::to_string(draw.mode));
     BeamRenderStats st;
     st.source = supports(draw.source) ? draw.source : BoundSource::PerVertex;
-    auto fan = s.fan(st.source == BoundSource::PerVertex, targets.color != nullptr);
+    const bool cpu = st.source == BoundSource::Cpu || st.source == BoundSource::CpuTriangle;
+    const bool triangles = st.source == BoundSource::CpuTriangle;
+    auto fan = s.fan(st.source == BoundSource::PerVertex, targets.color != nullptr, triangles);
     if (!fan) return fan.error();
     if (!targets.hits || !targets.depth) return Error::invalid("beam pass: targets have no hit or depth texture");
     const float w = float(targets.width()), h = float(targets.height());
@@ -351,11 +432,14 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
                                       " atlas");
     }
     const auto t0 = Clock::now();
-    const std::vector<uint32_t> zeros(batch.beams.size(), 0u);
+    const size_t counter_words = batch.beams.size() * NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE;
+    const std::vector<uint32_t> zeros(counter_words, 0u);
     if (!zeros.empty()) s.device->write_buffer(*s.counters, 0, zeros.data(), zeros.size() * sizeof(uint32_t));
-    const bool keep_polygons = st.source == BoundSource::Cpu || (draw.read_polygons && st.source == BoundSource::GpuPrepass);
+    const bool keep_polygons = st.source == BoundSource::Cpu ||
+                               (draw.read_polygons && (st.source == BoundSource::GpuPrepass || triangles));
     if (keep_polygons) st.polygons.resize(s.pairs);
-    if (st.source == BoundSource::Cpu) {
+    std::vector<glm::vec2> triangle_px(triangles ? 3 * s.pairs : 0);
+    if (cpu) {
         const auto tb = Clock::now();
         // Draws split over the cores; each pair's polygon has its fixed place, so the result does not depend
         // on the thread count.
@@ -364,10 +448,16 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         auto work = [&](size_t begin, size_t end) {
             for (size_t d = begin; d < end; ++d) {
                 const BeamBatch::Draw& r = batch.draws[d];
+                const glsl::BeamRegion& region = batch.regions[r.beam];
                 for (uint32_t k = 0; k < r.count; ++k) {
-                    const glm::vec4* q = &batch.triangles[3 * size_t(r.first + k)];
-                    st.polygons[first_pair[d] + k] = pack(glsl::beam_bound(
-                        batch.beams[r.beam], glm::vec3(q[0]), glm::vec3(q[1]), glm::vec3(q[2]), draw.mode));
+                    const size_t pair = first_pair[d] + k;
+                    const glsl::BeamBound bound = cpu_bound(batch.beams[r.beam], region,
+                                                            &batch.triangles[3 * size_t(r.first + k)], draw.mode, draw.quick);
+                    if (keep_polygons) st.polygons[pair] = pack(bound);
+                    if (triangles) {
+                        const auto t = beam_enclosing_triangle(shrunk(bound.poly, draw.shrink), region, draw.margin_px);
+                        std::copy(t.begin(), t.end(), triangle_px.begin() + std::ptrdiff_t(3 * pair));
+                    }
                 }
             }
         };
@@ -406,6 +496,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         const Impl::Chunk& chunk = chunks[c];
         if (st.source == BoundSource::Cpu && chunk.pairs > 0)
             s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair], chunk.pairs * sizeof(glsl::BeamPairPoly));
+        if (triangles && chunk.pairs > 0)
+            s.device->write_buffer(*s.polys, 0, &triangle_px[3 * chunk.first_pair], 3 * chunk.pairs * sizeof(glm::vec2));
         auto cmd = s.device->create_command_list();
         if (st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             // A pass of its own: its storage writes must be visible to the fan's vertex stage.
@@ -447,7 +539,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
             if (batch.draws[d].count == 0) continue;
             const glsl::BeamPush push = push_for(d);
             cmd->push_constants(&push, sizeof(push));
-            cmd->draw(batch.draws[d].count * NLBT_BEAM_FAN_VERTICES);
+            cmd->draw(batch.draws[d].count * (triangles ? 3u : NLBT_BEAM_FAN_VERTICES));
         }
         cmd->end_render_pass();
         s.device->wait(s.device->submit(*cmd));
@@ -460,9 +552,12 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     st.render_ms = ms_since(t0) - st.counters_ms;
 
     const auto tc = Clock::now();
-    std::vector<uint32_t> counts(batch.beams.size(), 0u);
+    std::vector<uint32_t> counts(counter_words, 0u);
     if (!counts.empty()) s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
-    st.bounding_px.assign(counts.begin(), counts.end());
+    st.bounding_px.assign(batch.beams.size(), 0);
+    for (size_t b = 0; b < batch.beams.size(); ++b)
+        for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot)
+            st.bounding_px[b] += counts[(b * NLBT_COUNTER_SLOTS + slot) * NLBT_COUNTER_STRIDE];
     st.counters_ms += ms_since(tc);
     return st;
 }

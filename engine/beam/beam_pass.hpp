@@ -13,6 +13,7 @@
 #include "shared/beam_pass.h"
 #include "shared/beam_types.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -24,6 +25,10 @@ enum class BoundSource {
     PerVertex,   // each of a pair's 21 fan vertices calls beam_bound: one pass, no buffer
     GpuPrepass,  // a vertex-only pass calls it once per pair and stores the polygon; the fan only reads it
     Cpu,         // the CPU calls the same shared code (glsl::beam_bound) and uploads the polygons
+    // The CPU computes the polygons as Cpu does, then uploads for each pair one triangle in atlas pixels that
+    // holds its polygon grown by the margin: 3 vertices instead of 21 and a simple vertex shader, for about twice
+    // the fragments. For software rasterizers, whose vertex stage runs on one thread (docs/PERFORMANCE.md).
+    CpuTriangle,
 };
 const char* bound_source_name(BoundSource source);
 const char* bound_mode_name(unsigned mode);  // "paper", "hou", "full", "tight"
@@ -85,9 +90,20 @@ struct BeamDraw {
     float shrink = 1.0f;
     // false: the vertex stage runs in full but nothing is rasterized (measures the vertex stage's cost).
     bool rasterize = true;
-    // GpuPrepass: read every pair's polygon back into BeamRenderStats::polygons (tests, beam-case).
+    // GpuPrepass: read every pair's polygon back into BeamRenderStats::polygons (tests, beam-case); CpuTriangle:
+    // keep them there.
     bool read_polygons = true;
+    // Cpu and CpuTriangle, tight only: a pair whose quick bound (glsl::beam_bound_quick) spans at most
+    // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
+    bool quick = false;
+    static constexpr float kQuickBoxPx = 8.0f;
 };
+
+// A triangle in atlas pixels that holds the convex polygon `poly` (ω1, ω2 corners) placed by `region`, every
+// corner at least margin_px inside each of its edges: the smallest of the four right triangles whose legs run
+// along the polygon's pixel box grown by the margin. All three corners at one point when poly has no area.
+std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
+                                                 float margin_px);
 
 struct BeamRenderStats {
     BoundSource source = BoundSource::PerVertex;  // the one used

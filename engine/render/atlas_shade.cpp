@@ -60,7 +60,8 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     auto ubo = device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "shade frame"});
     if (!ubo) return ubo.error();
     im->frame_ubo = std::move(ubo).value();
-    auto c = device.create_buffer({16, gpu::BufferUsageStorage, "shade counters"});
+    auto c = device.create_buffer(
+        {NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE * sizeof(uint32_t), gpu::BufferUsageStorage, "shade counters"});
     if (!c) return c.error();
     im->counters = std::move(c).value();
     auto s = device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
@@ -86,8 +87,8 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
     if (!triangles.empty()) s.device->write_buffer(*s.triangles, 0, triangles.data(), triangles.size_bytes());
     const glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
-    const uint32_t zeros[4] = {0, 0, 0, 0};
-    s.device->write_buffer(*s.counters, 0, zeros, sizeof(zeros));
+    uint32_t counts[NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE] = {};
+    s.device->write_buffer(*s.counters, 0, counts, sizeof(counts));
 
     auto cmd = s.device->create_command_list();
     gpu::RenderPassDesc pass;
@@ -112,9 +113,10 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
     }
     cmd->end_render_pass();
     s.device->wait(s.device->submit(*cmd));
-    uint32_t covered = 0;
-    s.device->read_buffer(*s.counters, 0, sizeof(covered), &covered);
-    return uint64_t(covered);
+    s.device->read_buffer(*s.counters, 0, sizeof(counts), counts);
+    uint64_t covered = 0;
+    for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot) covered += counts[slot * NLBT_COUNTER_STRIDE];
+    return covered;
 }
 
 }  // namespace nlbt

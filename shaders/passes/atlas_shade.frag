@@ -22,7 +22,7 @@ layout(location = 0) out vec4 out_color;
 void main() {
     const uvec4 h = texelFetch(hits, ivec2(gl_FragCoord.xy), 0);
     if (h.x == 0u) discard;  // no hit: the cleared background stays
-    if (push.group.x == 0u) atomicAdd(counters[0], 1u);
+    if (push.group.x == 0u) atomicAdd(counters[NLBT_COUNTER_INDEX(0u, gl_FragCoord.xy)], 1u);
     const ShadeTriangle tri = tris[h.x - 1u];
     const MaterialData m = materials[tri.info.x];
     if (m.flags.y != push.group.x) discard;

@@ -12,7 +12,12 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_COUNTERS)) buffer Counters { uint
 
 NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
 
+#ifdef NLBT_BEAM_FLAT_TRIANGLE
+layout(location = 0) flat in uint v_id;
+layout(location = 1) flat in vec4 v_q[3];
+#else
 layout(location = 0) flat in uint v_triangle;
+#endif
 // x: triangle id + 1; y: t, negated where the ray meets the triangle's back (the side its counter-clockwise
 // winding faces away from), so shading knows the side without the ray; z, w: hit barycentrics u, v (float bits).
 layout(location = 0) out uvec4 out_hit;
@@ -29,7 +34,7 @@ vec3 id_color(uint id) {
 
 void main() {
     // Every rasterized fragment counts (bounding_px), before any discard. Helper invocations do not count.
-    atomicAdd(counters[push.p.select.x], 1u);
+    atomicAdd(counters[NLBT_COUNTER_INDEX(push.p.select.x, gl_FragCoord.xy)], 1u);
     const BeamRegion r = regions[push.p.draw.x];
     // ω from the pixel centre, not from interpolants: the same pixel gets the very same ray whatever
     // polygon rasterized it, so the images of all bounding modes can be compared bit for bit.
@@ -38,17 +43,23 @@ void main() {
     // reach a little beyond.
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
     const BeamInfo b = beams[push.p.draw.x];
-    const uint tri = v_triangle;
     const BeamRay ray = beam_ray(b, w);
+#ifdef NLBT_BEAM_FLAT_TRIANGLE
+    const vec3 q1 = v_q[0].xyz, q2 = v_q[1].xyz, q3 = v_q[2].xyz;
+    const float sides = v_q[0].w;
+    const uint id = v_id;
+#else
+    const uint tri = v_triangle;
     const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
+    const float sides = corners[3u * tri].w;
+    const uint id = triangle_ids[tri];
+#endif
     const BeamHit h = beam_intersect(ray, q1, q2, q3);
     if (!h.hit) discard;
     gl_FragDepth = h.t * NLBT_BEAM_DEPTH_SCALE;
-    const uint id = triangle_ids[tri];
     const bool back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
     // The first corner's w says which sides can be hit: ≥ 0 both, -1 the counter-clockwise side only,
     // -2 the clockwise side only (a single-sided surface under a mirroring transform).
-    const float sides = corners[3u * tri].w;
     if ((sides == -1.0 && back) || (sides == -2.0 && !back)) discard;
     out_hit = uvec4(id + 1u, floatBitsToUint(back ? -h.t : h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
 #ifdef NLBT_BEAM_COLOR_TARGET

@@ -53,4 +53,13 @@
 #define NLBT_SLOT_SHADE_COUNTERS 8       // storage: uint counters (x: atlas texels holding a hit)
 #define NLBT_SLOT_ATLAS_HITS 13          // sampled texture: the hit target (RGBA32Uint)
 
+// Per-fragment counters (the beam pass's bounding_px, the shading's covered texels) are spread over slots on
+// separate 64-byte lines: software rasterizers shade 64x64-pixel tiles on several threads at once, and atomics of
+// two threads on one cache line serialise (lavapipe: a third of the beam pass's time with one shared line).
+// Counter c's slot for a fragment at pixel xy: its tile's parity in x and y. The CPU sums a counter's slots.
+#define NLBT_COUNTER_SLOTS 4u
+#define NLBT_COUNTER_STRIDE 16u  // uints from one slot to the next
+#define NLBT_COUNTER_INDEX(c, xy) \
+    (((c) * NLBT_COUNTER_SLOTS + ((uint((xy).x) >> 6u) & 1u) + 2u * ((uint((xy).y) >> 6u) & 1u)) * NLBT_COUNTER_STRIDE)
+
 #endif

@@ -2,10 +2,15 @@
 // (Eq. 6), polygon reduction and the Möller–Trumbore ray test, each against a double-precision answer.
 #include "beam_cases.hpp"
 
+#include "beam/beam_pass.hpp"
+#include "shared/beam_poly.glsl"
+#include "shared/beam_ray.glsl"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 using namespace nlbt;
 using namespace nlbt::test;
@@ -175,4 +180,51 @@ TEST_CASE("ω of a base point, of an atlas pixel and of a polygon corner agree")
         CHECK(glm::length(dvec3(glsl::beam_omega_2d(pix, a, bb, c)) - w) < 1e-4);
         CHECK(glm::length(dvec3(glsl::beam_omega(glm::vec2(w.x, w.y))) - w) < 1e-6);
     }
+}
+
+TEST_CASE("the enclosing triangle holds a polygon's corners at least the margin inside its edges") {
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    double triangle_area = 0.0, box_area = 0.0;
+    for (int i = 0; i < 2000; ++i) {
+        // A random convex polygon on the base: the hull of a few random ω points (beam_poly_convex).
+        glsl::BeamPoly poly{};
+        const int n = 3 + i % 6;
+        const float cx = u(rng) * 0.6f, cy = u(rng) * 0.6f, size = i % 3 == 0 ? 0.002f : 0.3f * u(rng) + 1e-3f;
+        for (int k = 0; k < n; ++k) poly.v[k] = glm::vec2(cx + size * u(rng), cy + size * u(rng));
+        poly.count = n;
+        poly = glsl::beam_poly_convex(poly);
+        if (poly.count < 3) continue;
+        const glsl::BeamRegion region = beam_region(glm::vec2(10, 10), glm::vec2(10 + 200 * u(rng) + 5, 12),
+                                                    glm::vec2(8, 10 + 200 * u(rng) + 5));
+        const float margin = i % 2 ? 1.0f / 16.0f : 0.0f;
+        const auto t = beam_enclosing_triangle(poly, region, margin);
+        const float area2 = (t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[1].y - t[0].y) * (t[2].x - t[0].x);
+        REQUIRE(std::abs(area2) > 0.0f);
+        glm::vec2 lo(INFINITY), hi(-INFINITY);
+        for (int k = 0; k < poly.count; ++k) {
+            const glm::vec3 w = glsl::beam_omega(poly.v[k]);
+            const glm::vec2 px = w.x * glm::vec2(region.p12.x, region.p12.y) + w.y * glm::vec2(region.p12.z, region.p12.w) +
+                                 w.z * glm::vec2(region.p3.x, region.p3.y);
+            lo = glm::min(lo, px);
+            hi = glm::max(hi, px);
+            for (int e = 0; e < 3; ++e) {
+                const glm::vec2 a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
+                const glm::vec2 edge = b - a;
+                // Signed distance inside the edge, positive on the triangle's side.
+                const float inside = (area2 > 0 ? 1.0f : -1.0f) * (edge.x * (px.y - a.y) - edge.y * (px.x - a.x)) /
+                                     glm::length(edge);
+                CHECK(inside >= margin * 0.999f - 1e-4f);
+            }
+        }
+        triangle_area += std::abs(area2) / 2.0;
+        box_area += double(hi.x - lo.x + 2 * margin) * double(hi.y - lo.y + 2 * margin);
+    }
+    MESSAGE("enclosing triangles: " << triangle_area / box_area << " times their polygons' boxes");
+    CHECK(triangle_area <= 2.0 * box_area * 1.05);
+    // An empty polygon: nothing to rasterize.
+    glsl::BeamPoly empty{};
+    const auto t = beam_enclosing_triangle(empty, beam_region(glm::vec2(0), glm::vec2(9, 0), glm::vec2(0, 9)), 0.1f);
+    CHECK(t[0] == t[1]);
+    CHECK(t[1] == t[2]);
 }

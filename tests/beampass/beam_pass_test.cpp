@@ -150,24 +150,26 @@ TEST_CASE("hits carry the nearest triangle's id, t and barycentrics; the colour 
     test::check_no_messages();
 }
 
-TEST_CASE("the three bound sources draw the same images") {
+TEST_CASE("the four bound sources draw the same images") {
     BeamPass& pass = test::shared_pass();
     const char* params[3] = {"C0", "S3", "bump"};
     for (unsigned p = 0; p < 3; ++p) {
         CAPTURE(std::string(params[p]));
         const auto cases = test::random_beam_cases(300 + p, p, 40, 48, 6);
-        std::vector<BeamCaseResult> results[3];
-        for (BoundSource source : {BoundSource::PerVertex, BoundSource::GpuPrepass, BoundSource::Cpu}) {
+        std::vector<BeamCaseResult> results[4];
+        for (BoundSource source :
+             {BoundSource::PerVertex, BoundSource::GpuPrepass, BoundSource::Cpu, BoundSource::CpuTriangle}) {
             BeamSweepOptions o;
             o.source = source;
             BeamSweepStats st;
             results[int(source)] = test::run_cases(pass, cases, o, &st);
             CHECK(st.source == source);
         }
-        uint64_t cpu_bounding_diff = 0, bounding = 0, refined_gpu = 0, refined_cpu = 0;
+        uint64_t cpu_bounding_diff = 0, bounding = 0, refined_gpu = 0, refined_cpu = 0, triangle_bounding = 0,
+                 cpu_bounding = 0;
         for (size_t i = 0; i < cases.size(); ++i) {
             const BeamCaseResult& a = results[0][i];
-            for (int s = 1; s < 3; ++s) {
+            for (int s = 1; s < 4; ++s) {
                 const BeamCaseResult& b = results[s][i];
                 CHECK(a.covered_px == b.covered_px);
                 REQUIRE(a.modes.size() == b.modes.size());
@@ -176,6 +178,14 @@ TEST_CASE("the three bound sources draw the same images") {
                     if (a.modes[m].mode != NLBT_BOUND_PAPER || p != NLBT_BEAM_BUMP) {
                         CHECK(a.modes[m].missed_px == 0u);
                         CHECK(b.modes[m].missed_px == 0u);
+                    }
+                    if (s == 3) {
+                        // Enclosing triangles of the CPU's polygons: the same cases, more fragments, none missed.
+                        CHECK(results[2][i].modes[m].table2_cases == b.modes[m].table2_cases);
+                        triangle_bounding += b.modes[m].bounding_px;
+                        cpu_bounding += results[2][i].modes[m].bounding_px;
+                        CHECK(b.modes[m].bounding_px >= results[2][i].modes[m].bounding_px);
+                        continue;
                     }
                     // The GPU runs one shader for both GPU sources; the CPU's float code may differ in last bits.
                     if (s == 1) CHECK(a.modes[m].bounding_px == b.modes[m].bounding_px);
@@ -200,6 +210,9 @@ TEST_CASE("the three bound sources draw the same images") {
         MESSAGE(std::string(params[p]) << ": CPU polygons rasterize " << cpu_bounding_diff
                                        << " fragments differently of " << bounding);
         CHECK(cpu_bounding_diff * 1000 <= bounding);
+        MESSAGE(std::string(params[p]) << ": enclosing triangles rasterize " << triangle_bounding << " fragments, the CPU's "
+                                       << "polygons " << cpu_bounding);
+        CHECK(triangle_bounding <= 3 * cpu_bounding);
         if (p == NLBT_BEAM_S3) {
             MESSAGE("S3 tight: GPU (unrefined) " << refined_gpu << " fragments, CPU (refined) " << refined_cpu);
             CHECK(refined_cpu <= refined_gpu);
