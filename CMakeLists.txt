@@ -31,6 +31,7 @@ find_package(glslang REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMesh REQUIRED)
+find_package(meshoptimizer REQUIRED)  # geometry LOD chains (scene/lod.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

@@ -7,7 +7,7 @@ namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
     static const std::set<std::string> names = {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams",
-                                                "--raster"};
+                                                "--raster", "--lod", "--lod-error"};
     return names;
 }
 
@@ -21,7 +21,10 @@ const char* const kBeamOptionsHelp =
     "  --max-beams N      the beam budget: a frame needing more beams is an error (default 4096)\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
-    "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n";
+    "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
+    "  --lod on|off       geometry LOD per (beam, object) from the object's box projected on the beam (default off,\n"
+    "                     as the paper's timings)\n"
+    "  --lod-error PX     with --lod on: the largest geometric error of a chosen level, in atlas texels (default 1)\n";
 
 Result<BeamParameterization> parse_parameterization(const std::string& name) {
     if (name == "c0" || name == "C0") return BeamParameterization::C0;
@@ -69,6 +72,14 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
             return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
         }
     }
+    if (auto l = args.get("--lod")) {
+        if (*l != "on" && *l != "off") return Error::invalid("--lod " + *l + ": expected on or off");
+        o.lod = *l == "on";
+    }
+    auto lod_error = args.get_double("--lod-error", o.lod_error_px, -1e30, 1e30);
+    if (!lod_error) return lod_error.error();
+    o.lod_error_px = float(*lod_error);
+    if (args.get("--lod-error") && !o.lod) return Error::invalid("--lod-error: only with --lod on");
     if (auto st = validate(o); !st) return st.error();
     return o;
 }

@@ -122,6 +122,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["frames"] = request.frames;
     j["param"] = parameterization_name(request.beam.parameterization);
     j["raster"] = request.beam.raster == BeamRenderOptions::Raster::PairPipeline ? "pair" : "hardware";
+    j["lod"] = request.beam.lod;
     j["bt_triangles"] = request.beam.bt_triangles;
     j["atlas"] = request.beam.atlas_size;
     for (size_t m = 0; m < std::size(kModes); ++m) j["modes"][bound_mode_name(kModes[m])] = modes[m].json();

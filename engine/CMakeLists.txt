@@ -17,4 +17,4 @@ target_link_libraries(nlbt_core
   PUBLIC glm::glm nlbt_shader_headers
   PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB
           glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-          OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json)
+          OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)

@@ -9,7 +9,7 @@ NLBT_PACKAGES=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libepoxy-dev
   glslang-dev glslang-tools spirv-tools
-  libglm-dev libopenmesh-dev libembree-dev libtbb-dev
+  libglm-dev libopenmesh-dev libembree-dev libtbb-dev libmeshoptimizer-dev
   doctest-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   assimp-testmodels   # glTF files written by others, for the foreign-scene tests
 )

@@ -4,6 +4,7 @@
 #include "shared/beam_plane.glsl"
 #include "shared/beam_ray.glsl"
 
+#include <algorithm>
 #include <cmath>
 
 namespace nlbt {
@@ -123,6 +124,27 @@ BeamProjection refine(const glsl::BeamInfo& info, glm::vec3 q, BeamProjection st
 }
 
 }  // namespace
+
+float beam_box_density(const glsl::BeamInfo& info, const AtlasRegion& region, const Aabb& box) {
+    if (box.empty()) return 0.0f;
+    glm::vec3 corner[8];
+    glm::vec2 texel[8];
+    for (int c = 0; c < 8; ++c) {
+        corner[c] = glm::vec3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z);
+        const BeamProjection p = project_c0(info, corner[c]);
+        if (!p.exact || !(p.t > 0.0f)) return 0.0f;
+        texel[c] = region.texel_of(p.omega);
+    }
+    float density = 0.0f;
+    for (int c = 0; c < 8; ++c)
+        for (int axis = 1; axis < 8; axis <<= 1) {
+            if (c & axis) continue;  // each edge once, from its lower corner
+            const float world = glm::length(corner[c | axis] - corner[c]);
+            if (world <= 0.0f) continue;  // a flat box has no extent along this axis
+            density = std::max(density, glm::length(texel[c | axis] - texel[c]) / world);
+        }
+    return std::isfinite(density) ? density : 0.0f;
+}
 
 BeamProjection project_onto_beam(const glsl::BeamInfo& info, glm::vec3 q) {
     const BeamProjection c0 = project_c0(info, q);

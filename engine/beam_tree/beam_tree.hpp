@@ -168,4 +168,10 @@ struct BeamProjection {
 // projections the one with t > 0 closest to the base triangle wins.
 BeamProjection project_onto_beam(const glsl::BeamInfo& info, glm::vec3 q);
 
+// Texels per world unit at which `box` is seen through a beam whose base maps to `region` (§4.7.2: the object's
+// bounding box projected onto the beam): the largest ratio of projected to world length over the box's 12 edges,
+// the corners projected as C0 (the S3 and bump offsets change a length ratio little). 0 where a corner has no
+// projection in front of the base (a box that reaches behind it): the caller keeps full detail then.
+float beam_box_density(const glsl::BeamInfo& info, const AtlasRegion& region, const Aabb& box);
+
 }  // namespace nlbt

@@ -7,12 +7,14 @@
 #include "bt/fine_mapping.hpp"
 #include "render/atlas_shade.hpp"
 #include "render/eye_pass.hpp"
+#include "render/frame_geometry.hpp"
 
 #include "shared/beam_prepare.glsl"
 #include "shared/composite_data.h"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -42,6 +44,9 @@ Status validate(const BeamRenderOptions& o) {
     if (o.max_beams < 1) return Error::invalid("beam budget 0: at least one beam must be allowed");
     if (o.bounding > NLBT_BOUND_TIGHT)
         return Error::invalid("--bounding: unknown bounding mode " + std::to_string(o.bounding));
+    if (!(o.lod_error_px > 0.0f) || !std::isfinite(o.lod_error_px))
+        return Error::invalid("--lod-error " + std::to_string(o.lod_error_px) +
+                              ": the LOD error budget must be a positive number of texels");
     if (o.parameterization == BeamParameterization::Bump)
         return Error::invalid("--param: bump-mapped beams are not part of the mirror renderer yet (use c0 or s3)");
     return ok();
@@ -49,7 +54,7 @@ Status validate(const BeamRenderOptions& o) {
 
 BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::Device& device) {
     if (options.bound_source) return *options.bound_source;
-    return device.info().features.software ? BoundSource::Cpu : BoundSource::GpuPrepass;
+    return device.info().features.software ? BoundSource::CpuTriangle : BoundSource::GpuPrepass;
 }
 
 struct BeamRenderer::Impl {
@@ -62,6 +67,7 @@ struct BeamRenderer::Impl {
     std::unique_ptr<AtlasShadePass> shade;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;  // (mesh, primitive) → mirrors index
+    std::map<std::pair<int, int>, LodChain> lods;     // (mesh, primitive) → its LOD chain (options.lod)
     std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;        // static
     std::unique_ptr<gpu::Buffer> mirror_draws, bt_regions, eye_counters;  // per frame
     std::unique_ptr<gpu::Texture> atlas_color;
@@ -69,13 +75,18 @@ struct BeamRenderer::Impl {
     BeamTargets targets;
 
     Status build_mirrors();
+    // Per beam of the tree (level 1 only), the triangles of each object its culling kept: the object's LOD level
+    // chosen for that beam (options.lod), else its full mesh.
+    using ObjectRanges = std::vector<std::vector<FrameGeometry::Range>>;
+    ObjectRanges object_ranges(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+                               BeamFrameStats& st) const;
     // The level-1 beams' draws in the tree's depth-first order: whole culled objects (the pair pipeline culls
     // their triangles on the GPU), or runs of the triangles that the CPU's per-triangle test keeps.
-    void whole_object_draws(const BeamTree& tree, const SceneFrame& frame, const std::vector<uint32_t>& first_triangle,
-                            BeamBatch& batch, BeamFrameStats& st) const;
-    void cull_triangles(const BeamTree& tree, const SceneFrame& frame, const std::vector<uint32_t>& first_triangle,
-                        const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
-                        BeamFrameStats& st) const;
+    void whole_object_draws(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+                            const ObjectRanges& objects, BeamBatch& batch, BeamFrameStats& st) const;
+    void cull_triangles(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+                        const ObjectRanges& objects, const std::vector<glsl::ShadeTriangle>& shade_triangles,
+                        BeamBatch& batch, BeamFrameStats& st) const;
     Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
         bytes = std::max<size_t>(bytes, 16);
         if (b && b->desc().size >= bytes) return ok();
@@ -146,25 +157,47 @@ Status BeamRenderer::Impl::build_mirrors() {
     return ok();
 }
 
-void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFrame& frame,
-                                            const std::vector<uint32_t>& first_triangle, BeamBatch& batch,
-                                            BeamFrameStats& st) const {
+BeamRenderer::Impl::ObjectRanges BeamRenderer::Impl::object_ranges(const BeamTree& tree, const SceneFrame& frame,
+                                                                   FrameGeometry& geometry, BeamFrameStats& st) const {
+    ObjectRanges out(tree.beams.size());
+    const BeamLevel& level = tree.levels.at(0);
+    for (int b : tree.render_order) {
+        const TreeBeam& tb = tree.beams[size_t(b)];
+        if (tb.level != 1) continue;
+        for (uint32_t d : tree.draws_of(size_t(b))) {
+            int lod = 0;
+            if (const LodChain* chain = geometry.chain(d); chain && chain->levels.size() > 1) {
+                const DrawItem& item = frame.draws[d];
+                const float density = beam_box_density(tb.info, level.atlas.regions[size_t(tb.region)], item.world_bounds);
+                lod = select_lod(*chain, max_scale(item.world), density, options.lod_error_px);
+            }
+            out[size_t(b)].push_back(geometry.range(d, lod));
+            if (lod > 0) {
+                ++st.lod_object_pairs;
+                st.lod_pairs_saved += geometry.range(d, 0).count() - out[size_t(b)].back().count();
+            }
+        }
+    }
+    return out;
+}
+
+void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+                                            const ObjectRanges& objects, BeamBatch& batch, BeamFrameStats& st) const {
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
         if (tb.level != 1) continue;
         const uint32_t region = uint32_t(tb.region);
-        for (uint32_t d : tree.draws_of(size_t(b))) {
-            const uint32_t count = first_triangle[d + 1] - first_triangle[d];
-            st.pairs_after_object_cull += count;
-            BeamBatch::Draw draw{region, first_triangle[d], count};
+        for (const FrameGeometry::Range& r : objects[size_t(b)]) {
+            st.pairs_after_object_cull += r.count();
+            BeamBatch::Draw draw{region, r.first, r.count()};
             draw.cull = true;
             batch.draws.push_back(draw);
         }
         // The beam's own reflector, without the fine triangles that may land on its base (see cull_triangles).
         const DrawItem& own = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
-        const uint32_t own_first = first_triangle[size_t(tb.draw)];
-        BeamBatch::Draw draw{region, own_first, first_triangle[size_t(tb.draw) + 1] - own_first};
+        const FrameGeometry::Range r = geometry.range(size_t(tb.draw), 0);
+        BeamBatch::Draw draw{region, r.first, r.count()};
         draw.cull = true;
         draw.exclude_bt = uint32_t(tb.bt_triangle);
         draw.exclude_lists = mp.fine_base;
@@ -173,8 +206,8 @@ void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFra
     }
 }
 
-void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& frame,
-                                        const std::vector<uint32_t>& first_triangle,
+void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+                                        const ObjectRanges& objects,
                                         const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
                                         BeamFrameStats& st) const {
     // Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway, which costs less than
@@ -210,9 +243,9 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const TreeBeam& tb = tree.beams[size_t(b)];
         if (tb.level != 1) continue;
         const uint32_t region = uint32_t(tb.region);
-        for (uint32_t d : tree.draws_of(size_t(b))) {
-            st.pairs_after_object_cull += first_triangle[d + 1] - first_triangle[d];
-            emit_runs(region, first_triangle[d], first_triangle[d + 1], [&](uint32_t t) {
+        for (const FrameGeometry::Range& r : objects[size_t(b)]) {
+            st.pairs_after_object_cull += r.count();
+            emit_runs(region, r.first, r.end, [&](uint32_t t) {
                 return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
             });
         }
@@ -225,9 +258,10 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const DrawItem& own = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
         const uint32_t base = uint32_t(tb.bt_triangle);
-        const uint32_t own_first = first_triangle[size_t(tb.draw)];
-        st.pairs_after_object_cull += first_triangle[size_t(tb.draw) + 1] - own_first;
-        emit_runs(region, own_first, first_triangle[size_t(tb.draw) + 1], [&](uint32_t t) {
+        const FrameGeometry::Range own_range = geometry.range(size_t(tb.draw), 0);
+        const uint32_t own_first = own_range.first;
+        st.pairs_after_object_cull += own_range.count();
+        emit_runs(region, own_first, own_range.end, [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
@@ -258,6 +292,10 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
     if (!eye) return eye.error();
     im->eye = std::move(eye).value();
     NLBT_TRY(im->build_mirrors());
+    if (options.lod)
+        for (size_t m = 0; m < scene.meshes.size(); ++m)
+            for (size_t p = 0; p < scene.meshes[m].primitives.size(); ++p)
+                im->lods[{int(m), int(p)}] = build_lod_chain(scene.meshes[m].primitives[p]);
     if (!im->mirrors.empty()) {
         const bool pair_pipeline = options.raster == BeamRenderOptions::Raster::PairPipeline;
         if (pair_pipeline) {
@@ -306,6 +344,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     BeamFrameStats local;
     BeamFrameStats& st = stats ? *stats : local;
     st = BeamFrameStats{};
+    st.lod = s.options.lod;
     const auto t_total = Clock::now();
     if (width <= 0 || height <= 0) return Error::invalid("image size " + std::to_string(width) + "x" +
                                                          std::to_string(height) + " is not a picture");
@@ -343,48 +382,19 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     st.ms.tree = tree->stats.build_ms;
     st.ms.cull = tree->stats.cull_ms;
 
-    // 2. The frame's scene triangles in world space, per draw, for the beam pass and the shading.
+    // 2. The frame's scene triangles in world space, per draw, for the beam pass and the shading; the LOD levels
+    // the beams choose are added as they are asked for.
     const auto t_beams = Clock::now();
     BeamBatch batch;
     std::vector<glsl::ShadeTriangle> shade_triangles;
-    std::vector<uint32_t> first_triangle(frame.draws.size() + 1, 0);
-    batch.triangles.reserve(3 * st.scene_triangles);
-    shade_triangles.reserve(st.scene_triangles);
-    for (size_t i = 0; i < frame.draws.size(); ++i) {
-        const DrawItem& d = frame.draws[i];
-        const Primitive& p = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
-        const uint32_t material = p.material < 0 ? uint32_t(s.scene->materials.size()) : uint32_t(p.material);
-        // Single-sided surfaces are seen from their front only, in reflections too (the reference culls alike).
-        const float sides = s.scene->material(p.material).double_sided ? 1.0f : (d.mirrored ? -2.0f : -1.0f);
-        first_triangle[i] = uint32_t(shade_triangles.size());
-        for (size_t t = 0; t + 2 < p.indices.size(); t += 3) {
-            glsl::ShadeTriangle st_tri{};
-            for (int k = 0; k < 3; ++k) {
-                const uint32_t v = p.indices[t + size_t(k)];
-                const glm::vec4 w = d.world * glm::vec4(p.positions[v], 1.0f);
-                batch.triangles.push_back(glm::vec4(glm::vec3(w), k == 0 ? sides : 1.0f));
-                st_tri.p[k] = glm::vec4(glm::vec3(w), 1.0f);
-                const glm::vec3 n = v < p.normals.size() ? d.normal_matrix * p.normals[v] : glm::vec3(0.0f);
-                st_tri.n[k] = glm::vec4(n, 0.0f);
-            }
-            auto uv = [&](size_t k) {
-                const uint32_t v = p.indices[t + k];
-                return v < p.texcoords.size() ? p.texcoords[v] : glm::vec2(0.0f);
-            };
-            st_tri.uv01 = glm::vec4(uv(0), uv(1));
-            st_tri.uv2 = glm::vec4(uv(2), 0.0f, 0.0f);
-            st_tri.info = glm::uvec4(material, uint32_t(i), d.mirrored ? 1u : 0u, 0u);
-            // Without vertex normals: the flat normal (the winding's side).
-            if (p.normals.empty()) {
-                const glm::vec3 fn = glm::cross(glm::vec3(st_tri.p[1] - st_tri.p[0]), glm::vec3(st_tri.p[2] - st_tri.p[0]));
-                for (int k = 0; k < 3; ++k) st_tri.n[k] = glm::vec4(fn, 0.0f);
-            }
-            shade_triangles.push_back(st_tri);
+    std::vector<const LodChain*> chains;
+    if (!s.lods.empty())
+        for (const DrawItem& d : frame.draws) {
+            const auto it = s.lods.find({d.mesh, d.primitive});
+            chains.push_back(it == s.lods.end() ? nullptr : &it->second);
         }
-    }
-    first_triangle[frame.draws.size()] = uint32_t(shade_triangles.size());
-    batch.triangle_ids.resize(shade_triangles.size());
-    for (size_t i = 0; i < batch.triangle_ids.size(); ++i) batch.triangle_ids[i] = uint32_t(i);
+    FrameGeometry geometry(*s.scene, frame, std::move(chains), batch, shade_triangles);
+    const BeamRenderer::Impl::ObjectRanges objects = s.object_ranges(*tree, frame, geometry, st);
 
     // 3. The level-1 beams, one region each (a beam's region index is its index in the level), and their
     // culled draws in the tree's depth-first order.
@@ -401,9 +411,9 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     // a few of its triangles): on the GPU by the pair pipeline, else here.
     const auto t_cull = Clock::now();
     if (s.pairs) {
-        s.whole_object_draws(*tree, frame, first_triangle, batch, st);
+        s.whole_object_draws(*tree, frame, geometry, objects, batch, st);
     } else {
-        s.cull_triangles(*tree, frame, first_triangle, shade_triangles, batch, st);
+        s.cull_triangles(*tree, frame, geometry, objects, shade_triangles, batch, st);
     }
     for (const BeamBatch::Draw& d : batch.draws) st.pairs_drawn += d.count;
     const double triangle_cull_ms = ms_since(t_cull);
@@ -428,6 +438,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         draw.mode = s.options.bounding;
         draw.source = resolved_bound_source(s.options, *s.device);
         draw.read_polygons = false;
+        draw.quick = s.options.quick_bound;
         auto rendered = s.beams->render(draw, s.targets);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
+#include "scene/lod.hpp"
 #include "scene/scene.hpp"
 
 #include <cstdint>
@@ -35,9 +36,9 @@ struct BeamRenderOptions {
     int atlas_size = 1024;  // texels, square; one atlas per tree level
     // More beams than this in one frame is an error (the tree can grow large with the BT count).
     size_t max_beams = 4096;
-    // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers,
-    // whose vertex stage runs on one thread and is ~10x slower per pair than a CPU core, else the GPU
-    // pre-pass (BeamPass's default).
+    // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
+    // vertex stage runs on one thread and is ~10x slower per pair than a CPU core, drawn as one enclosing
+    // triangle a pair (CpuTriangle: 3 vertices instead of 21); else the GPU pre-pass (BeamPass's default).
     std::optional<BoundSource> bound_source;
     // How beams are rasterized: the GPU-driven pair pipeline (PairPipeline: culling, bounds and rasterization
     // of small projections in compute, no CPU wait inside the frame), or the fan polygons of BeamPass through
@@ -46,8 +47,15 @@ struct BeamRenderOptions {
     // has not yet run on a hardware GPU.
     enum class Raster { Auto, PairPipeline, Hardware };
     Raster raster = Raster::Auto;
-    // Pair pipeline: `tight` may use the quick bound for small projections.
+    // `tight` may use the quick bound for small projections (the pair pipeline, and the CPU bound sources).
     bool quick_bound = true;
+    // Geometry LOD (§4.7.2, scene/lod.hpp): every scene primitive gets a chain of simplified index buffers, and
+    // each (beam, object) pair draws the coarsest level whose geometric error, scaled by the texels per world unit
+    // of the object's bounding box projected onto the beam, is within lod_error_px texels of the beam's atlas
+    // region. A beam's own reflector is always drawn in full (its rays start on it). Off: full detail everywhere,
+    // as the paper's timings.
+    bool lod = false;
+    float lod_error_px = 1.0f;
 };
 
 // The bound source `options` resolves to on `device`.
@@ -68,6 +76,9 @@ struct BeamFrameStats {
     size_t pairs_quick = 0;        // pair pipeline: pairs rasterized from the quick bound
     size_t pairs_large = 0;        // pair pipeline: pairs bounded by a polygon cut into tiles
     int pair_resubmits = 0;        // pair pipeline: renders repeated because a list outgrew its buffer
+    bool lod = false;              // geometry LOD was on (BeamRenderOptions::lod)
+    size_t lod_object_pairs = 0;   // (beam, object) pairs drawn at a coarser LOD level than the full mesh
+    size_t lod_pairs_saved = 0;    // (beam, triangle) pairs those levels left out
     double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
     size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
     struct {

@@ -209,6 +209,54 @@ TEST_CASE("the mirror teapot against Embree") {
     test::check_no_messages();
 }
 
+// Geometry LOD (§4.7.2): each (beam, object) pair draws the coarsest level whose error stays within lod_error_px
+// atlas texels, so the reflection changes only near the reflected objects' edges, and hardly against Embree.
+TEST_CASE("geometry LOD draws fewer pairs and stays within its error budget of full detail") {
+    const SceneFrame frame = frame_at(0.7f);
+    const Reference ref = reference_at(frame);
+    const Image8 expected = encode_srgb(ref.image);
+    std::vector<uint8_t> single(ref.mirror.size());
+    for (size_t i = 0; i < single.size(); ++i) single[i] = ref.mirror[i] && !ref.self[i];
+    Image8 images[3];
+    BeamFrameStats stats[3];
+    const float budgets[3] = {0.0f, 1.0f, 4.0f};  // 0: LOD off
+    for (int k = 0; k < 3; ++k) {
+        BeamRenderOptions o;
+        o.parameterization = BeamParameterization::C0;
+        o.bt_triangles = 200;
+        o.atlas_size = 1024;
+        o.lod = budgets[k] > 0.0f;
+        if (o.lod) o.lod_error_px = budgets[k];
+        auto r = BeamRenderer::create(*shared().device, shared().scene.scene, o);
+        REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
+        REQUIRE((*r)->update_meshes(dynamic_meshes()).has_value());
+        images[k] = render(**r, frame, &stats[k]);
+        CHECK(stats[k].lod == o.lod);
+    }
+    const double off16 = fraction_within(images[0], expected, single, 16);
+    for (int k = 1; k < 3; ++k) {
+        CAPTURE(budgets[k]);
+        size_t n = 0;
+        const double same = fraction_within(images[k], images[0], single, 16, &n);
+        const double within16 = fraction_within(images[k], expected, single, 16);
+        MESSAGE("LOD at " << budgets[k] << " texel(s): " << stats[k].lod_object_pairs << " (beam, object) pairs coarser, "
+                          << stats[k].pairs_after_object_cull << " pairs after object culling (off: "
+                          << stats[0].pairs_after_object_cull << "), " << 100.0 * (1.0 - same) << " % of " << n
+                          << " mirror px changed by > 16/255; against Embree " << 100.0 * within16 << " % within 16/255 (off "
+                          << 100.0 * off16 << " %)");
+        CHECK(stats[k].lod_object_pairs > 0u);
+        CHECK(stats[k].lod_pairs_saved > 0u);
+        CHECK(stats[k].pairs_after_object_cull + stats[k].lod_pairs_saved == stats[0].pairs_after_object_cull);
+        CHECK(n > 2000u);
+        CHECK(1.0 - same <= 0.01 * budgets[k]);
+        CHECK(within16 >= off16 - 0.005 * budgets[k]);
+    }
+    CHECK(stats[2].lod_pairs_saved >= stats[1].lod_pairs_saved);
+    test::expect_images_close("mirror_teapot_lod." + test::backend_label(), images[1], images[0], 16, 0.01);
+    CHECK(write_png(test::artifact_dir() + "/mirror_teapot_lod." + test::backend_label() + ".png", images[2]).has_value());
+    test::check_no_messages();
+}
+
 TEST_CASE("a moving object changes the mirror's image no more than it changes the reference's") {
     auto renderer = make(BeamParameterization::S3);
     const float t0 = 1.0f, t1 = 1.04f;

@@ -70,6 +70,10 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--atlas 0", "--atlas 0");
     expect_sample_refuses("--max-beams 0", "--max-beams 0");
     expect_sample_refuses("--raster software", "--raster software");
+    expect_sample_refuses("--lod maybe", "--lod maybe");
+    expect_sample_refuses("--lod on --lod-error 0", "--lod-error 0");
+    expect_sample_refuses("--lod on --lod-error nan", "--lod-error nan");
+    expect_sample_refuses("--lod-error 2", "--lod-error: only with --lod on");
     expect_sample_refuses("--write-gltf scene.obj", "--write-gltf scene.obj");
     expect_sample_refuses("--frobnicate", "unknown option --frobnicate");
     expect_sample_refuses("teapot.gltf", "unexpected argument 'teapot.gltf'");
@@ -86,10 +90,13 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
         expect_render_refuses(b + " --atlas 0", "--atlas 0");
         expect_render_refuses(b + " --max-beams 0", "--max-beams 0");
         expect_render_refuses(b + " --raster fast", "--raster fast");
+        expect_render_refuses(b + " --lod 1", "--lod 1");
+        expect_render_refuses(b + " --lod on --lod-error -1", "--lod-error -1");
     }
     const ProgramRun help = run_program(NLBT_EXE, "render --help", "mirror_args.log");
     CHECK(help.exit_code == 0);
-    for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster"})
+    for (const char* option :
+         {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod", "--lod-error"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 
