@@ -151,7 +151,7 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"pairs_drawn", b.pairs_drawn},
                          {"pairs_before_cull", b.pairs_before_cull},
                          {"pairs_after_object_cull", b.pairs_after_object_cull},
-                         {"pairs_quick", b.pairs_quick},
+                         {"pairs_quick", b.pairs_quick}, {"pairs_quick_empty", b.pairs_quick_empty},
                          {"pairs_large", b.pairs_large},
                          {"pair_resubmits", b.pair_resubmits},
                          {"lod", b.lod},
@@ -162,7 +162,8 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"overdraw", b.overdraw},
                          {"unmapped_mirror_px", b.unmapped_mirror_px},
                          {"ms",
-                          {{"tree", b.ms.tree}, {"cull", b.ms.cull}, {"beams", b.ms.beams}, {"shade", b.ms.shade},
+                          {{"tree", b.ms.tree}, {"cull", b.ms.cull}, {"beams", b.ms.beams}, {"bounds", b.ms.bounds},
+                           {"shade", b.ms.shade},
                            {"composite", b.ms.composite}, {"total", b.ms.total}}}};
         }
         if (auto st = write_text_file(*stats_path, j.dump(2) + "\n"); !st) return fail(st.error());

@@ -23,13 +23,13 @@ constexpr uint32_t kModes[] = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGH
 // Sums over the timed frames of one mode.
 struct ModeTotals {
     std::unique_ptr<BeamRenderer> renderer;
-    double wall_ms = 0, tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
+    double wall_ms = 0, tree = 0, cull = 0, beams = 0, bounds = 0, shade = 0, composite = 0, total = 0;
     double beam_count = 0, scene_triangles = 0, pairs_drawn = 0, pairs_before_cull = 0, fragments = 0, covered = 0;
     int frames = 0;
 
     void add(const BeamFrameStats& s, double wall) {
         wall_ms += wall;
-        tree += s.ms.tree, cull += s.ms.cull, beams += s.ms.beams, shade += s.ms.shade;
+        tree += s.ms.tree, cull += s.ms.cull, beams += s.ms.beams, bounds += s.ms.bounds, shade += s.ms.shade;
         composite += s.ms.composite, total += s.ms.total;
         beam_count += double(s.beams), scene_triangles += double(s.scene_triangles);
         pairs_drawn += double(s.pairs_drawn), pairs_before_cull += double(s.pairs_before_cull);
@@ -44,6 +44,7 @@ struct ModeTotals {
                  {{"tree", tree / n},
                   {"cull", cull / n},
                   {"beams", beams / n},
+                  {"bounds", bounds / n},
                   {"shade", shade / n},
                   {"composite", composite / n},
                   {"total", total / n},

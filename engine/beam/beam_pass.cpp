@@ -1,5 +1,6 @@
 // The beam pass: buffers of one batch, the three pipelines (fan, fan + colour, bound prepass), one draw per beam.
 #include "beam/beam_pass.hpp"
+#include "beam/cpu_bounds.hpp"
 #include "core/clock.hpp"
 
 #include "shared/beam_bounds.glsl"
@@ -9,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <string>
-#include <thread>
 
 namespace nlbt {
 
@@ -24,50 +24,6 @@ Result<std::unique_ptr<T>> named(Result<std::unique_ptr<T>> r, const std::string
 
 bool finite(glm::vec4 v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
-}
-
-glsl::BeamPairPoly pack(const glsl::BeamBound& r) {
-    return glsl::beam_pair_poly(r.poly, r.table2_case, r.planes, r.flags);
-}
-
-glm::vec2 pixel_of(const glsl::BeamRegion& r, glm::vec2 w) {
-    return w.x * glm::vec2(r.p12.x, r.p12.y) + w.y * glm::vec2(r.p12.z, r.p12.w) +
-           (1.0f - w.x - w.y) * glm::vec2(r.p3.x, r.p3.y);
-}
-
-// One pair's bound on the CPU: tight's quick hexagon where it is small (BeamDraw::quick), else beam_bound.
-glsl::BeamBound cpu_bound(const glsl::BeamInfo& b, const glsl::BeamRegion& region, const glm::vec4* q, unsigned mode,
-                          bool quick) {
-    const glm::vec3 q1(q[0]), q2(q[1]), q3(q[2]);
-    if (quick && mode == NLBT_BOUND_TIGHT) {
-        const glsl::BeamQuick k = glsl::beam_bound_quick(b, q1, q2, q3);
-        if (k.state == NLBT_QUICK_EMPTY) return glsl::beam_bound_of(glsl::beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
-        if (k.state == NLBT_QUICK_BOUNDED) {
-            // beam_poly_box takes ω3's bounds as bounds of −ω1 − ω2.
-            const glsl::BeamPoly hex =
-                glsl::beam_poly_box(glm::vec3(k.lo.x, k.lo.y, k.lo.z - 1.0f), glm::vec3(k.hi.x, k.hi.y, k.hi.z - 1.0f));
-            if (hex.count < 3) return glsl::beam_bound_of(glsl::beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
-            glm::vec2 lo(INFINITY), hi(-INFINITY);
-            for (int c = 0; c < hex.count; ++c) {
-                const glm::vec2 px = pixel_of(region, hex.v[c]);
-                lo = glm::min(lo, px);
-                hi = glm::max(hi, px);
-            }
-            if (hi.x - lo.x <= BeamDraw::kQuickBoxPx && hi.y - lo.y <= BeamDraw::kQuickBoxPx)
-                return glsl::beam_bound_of(hex, NLBT_CASE_GENERAL, 1, 0);
-        }
-    }
-    return glsl::beam_bound(b, q1, q2, q3, mode);
-}
-
-// The test hook of BeamDraw::shrink, as the fan's vertex stage applies it.
-glsl::BeamPoly shrunk(glsl::BeamPoly poly, float factor) {
-    if (factor == 1.0f || poly.count < 3) return poly;
-    glm::vec2 mean(0.0f);
-    for (int k = 0; k < poly.count; ++k) mean += poly.v[k];
-    mean /= float(poly.count);
-    for (int k = 0; k < poly.count; ++k) poly.v[k] = mean + factor * (poly.v[k] - mean);
-    return poly;
 }
 
 }  // namespace
@@ -90,40 +46,6 @@ const char* bound_mode_name(unsigned mode) {
         case NLBT_BOUND_TIGHT: return "tight";
     }
     return "?";
-}
-
-std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
-                                                 float margin_px) {
-    if (poly.count < 3) return {glm::vec2(0.0f), glm::vec2(0.0f), glm::vec2(0.0f)};
-    glm::vec2 px[NLBT_BEAM_POLY_WORK];
-    glm::vec2 lo(INFINITY), hi(-INFINITY);
-    for (int c = 0; c < poly.count; ++c) {
-        px[c] = pixel_of(region, poly.v[c]);
-        lo = glm::min(lo, px[c]);
-        hi = glm::max(hi, px[c]);
-    }
-    const float m = std::max(margin_px, 0.0f);
-    lo -= m;
-    hi += m;
-    // Legs along two sides of the grown box, so every corner lies ≥ m inside them; the hypotenuse
-    // x'/w + y'/h = s, moved out until every corner lies ≥ m inside it too.
-    const float w = std::max(hi.x - lo.x, 1e-3f), h = std::max(hi.y - lo.y, 1e-3f);
-    const float hyp = std::sqrt(1.0f / (w * w) + 1.0f / (h * h));
-    std::array<glm::vec2, 3> best{};
-    float best_s = INFINITY;
-    for (int k = 0; k < 4; ++k) {
-        const glm::vec2 sign(k & 1 ? -1.0f : 1.0f, k & 2 ? -1.0f : 1.0f);
-        const glm::vec2 o(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y);
-        float s = 0.0f;
-        for (int c = 0; c < poly.count; ++c)
-            s = std::max(s, sign.x * (px[c].x - o.x) / w + sign.y * (px[c].y - o.y) / h);
-        s += m * hyp;
-        if (s < best_s) {
-            best_s = s;
-            best = {o, o + glm::vec2(sign.x * s * w, 0.0f), o + glm::vec2(0.0f, sign.y * s * h)};
-        }
-    }
-    return best;
 }
 
 glsl::BeamRegion beam_region(glm::vec2 p1, glm::vec2 p2, glm::vec2 p3) {
@@ -165,9 +87,10 @@ struct BeamPass::Impl {
     gpu::Device* device = nullptr;
     // Pipelines are created on first use: with every bound mode inlined a vertex shader takes seconds to
     // compile on a software rasterizer, and most callers use one bound source.
-    std::unique_ptr<gpu::Shader> shaders[9];    // by ShaderId
+    std::unique_ptr<gpu::Shader> shaders[7];    // by ShaderId
+    std::unique_ptr<gpu::Shader> triangle_frags[3][2];  // CpuTriangle: [NLBT_BEAM_*][colour target]
     std::unique_ptr<gpu::Pipeline> fans[2][2];  // [inline bound][colour target]
-    std::unique_ptr<gpu::Pipeline> triangle_fans[2];  // CpuTriangle, [colour target]
+    std::unique_ptr<gpu::Pipeline> triangle_fans[3][2];  // CpuTriangle: [NLBT_BEAM_*][colour target]
     std::unique_ptr<gpu::Pipeline> prepass;
     bool prepass_tried = false;
     std::string prepass_error;
@@ -183,11 +106,12 @@ struct BeamPass::Impl {
     size_t max_pairs = BeamPass::kMaxPairsPerSubmission;
     std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, polys, counters;
 
-    enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag, TriangleVert, TriangleHitFrag,
-                    TriangleColorFrag };
+    enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag, TriangleVert };
     Result<gpu::Shader*> shader(ShaderId id);
     gpu::GraphicsPipelineDesc base_desc() const;
-    Result<gpu::Pipeline*> fan(bool inline_bound, bool color, bool triangles = false);
+    Result<gpu::Shader*> triangle_frag(uint32_t param, bool color);
+    // triangle_param: a CpuTriangle pipeline for beams of that kind (NLBT_BEAM_*); -1: a fan pipeline.
+    Result<gpu::Pipeline*> fan(bool inline_bound, bool color, int triangle_param = -1);
     Status ensure_prepass();
     Status make_buffer(std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes, const char* name);
     void bind_all(gpu::CommandList& cmd) const;
@@ -196,7 +120,7 @@ struct BeamPass::Impl {
 Result<gpu::Shader*> BeamPass::Impl::shader(ShaderId id) {
     static const char* names[] = {"passes/beam.vert",       "passes/beam_inline.vert", "passes/beam.frag",
                                   "passes/beam_color.frag", "passes/beam_bound.vert",  "passes/beam_bound.frag",
-                                  "passes/beam_tri.vert",   "passes/beam_tri.frag",    "passes/beam_tri_color.frag"};
+                                  "passes/beam_tri.vert"};
     if (!shaders[id]) {
         const bool vertex = id == FanVert || id == FanInlineVert || id == BoundVert || id == TriangleVert;
         auto s = named(
@@ -206,6 +130,23 @@ Result<gpu::Shader*> BeamPass::Impl::shader(ShaderId id) {
         shaders[id] = std::move(s).value();
     }
     return shaders[id].get();
+}
+
+Result<gpu::Shader*> BeamPass::Impl::triangle_frag(uint32_t param, bool color) {
+    std::unique_ptr<gpu::Shader>& slot = triangle_frags[param][color];
+    if (!slot) {
+        // beam_fragment.glsl for one parameterization, the scene triangle in flat inputs (beam_tri.vert), no
+        // fragment counter (the CPU counts): every branch of the shader runs on llvmpipe, taken or not.
+        const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
+                                   "#define NLBT_BEAM_FLAT_TRIANGLE 1\n#define NLBT_BEAM_PARAM " +
+                                   std::to_string(param) + "u\n" + (color ? "#define NLBT_BEAM_COLOR_TARGET 1\n" : "") +
+                                   "#include \"passes/beam_fragment.glsl\"\n";
+        const std::string name = "passes/beam_tri_" + std::to_string(param) + (color ? "_color" : "") + ".frag";
+        auto s = named(device->create_shader({gpu::ShaderStage::Fragment, name, source}), name);
+        if (!s) return s.error();
+        slot = std::move(s).value();
+    }
+    return slot.get();
 }
 
 gpu::GraphicsPipelineDesc BeamPass::Impl::base_desc() const {
@@ -222,12 +163,13 @@ gpu::GraphicsPipelineDesc BeamPass::Impl::base_desc() const {
     return desc;
 }
 
-Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color, bool triangles) {
-    std::unique_ptr<gpu::Pipeline>& slot = triangles ? triangle_fans[color] : fans[inline_bound][color];
+Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color, int triangle_param) {
+    const bool triangles = triangle_param >= 0;
+    std::unique_ptr<gpu::Pipeline>& slot = triangles ? triangle_fans[triangle_param][color] : fans[inline_bound][color];
     if (!slot) {
         auto v = shader(triangles ? TriangleVert : inline_bound ? FanInlineVert : FanVert);
         if (!v) return v.error();
-        auto f = shader(triangles ? (color ? TriangleColorFrag : TriangleHitFrag) : (color ? ColorFrag : HitFrag));
+        auto f = triangles ? triangle_frag(uint32_t(triangle_param), color) : shader(color ? ColorFrag : HitFrag);
         if (!f) return f.error();
         gpu::GraphicsPipelineDesc desc = base_desc();
         desc.vertex = *v;
@@ -238,7 +180,8 @@ Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color, bool t
         if (color) desc.color_formats.push_back(gpu::Format::RGBA32Float);
         desc.has_depth = true;
         desc.depth_format = gpu::Format::D32Float;
-        desc.debug_name = std::string("beam pass") + (triangles ? ", enclosing triangles" : "") +
+        desc.debug_name = std::string("beam pass") +
+                          (triangles ? ", enclosing triangles, beam kind " + std::to_string(triangle_param) : "") +
                           (inline_bound ? ", per-vertex bounds" : "") + (color ? ", colour" : "");
         auto p = named(device->create_pipeline(desc), desc.debug_name);
         if (!p) return p.error();
@@ -419,8 +362,13 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     st.source = supports(draw.source) ? draw.source : BoundSource::PerVertex;
     const bool cpu = st.source == BoundSource::Cpu || st.source == BoundSource::CpuTriangle;
     const bool triangles = st.source == BoundSource::CpuTriangle;
-    auto fan = s.fan(st.source == BoundSource::PerVertex, targets.color != nullptr, triangles);
+    // CpuTriangle binds the pipeline of each draw's beam kind; the others one pipeline for all.
+    auto fan = s.fan(st.source == BoundSource::PerVertex, targets.color != nullptr);
     if (!fan) return fan.error();
+    auto pipeline_of = [&](size_t d) -> Result<gpu::Pipeline*> {
+        if (!triangles) return *fan;
+        return s.fan(false, targets.color != nullptr, int(std::min(batch.beams[batch.draws[d].beam].info.x, 2u)));
+    };
     if (!targets.hits || !targets.depth) return Error::invalid("beam pass: targets have no hit or depth texture");
     const float w = float(targets.width()), h = float(targets.height());
     for (size_t b = 0; b < batch.beams.size(); ++b) {
@@ -438,54 +386,33 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     const bool keep_polygons = st.source == BoundSource::Cpu ||
                                (draw.read_polygons && (st.source == BoundSource::GpuPrepass || triangles));
     if (keep_polygons) st.polygons.resize(s.pairs);
-    std::vector<glm::vec2> triangle_px(triangles ? 3 * s.pairs : 0);
+    CpuBounds cpu_bounds;
     if (cpu) {
         const auto tb = Clock::now();
-        // Draws split over the cores; each pair's polygon has its fixed place, so the result does not depend
-        // on the thread count.
-        std::vector<size_t> first_pair(batch.draws.size() + 1, 0);
-        for (size_t d = 0; d < batch.draws.size(); ++d) first_pair[d + 1] = first_pair[d] + batch.draws[d].count;
-        auto work = [&](size_t begin, size_t end) {
-            for (size_t d = begin; d < end; ++d) {
-                const BeamBatch::Draw& r = batch.draws[d];
-                const glsl::BeamRegion& region = batch.regions[r.beam];
-                for (uint32_t k = 0; k < r.count; ++k) {
-                    const size_t pair = first_pair[d] + k;
-                    const glsl::BeamBound bound = cpu_bound(batch.beams[r.beam], region,
-                                                            &batch.triangles[3 * size_t(r.first + k)], draw.mode, draw.quick);
-                    if (keep_polygons) st.polygons[pair] = pack(bound);
-                    if (triangles) {
-                        const auto t = beam_enclosing_triangle(shrunk(bound.poly, draw.shrink), region, draw.margin_px);
-                        std::copy(t.begin(), t.end(), triangle_px.begin() + std::ptrdiff_t(3 * pair));
-                    }
-                }
-            }
-        };
-        const size_t threads = s.pairs < 256 ? 1 : std::max(1u, std::thread::hardware_concurrency());
-        std::vector<std::thread> pool;
-        size_t begin = 0;
-        for (size_t t = 1; t <= threads; ++t) {
-            // Cut at draw boundaries near equal shares of the pairs.
-            size_t end = begin;
-            while (end < batch.draws.size() && (t == threads || first_pair[end] < s.pairs * t / threads)) ++end;
-            if (t == threads) end = batch.draws.size();
-            if (end > begin) {
-                if (t == threads)
-                    work(begin, end);
-                else
-                    pool.emplace_back(work, begin, end);
-            }
-            begin = end;
-        }
-        for (std::thread& th : pool) th.join();
+        CpuBoundJob job;
+        job.mode = draw.mode;
+        job.quick = draw.quick;
+        job.margin_px = draw.margin_px;
+        job.shrink = draw.shrink;
+        job.polygons = keep_polygons;
+        job.triangles = triangles;
+        job.count_pixels = triangles && draw.rasterize;
+        job.width = targets.width();
+        job.height = targets.height();
+        cpu_bounds = compute_cpu_bounds(batch, job);
+        if (keep_polygons) st.polygons = std::move(cpu_bounds.polygons);
+        st.quick = cpu_bounds.quick;
+        st.quick_empty = cpu_bounds.quick_empty;
         st.bound_ms = ms_since(tb);
     }
-    auto push_for = [&](size_t d) {
+    auto push_for = [&](size_t d, uint32_t chunk_base) {
         glsl::BeamPush push{};
         const BeamBatch::Draw r = batch.draws[d];
         push.draw = glm::uvec4(r.beam, r.first, r.count, draw.mode);
         const uint32_t source = st.source == BoundSource::PerVertex ? NLBT_BEAM_SOURCE_INLINE : NLBT_BEAM_SOURCE_BUFFER;
-        push.select = glm::uvec4(r.beam, source, s.pair_offset[d], draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
+        // CpuTriangle: the draw's first kept pair within its chunk's upload.
+        const uint32_t offset = triangles ? cpu_bounds.draw_first[d] - chunk_base : s.pair_offset[d];
+        push.select = glm::uvec4(r.beam, source, offset, draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
         push.raster = glm::vec4(draw.margin_px, draw.shrink, 2.0f / w, 2.0f / h);
         return push;
     };
@@ -496,8 +423,16 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         const Impl::Chunk& chunk = chunks[c];
         if (st.source == BoundSource::Cpu && chunk.pairs > 0)
             s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair], chunk.pairs * sizeof(glsl::BeamPairPoly));
-        if (triangles && chunk.pairs > 0)
-            s.device->write_buffer(*s.polys, 0, &triangle_px[3 * chunk.first_pair], 3 * chunk.pairs * sizeof(glm::vec2));
+        // CpuTriangle: the chunk's kept pairs, two vec4 each.
+        uint32_t chunk_base = 0, chunk_kept = 0;
+        if (triangles && chunk.draws > 0) {
+            const size_t last = chunk.first_draw + chunk.draws - 1;
+            chunk_base = cpu_bounds.draw_first[chunk.first_draw];
+            chunk_kept = cpu_bounds.draw_first[last] + cpu_bounds.draw_count[last] - chunk_base;
+            if (chunk_kept > 0)
+                s.device->write_buffer(*s.polys, 0, &cpu_bounds.triangles[2 * size_t(chunk_base)],
+                                       2 * size_t(chunk_kept) * sizeof(glm::vec4));
+        }
         auto cmd = s.device->create_command_list();
         if (st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             // A pass of its own: its storage writes must be visible to the fan's vertex stage.
@@ -509,7 +444,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
             s.bind_all(*cmd);
             for (size_t d = chunk.first_draw; d < chunk.first_draw + chunk.draws; ++d) {
                 if (batch.draws[d].count == 0) continue;
-                const glsl::BeamPush push = push_for(d);
+                const glsl::BeamPush push = push_for(d, 0);
                 cmd->push_constants(&push, sizeof(push));
                 cmd->draw((batch.draws[d].count + 2) / 3 * 3);  // whole triangles; the padding does nothing
             }
@@ -533,13 +468,20 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         pass.clear_depth = 1.0f;
         cmd->begin_render_pass(pass);
         cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
-        cmd->bind_pipeline(**fan);
-        s.bind_all(*cmd);
+        gpu::Pipeline* bound = nullptr;
         for (size_t d = chunk.first_draw; d < chunk.first_draw + chunk.draws; ++d) {
-            if (batch.draws[d].count == 0) continue;
-            const glsl::BeamPush push = push_for(d);
+            const uint32_t count = triangles ? cpu_bounds.draw_count[d] : batch.draws[d].count;
+            if (count == 0) continue;
+            auto pipeline = pipeline_of(d);
+            if (!pipeline) return pipeline.error();
+            if (*pipeline != bound) {
+                bound = *pipeline;
+                cmd->bind_pipeline(*bound);
+                s.bind_all(*cmd);
+            }
+            const glsl::BeamPush push = push_for(d, chunk_base);
             cmd->push_constants(&push, sizeof(push));
-            cmd->draw(batch.draws[d].count * (triangles ? 3u : NLBT_BEAM_FAN_VERTICES));
+            cmd->draw(count * (triangles ? 3u : NLBT_BEAM_FAN_VERTICES));
         }
         cmd->end_render_pass();
         s.device->wait(s.device->submit(*cmd));
@@ -558,6 +500,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     for (size_t b = 0; b < batch.beams.size(); ++b)
         for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot)
             st.bounding_px[b] += counts[(b * NLBT_COUNTER_SLOTS + slot) * NLBT_COUNTER_STRIDE];
+    if (triangles)
+        for (size_t b = 0; b < cpu_bounds.pixels.size(); ++b) st.bounding_px[b] += cpu_bounds.pixels[b];
     st.counters_ms += ms_since(tc);
     return st;
 }

@@ -28,6 +28,7 @@ enum class BoundSource {
     // The CPU computes the polygons as Cpu does, then uploads for each pair one triangle in atlas pixels that
     // holds its polygon grown by the margin: 3 vertices instead of 21 and a simple vertex shader, for about twice
     // the fragments. For software rasterizers, whose vertex stage runs on one thread (docs/PERFORMANCE.md).
+    // bounding_px is counted on the CPU from the triangles (triangle_pixel_count), not by the fragment stage.
     CpuTriangle,
 };
 const char* bound_source_name(BoundSource source);
@@ -96,20 +97,15 @@ struct BeamDraw {
     // Cpu and CpuTriangle, tight only: a pair whose quick bound (glsl::beam_bound_quick) spans at most
     // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
     bool quick = false;
-    static constexpr float kQuickBoxPx = 8.0f;
+    static constexpr float kQuickBoxPx = 16.0f;
 };
-
-// A triangle in atlas pixels that holds the convex polygon `poly` (ω1, ω2 corners) placed by `region`, every
-// corner at least margin_px inside each of its edges: the smallest of the four right triangles whose legs run
-// along the polygon's pixel box grown by the margin. All three corners at one point when poly has no area.
-std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
-                                                 float margin_px);
 
 struct BeamRenderStats {
     BoundSource source = BoundSource::PerVertex;  // the one used
     std::vector<uint64_t> bounding_px;            // per beam: fragments rasterized, counted before any discard
     std::vector<glsl::BeamPairPoly> polygons;     // GpuPrepass / Cpu: per pair, in draw order
     double bound_ms = 0.0;                        // Cpu: computing the polygons (included in render_ms)
+    size_t quick = 0, quick_empty = 0;            // BeamDraw::quick: pairs drawn from the quick hexagon, or not drawn
     double render_ms = 0.0;                       // upload of per-draw data, record, submit, wait
     double counters_ms = 0.0;                     // reading back the fragment counters (and polygons)
 };

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <thread>
 
 namespace nlbt {
 
@@ -218,13 +219,14 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
                                                 glm::vec3(shade_triangles[t].p[2]));
     constexpr uint32_t kGap = 4;
     // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
-    auto emit_runs = [&](uint32_t region, uint32_t first, uint32_t end, const auto& keep) {
+    auto emit_runs = [](std::vector<BeamBatch::Draw>& draws, uint32_t region, uint32_t first, uint32_t end,
+                        const auto& keep) {
         uint32_t run = 0, run_end = 0;
         bool open = false;
         for (uint32_t t = first; t < end; ++t) {
             const int k = keep(t);
             if (k == 2 && open) {
-                batch.draws.push_back({region, run, run_end - run});
+                draws.push_back({region, run, run_end - run});
                 open = false;
             }
             if (k != 1) continue;
@@ -232,20 +234,23 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
                 run_end = t + 1;
                 continue;
             }
-            if (open) batch.draws.push_back({region, run, run_end - run});
+            if (open) draws.push_back({region, run, run_end - run});
             run = t;
             run_end = t + 1;
             open = true;
         }
-        if (open) batch.draws.push_back({region, run, run_end - run});
+        if (open) draws.push_back({region, run, run_end - run});
     };
-    for (int b : tree.render_order) {
-        const TreeBeam& tb = tree.beams[size_t(b)];
-        if (tb.level != 1) continue;
+    struct Job {
+        const TreeBeam* beam;
+        FrameGeometry::Range own;  // its reflector's full triangles
+    };
+    auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull) {
+        const TreeBeam& tb = *job.beam;
         const uint32_t region = uint32_t(tb.region);
-        for (const FrameGeometry::Range& r : objects[size_t(b)]) {
-            st.pairs_after_object_cull += r.count();
-            emit_runs(region, r.first, r.end, [&](uint32_t t) {
+        for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
+            after_object_cull += r.count();
+            emit_runs(draws, region, r.first, r.end, [&](uint32_t t) {
                 return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
             });
         }
@@ -258,15 +263,36 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const DrawItem& own = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
         const uint32_t base = uint32_t(tb.bt_triangle);
-        const FrameGeometry::Range own_range = geometry.range(size_t(tb.draw), 0);
+        const FrameGeometry::Range own_range = job.own;
         const uint32_t own_first = own_range.first;
-        st.pairs_after_object_cull += own_range.count();
-        emit_runs(region, own_first, own_range.end, [&](uint32_t t) {
+        after_object_cull += own_range.count();
+        emit_runs(draws, region, own_first, own_range.end, [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
             return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
         });
+    };
+    // Beams split over the cores, the draws joined in the tree's order afterwards.
+    std::vector<Job> order;
+    for (int b : tree.render_order) {
+        const TreeBeam& tb = tree.beams[size_t(b)];
+        if (tb.level == 1) order.push_back({&tb, geometry.range(size_t(tb.draw), 0)});
+    }
+    const size_t threads = order.size() < 16 ? 1 : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::vector<BeamBatch::Draw>> draws(threads);
+    std::vector<size_t> after_object_cull(threads, 0);
+    auto work = [&](size_t t) {
+        for (size_t i = order.size() * t / threads; i < order.size() * (t + 1) / threads; ++i)
+            cull_beam(order[i], draws[t], after_object_cull[t]);
+    };
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (std::thread& th : pool) th.join();
+    for (size_t t = 0; t < threads; ++t) {
+        batch.draws.insert(batch.draws.end(), draws[t].begin(), draws[t].end());
+        st.pairs_after_object_cull += after_object_cull[t];
     }
 }
 
@@ -442,6 +468,9 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         auto rendered = s.beams->render(draw, s.targets);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
+        st.ms.bounds = rendered->bound_ms;
+        st.pairs_quick = rendered->quick;
+        st.pairs_quick_empty = rendered->quick_empty;
     }
     st.ms.beams = ms_since(t_beams) - triangle_cull_ms;
 

@@ -73,7 +73,8 @@ struct BeamFrameStats {
     uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
     uint64_t covered_px = 0;       // atlas texels holding a hit
     bool pair_pipeline = false;    // the beams went through the pair pipeline (else BeamPass)
-    size_t pairs_quick = 0;        // pair pipeline: pairs rasterized from the quick bound
+    size_t pairs_quick = 0;        // pairs rasterized from the quick bound (pair pipeline, CPU bound sources)
+    size_t pairs_quick_empty = 0;  // CPU bound sources: pairs the quick bound showed no ray can hit
     size_t pairs_large = 0;        // pair pipeline: pairs bounded by a polygon cut into tiles
     int pair_resubmits = 0;        // pair pipeline: renders repeated because a list outgrew its buffer
     bool lod = false;              // geometry LOD was on (BeamRenderOptions::lod)
@@ -83,6 +84,7 @@ struct BeamFrameStats {
     size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
     struct {
         double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
+        double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)
     } ms;
 };
 

@@ -128,7 +128,7 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
     return {{"beams", s.beams},
             {"raster", s.pair_pipeline ? "pair" : "hardware"},
             {"pairs_after_object_cull", s.pairs_after_object_cull},
-            {"pairs_quick", s.pairs_quick},
+            {"pairs_quick", s.pairs_quick}, {"pairs_quick_empty", s.pairs_quick_empty},
             {"pairs_large", s.pairs_large},
             {"pair_resubmits", s.pair_resubmits},
             {"lod", s.lod},
@@ -144,6 +144,7 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
              {{"tree", s.ms.tree},
               {"cull", s.ms.cull},
               {"beams", s.ms.beams},
+              {"bounds", s.ms.bounds},
               {"shade", s.ms.shade},
               {"composite", s.ms.composite},
               {"total", s.ms.total}}}};

@@ -33,8 +33,12 @@ vec3 id_color(uint id) {
 }
 
 void main() {
+#ifndef NLBT_BEAM_FLAT_TRIANGLE
     // Every rasterized fragment counts (bounding_px), before any discard. Helper invocations do not count.
+    // (After beam_tri.vert the CPU counts them from the triangles it uploads: on llvmpipe a fragment shader
+    // with an atomic ran at less than half the speed, even with the counters on separate cache lines.)
     atomicAdd(counters[NLBT_COUNTER_INDEX(push.p.select.x, gl_FragCoord.xy)], 1u);
+#endif
     const BeamRegion r = regions[push.p.draw.x];
     // ω from the pixel centre, not from interpolants: the same pixel gets the very same ray whatever
     // polygon rasterized it, so the images of all bounding modes can be compared bit for bit.
@@ -43,7 +47,11 @@ void main() {
     // reach a little beyond.
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
     const BeamInfo b = beams[push.p.draw.x];
+#ifdef NLBT_BEAM_PARAM
+    const BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
+#else
     const BeamRay ray = beam_ray(b, w);
+#endif
 #ifdef NLBT_BEAM_FLAT_TRIANGLE
     const vec3 q1 = v_q[0].xyz, q2 = v_q[1].xyz, q3 = v_q[2].xyz;
     const float sides = v_q[0].w;

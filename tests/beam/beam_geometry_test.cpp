@@ -2,7 +2,7 @@
 // (Eq. 6), polygon reduction and the Möller–Trumbore ray test, each against a double-precision answer.
 #include "beam_cases.hpp"
 
-#include "beam/beam_pass.hpp"
+#include "beam/cpu_bounds.hpp"
 #include "shared/beam_poly.glsl"
 #include "shared/beam_ray.glsl"
 

@@ -1,0 +1,48 @@
+// The beam pass's CPU bound sources (BoundSource::Cpu, CpuTriangle): every pair's bounding polygon from the shared
+// beam_bound code on all cores, and for CpuTriangle one enclosing triangle per pair that can be hit, compacted.
+#pragma once
+
+#include "beam/beam_pass.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace nlbt {
+
+// A triangle in atlas pixels that holds the convex polygon `poly` (ω1, ω2 corners) placed by `region`, every
+// corner at least margin_px inside each of its edges: the smallest of the four right triangles whose legs run
+// along the polygon's pixel box grown by the margin. All three corners at one point when poly has no area.
+std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
+                                                 float margin_px);
+
+// Pixel centres (i + ½, j + ½) of a width × height target inside the triangle, edges included: the fragments
+// a rasterizer generates for it, up to centres within its sub-pixel snapping of an edge. CpuTriangle's bounding_px.
+uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width, uint32_t height);
+
+struct CpuBoundJob {
+    unsigned mode = NLBT_BOUND_TIGHT;
+    bool quick = false;          // BeamDraw::quick
+    float margin_px = 0.0f;      // CpuTriangle: the triangles hold the polygons grown by this
+    float shrink = 1.0f;         // BeamDraw::shrink (test hook), applied before the enclosing triangle
+    bool polygons = false;       // keep every pair's polygon
+    bool triangles = false;      // enclosing triangles (CpuTriangle)
+    bool count_pixels = false;   // triangles: count their fragments per beam
+    uint32_t width = 0, height = 0;  // the target, for the pixel counts
+};
+
+struct CpuBounds {
+    std::vector<glsl::BeamPairPoly> polygons;  // job.polygons: per pair of the batch, in draw order
+    // job.triangles: two vec4 per pair with a non-empty polygon, in draw order: (corner 0, corner 1),
+    // (corner 2, the scene triangle's index as float bits, 0). Pairs no ray can hit are left out.
+    std::vector<glm::vec4> triangles;
+    std::vector<uint32_t> draw_first, draw_count;  // per draw: its first entry of `triangles` (pairs) and count
+    std::vector<uint64_t> pixels;                  // per beam: the fragments of its triangles (count_pixels)
+    size_t quick = 0, quick_empty = 0;             // pairs decided by the quick bound: drawn from it, or not drawn
+};
+
+// Bounds of every pair of the batch on all cores; work is handed out in blocks of pairs as threads free up, and
+// every result has its fixed place, so the output does not depend on the thread count.
+CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job);
+
+}  // namespace nlbt
