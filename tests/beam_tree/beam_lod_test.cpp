@@ -14,26 +14,26 @@
 namespace nlbt::test {
 namespace {
 
-// Distance from p to the triangle abc (Ericson's closest-point regions).
-float point_triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
-    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
-    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
-    const glm::vec3 bp = p - b;
-    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
-    const float vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
-    const glm::vec3 cp = p - c;
-    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
-    const float vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
-    const float va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-        return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-    const float denom = 1.0f / (va + vb + vc);
-    return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+double point_segment_distance(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b) {
+    const glm::dvec3 ab = b - a;
+    const double len2 = glm::dot(ab, ab);
+    const double t = len2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    return glm::length(p - (a + t * ab));
+}
+
+// Distance from p to the triangle abc in double precision, another way than the engine's (which takes the
+// closest-point regions): the plane's distance when p projects inside, else the nearest edge's.
+float point_triangle_distance(glm::vec3 pf, glm::vec3 af, glm::vec3 bf, glm::vec3 cf) {
+    const glm::dvec3 p(pf), a(af), b(bf), c(cf);
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double n2 = glm::dot(n, n);
+    if (n2 > 0.0) {
+        const glm::dvec3 q = p - glm::dot(p - a, n) / n2 * n;
+        const double wa = glm::dot(glm::cross(b - q, c - q), n), wb = glm::dot(glm::cross(c - q, a - q), n),
+                     wc = glm::dot(glm::cross(a - q, b - q), n);
+        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) return float(std::abs(glm::dot(p - a, n)) / std::sqrt(n2));
+    }
+    return float(std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c), point_segment_distance(p, c, a)}));
 }
 
 // The largest distance from a vertex of the full mesh to the level's surface (brute force).
