@@ -1,5 +1,6 @@
 // The fine-surface → BT-mesh map: shell projection, a triangle grid for the search, candidate lists.
 #include "bt/fine_mapping.hpp"
+#include "core/triangle_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,109 +8,6 @@
 
 namespace nlbt {
 namespace {
-
-// Closest point of a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection, 5.1.5).
-glm::vec3 closest_point_on_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
-    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
-    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0.0f && d2 <= 0.0f) return a;
-    const glm::vec3 bp = p - b;
-    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0.0f && d4 <= d3) return b;
-    const float vc = d1 * d4 - d3 * d2;
-    if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) return a + ab * (d1 / (d1 - d3));
-    const glm::vec3 cp = p - c;
-    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0.0f && d5 <= d6) return c;
-    const float vb = d5 * d2 - d1 * d6;
-    if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) return a + ac * (d2 / (d2 - d6));
-    const float va = d3 * d6 - d5 * d4;
-    if (va <= 0.0f && d4 >= d3 && d5 >= d6) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    const float denom = 1.0f / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-// Uniform grid of BT triangles (by bounding box) for nearest-triangle queries of fine vertices.
-class TriangleGrid {
-public:
-    TriangleGrid(const BtMesh& bt, const std::vector<glm::vec3>& queries) : bt_(bt) {
-        glm::vec3 hi(-std::numeric_limits<float>::max());
-        lo_ = glm::vec3(std::numeric_limits<float>::max());
-        for (const auto* set : {&bt.positions, &queries})
-            for (const glm::vec3& p : *set) {
-                lo_ = glm::min(lo_, p);
-                hi = glm::max(hi, p);
-            }
-        double extent_sum = 0.0;
-        for (size_t t = 0; t < bt.triangle_count(); ++t) {
-            const glm::vec3 a = bt.corner(t, 0), b = bt.corner(t, 1), c = bt.corner(t, 2);
-            const glm::vec3 e = glm::max(glm::max(a, b), c) - glm::min(glm::min(a, b), c);
-            extent_sum += std::max({e.x, e.y, e.z});
-        }
-        const glm::vec3 size = hi - lo_;
-        cell_ = std::max({float(extent_sum / double(bt.triangle_count())), 1e-6f * glm::length(size), 1e-30f});
-        cell_ = std::max(cell_, std::max({size.x, size.y, size.z}) / 128.0f);  // at most 128 cells a side
-        dims_ = glm::max(glm::ivec3(glm::ceil(size / cell_)), glm::ivec3(1));
-        std::vector<std::vector<uint32_t>> cells(size_t(dims_.x) * size_t(dims_.y) * size_t(dims_.z));
-        for (size_t t = 0; t < bt.triangle_count(); ++t) {
-            const glm::vec3 a = bt.corner(t, 0), b = bt.corner(t, 1), c = bt.corner(t, 2);
-            const glm::ivec3 c0 = cell_of(glm::min(glm::min(a, b), c)), c1 = cell_of(glm::max(glm::max(a, b), c));
-            for (int z = c0.z; z <= c1.z; ++z)
-                for (int y = c0.y; y <= c1.y; ++y)
-                    for (int x = c0.x; x <= c1.x; ++x) cells[flat({x, y, z})].push_back(uint32_t(t));
-        }
-        offsets_.push_back(0);
-        for (const auto& c : cells) {
-            items_.insert(items_.end(), c.begin(), c.end());
-            offsets_.push_back(uint32_t(items_.size()));
-        }
-    }
-
-    // The triangle nearest to p (p inside the grid's bounds; the part must have a triangle). Rings of cells around p's
-    // cell are searched until no unvisited cell can hold anything nearer. Only triangles whose part is `part` count,
-    // unless part < 0.
-    uint32_t nearest(glm::vec3 p, int32_t part) const {
-        const glm::ivec3 home = cell_of(p);
-        float best = std::numeric_limits<float>::max();
-        uint32_t best_t = 0;
-        const int max_ring = std::max({dims_.x, dims_.y, dims_.z});
-        for (int r = 0; r <= max_ring; ++r) {
-            for (int z = home.z - r; z <= home.z + r; ++z)
-                for (int y = home.y - r; y <= home.y + r; ++y)
-                    for (int x = home.x - r; x <= home.x + r; ++x) {
-                        if (std::max({std::abs(x - home.x), std::abs(y - home.y), std::abs(z - home.z)}) != r) continue;
-                        if (x < 0 || y < 0 || z < 0 || x >= dims_.x || y >= dims_.y || z >= dims_.z) continue;
-                        const size_t c = flat({x, y, z});
-                        for (uint32_t i = offsets_[c]; i < offsets_[c + 1]; ++i) {
-                            const uint32_t t = items_[i];
-                            if (part >= 0 && bt_.triangle_part[t] != part) continue;
-                            const float d = glm::distance(
-                                p, closest_point_on_triangle(p, bt_.corner(t, 0), bt_.corner(t, 1), bt_.corner(t, 2)));
-                            if (d < best) {
-                                best = d;
-                                best_t = t;
-                            }
-                        }
-                    }
-            if (best <= float(r) * cell_) break;
-        }
-        return best_t;
-    }
-
-private:
-    glm::ivec3 cell_of(glm::vec3 p) const {
-        return glm::clamp(glm::ivec3(glm::floor((p - lo_) / cell_)), glm::ivec3(0), dims_ - 1);
-    }
-    size_t flat(glm::ivec3 c) const {
-        return (size_t(c.z) * size_t(dims_.y) + size_t(c.y)) * size_t(dims_.x) + size_t(c.x);
-    }
-
-    const BtMesh& bt_;
-    glm::vec3 lo_;
-    float cell_ = 1.0f;
-    glm::ivec3 dims_{1};
-    std::vector<uint32_t> offsets_, items_;
-};
 
 // How far outside its triangle a location lies (0 inside).
 float outside(const BtLocation& l) {
@@ -262,7 +160,7 @@ glm::vec3 bt_surface_point(const BtMesh& bt, const BtLocation& where) {
 Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
     if (bt.triangle_count() == 0) return Error::invalid("map_fine_to_bt: the BT mesh has no triangles");
     if (fine.positions.empty()) return Error::invalid("map_fine_to_bt: the fine mesh has no vertices");
-    const TriangleGrid grid(bt, fine.positions);
+    const TriangleGrid grid(bt.positions, bt.indices, fine.positions);
     // With parts known (a decimated BT mesh), each fine vertex stays on its own part: the lid's
     // edge must not land on the rim just below it, nor the handle's end on the body.
     bool by_part =
@@ -283,7 +181,7 @@ Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
     for (size_t v = 0; v < fine.positions.size(); ++v) {
         // The shell projection lands close to the closest point: search the triangles around the
         // nearest one, widening while the best is still outside its triangle.
-        uint32_t centre = grid.nearest(fine.positions[v], by_part ? bt.fine_vertex_part[v] : -1);
+        uint32_t centre = grid.nearest(fine.positions[v], &bt.triangle_part, by_part ? bt.fine_vertex_part[v] : -1).triangle;
         BtLocation best;
         for (int widen = 0; widen < 3; ++widen) {
             near.clear();
