@@ -41,30 +41,18 @@ NLBT_FN vec3 beam_omega(vec2 w12) {
     return vec3(w12.x, w12.y, 1.0f - w12.x - w12.y);
 }
 
-NLBT_FN BeamRay beam_ray(BeamInfo b, vec3 w) {
+// The ray of a beam known to be of kind `param` (NLBT_BEAM_*): one fragment pipeline per kind on software
+// rasterizers, where a C0 fragment would otherwise pay for S3's Bernstein patches and the bump field (2.6 of the
+// beam pass's 4.0 s at the small scale; beam_param.glsl).
+NLBT_FN BeamRay beam_ray_as(BeamInfo b, vec3 w, uint param) {
     BeamRay r;
-    r.origin = beam_origin(b, w);
-    r.dir = beam_direction(b, w);
+    r.origin = beam_origin_as(b, w, param);
+    r.dir = beam_direction_as(b, w, param);
     return r;
 }
 
-// beam_ray of a beam known to be of kind `param` (NLBT_BEAM_*), the same arithmetic. With a constant param the
-// other kinds' code folds away, which matters where both sides of every branch run: llvmpipe's shaders before
-// Mesa 23 mask branches instead of taking them, so C0 fragments paid for S3's Bernstein patches and the bump
-// field (2.6 of the beam pass's 4.0 s at the small scale).
-NLBT_FN BeamRay beam_ray_as(BeamInfo b, vec3 w, uint param) {
-    BeamRay r;
-    if (param == NLBT_BEAM_S3) {
-        r.origin = beam_bernstein(b.ctrl_pos[0], b.ctrl_pos[1], b.ctrl_pos[2], b.ctrl_pos[3], b.ctrl_pos[4],
-                                  b.ctrl_pos[5], b.ctrl_pos[6], b.ctrl_pos[7], b.ctrl_pos[8], b.ctrl_pos[9], w);
-        r.dir = beam_bernstein(b.ctrl_dir[0], b.ctrl_dir[1], b.ctrl_dir[2], b.ctrl_dir[3], b.ctrl_dir[4],
-                               b.ctrl_dir[5], b.ctrl_dir[6], b.ctrl_dir[7], b.ctrl_dir[8], b.ctrl_dir[9], w);
-        return r;
-    }
-    r.origin = beam_linear(b.base[0], b.base[1], b.base[2], w);
-    r.dir = beam_linear(b.dirs[0], b.dirs[1], b.dirs[2], w);
-    if (param == NLBT_BEAM_BUMP) r.dir = beam_perturb(r.dir, w, b.bump.x, b.bump.y, b.bump.z);
-    return r;
+NLBT_FN BeamRay beam_ray(BeamInfo b, vec3 w) {
+    return beam_ray_as(b, w, b.info.x);
 }
 
 // Möller–Trumbore, two-sided. Edges count as inside so that neighbouring triangles leave no cracks.
