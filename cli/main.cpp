@@ -151,6 +151,7 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"pairs_drawn", b.pairs_drawn},
                          {"pairs_before_cull", b.pairs_before_cull},
                          {"pairs_after_object_cull", b.pairs_after_object_cull},
+                         {"pairs_cluster_empty", b.pairs_cluster_empty},
                          {"pairs_quick", b.pairs_quick}, {"pairs_quick_empty", b.pairs_quick_empty},
                          {"pairs_large", b.pairs_large},
                          {"pair_resubmits", b.pair_resubmits},

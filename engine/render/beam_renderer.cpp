@@ -9,7 +9,7 @@
 #include "render/eye_pass.hpp"
 #include "render/frame_geometry.hpp"
 
-#include "shared/beam_prepare.glsl"
+#include "shared/beam_bounds.glsl"
 #include "shared/composite_data.h"
 
 #include <algorithm>
@@ -217,10 +217,46 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
     for (size_t t = 0; t < spheres.size(); ++t)
         spheres[t] = glsl::beam_triangle_sphere(glm::vec3(shade_triangles[t].p[0]), glm::vec3(shade_triangles[t].p[1]),
                                                 glm::vec3(shade_triangles[t].p[2]));
+    // Clusters: aligned blocks of kCluster triangles of the frame's list, boxed once a frame. A beam first tests
+    // a cluster's sphere against its cone, then the box (beam_box_empty), and only then the cluster's own
+    // triangles: most triangles inside a beam's cone are still out of its reach (85 % at the paper's scale), and
+    // they come in runs. A block may straddle two objects; its box then holds both parts, which only costs
+    // rejections.
+    constexpr uint32_t kCluster = 32;
+    struct Cluster {
+        glm::vec3 lo{INFINITY}, hi{-INFINITY};
+    };
+    std::vector<Cluster> clusters((shade_triangles.size() + kCluster - 1) / kCluster);
+    for (size_t t = 0; t < shade_triangles.size(); ++t) {
+        Cluster& c = clusters[t / kCluster];
+        for (int k = 0; k < 3; ++k) {
+            c.lo = glm::min(c.lo, glm::vec3(shade_triangles[t].p[k]));
+            c.hi = glm::max(c.hi, glm::vec3(shade_triangles[t].p[k]));
+        }
+    }
+    // Per beam, the verdict on the cluster of the triangle asked about last (the runs go through a cluster in order).
+    struct ClusterTest {
+        const glsl::BeamInfo* beam;
+        const std::vector<Cluster>* clusters;
+        size_t index = SIZE_MAX;
+        bool reachable = false;
+        size_t rejected = 0;  // triangles of the ranges asked about that lay in rejected clusters
+        bool operator()(uint32_t t) {
+            if (t / kCluster != index) {
+                index = t / kCluster;
+                const Cluster& c = (*clusters)[index];
+                const glm::vec3 centre = 0.5f * (c.lo + c.hi);
+                reachable = glsl::beam_may_reach(*beam, centre, glm::length(c.hi - centre)) &&
+                            !glsl::beam_box_empty(*beam, c.lo, c.hi);
+            }
+            if (!reachable) ++rejected;
+            return reachable;
+        }
+    };
     constexpr uint32_t kGap = 4;
     // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
     auto emit_runs = [](std::vector<BeamBatch::Draw>& draws, uint32_t region, uint32_t first, uint32_t end,
-                        const auto& keep) {
+                        auto&& keep) {
         uint32_t run = 0, run_end = 0;
         bool open = false;
         for (uint32_t t = first; t < end; ++t) {
@@ -245,13 +281,15 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const TreeBeam* beam;
         FrameGeometry::Range own;  // its reflector's full triangles
     };
-    auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull) {
+    auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull,
+                         size_t& cluster_rejected) {
         const TreeBeam& tb = *job.beam;
         const uint32_t region = uint32_t(tb.region);
+        ClusterTest cluster{&tb.info, &clusters};
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
             after_object_cull += r.count();
             emit_runs(draws, region, r.first, r.end, [&](uint32_t t) {
-                return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+                return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
             });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
@@ -270,8 +308,9 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
-            return glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
+            return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) ? 1 : 0;
         });
+        cluster_rejected += cluster.rejected;
     };
     // Beams split over the cores, the draws joined in the tree's order afterwards.
     std::vector<Job> order;
@@ -281,10 +320,10 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
     }
     const size_t threads = order.size() < 16 ? 1 : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::vector<BeamBatch::Draw>> draws(threads);
-    std::vector<size_t> after_object_cull(threads, 0);
+    std::vector<size_t> after_object_cull(threads, 0), cluster_rejected(threads, 0);
     auto work = [&](size_t t) {
         for (size_t i = order.size() * t / threads; i < order.size() * (t + 1) / threads; ++i)
-            cull_beam(order[i], draws[t], after_object_cull[t]);
+            cull_beam(order[i], draws[t], after_object_cull[t], cluster_rejected[t]);
     };
     std::vector<std::thread> pool;
     for (size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -293,6 +332,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
     for (size_t t = 0; t < threads; ++t) {
         batch.draws.insert(batch.draws.end(), draws[t].begin(), draws[t].end());
         st.pairs_after_object_cull += after_object_cull[t];
+        st.pairs_cluster_empty += cluster_rejected[t];
     }
 }
 

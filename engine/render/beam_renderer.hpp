@@ -70,6 +70,7 @@ struct BeamFrameStats {
     size_t pairs_drawn = 0;        // (beam, scene triangle) pairs sent to the beam pass after all culling
     size_t pairs_before_cull = 0;  // (beam, scene triangle) pairs without culling
     size_t pairs_after_object_cull = 0;  // after the tree's per-object culling, before the per-triangle one
+    size_t pairs_cluster_empty = 0;  // of those, in clusters of 32 triangles that no ray of the beam reaches
     uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
     uint64_t covered_px = 0;       // atlas texels holding a hit
     bool pair_pipeline = false;    // the beams went through the pair pipeline (else BeamPass)

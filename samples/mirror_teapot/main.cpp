@@ -128,6 +128,7 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
     return {{"beams", s.beams},
             {"raster", s.pair_pipeline ? "pair" : "hardware"},
             {"pairs_after_object_cull", s.pairs_after_object_cull},
+            {"pairs_cluster_empty", s.pairs_cluster_empty},
             {"pairs_quick", s.pairs_quick}, {"pairs_quick_empty", s.pairs_quick_empty},
             {"pairs_large", s.pairs_large},
             {"pair_resubmits", s.pair_resubmits},

@@ -43,10 +43,14 @@ NLBT_FN float beam_points_size(BeamPoints pts) {
 }
 
 // The half-plane g·ω ≥ c that holds every point, grown by eps (plane distance) and the rounding allowance.
+// How far a support g·ω ≥ c moves out for eps (plane distance), the rounding allowance err, and points whose
+// coordinates reach `size` in magnitude.
+NLBT_FN float beam_support_slack(BeamPlane pl, vec2 g, float eps, float err, float size) {
+    return (eps + err) * beam_plane_dual(pl, g) + (4e-6f + 4.0f * pl.frame_err) * (1.0f + size) * length(g);
+}
+
 NLBT_FN float beam_support(BeamPlane pl, BeamPoints pts, vec2 g, float eps, float err) {
-    const float slack = (eps + err) * beam_plane_dual(pl, g) +
-                        (4e-6f + 4.0f * pl.frame_err) * (1.0f + beam_points_size(pts)) * length(g);
-    return beam_points_min(pts, g) - slack;
+    return beam_points_min(pts, g) - beam_support_slack(pl, g, eps, err, beam_points_size(pts));
 }
 
 // Coordinate directions in (ω1, ω2): ω1 ≥, ω2 ≥, ω3 ≥ (as −ω1 − ω2 ≥ ω3min − 1) and their opposites.
@@ -425,6 +429,19 @@ struct BeamQuick {
     int state;
 };
 
+// The six supports m[k] (g_k·ω ≥ m[k] for g_k = beam_axis(k)) as a BeamQuick.
+NLBT_FN BeamQuick beam_quick_of(float m[6]) {
+    BeamQuick r;
+    r.lo = vec3(m[0], m[1], m[2] + 1.0f);
+    r.hi = vec3(-m[3], -m[4], 1.0f - m[5]);
+    // Not clamped to the base: clipping the base at exactly its own edges would move them by a rounding.
+    const vec3 lo = max(r.lo, vec3(0.0f)), hi = min(r.hi, vec3(1.0f));
+    const bool empty =
+        lo.x > hi.x || lo.y > hi.y || lo.z > hi.z || lo.x + lo.y + lo.z > 1.0f || hi.x + hi.y + hi.z < 1.0f;
+    r.state = empty ? NLBT_QUICK_EMPTY : NLBT_QUICK_BOUNDED;
+    return r;
+}
+
 // A cheap bound for pairs whose projection is small, where a pixel costs less than tight's five planes, hulls
 // and refinement: the six coordinate half-planes of tight's first round on one plane, the valid plane through
 // the triangle's centroid (or the base plane). Conservative by tight's argument (docs/BEAM_MATH.md §4: any
@@ -461,16 +478,56 @@ NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
     if (beam_points_size(pts) > 1e4f) return r;
     const float eps = b.info.x == NLBT_BEAM_S3 ? beam_s3_eps(b, pl) : 0.0f;
     const float err = beam_round_off(pl, beam_reach(pl, t), t.world);
-    r.lo = vec3(beam_support(pl, pts, beam_axis(0), eps, err), beam_support(pl, pts, beam_axis(1), eps, err),
-                beam_support(pl, pts, beam_axis(2), eps, err) + 1.0f);
-    r.hi = vec3(-beam_support(pl, pts, beam_axis(3), eps, err), -beam_support(pl, pts, beam_axis(4), eps, err),
-                1.0f - beam_support(pl, pts, beam_axis(5), eps, err));
-    // Not clamped to the base: clipping the base at exactly its own edges would move them by a rounding.
-    const vec3 lo = max(r.lo, vec3(0.0f)), hi = min(r.hi, vec3(1.0f));
-    const bool empty =
-        lo.x > hi.x || lo.y > hi.y || lo.z > hi.z || lo.x + lo.y + lo.z > 1.0f || hi.x + hi.y + hi.z < 1.0f;
-    r.state = empty ? NLBT_QUICK_EMPTY : NLBT_QUICK_BOUNDED;
-    return r;
+    float m[6];
+    for (int k = 0; k < 6; ++k) m[k] = beam_support(pl, pts, beam_axis(k), eps, err);
+    return beam_quick_of(m);
+}
+
+// Can no ray of the beam hit anything inside the box [lo, hi] (world space)? A whole cluster of triangles
+// rejected at once, before their own quick bounds. The quick bound's argument holds for any convex set: the
+// transfer along a direction is affine in the point, so the transfers of a point in the box lie in the
+// convex hull of its eight corners' transfers, and a ray direction in the cone e1..e3 transfers into the hull
+// of the three (docs/BEAM_MATH.md §4). Conservative: false when unsure (no usable plane, bump beams).
+NLBT_FN bool beam_box_empty(BeamInfo b, vec3 lo, vec3 hi) {
+    if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) return true;
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u || b.info.x == NLBT_BEAM_BUMP) return false;
+    const vec3 pg = beam_centroid(b);
+    const vec3 nb = beam_xyz(b.normal);
+    const vec3 centre = 0.5f * (lo + hi) - pg, half_size = 0.5f * (hi - lo);
+    const float world = length(pg) + length(max(abs(lo), abs(hi)));
+    // Every corner behind the base (as beam_bound_quick).
+    const float below = b.info.x == NLBT_BEAM_S3 ? b.offsets.x : 0.0f;
+    const float h0 = dot(beam_xyz(b.base[0]) - pg, nb);
+    if (dot(centre, nb) + dot(half_size, abs(nb)) - h0 < -below - 1e-6f * world) return true;
+    const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
+    BeamPlane pl = beam_plane_through(b, centre, e1, e2, e3);
+    if (!pl.valid) pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
+    if (!pl.valid) return false;
+    vec3 e[3];
+    e[0] = e1;
+    e[1] = e2;
+    e[2] = e3;
+    // Per corner and cone direction the transfer's coordinates; m[k] the smallest g_k·ω.
+    float m[6];
+    for (int k = 0; k < 6; ++k) m[k] = 1e30f;
+    float size = 0.0f, reach = 0.0f;
+    for (int c = 0; c < 8; ++c) {
+        const vec3 q = centre + vec3((c & 1) != 0 ? half_size.x : -half_size.x,
+                                     (c & 2) != 0 ? half_size.y : -half_size.y,
+                                     (c & 4) != 0 ? half_size.z : -half_size.z);
+        reach = max(reach, length(q - pl.origin));
+        const float h = dot(q - pl.origin, pl.n);
+        for (int j = 0; j < 3; ++j) {
+            const vec2 w = beam_plane_coords(pl, q - (h / dot(e[j], pl.n)) * e[j]);
+            size = max(size, max(abs(w.x), abs(w.y)));
+            for (int k = 0; k < 6; ++k) m[k] = min(m[k], dot(beam_axis(k), w));
+        }
+    }
+    if (size > 1e4f) return false;
+    const float eps = b.info.x == NLBT_BEAM_S3 ? beam_s3_eps(b, pl) : 0.0f;
+    const float err = beam_round_off(pl, reach, world);
+    for (int k = 0; k < 6; ++k) m[k] -= beam_support_slack(pl, beam_axis(k), eps, err, size);
+    return beam_quick_of(m).state == NLBT_QUICK_EMPTY;
 }
 
 // ---- entry point ---------------------------------------------------------------------------------------

@@ -32,6 +32,9 @@ struct KindStats {
     long eq4_proven_missed = 0, eq4_open_missed = 0;
     // The pair pipeline's quick bound (C0, S3): cases it bounded (or found empty), and those it missed.
     long quick_bounded = 0, quick_empty = 0, quick_missed = 0, quick_larger_than_tight = 0;
+    // The cluster test (beam_box_empty) on a box around the triangle: boxes found empty, and of those boxes
+    // with a point that a ray of the beam reaches (the triangle's samples, or points sampled in the box).
+    long box_empty = 0, box_missed = 0;
 };
 
 bool poly_ok(const glsl::BeamPoly& p) {
@@ -97,6 +100,30 @@ Sweep run_sweep(int beams, int tris_per_beam, uint64_t seed) {
                     // Tight's first round holds the same six half-planes on its own planes, then more.
                     if (kind == NLBT_BEAM_C0 && polygon_area(b[2].poly) > polygon_area(hex) * (1.0 + 1e-3) + 1e-7)
                         ++ks.quick_larger_than_tight;
+                }
+            }
+            if (kind != NLBT_BEAM_BUMP) {
+                // The triangle's box, grown on each side by up to its own size (half the cases not at all).
+                dvec3 lo = glm::min(glm::min(q[0], q[1]), q[2]), hi = glm::max(glm::max(q[0], q[1]), q[2]);
+                if (gen.pick(2) == 1) {
+                    const dvec3 size = hi - lo;
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] -= gen.uniform(0.0, 1.0) * size[a];
+                        hi[a] += gen.uniform(0.0, 1.0) * size[a];
+                    }
+                    lo = to_float(lo);
+                    hi = to_float(hi);
+                }
+                if (glsl::beam_box_empty(info, fv(lo), fv(hi))) {
+                    ++ks.box_empty;
+                    bool reached = !s.points.empty();
+                    for (int i = 0; i < 64 && !reached; ++i) {
+                        // The corners first, then random points inside.
+                        const dvec3 f = i < 8 ? dvec3(i & 1, (i >> 1) & 1, (i >> 2) & 1)
+                                              : dvec3(gen.uniform(0, 1), gen.uniform(0, 1), gen.uniform(0, 1));
+                        reached = !oracle.projections(lo + f * (hi - lo)).empty();
+                    }
+                    if (reached) ++ks.box_missed;
                 }
             }
             ks.samples += long(s.points.size());
@@ -169,6 +196,9 @@ std::string report(const Sweep& s) {
                       "  quick bound: %ld bounded, %ld empty, %ld missed, %ld where tight is larger (C0)\n",
                       ks.quick_bounded, ks.quick_empty, ks.quick_missed, ks.quick_larger_than_tight);
         o << line;
+        std::snprintf(line, sizeof line, "  box test: %ld boxes around the triangle found empty, %ld missed\n",
+                      ks.box_empty, ks.box_missed);
+        o << line;
     }
     return o.str();
 }
@@ -193,6 +223,8 @@ void expect_conservative(const Sweep& s) {
         if (k == NLBT_BEAM_C0) CHECK(ks.tight_above_paper == 0);
         CHECK(ks.quick_missed == 0);  // the quick bound of the pair pipeline
         if (k != NLBT_BEAM_BUMP) CHECK(ks.quick_bounded > ks.cases / 4);  // it is used, not always unknown
+        CHECK(ks.box_missed == 0);  // the cluster test before the quick bound
+        if (k != NLBT_BEAM_BUMP) CHECK(ks.box_empty > ks.quick_empty / 4);  // and it rejects boxes
     }
 }
 
