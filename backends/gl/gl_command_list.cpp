@@ -115,6 +115,20 @@ void GlCommandList::draw_indexed(uint32_t index_count, uint32_t instance_count, 
     ops_.push_back(op::DrawIndexed{index_count, instance_count, first_index, vertex_offset, first_instance});
 }
 
+void GlCommandList::draw_indirect(const IndirectDraw& d) {
+    assert(in_pass_ && d.args && (d.args->desc().usage & BufferUsageIndirect) && d.offset % 4 == 0);
+    assert(!d.count || ((d.count->desc().usage & BufferUsageIndirect) && d.count_offset % 4 == 0));
+    if (d.max_draws == 0) return;
+    ops_.push_back(op::DrawIndirect{static_cast<const GlBuffer*>(d.args)->id(), d.offset, d.max_draws, d.stride,
+                                    d.count ? static_cast<const GlBuffer*>(d.count)->id() : 0u, d.count_offset,
+                                    d.indexed});
+}
+
+void GlCommandList::write_timestamp(QueryPool& pool, uint32_t index) {
+    assert(index < pool.desc().count && pool.desc().type == QueryType::Timestamp);
+    ops_.push_back(op::Timestamp{static_cast<const GlQueryPool&>(pool).id(index)});
+}
+
 void GlCommandList::begin_query(QueryPool& pool, uint32_t index) {
     assert(in_pass_ && index < pool.desc().count);
     const auto& p = static_cast<const GlQueryPool&>(pool);

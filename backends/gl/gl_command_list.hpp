@@ -64,10 +64,21 @@ struct DrawIndexed {
     int32_t vertex_offset;
     uint32_t first_instance;
 };
+struct DrawIndirect {
+    GLuint args;
+    uint64_t offset;
+    uint32_t max_draws, stride;
+    GLuint count;  // non-zero: the draw count is read from it at count_offset
+    uint64_t count_offset;
+    bool indexed;
+};
 struct Query {
     GLenum target;
     GLuint id;
     bool begin;
+};
+struct Timestamp {
+    GLuint id;
 };
 struct BindComputePipeline {
     const GlComputePipeline* pipeline;
@@ -85,7 +96,7 @@ struct FillBuffer {
 }  // namespace op
 
 using Op = std::variant<op::BeginPass, op::EndPass, op::SetViewport, op::SetScissor, op::BindPipeline, op::BindBuffer,
-                        op::BindTexture, op::PushConstants, op::BindIndexBuffer, op::Draw, op::DrawIndexed, op::Query,
+                        op::BindTexture, op::PushConstants, op::BindIndexBuffer, op::Draw, op::DrawIndexed, op::DrawIndirect, op::Query, op::Timestamp,
                         op::BindComputePipeline, op::Dispatch, op::FillBuffer>;
 
 class GlCommandList final : public CommandList {
@@ -105,6 +116,8 @@ public:
     void draw(uint32_t vertex_count, uint32_t instance_count, uint32_t first_vertex, uint32_t first_instance) override;
     void draw_indexed(uint32_t index_count, uint32_t instance_count, uint32_t first_index, int32_t vertex_offset,
                       uint32_t first_instance) override;
+    void draw_indirect(const IndirectDraw& draw) override;
+    void write_timestamp(QueryPool& pool, uint32_t index) override;
     void begin_query(QueryPool& pool, uint32_t index) override;
     void end_query(QueryPool& pool, uint32_t index) override;
     void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) override;

@@ -72,6 +72,13 @@ public:
         push_stride_ = (kMaxPushConstantBytes + align - 1) / align * align;
         has_pipeline_statistics_ =
             epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
+        // glMultiDraw*Indirect is GL 4.3 core; counts from a buffer are GL 4.6 or GL_ARB_indirect_parameters.
+        info_.features.multi_draw_indirect = true;
+        info_.features.draw_indirect_count =
+            epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_ARB_indirect_parameters");
+        GLint timestamp_bits = 0;
+        glGetQueryiv(GL_TIMESTAMP, GL_QUERY_COUNTER_BITS, &timestamp_bits);
+        info_.features.timestamps = timestamp_bits > 0;
         if (options.debug_output) install_debug_output();
 
         glCreateVertexArrays(1, &resources_.vao);
@@ -165,6 +172,11 @@ public:
         shared_->ensure_current();
         if (desc.count == 0) return Error::invalid("query pool: count is 0");
         GLenum target = GL_SAMPLES_PASSED;
+        if (desc.type == QueryType::Timestamp) {
+            if (!info_.features.timestamps)
+                return Error::runtime("OpenGL: " + info_.device_name + " has no timestamp queries (GL_QUERY_COUNTER_BITS 0)");
+            target = GL_TIMESTAMP;
+        }
         if (desc.type == QueryType::FragmentInvocations) {
             if (!has_pipeline_statistics_)
                 return Error::runtime(

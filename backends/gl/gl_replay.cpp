@@ -150,6 +150,37 @@ public:
         mark_attachments_written();
     }
 
+    void operator()(const op::DrawIndirect& o) {
+        if (skipping() || !prepare_draw()) return;
+        if (o.indexed && (applied_element_buffer_ == kUnknown || applied_element_buffer_ == 0 || index_offset_ != 0)) {
+            shared_.report(MessageSeverity::Error,
+                        "nlbt OpenGL: an indexed draw_indirect needs an index buffer bound at offset 0; skipped");
+            return;
+        }
+        // Arguments and counts written by shaders must be visible to the command stream.
+        glMemoryBarrier(GL_COMMAND_BARRIER_BIT);
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, o.args);
+        const void* args = reinterpret_cast<const void*>(uintptr_t(o.offset));
+        if (o.count) {
+            glBindBuffer(GL_PARAMETER_BUFFER_ARB, o.count);
+            if (o.indexed)
+                glMultiDrawElementsIndirectCountARB(GL_TRIANGLES, GL_UNSIGNED_INT, args, GLintptr(o.count_offset),
+                                                    GLsizei(o.max_draws), GLsizei(o.stride));
+            else
+                glMultiDrawArraysIndirectCountARB(GL_TRIANGLES, args, GLintptr(o.count_offset), GLsizei(o.max_draws),
+                                                  GLsizei(o.stride));
+            glBindBuffer(GL_PARAMETER_BUFFER_ARB, 0);
+        } else if (o.indexed) {
+            glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT, args, GLsizei(o.max_draws), GLsizei(o.stride));
+        } else {
+            glMultiDrawArraysIndirect(GL_TRIANGLES, args, GLsizei(o.max_draws), GLsizei(o.stride));
+        }
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+        mark_attachments_written();
+    }
+
+    void operator()(const op::Timestamp& o) { glQueryCounter(o.id, GL_TIMESTAMP); }
+
     void operator()(const op::Query& o) {
         if (skipping()) return;
         if (o.begin)

@@ -100,6 +100,21 @@ void VulkanCommandList::draw_indexed(uint32_t index_count, uint32_t instance_cou
     commands.push_back(cmd::DrawIndexed{index_count, instance_count, first_index, vertex_offset, first_instance});
 }
 
+void VulkanCommandList::draw_indirect(const IndirectDraw& d) {
+    assert(in_pass_ && d.args && (d.args->desc().usage & BufferUsageIndirect) && d.offset % 4 == 0);
+    assert(!d.count || ((d.count->desc().usage & BufferUsageIndirect) && d.count_offset % 4 == 0));
+    const uint32_t stride = d.stride ? d.stride
+                                     : uint32_t(d.indexed ? sizeof(DrawIndexedIndirectArgs) : sizeof(DrawIndirectArgs));
+    if (d.max_draws == 0) return;
+    commands.push_back(cmd::DrawIndirect{static_cast<const VulkanBuffer*>(d.args), d.offset, d.max_draws, stride,
+                                         static_cast<const VulkanBuffer*>(d.count), d.count_offset, d.indexed});
+}
+
+void VulkanCommandList::write_timestamp(QueryPool& pool, uint32_t index) {
+    assert(index < pool.desc().count && pool.desc().type == QueryType::Timestamp);
+    commands.push_back(cmd::WriteTimestamp{static_cast<VulkanQueryPool*>(&pool), index});
+}
+
 void VulkanCommandList::begin_query(QueryPool& pool, uint32_t index) {
     assert(in_pass_ && index < pool.desc().count);
     commands.push_back(cmd::BeginQuery{static_cast<VulkanQueryPool*>(&pool), index});

@@ -53,6 +53,18 @@ struct DrawIndexed {
     int32_t vertex_offset;
     uint32_t first_instance;
 };
+struct DrawIndirect {
+    const VulkanBuffer* args;
+    uint64_t offset;
+    uint32_t max_draws, stride;
+    const VulkanBuffer* count;  // non-null: the draw count is read from it at count_offset
+    uint64_t count_offset;
+    bool indexed;
+};
+struct WriteTimestamp {
+    VulkanQueryPool* pool;
+    uint32_t index;
+};
 struct BeginQuery {
     VulkanQueryPool* pool;
     uint32_t index;
@@ -82,7 +94,7 @@ struct FillBuffer {
 
 using Command = std::variant<cmd::BeginPass, cmd::EndPass, cmd::SetViewport, cmd::SetScissor, cmd::BindPipeline,
                              cmd::BindBuffer, cmd::BindTexture, cmd::PushConstants, cmd::BindIndexBuffer, cmd::Draw,
-                             cmd::DrawIndexed, cmd::BeginQuery, cmd::EndQuery, cmd::ResetQueries,
+                             cmd::DrawIndexed, cmd::DrawIndirect, cmd::WriteTimestamp, cmd::BeginQuery, cmd::EndQuery, cmd::ResetQueries,
                              cmd::BindComputePipeline, cmd::Dispatch, cmd::FillBuffer>;
 
 // A render pass as encoded: the targets and the area, already clipped to them.
@@ -105,6 +117,8 @@ public:
     void draw(uint32_t vertex_count, uint32_t instance_count, uint32_t first_vertex, uint32_t first_instance) override;
     void draw_indexed(uint32_t index_count, uint32_t instance_count, uint32_t first_index, int32_t vertex_offset,
                       uint32_t first_instance) override;
+    void draw_indirect(const IndirectDraw& draw) override;
+    void write_timestamp(QueryPool& pool, uint32_t index) override;
     void begin_query(QueryPool& pool, uint32_t index) override;
     void end_query(QueryPool& pool, uint32_t index) override;
     void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) override;

@@ -17,6 +17,8 @@ struct OptionalFeatures {
     bool pipeline_statistics_query = false;
     bool vertex_stores = false;    // vertexPipelineStoresAndAtomics
     bool fragment_stores = false;  // fragmentStoresAndAtomics
+    bool multi_draw_indirect = false;  // multiDrawIndirect
+    bool draw_indirect_count = false;  // drawIndirectCount (Vulkan 1.2)
 };
 
 // Shared by the device and every object it created (through shared_ptr), so that destroying the
@@ -38,6 +40,7 @@ public:
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory{};
     OptionalFeatures features;
+    uint32_t timestamp_valid_bits = 0;  // of the queue's family; 0: no timestamps
 
     // The timeline semaphore's value is the Fence: submission n signals n.
     VkSemaphore timeline = VK_NULL_HANDLE;

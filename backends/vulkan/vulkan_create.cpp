@@ -123,6 +123,8 @@ Support examine(const vk::Functions& f, VkPhysicalDevice pd, uint32_t instance_a
     s.optional.pipeline_statistics_query = features.features.pipelineStatisticsQuery;
     s.optional.vertex_stores = features.features.vertexPipelineStoresAndAtomics;
     s.optional.fragment_stores = features.features.fragmentStoresAndAtomics;
+    s.optional.multi_draw_indirect = features.features.multiDrawIndirect;
+    s.optional.draw_indirect_count = v12.drawIndirectCount;
     return s;
 }
 
@@ -146,6 +148,16 @@ Result<std::unique_ptr<Device>> finish(std::shared_ptr<Context> ctx, bool core_1
     info.features.fragment_storage_writes = ctx->features.fragment_stores;
     info.features.software = ctx->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     info.features.max_compute_groups_x = ctx->properties.limits.maxComputeWorkGroupCount[0];
+    info.features.multi_draw_indirect = ctx->features.multi_draw_indirect;
+    info.features.draw_indirect_count = ctx->features.draw_indirect_count;
+    {
+        uint32_t families = 0;
+        ctx->vk.vkGetPhysicalDeviceQueueFamilyProperties(ctx->physical_device, &families, nullptr);
+        std::vector<VkQueueFamilyProperties> family(families);
+        ctx->vk.vkGetPhysicalDeviceQueueFamilyProperties(ctx->physical_device, &families, family.data());
+        if (ctx->queue_family < families) ctx->timestamp_valid_bits = family[ctx->queue_family].timestampValidBits;
+    }
+    info.features.timestamps = ctx->timestamp_valid_bits > 0 && ctx->properties.limits.timestampPeriod > 0.0f;
     auto device = std::make_unique<vk::VulkanDevice>(std::move(ctx), std::move(info));
     NLBT_TRY(device->init());
     return std::unique_ptr<Device>(std::move(device));
@@ -268,12 +280,14 @@ Status create_logical_device(Context& ctx, const Support& s) {
     v13.dynamicRendering = VK_TRUE;
     VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     v12.timelineSemaphore = VK_TRUE;
+    v12.drawIndirectCount = s.optional.draw_indirect_count;
     v12.pNext = s.core_dynamic_rendering ? static_cast<void*>(&v13) : static_cast<void*>(&dr);
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &v12};
     features.features.occlusionQueryPrecise = s.optional.occlusion_query_precise;
     features.features.pipelineStatisticsQuery = s.optional.pipeline_statistics_query;
     features.features.vertexPipelineStoresAndAtomics = s.optional.vertex_stores;
     features.features.fragmentStoresAndAtomics = s.optional.fragment_stores;
+    features.features.multiDrawIndirect = s.optional.multi_draw_indirect;
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features};
     info.queueCreateInfoCount = 1;
@@ -302,6 +316,7 @@ EnabledFeatures read_chain(const VkPhysicalDeviceFeatures2* chain) {
         e.optional.pipeline_statistics_query = chain->features.pipelineStatisticsQuery;
         e.optional.vertex_stores = chain->features.vertexPipelineStoresAndAtomics;
         e.optional.fragment_stores = chain->features.fragmentStoresAndAtomics;
+        e.optional.multi_draw_indirect = chain->features.multiDrawIndirect;
     }
     for (auto* p = reinterpret_cast<const VkBaseInStructure*>(chain); p; p = p->pNext) {
         switch (p->sType) {
@@ -315,6 +330,8 @@ EnabledFeatures read_chain(const VkPhysicalDeviceFeatures2* chain) {
                 break;
             case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES:
                 e.timeline |= reinterpret_cast<const VkPhysicalDeviceVulkan12Features*>(p)->timelineSemaphore;
+                e.optional.draw_indirect_count |=
+                    reinterpret_cast<const VkPhysicalDeviceVulkan12Features*>(p)->drawIndirectCount;
                 break;
             case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_TIMELINE_SEMAPHORE_FEATURES:
                 e.timeline |= reinterpret_cast<const VkPhysicalDeviceTimelineSemaphoreFeatures*>(p)->timelineSemaphore;

@@ -336,6 +336,13 @@ void VulkanDevice::read_queries(QueryPool& pool, uint32_t first, uint32_t count,
                                                    " were never ended in a submitted list; they read 0");
     else if (r != VK_SUCCESS)
         ctx_->report(MessageSeverity::Error, vk_error("vkGetQueryPoolResults", r, "").message);
+    if (p.desc().type == QueryType::Timestamp) {
+        // Ticks of timestampPeriod nanoseconds, valid in the low timestampValidBits.
+        const uint32_t bits = ctx_->timestamp_valid_bits;
+        const uint64_t mask = bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
+        const double period = ctx_->properties.limits.timestampPeriod;
+        for (uint32_t i = 0; i < count; ++i) out[i] = uint64_t(double(out[i] & mask) * period + 0.5);
+    }
 }
 
 }  // namespace nlbt::gpu::vk

@@ -166,6 +166,13 @@ void gather_uses(const VulkanCommandList& list, size_t begin, size_t end, PassUs
                        [&](const cmd::BindIndexBuffer& c) { index = c.buffer; },
                        [&](const cmd::Draw&) { on_draw(false); },
                        [&](const cmd::DrawIndexed&) { on_draw(true); },
+                       [&](const cmd::DrawIndirect& c) {
+                           on_draw(c.indexed);
+                           const Access indirect{VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, VK_ACCESS_INDIRECT_COMMAND_READ_BIT,
+                                                 0};
+                           uses.buffer(c.args, indirect);
+                           if (c.count) uses.buffer(c.count, indirect);
+                       },
                        [](const auto&) {},
                    },
                    list.commands[i]);
@@ -344,6 +351,11 @@ VkRect2D to_vk(const Rect& r) {
     return {{r.x, r.y}, {r.width, r.height}};
 }
 
+void write_timestamp(Context& ctx, const cmd::WriteTimestamp& c, VkCommandBuffer cb, uint64_t fence) {
+    ctx.vk.vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, c.pool->pool, c.index);
+    c.pool->last_use = fence;
+}
+
 void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size_t end, VkCommandBuffer cb,
                  uint64_t fence) {
     const auto& vk = ctx.vk;
@@ -394,6 +406,20 @@ void encode_pass(Context& ctx, const VulkanCommandList& list, size_t begin, size
                                vk.vkCmdDrawIndexed(cb, c.index_count, c.instance_count, c.first_index, c.vertex_offset,
                                                    c.first_instance);
                        },
+                       [&](const cmd::DrawIndirect& c) {
+                           if (!state.before_draw(c.indexed)) return;
+                           if (c.count && c.indexed)
+                               vk.vkCmdDrawIndexedIndirectCount(cb, c.args->buffer, c.offset, c.count->buffer,
+                                                                c.count_offset, c.max_draws, c.stride);
+                           else if (c.count)
+                               vk.vkCmdDrawIndirectCount(cb, c.args->buffer, c.offset, c.count->buffer, c.count_offset,
+                                                         c.max_draws, c.stride);
+                           else if (c.indexed)
+                               vk.vkCmdDrawIndexedIndirect(cb, c.args->buffer, c.offset, c.max_draws, c.stride);
+                           else
+                               vk.vkCmdDrawIndirect(cb, c.args->buffer, c.offset, c.max_draws, c.stride);
+                       },
+                       [&](const cmd::WriteTimestamp& c) { write_timestamp(ctx, c, cb, fence); },
                        [&](const cmd::BeginQuery& c) {
                            const bool occlusion = c.pool->desc().type == QueryType::Occlusion;
                            vk.vkCmdBeginQuery(cb, c.pool->pool, c.index, occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
@@ -510,6 +536,7 @@ void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffe
                        [&](const cmd::PushConstants& p) { compute.push(p); },
                        [&](const cmd::Dispatch& d) { compute.dispatch(d); },
                        [&](const cmd::FillBuffer& f) { fill_buffer(ctx, f, cb); },
+                       [&](const cmd::WriteTimestamp& t) { write_timestamp(ctx, t, cb, fence); },
                        [](const auto&) {},
                    },
                    c);

@@ -87,6 +87,11 @@ namespace nlbt::gpu::vk {
     X(vkCmdPushConstants)            \
     X(vkCmdDraw)                     \
     X(vkCmdDrawIndexed)              \
+    X(vkCmdDrawIndirect)             \
+    X(vkCmdDrawIndexedIndirect)      \
+    X(vkCmdDrawIndirectCount)        \
+    X(vkCmdDrawIndexedIndirectCount) \
+    X(vkCmdWriteTimestamp)           \
     X(vkCmdDispatch)                 \
     X(vkCmdDispatchIndirect)         \
     X(vkCmdFillBuffer)               \

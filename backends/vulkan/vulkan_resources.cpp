@@ -220,6 +220,10 @@ Result<std::unique_ptr<QueryPool>> create_vk_query_pool(const std::shared_ptr<Co
                 "create_query_pool: exact occlusion counts need the Vulkan feature occlusionQueryPrecise, which "
                 "this device does not offer or the application did not enable");
         info.queryType = VK_QUERY_TYPE_OCCLUSION;
+    } else if (desc.type == QueryType::Timestamp) {
+        if (ctx->timestamp_valid_bits == 0)
+            return Error::runtime("create_query_pool: this device's queue has no timestamps (timestampValidBits 0)");
+        info.queryType = VK_QUERY_TYPE_TIMESTAMP;
     } else {
         if (!ctx->features.pipeline_statistics_query)
             return Error::runtime(

@@ -40,12 +40,23 @@ enum BufferUsage : uint32_t {
     BufferUsageStorage = 1u << 0,  // read (and written) by shaders, including the vertex stage (vertex pulling)
     BufferUsageUniform = 1u << 1,
     BufferUsageIndex = 1u << 2,    // 32-bit indices
-    BufferUsageIndirect = 1u << 3, // arguments of dispatch_indirect (DispatchIndirectArgs)
+    BufferUsageIndirect = 1u << 3, // arguments of dispatch_indirect and draw_indirect, and draw counts
 };
 
 // What dispatch_indirect reads at its offset (the layout of VkDispatchIndirectCommand and GL's).
 struct DispatchIndirectArgs {
     uint32_t x = 0, y = 1, z = 1;
+};
+
+// What draw_indirect reads per draw (the layouts of VkDrawIndirectCommand / VkDrawIndexedIndirectCommand and
+// GL's DrawArraysIndirectCommand / DrawElementsIndirectCommand).
+struct DrawIndirectArgs {
+    uint32_t vertex_count = 0, instance_count = 1, first_vertex = 0, first_instance = 0;
+};
+struct DrawIndexedIndirectArgs {
+    uint32_t index_count = 0, instance_count = 1, first_index = 0;
+    int32_t vertex_offset = 0;
+    uint32_t first_instance = 0;
 };
 
 struct BufferDesc {
@@ -131,6 +142,10 @@ struct ComputePipelineDesc {
 enum class QueryType {
     Occlusion,            // samples that passed the depth test (exact count)
     FragmentInvocations,  // fragment-shader invocations (pipeline statistics)
+    // The GPU's clock in nanoseconds, written by CommandList::write_timestamp once the work recorded before it
+    // has finished (DeviceFeatures::timestamps). Only differences between timestamps of one submission mean
+    // anything; they count GPU time, not the CPU's recording or waiting.
+    Timestamp,
 };
 
 struct QueryPoolDesc {
@@ -151,6 +166,22 @@ struct Viewport {
 };
 
 enum class LoadOp { Load, Clear, DontCare };
+
+// One draw_indirect call: `max_draws` draws whose arguments (DrawIndirectArgs, or DrawIndexedIndirectArgs when
+// `indexed`) the GPU reads from `args` (BufferUsageIndirect) at `offset` (a multiple of 4), `stride` bytes apart
+// (0: packed). With `count`, the number of draws is read on the GPU too: min(the uint32 at count_offset,
+// max_draws). max_draws > 1 needs DeviceFeatures::multi_draw_indirect, `count` needs draw_indirect_count; an
+// indexed draw reads the index buffer bound (at offset 0 on GL, where an indirect draw cannot add one).
+class Buffer;
+struct IndirectDraw {
+    const Buffer* args = nullptr;
+    uint64_t offset = 0;
+    uint32_t max_draws = 1;
+    uint32_t stride = 0;
+    const Buffer* count = nullptr;
+    uint64_t count_offset = 0;
+    bool indexed = false;
+};
 
 class Buffer {
 public:
@@ -239,9 +270,15 @@ public:
     virtual void draw_indexed(uint32_t index_count, uint32_t instance_count = 1, uint32_t first_index = 0,
                               int32_t vertex_offset = 0, uint32_t first_instance = 0) = 0;
 
+    // Inside a render pass: draws whose arguments come from GPU memory (see IndirectDraw), written by earlier
+    // work of any kind (the backends place the barriers).
+    virtual void draw_indirect(const IndirectDraw& draw) = 0;
+
     // Inside a render pass; one query index is used once per submission (reset_queries first).
     virtual void begin_query(QueryPool& pool, uint32_t index) = 0;
     virtual void end_query(QueryPool& pool, uint32_t index) = 0;
+    // Inside or outside a render pass, for a Timestamp pool (reset_queries first, as for the others).
+    virtual void write_timestamp(QueryPool& pool, uint32_t index) = 0;
     // Outside a render pass.
     virtual void reset_queries(QueryPool& pool, uint32_t first, uint32_t count) = 0;
 
@@ -266,6 +303,9 @@ struct DeviceFeatures {
     bool vertex_storage_writes = false;  // vertex shaders may write storage buffers (and use atomics)
     bool fragment_storage_writes = false;
     bool int64_atomics = false;          // 64-bit atomics on storage buffers
+    bool multi_draw_indirect = false;    // draw_indirect with max_draws > 1
+    bool draw_indirect_count = false;    // draw_indirect with a GPU-written draw count
+    bool timestamps = false;             // QueryType::Timestamp and write_timestamp
     // The device is a CPU (a software rasterizer such as llvmpipe or lavapipe): its vertex stage is slow
     // and single-threaded, compute and fragments use every core.
     bool software = false;

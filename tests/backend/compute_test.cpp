@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <numeric>
 #include <vector>
 
@@ -188,4 +189,193 @@ TEST_CASE("compute: a pipeline whose shader uses an undeclared slot is an error 
         device->create_compute_pipeline({shader->get(), {{0, BindingType::StorageBuffer}}, 16, "missing slots"});
     REQUIRE_FALSE(pipeline.has_value());
     CHECK(pipeline.error().message.find("slot") != std::string::npos);
+}
+
+namespace {
+
+// A quad per 8-pixel column k of a 32×8 target, from vertex indices 6k .. 6k + 5.
+const char* kColumnVert = R"(#version 450
+void main() {
+    const uint v = uint(NLBT_VERTEX_INDEX);
+    const uint k = v / 6u, c = v % 6u;
+    const vec2 corner[6] = vec2[6](vec2(0.0, 0.0), vec2(1.0, 0.0), vec2(1.0, 1.0), vec2(0.0, 0.0), vec2(1.0, 1.0),
+                                   vec2(0.0, 1.0));
+    const vec2 p = corner[c];
+    gl_Position = vec4(-1.0 + 0.5 * (float(k) + p.x), -1.0 + 2.0 * p.y, 0.5, 1.0);
+}
+)";
+const char* kWhiteFrag = R"(#version 450
+layout(location = 0) out vec4 out_color;
+void main() { out_color = vec4(1.0); }
+)";
+
+// Writes the arguments of four column draws (plain and indexed) and a draw count of 2.
+const char* kWriteArgs = R"(#version 450
+layout(local_size_x = 4) in;
+layout(std430, NLBT_SET_BINDING(0)) buffer Args { uvec4 draws[4]; };
+layout(std430, NLBT_SET_BINDING(1)) buffer Indexed { uint indexed[20]; };
+layout(std430, NLBT_SET_BINDING(2)) buffer Count { uint count; };
+void main() {
+    const uint k = gl_LocalInvocationID.x;
+    draws[k] = uvec4(6u, 1u, 6u * k, 0u);  // vertex count, instances, first vertex, first instance
+    indexed[5u * k] = 6u;                   // index count
+    indexed[5u * k + 1u] = 1u;              // instances
+    indexed[5u * k + 2u] = 6u * k;          // first index
+    indexed[5u * k + 3u] = 0u;              // vertex offset
+    indexed[5u * k + 4u] = 0u;              // first instance
+    if (k == 0u) count = 2u;
+}
+)";
+
+// Which of the four columns of a 32×8 RGBA8 target are white (checked on every pixel of the column).
+std::vector<int> white_columns(Device& device, const Texture& target) {
+    std::vector<uint8_t> px(32 * 8 * 4);
+    device.read_texture(target, {0, 0, 32, 8}, px.data());
+    std::vector<int> out;
+    for (int k = 0; k < 4; ++k) {
+        int white = 0;
+        for (int y = 0; y < 8; ++y)
+            for (int x = 8 * k; x < 8 * k + 8; ++x) white += px[size_t(y * 32 + x) * 4] == 255 ? 1 : 0;
+        if (white == 64) out.push_back(k);
+        else CHECK_MESSAGE(white == 0, "column ", k, " partly drawn: ", white, " of 64 pixels");
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("draw_indirect: single, multi, indexed and GPU-counted draws from arguments a dispatch wrote") {
+    auto device = test::create_test_device();
+    const DeviceFeatures& f = device->info().features;
+    auto writer = compute_pipeline(*device, "args.comp", kWriteArgs,
+                                   {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer},
+                                    {2, BindingType::StorageBuffer}});
+    auto vs = device->create_shader({ShaderStage::Vertex, "column.vert", kColumnVert});
+    auto fs = device->create_shader({ShaderStage::Fragment, "white.frag", kWhiteFrag});
+    REQUIRE(vs.has_value());
+    REQUIRE(fs.has_value());
+    GraphicsPipelineDesc pd;
+    pd.vertex = vs->get();
+    pd.fragment = fs->get();
+    pd.color_formats = {Format::RGBA8Unorm};
+    auto pipeline = device->create_pipeline(pd);
+    REQUIRE_MESSAGE(pipeline.has_value(), (pipeline ? std::string() : pipeline.error().message));
+    const uint32_t indirect = BufferUsageStorage | BufferUsageIndirect;
+    auto args = buffer(*device, 4 * sizeof(DrawIndirectArgs), indirect);
+    auto indexed_args = buffer(*device, 4 * sizeof(DrawIndexedIndirectArgs), indirect);
+    auto count = buffer(*device, 4, indirect);
+    auto indices = buffer(*device, 24 * 4, BufferUsageIndex);
+    std::vector<uint32_t> identity(24);
+    std::iota(identity.begin(), identity.end(), 0u);
+    device->write_buffer(*indices, 0, identity.data(), identity.size() * 4);
+
+    struct Case {
+        const char* name;
+        IndirectDraw draw;
+        bool needs_multi, needs_count;
+        std::vector<int> expected;
+    };
+    const std::vector<Case> cases = {
+        {"one draw, column 1", {args.get(), sizeof(DrawIndirectArgs), 1}, false, false, {1}},
+        {"multi-draw of columns 2 and 3", {args.get(), 2 * sizeof(DrawIndirectArgs), 2}, true, false, {2, 3}},
+        {"up to four draws, the GPU's count says 2", {args.get(), 0, 4, 0, count.get(), 0}, true, true, {0, 1}},
+        {"indexed, column 3", {indexed_args.get(), 3 * sizeof(DrawIndexedIndirectArgs), 1, 0, nullptr, 0, true},
+         false, false, {3}},
+        {"indexed with a stride, columns 0 and 2",
+         {indexed_args.get(), 0, 2, 2 * sizeof(DrawIndexedIndirectArgs), nullptr, 0, true}, true, false, {0, 2}},
+        {"indexed, GPU-counted", {indexed_args.get(), 0, 4, 0, count.get(), 0, true}, true, true, {0, 1}},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        if ((c.needs_multi && !f.multi_draw_indirect) || (c.needs_count && !f.draw_indirect_count)) {
+            MESSAGE("skipped: the device lacks the feature");
+            continue;
+        }
+        auto target = device->create_texture({32, 8, Format::RGBA8Unorm, TextureUsageColorTarget, "indirect target"});
+        REQUIRE(target.has_value());
+        auto cl = device->create_command_list();
+        cl->fill_buffer(*args, 0, 0, 0u);
+        cl->fill_buffer(*indexed_args, 0, 0, 0u);
+        cl->fill_buffer(*count, 0, 0, 0u);
+        cl->bind_compute_pipeline(*writer);
+        cl->bind_buffer(0, *args);
+        cl->bind_buffer(1, *indexed_args);
+        cl->bind_buffer(2, *count);
+        cl->dispatch(1);
+        RenderPassDesc rp;
+        rp.colors = {{target->get(), LoadOp::Clear}};
+        cl->begin_render_pass(rp);
+        cl->bind_pipeline(**pipeline);
+        if (c.draw.indexed) cl->bind_index_buffer(*indices);
+        cl->draw_indirect(c.draw);
+        cl->end_render_pass();
+        device->wait(device->submit(*cl));
+        CHECK(white_columns(*device, **target) == c.expected);
+    }
+}
+
+TEST_CASE("timestamps: GPU times around work, in and outside render passes, in order and in nanoseconds") {
+    auto device = test::create_test_device();
+    if (!device->info().features.timestamps) {
+        MESSAGE("skipped: " << device->info().device_name << " has no timestamps");
+        return;
+    }
+    // Enough work to take a measurable time: 1M invocations of a short loop.
+    const char* busy = R"(#version 450
+layout(local_size_x = 64) in;
+layout(std430, NLBT_SET_BINDING(0)) buffer Out { float values[]; };
+void main() {
+    float x = float(gl_GlobalInvocationID.x);
+    for (int i = 0; i < 64; ++i) x = sin(x) * 1.0001 + 0.5;
+    values[gl_GlobalInvocationID.x] = x;
+}
+)";
+    auto work = compute_pipeline(*device, "busy.comp", busy, {{0, BindingType::StorageBuffer}});
+    auto out = buffer(*device, (1u << 20) * 4);
+    auto vs = device->create_shader({ShaderStage::Vertex, "column.vert", kColumnVert});
+    auto fs = device->create_shader({ShaderStage::Fragment, "white.frag", kWhiteFrag});
+    REQUIRE(vs.has_value());
+    REQUIRE(fs.has_value());
+    GraphicsPipelineDesc pd;
+    pd.vertex = vs->get();
+    pd.fragment = fs->get();
+    pd.color_formats = {Format::RGBA8Unorm};
+    auto pipeline = device->create_pipeline(pd);
+    REQUIRE(pipeline.has_value());
+    auto target = device->create_texture({32, 8, Format::RGBA8Unorm, TextureUsageColorTarget, "timestamp target"});
+    REQUIRE(target.has_value());
+    auto pool = device->create_query_pool({QueryType::Timestamp, 3});
+    REQUIRE_MESSAGE(pool.has_value(), (pool ? std::string() : pool.error().message));
+
+    auto cl = device->create_command_list();
+    cl->reset_queries(**pool, 0, 3);
+    cl->write_timestamp(**pool, 0);
+    cl->bind_compute_pipeline(*work);
+    cl->bind_buffer(0, *out);
+    cl->dispatch((1u << 20) / 64);
+    RenderPassDesc rp;
+    rp.colors = {{target->get(), LoadOp::Clear}};
+    cl->begin_render_pass(rp);
+    cl->bind_pipeline(**pipeline);
+    cl->draw(24);
+    cl->write_timestamp(**pool, 1);
+    cl->end_render_pass();
+    cl->write_timestamp(**pool, 2);
+    const auto start = std::chrono::steady_clock::now();
+    device->wait(device->submit(*cl));
+    const double wall_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
+    uint64_t t[3] = {};
+    device->read_queries(**pool, 0, 3, t);
+    CHECK(t[0] > 0u);
+    CHECK(t[0] <= t[1]);
+    CHECK(t[1] <= t[2]);
+    const double gpu_ns = double(t[2] - t[0]);
+    MESSAGE("GPU time of the dispatch and the pass: " << gpu_ns / 1e6 << " ms (CPU wall for submit and wait: "
+                                                      << wall_ns / 1e6 << " ms)");
+    CHECK(gpu_ns > 0.0);
+    // The same clock rate as the CPU's (nanoseconds): the GPU cannot take longer than the submission took, and
+    // 1M invocations cannot take under a microsecond.
+    CHECK(gpu_ns <= wall_ns * 1.05 + 1e6);
+    CHECK(gpu_ns > 1e3);
+    CHECK(white_columns(*device, **target) == std::vector<int>{0, 1, 2, 3});
 }
