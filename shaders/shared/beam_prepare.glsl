@@ -267,6 +267,22 @@ NLBT_FN bool beam_may_reach(BeamInfo b, vec3 centre, float radius) {
     return h >= -(radius + b.offsets.x + slack);
 }
 
+// Back-face culling against the beam, for single-sided surfaces (the beam pass's side rule: `sides` ≥ 0 both
+// sides, -1 only rays with d·n ≤ 0, -2 only rays with d·n > 0, for n the counter-clockwise winding's normal,
+// any length). Can some ray of the beam meet the triangle from an allowed side? Every ray direction is a
+// positive combination of the extremal directions, so when all three lie strictly on the refused side, every
+// ray does. A reflector's own triangles around a beam's base face the way the base does, and a closed mesh turns
+// half its triangles away from any beam. Conservative: true when unsure (no cone).
+NLBT_FN bool beam_may_face(BeamInfo b, vec3 n, float sides) {
+    if (sides >= 0.0f || (b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
+    const float refused = sides == -1.0f ? 1.0f : -1.0f;  // rays with refused · (d·n) > 0 cannot hit
+    for (int i = 0; i < 3; ++i) {
+        const vec3 e = beam_xyz(b.extremal[i]);
+        if (refused * dot(e, n) <= 1e-4f * length(e) * length(n)) return true;
+    }
+    return false;
+}
+
 NLBT_GLSL_NAMESPACE_END
 
 #endif

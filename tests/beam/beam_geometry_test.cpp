@@ -107,6 +107,37 @@ TEST_CASE("the bounding cone contains the beam and rejects what lies behind it (
     CHECK(rejected > 300);
 }
 
+TEST_CASE("back-face culling against the beam never culls a triangle that a ray meets from an allowed side") {
+    CaseGenerator g(29);
+    int culled = 0, kept = 0;
+    for (int k = 0; k < 600; ++k) {
+        const unsigned kind = unsigned(k % 3);
+        const glsl::BeamInfo b = glsl::beam_prepare(g.beam(kind, BeamShape(k % 5)));
+        for (int j = 0; j < 20; ++j) {
+            // Normals near the beam's mean direction and at random, for both single-sided rules.
+            const glm::vec3 mean = glm::normalize(glm::vec3(b.dirs[0]) + glm::vec3(b.dirs[1]) + glm::vec3(b.dirs[2]));
+            const glm::vec3 n = j % 2 ? fv(g.unit()) : glm::normalize(mean + 0.6f * fv(g.unit()));
+            const float sides = j % 4 < 2 ? -1.0f : -2.0f;
+            if (glsl::beam_may_face(b, n, sides)) {
+                ++kept;
+                continue;
+            }
+            ++culled;
+            // Every ray of the beam, as the fragment stage computes it, must then hit the refused side.
+            for (int r = 0; r < 40; ++r) {
+                const float u = float(g.uniform(0, 1)), v = float(g.uniform(0, 1 - u));
+                const glsl::BeamRay ray = glsl::beam_ray(b, glm::vec3(u, v, 1.0f - u - v));
+                const bool back = glm::dot(n, ray.dir) > 0.0f;  // beam_fragment.glsl's test
+                INFO("kind " << kind << " beam " << k << " sides " << sides);
+                CHECK(((sides == -1.0f && back) || (sides == -2.0f && !back)));
+            }
+        }
+    }
+    MESSAGE("back-face culling: " << culled << " culled, " << kept << " kept");
+    CHECK(culled > 1000);
+    CHECK(kept > 1000);
+}
+
 TEST_CASE("polygon reduction keeps every corner, stays in the base and ends with at most nine corners") {
     CaseGenerator g(24);
     for (int k = 0; k < 2000; ++k) {
