@@ -165,7 +165,11 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"ms",
                           {{"tree", b.ms.tree}, {"cull", b.ms.cull}, {"beams", b.ms.beams}, {"bounds", b.ms.bounds},
                            {"shade", b.ms.shade},
-                           {"composite", b.ms.composite}, {"total", b.ms.total}}}};
+                           {"composite", b.ms.composite}, {"total", b.ms.total}}},
+                         {"gpu_ms", b.gpu_timed ? nlohmann::json{{"beams", b.gpu_ms.beams},
+                                                                 {"shade", b.gpu_ms.shade},
+                                                                 {"composite", b.gpu_ms.composite}}
+                                                : nlohmann::json(nullptr)}};
         }
         if (auto st = write_text_file(*stats_path, j.dump(2) + "\n"); !st) return fail(st.error());
     }

@@ -434,6 +434,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
                                        2 * size_t(chunk_kept) * sizeof(glm::vec4));
         }
         auto cmd = s.device->create_command_list();
+        draw.timer.begin(*cmd);
         if (st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             // A pass of its own: its storage writes must be visible to the fan's vertex stage.
             gpu::RenderPassDesc pre;
@@ -484,6 +485,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
             cmd->draw(count * (triangles ? 3u : NLBT_BEAM_FAN_VERTICES));
         }
         cmd->end_render_pass();
+        draw.timer.end(*cmd);
         s.device->wait(s.device->submit(*cmd));
         if (keep_polygons && st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             const auto tc = Clock::now();

@@ -10,6 +10,7 @@
 #include "bt/atlas.hpp"
 #include "core/error.hpp"
 #include "device/device.hpp"
+#include "device/gpu_timer.hpp"
 #include "shared/beam_pass.h"
 #include "shared/beam_types.h"
 
@@ -98,6 +99,7 @@ struct BeamDraw {
     // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
     bool quick = false;
     static constexpr float kQuickBoxPx = 16.0f;
+    gpu::TimerStage timer;  // GPU time of the pass's submissions, one span each
 };
 
 struct BeamRenderStats {

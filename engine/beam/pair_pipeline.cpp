@@ -194,6 +194,7 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         push.raster = glm::vec4(draw.margin_px, draw.shrink, refine ? 1.0f : 0.0f, 0.0f);
         push.tiles = glm::uvec4(uint32_t(s.tile_cap), 0u, 0u, 0u);
         auto cl = dev.create_command_list();
+        draw.timer.begin(*cl);
         cl->fill_buffer(*s.depth, 0, texels * 4, NLBT_PAIR_NO_HIT);
         cl->fill_buffer(*s.winner, 0, texels * 4, NLBT_PAIR_NO_HIT);
         cl->fill_buffer(*s.fragments, 0, nbeams * 4, 0u);
@@ -257,6 +258,7 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         cl->push_constants(&push, sizeof push);
         cl->draw(3);
         cl->end_render_pass();
+        draw.timer.end(*cl);
         const gpu::Fence fence = dev.submit(*cl);
         st.record_ms += ms_since(t_pass);
         const auto t_gpu = Clock::now();

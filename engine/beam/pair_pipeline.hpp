@@ -30,6 +30,7 @@ struct PairDraw {
     Refine refine_large = Refine::Auto;
     float margin_px = 1.0f / 16.0f;  // large polygons grow by this much, as in BeamPass
     float shrink = 1.0f;             // test hook: < 1 shrinks every large polygon about its corners' mean
+    gpu::TimerStage timer;           // GPU time of the submission
 };
 
 struct PairRenderStats {

@@ -79,7 +79,7 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
 
 Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
                                        std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
-                                       gpu::Texture& color) {
+                                       gpu::Texture& color, gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (hits.desc().width != color.desc().width || hits.desc().height != color.desc().height)
         return Error::invalid("atlas shading: hit and colour targets differ in size");
@@ -91,6 +91,7 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
     s.device->write_buffer(*s.counters, 0, counts, sizeof(counts));
 
     auto cmd = s.device->create_command_list();
+    timer.begin(*cmd);
     gpu::RenderPassDesc pass;
     gpu::ColorAttachment c;
     c.texture = &color;
@@ -112,6 +113,7 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
         cmd->draw(3);
     }
     cmd->end_render_pass();
+    timer.end(*cmd);
     s.device->wait(s.device->submit(*cmd));
     s.device->read_buffer(*s.counters, 0, sizeof(counts), counts);
     uint64_t covered = 0;

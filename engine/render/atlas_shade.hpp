@@ -3,6 +3,7 @@
 
 #include "core/error.hpp"
 #include "device/device.hpp"
+#include "device/gpu_timer.hpp"
 #include "render/eye_pass.hpp"
 #include "scene/scene.hpp"
 #include "shared/composite_data.h"
@@ -23,7 +24,7 @@ public:
     // Shades `hits` (RGBA32Uint, sampled) into `color` (RGBA32Float, same size). Returns the number of texels
     // holding a hit. `eye` provides the materials and textures.
     Result<uint64_t> shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
-                           const gpu::Texture& hits, gpu::Texture& color);
+                           const gpu::Texture& hits, gpu::Texture& color, gpu::TimerStage timer = {});
 
 private:
     struct Impl;

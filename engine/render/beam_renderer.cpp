@@ -66,6 +66,9 @@ struct BeamRenderer::Impl {
     std::unique_ptr<BeamPass> beams;
     std::unique_ptr<PairPipeline> pairs;
     std::unique_ptr<AtlasShadePass> shade;
+    // GPU time of the beam pass, atlas shading and composite (null without timestamps).
+    enum TimedStage : uint32_t { kTimedBeams, kTimedShade, kTimedComposite, kTimedStages };
+    std::unique_ptr<gpu::GpuTimer> timer;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;  // (mesh, primitive) → mirrors index
     std::map<std::pair<int, int>, LodChain> lods;     // (mesh, primitive) → its LOD chain (options.lod)
@@ -374,6 +377,7 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
     if (!eye) return eye.error();
     im->eye = std::move(eye).value();
     NLBT_TRY(im->build_mirrors());
+    im->timer = gpu::GpuTimer::create(device, Impl::kTimedStages);
     if (options.lod)
         for (size_t m = 0; m < scene.meshes.size(); ++m)
             for (size_t p = 0; p < scene.meshes[m].primitives.size(); ++p)
@@ -502,8 +506,11 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     st.ms.cull += triangle_cull_ms;
     st.beams = size_t(level.count);
     st.pairs_before_cull = tree->stats.triangle_pairs;
+    if (s.timer) s.timer->begin_frame();
+    const gpu::TimerStage beams_timer{s.timer.get(), Impl::kTimedBeams};
     if (s.pairs) {
         PairDraw draw;
+        draw.timer = beams_timer;
         draw.mode = s.options.bounding;
         draw.quick = s.options.quick_bound;
         auto rendered = s.pairs->render(batch, s.fine.get(), draw, s.targets);
@@ -521,6 +528,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         draw.source = resolved_bound_source(s.options, *s.device);
         draw.read_polygons = false;
         draw.quick = s.options.quick_bound;
+        draw.timer = beams_timer;
         auto rendered = s.beams->render(draw, s.targets);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
@@ -532,7 +540,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
 
     // 4. Shading of the atlas.
     const auto t_shade = Clock::now();
-    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color);
+    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color,
+                                  {s.timer.get(), Impl::kTimedShade});
     if (!covered) return covered.error();
     st.covered_px = *covered;
     st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
@@ -575,8 +584,15 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     comp.counters = s.eye_counters.get();
     comp.atlas = s.atlas_color.get();
     comp.atlas_sampler = s.nearest.get();
-    auto image = s.eye->render(frame, width, height, nullptr, &comp);
+    auto image = s.eye->render(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite});
     if (!image) return image.error();
+    if (s.timer) {
+        const std::vector<double> gpu = s.timer->read(*s.device);
+        st.gpu_ms.beams = gpu[Impl::kTimedBeams];
+        st.gpu_ms.shade = gpu[Impl::kTimedShade];
+        st.gpu_ms.composite = gpu[Impl::kTimedComposite];
+        st.gpu_timed = true;
+    }
     uint32_t unmapped = 0;
     s.device->read_buffer(*s.eye_counters, 0, sizeof(unmapped), &unmapped);
     st.unmapped_mirror_px = unmapped;

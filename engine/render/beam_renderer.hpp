@@ -87,6 +87,12 @@ struct BeamFrameStats {
         double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
         double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)
     } ms;
+    // GPU execution time of the stages' submissions (timestamps; gpu_timed false where the device has none).
+    // A stage's wall time (ms) minus this is what the CPU adds: recording, uploads, bounds, waiting.
+    bool gpu_timed = false;
+    struct {
+        double beams = 0, shade = 0, composite = 0;
+    } gpu_ms;
 };
 
 class BeamRenderer {

@@ -292,7 +292,7 @@ const gpu::Sampler& EyePass::sampler(int scene_texture) const {
 }
 
 Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats,
-                               const EyeComposite* composite) {
+                               const EyeComposite* composite, gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (composite) NLBT_TRY(s.create_mirror_pipelines());
     const uint32_t max_size = s.device->info().max_texture_size;
@@ -331,6 +331,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
 
     t0 = Clock::now();
     auto cmd = s.device->create_command_list();
+    timer.begin(*cmd);
     gpu::RenderPassDesc pass;
     gpu::ColorAttachment c;
     c.texture = s.color.get();
@@ -395,6 +396,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
         st.triangles += r.index_count / 3;
     }
     cmd->end_render_pass();
+    timer.end(*cmd);
     s.device->wait(s.device->submit(*cmd));
     st.render_ms = ms_since(t0);
 

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
+#include "device/gpu_timer.hpp"
 #include "scene/scene.hpp"
 
 #include <memory>
@@ -41,9 +42,9 @@ public:
     ~EyePass();
 
     // Renders `frame` (an evaluation of the same scene) into a linear RGBA float image, row 0 at the top.
-    // With a composite, the draws it marks are textured from its atlas.
+    // With a composite, the draws it marks are textured from its atlas. `timer`: GPU time of the draws.
     Result<ImageF> render(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr,
-                          const EyeComposite* composite = nullptr);
+                          const EyeComposite* composite = nullptr, gpu::TimerStage timer = {});
 
     // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
     // them. Vertex and index counts must not change.

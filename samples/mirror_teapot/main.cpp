@@ -148,7 +148,11 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
               {"bounds", s.ms.bounds},
               {"shade", s.ms.shade},
               {"composite", s.ms.composite},
-              {"total", s.ms.total}}}};
+              {"total", s.ms.total}}},
+            {"gpu_ms", s.gpu_timed ? nlohmann::json{{"beams", s.gpu_ms.beams},
+                                                    {"shade", s.gpu_ms.shade},
+                                                    {"composite", s.gpu_ms.composite}}
+                                   : nlohmann::json(nullptr)}};
 }
 
 int run(const SampleOptions& o) {
