@@ -39,7 +39,7 @@ const std::string kBenchHelp =
         "Scenes without mirrors (or --backend embree): backend, device, size, scene triangles, setup\n"
         "time and per-frame times (mean, min, max, in ms) with the frames per second they amount to.\n"
         "Scenes with mirrors on vulkan or gl: one beam renderer per bounding mode (paper, hou, tight) on\n"
-        "one device, every mode rendering every frame after one untimed warm-up frame; per mode fps (of\n"
+        "one device, every mode rendering every frame after --warmup untimed frames; per mode fps (of\n"
         "the wall time, readback included), per-stage ms (tree, cull, beams, shade, composite, total,\n"
         "wall), beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw; the Embree\n"
         "reference's ms per frame (BVH build included); ratio_paper_over_hou, ratio_tight_over_hou.\n"
@@ -48,6 +48,9 @@ const std::string kBenchHelp =
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
         "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
         "  --embree-frames N  frames the reference traces (default 3, at most --frames)\n"
+        "  --warmup N         untimed frames before the timed ones, scenes with mirrors (default 1; 0\n"
+        "                     times the first frame: at the paper's scale paper and hou modes take\n"
+        "                     minutes a frame, and the first frame differs only by first-use costs)\n"
         "  --validation       Vulkan validation layer / GL debug output\n") +
     kBeamOptionsHelp;
 
@@ -93,7 +96,7 @@ int bench_plain(const Scene& scene, Renderer renderer, int width, int height, in
 
 int cmd_bench(const std::vector<std::string>& argv) {
     std::set<std::string> value_options = {"--backend", "--width", "--height",       "--frames",
-                                           "--scene",   "--scale", "--embree-frames"};
+                                           "--scene",   "--scale", "--embree-frames", "--warmup"};
     value_options.insert(beam_option_names().begin(), beam_option_names().end());
     auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation"});
     if (!parsed) return fail(parsed.error());
@@ -127,6 +130,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!frames) return fail(frames.error());
     auto embree_frames = args.get_int("--embree-frames", 3, 0, 100000);
     if (!embree_frames) return fail(embree_frames.error());
+    auto warmup = args.get_int("--warmup", 1, 0, 100);
+    if (!warmup) return fail(warmup.error());
     auto beam = parse_beam_options(args, teapot ? preset->beam : BeamRenderOptions{});
     if (!beam) return fail(beam.error());
 
@@ -136,6 +141,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     request.height = *height;
     request.frames = *frames;
     request.embree_frames = *embree_frames;
+    request.warmup = *warmup;
     request.beam = *beam;
     request.backend = *renderer == Renderer::Vulkan ? gpu::BackendType::Vulkan : gpu::BackendType::OpenGL;
 

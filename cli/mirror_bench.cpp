@@ -91,10 +91,12 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     EvaluateOptions eval;
     eval.aspect = float(request.width) / float(request.height);
     const int embree_frames = std::min(request.embree_frames, request.frames);
-    Progress progress("nlbt", "frame", request.frames + 1);
+    const int warmup = std::max(request.warmup, 0);
+    Progress progress("nlbt", "frame", request.frames + warmup);
     double embree_ms = 0.0;
-    // Frame 0 is a warm-up (pipelines, first uploads), not timed; every mode renders each pose in turn.
-    for (int k = 0; k <= request.frames; ++k) {
+    // The first `warmup` frames (pipelines, first uploads) are not timed; every mode renders each pose in turn.
+    for (int k = 0; k < request.frames + warmup; ++k) {
+        const bool timed = k >= warmup;
         eval.time = float(k) / 30.0f;
         const std::vector<int> changed = pose(eval.time);
         const SceneFrame frame = evaluate_scene(scene, eval);
@@ -106,9 +108,9 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
             const auto t0 = Clock::now();
             auto image = mode.renderer->render(frame, request.width, request.height, &stats);
             if (!image) return image.error();
-            if (k > 0) mode.add(stats, ms_since(t0));
+            if (timed) mode.add(stats, ms_since(t0));
         }
-        if (k > 0 && k <= embree_frames) {
+        if (timed && k - warmup < embree_frames) {
             // The reference rebuilds its BVH every frame, as a dynamic scene needs: that is part of its time.
             const auto t0 = Clock::now();
             reference::ReferenceOptions options;
@@ -130,6 +132,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["width"] = request.width;
     j["height"] = request.height;
     j["frames"] = request.frames;
+    j["warmup"] = warmup;
     j["param"] = parameterization_name(request.beam.parameterization);
     j["raster"] = request.beam.raster == BeamRenderOptions::Raster::PairPipeline ? "pair" : "hardware";
     j["lod"] = request.beam.lod;

@@ -107,6 +107,7 @@ TEST_CASE("nlbt bench --scene: bad scene names, scales and combinations are refu
     expect_bench_refuses("--scene teapot --scale huge --backend vulkan", "--scale huge");
     expect_bench_refuses("--scene teapot --backend vulkan --frames 0", "--frames 0");
     expect_bench_refuses("--scene teapot --backend vulkan --embree-frames -1", "--embree-frames -1");
+    expect_bench_refuses("--scene teapot --backend vulkan --warmup -1", "--warmup -1");
     expect_bench_refuses("--scene teapot --backend vulkan --bt-triangles 0", "--bt-triangles 0");
     expect_bench_refuses("--scene teapot --backend gl --param q", "--param q");
     const std::string scene = nlbt::test::source_path("tests/data/gltf/mirror_plane.gltf");

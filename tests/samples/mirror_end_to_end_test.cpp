@@ -90,7 +90,8 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
 TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
-                            " --frames 1 --embree-frames 1 --width 96 --height 64 --json" + kSmallBeams + " > " + path +
+                            " --frames 1 --embree-frames 1 --warmup 0 --width 96 --height 64 --json" + kSmallBeams +
+                            " > " + path +
                             " 2>/dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     const nlohmann::json j = read_json(path);
@@ -99,10 +100,18 @@ TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON
     CHECK(j["backend"] == backend_label());
     CHECK(j["width"] == 96);
     CHECK(j["height"] == 64);
+    CHECK(j["warmup"] == 0);
     for (const char* mode : {"paper", "hou", "tight"}) {
         CAPTURE(mode);
         const auto& m = j["modes"][mode];
         CHECK(m["fps"].get<double>() > 0.0);
+        // GPU time of the stages where the device has timestamps (both of this machine's drivers do).
+        CHECK(m["gpu_ms"].is_object());
+        if (m["gpu_ms"].is_object()) {
+            CHECK(m["gpu_ms"]["beams"].get<double>() > 0.0);
+            CHECK(m["gpu_ms"]["shade"].get<double>() > 0.0);
+            CHECK(m["gpu_ms"]["beams"].get<double>() <= m["ms"]["beams"].get<double>() * 1.05 + 1.0);
+        }
         for (const char* stage : {"tree", "cull", "beams", "composite", "total"}) CHECK(m["ms"].contains(stage));
         CHECK(m["beams"].get<double>() > 0.0);
         CHECK(m["scene_triangles"].get<double>() > 2000.0);
