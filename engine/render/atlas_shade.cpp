@@ -12,9 +12,11 @@ namespace nlbt {
 struct AtlasShadePass::Impl {
     gpu::Device* device = nullptr;
     const Scene* scene = nullptr;
-    std::unique_ptr<gpu::Shader> vert, frag;
-    std::unique_ptr<gpu::Pipeline> pipeline;
-    std::unique_ptr<gpu::Buffer> triangles, frame_ubo, counters;
+    std::unique_ptr<gpu::Shader> vert, classify_frag, frag;
+    // classify: each hit texel's texture group as depth; shade: one draw per group, depth test EQUAL.
+    std::unique_ptr<gpu::Pipeline> classify, pipeline;
+    std::unique_ptr<gpu::Buffer> triangles, frame_ubo;
+    std::unique_ptr<gpu::QueryPool> texels;  // one occlusion query per group draw: the texels it shaded
     std::unique_ptr<gpu::Sampler> nearest;
     std::vector<int> groups;  // texture groups in use: 0 = untextured, k + 1 = scene texture k
 
@@ -37,22 +39,44 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     im->scene = &scene;
     auto v = device.create_shader({gpu::ShaderStage::Vertex, "passes/atlas_shade.vert", ""});
     if (!v) return v.error();
+    auto c = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_classify.frag", ""});
+    if (!c) return c.error();
     auto f = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_shade.frag", ""});
     if (!f) return f.error();
     im->vert = std::move(v).value();
+    im->classify_frag = std::move(c).value();
     im->frag = std::move(f).value();
+    gpu::GraphicsPipelineDesc cd;
+    cd.vertex = im->vert.get();
+    cd.fragment = im->classify_frag.get();
+    cd.bindings = {{NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
+                   {NLBT_SLOT_SHADE_TRIANGLES, gpu::BindingType::StorageBuffer},
+                   {NLBT_SLOT_ATLAS_HITS, gpu::BindingType::SampledTexture}};
+    cd.push_constant_bytes = sizeof(glm::uvec4);
+    cd.cull = gpu::CullMode::None;
+    cd.has_depth = true;
+    cd.depth_test = true;
+    cd.depth_write = true;
+    cd.depth_compare = gpu::CompareOp::Always;
+    cd.debug_name = "atlas shading: classify";
+    auto cp = device.create_pipeline(cd);
+    if (!cp) return cp.error();
+    im->classify = std::move(cp).value();
     gpu::GraphicsPipelineDesc desc;
     desc.vertex = im->vert.get();
     desc.fragment = im->frag.get();
     desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                      {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_SHADE_TRIANGLES, gpu::BindingType::StorageBuffer},
-                     {NLBT_SLOT_SHADE_COUNTERS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture},
                      {NLBT_SLOT_ATLAS_HITS, gpu::BindingType::SampledTexture}};
     desc.push_constant_bytes = sizeof(glm::uvec4);
     desc.cull = gpu::CullMode::None;
     desc.color_formats = {gpu::Format::RGBA32Float};
+    desc.has_depth = true;
+    desc.depth_test = true;
+    desc.depth_write = false;
+    desc.depth_compare = gpu::CompareOp::Equal;
     desc.debug_name = "atlas shading";
     auto p = device.create_pipeline(desc);
     if (!p) return p.error();
@@ -60,10 +84,6 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     auto ubo = device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "shade frame"});
     if (!ubo) return ubo.error();
     im->frame_ubo = std::move(ubo).value();
-    auto c = device.create_buffer(
-        {NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE * sizeof(uint32_t), gpu::BufferUsageStorage, "shade counters"});
-    if (!c) return c.error();
-    im->counters = std::move(c).value();
     auto s = device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
                                     gpu::AddressMode::ClampToEdge});
     if (!s) return s.error();
@@ -74,12 +94,16 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
         if (m.base_color_texture >= 0 &&
             std::find(im->groups.begin(), im->groups.end(), m.base_color_texture + 1) == im->groups.end())
             im->groups.push_back(m.base_color_texture + 1);
+    // Exact occlusion counts are optional (Vulkan's occlusionQueryPrecise): without them the covered texels are
+    // not counted.
+    if (auto q = device.create_query_pool({gpu::QueryType::Occlusion, uint32_t(im->groups.size())}))
+        im->texels = std::move(q).value();
     return std::unique_ptr<AtlasShadePass>(new AtlasShadePass(std::move(im)));
 }
 
 Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
                                        std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
-                                       gpu::Texture& color, gpu::TimerStage timer) {
+                                       gpu::Texture& color, gpu::Texture& depth, gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (hits.desc().width != color.desc().width || hits.desc().height != color.desc().height)
         return Error::invalid("atlas shading: hit and colour targets differ in size");
@@ -87,37 +111,62 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
     if (!triangles.empty()) s.device->write_buffer(*s.triangles, 0, triangles.data(), triangles.size_bytes());
     const glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
-    uint32_t counts[NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE] = {};
-    s.device->write_buffer(*s.counters, 0, counts, sizeof(counts));
+    if (depth.desc().width != hits.desc().width || depth.desc().height != hits.desc().height ||
+        depth.desc().format != gpu::Format::D32Float)
+        return Error::invalid("atlas shading: the depth target must be D32Float of the hit target's size");
 
     auto cmd = s.device->create_command_list();
     timer.begin(*cmd);
+    if (s.texels) cmd->reset_queries(*s.texels, 0, uint32_t(s.groups.size()));
+    const gpu::Viewport viewport{0.0f, 0.0f, float(color.desc().width), float(color.desc().height), 0.0f, 1.0f};
+    gpu::RenderPassDesc classify;
+    classify.depth = &depth;
+    classify.depth_load = gpu::LoadOp::Clear;
+    classify.clear_depth = 1.0f;
+    cmd->begin_render_pass(classify);
+    cmd->set_viewport(viewport);
+    cmd->bind_pipeline(*s.classify);
+    cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
+    cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
+    cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
+    const glm::uvec4 none(0u);
+    cmd->push_constants(&none, sizeof(none));
+    cmd->draw(3);
+    cmd->end_render_pass();
+
     gpu::RenderPassDesc pass;
     gpu::ColorAttachment c;
     c.texture = &color;
     c.load = gpu::LoadOp::Clear;
     c.clear_color[3] = 1.0f;  // background: opaque black
     pass.colors = {c};
+    pass.depth = &depth;
+    pass.depth_load = gpu::LoadOp::Load;
     cmd->begin_render_pass(pass);
-    cmd->set_viewport({0.0f, 0.0f, float(color.desc().width), float(color.desc().height), 0.0f, 1.0f});
+    cmd->set_viewport(viewport);
     cmd->bind_pipeline(*s.pipeline);
     cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
     cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
     cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
-    cmd->bind_buffer(NLBT_SLOT_SHADE_COUNTERS, *s.counters);
     cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
-    for (int group : s.groups) {
+    for (size_t g = 0; g < s.groups.size(); ++g) {
+        const int group = s.groups[g];
         cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));
         const glm::uvec4 push(uint32_t(group), 0u, 0u, 0u);
         cmd->push_constants(&push, sizeof(push));
+        if (s.texels) cmd->begin_query(*s.texels, uint32_t(g));
         cmd->draw(3);
+        if (s.texels) cmd->end_query(*s.texels, uint32_t(g));
     }
     cmd->end_render_pass();
     timer.end(*cmd);
     s.device->wait(s.device->submit(*cmd));
-    s.device->read_buffer(*s.counters, 0, sizeof(counts), counts);
     uint64_t covered = 0;
-    for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot) covered += counts[slot * NLBT_COUNTER_STRIDE];
+    if (s.texels) {
+        std::vector<uint64_t> counts(s.groups.size(), 0);
+        s.device->read_queries(*s.texels, 0, uint32_t(counts.size()), counts.data());
+        for (uint64_t n : counts) covered += n;
+    }
     return covered;
 }
 

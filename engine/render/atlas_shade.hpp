@@ -21,10 +21,12 @@ public:
     static Result<std::unique_ptr<AtlasShadePass>> create(gpu::Device& device, const Scene& scene);
     ~AtlasShadePass();
 
-    // Shades `hits` (RGBA32Uint, sampled) into `color` (RGBA32Float, same size). Returns the number of texels
-    // holding a hit. `eye` provides the materials and textures.
+    // Shades `hits` (RGBA32Uint, sampled) into `color` (RGBA32Float, same size), using `depth` (D32Float, same
+    // size; overwritten) to classify the texels by texture group. Returns the number of texels holding a hit
+    // (0 where the device has no exact occlusion queries). `eye` provides the materials and textures.
     Result<uint64_t> shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
-                           const gpu::Texture& hits, gpu::Texture& color, gpu::TimerStage timer = {});
+                           const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
+                           gpu::TimerStage timer = {});
 
 private:
     struct Impl;

@@ -540,7 +540,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
 
     // 4. Shading of the atlas.
     const auto t_shade = Clock::now();
-    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color,
+    // The beam pass's depth is spent: the shading reuses it to classify the texels.
+    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color, *s.targets.depth,
                                   {s.timer.get(), Impl::kTimedShade});
     if (!covered) return covered.error();
     st.covered_px = *covered;

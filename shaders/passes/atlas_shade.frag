@@ -1,8 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Atlas shading (deferred, §4.2's "shade from the hit"): each texel's hit record → the shared shading model at
-// the hit point. One draw per base-colour texture (push.group: 0 = untextured materials, k + 1 = texture k);
-// a texel whose material is in another group is left to that group's draw.
+// the hit point. One draw per base-colour texture (push.group: 0 = untextured materials, k + 1 = texture k),
+// after atlas_classify.frag wrote each texel's group as depth: the depth test EQUAL runs before this shader, so
+// it sees only texels with a hit of its own group (no per-texel branch on the material, no counter: the
+// occlusion query counts the texels).
 #include "shared/bindings.h"
 #include "shared/composite_data.h"
 #include "shared/frame_data.h"
@@ -11,21 +13,18 @@
 layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials { MaterialData materials[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_TRIANGLES)) readonly buffer Triangles { ShadeTriangle tris[]; };
-layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_COUNTERS)) buffer Counters { uint counters[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_BASE_COLOR)) uniform sampler2D base_color_texture;
 layout(NLBT_SET_BINDING(NLBT_SLOT_ATLAS_HITS)) uniform usampler2D hits;
 
 NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;  // x: texture group
 
+layout(early_fragment_tests) in;
 layout(location = 0) out vec4 out_color;
 
 void main() {
     const uvec4 h = texelFetch(hits, ivec2(gl_FragCoord.xy), 0);
-    if (h.x == 0u) discard;  // no hit: the cleared background stays
-    if (push.group.x == 0u) atomicAdd(counters[NLBT_COUNTER_INDEX(0u, gl_FragCoord.xy)], 1u);
     const ShadeTriangle tri = tris[h.x - 1u];
     const MaterialData m = materials[tri.info.x];
-    if (m.flags.y != push.group.x) discard;
     const float t = uintBitsToFloat(h.y);
     const float u = uintBitsToFloat(h.z), v = uintBitsToFloat(h.w);
     const vec3 b = vec3(1.0 - u - v, u, v);

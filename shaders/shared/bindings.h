@@ -50,10 +50,9 @@
 
 // Atlas shading (passes/atlas_shade.*): the beam pass's hits → colours (with FRAME, MATERIALS, BASE_COLOR).
 #define NLBT_SLOT_SHADE_TRIANGLES 7      // storage: ShadeTriangle per scene triangle of the frame
-#define NLBT_SLOT_SHADE_COUNTERS 8       // storage: uint counters (x: atlas texels holding a hit)
 #define NLBT_SLOT_ATLAS_HITS 13          // sampled texture: the hit target (RGBA32Uint)
 
-// Per-fragment counters (the beam pass's bounding_px, the shading's covered texels) are spread over slots on
+// Per-fragment counters (the beam pass's bounding_px where the GPU counts it) are spread over slots on
 // separate 64-byte lines: software rasterizers shade 64x64-pixel tiles on several threads at once, and atomics of
 // two threads on one cache line serialise (lavapipe: a third of the beam pass's time with one shared line).
 // Counter c's slot for a fragment at pixel xy: its tile's parity in x and y. The CPU sums a counter's slots.

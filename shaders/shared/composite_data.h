@@ -16,6 +16,12 @@ struct ShadeTriangle {
     uvec4 info;   // x: material index, y: draw, z: 1 when the draw's transform mirrors
 };
 
+// Atlas shading classifies every texel with a hit by the texture group of its material (0: untextured, k + 1:
+// scene texture k) as this depth, then draws each group with the depth test EQUAL, so each texel is shaded once,
+// by its group's draw, and texels of other groups never reach the fragment shader. Exact in D32 for any group
+// below 2^24.
+#define NLBT_SHADE_GROUP_DEPTH(group) (float((group) + 1u) * (1.0f / 16777216.0f))
+
 // Per draw of the eye pass: how a mirror draw finds its BT triangles (unused for other draws).
 struct MirrorDrawData {
     uvec4 info;  // x: first entry of the draw's fine-triangle offset table in the candidate buffer,
