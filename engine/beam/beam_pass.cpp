@@ -342,6 +342,8 @@ Status BeamPass::upload(const BeamBatch& batch) {
                            "beam scene triangles"));
     NLBT_TRY(s.make_buffer(s.ids, batch.triangle_ids.data(), batch.triangle_ids.size() * sizeof(uint32_t),
                            "beam triangle ids"));
+    // CpuTriangle's enclosing triangles share the buffer, in less room per pair.
+    static_assert(CpuBounds::kTriangleVec4s * sizeof(glm::vec4) <= sizeof(glsl::BeamPairPoly));
     NLBT_TRY(s.make_buffer(s.polys, nullptr, std::min(pairs, s.max_pairs) * sizeof(glsl::BeamPairPoly),
                            "beam pair polygons"));
     NLBT_TRY(s.make_buffer(s.counters, nullptr, n * NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE * sizeof(uint32_t),
@@ -423,15 +425,15 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         const Impl::Chunk& chunk = chunks[c];
         if (st.source == BoundSource::Cpu && chunk.pairs > 0)
             s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair], chunk.pairs * sizeof(glsl::BeamPairPoly));
-        // CpuTriangle: the chunk's kept pairs, two vec4 each.
+        // CpuTriangle: the chunk's kept pairs, CpuBounds::kTriangleVec4s vec4 each.
         uint32_t chunk_base = 0, chunk_kept = 0;
         if (triangles && chunk.draws > 0) {
             const size_t last = chunk.first_draw + chunk.draws - 1;
             chunk_base = cpu_bounds.draw_first[chunk.first_draw];
             chunk_kept = cpu_bounds.draw_first[last] + cpu_bounds.draw_count[last] - chunk_base;
             if (chunk_kept > 0)
-                s.device->write_buffer(*s.polys, 0, &cpu_bounds.triangles[2 * size_t(chunk_base)],
-                                       2 * size_t(chunk_kept) * sizeof(glm::vec4));
+                s.device->write_buffer(*s.polys, 0, &cpu_bounds.triangles[CpuBounds::kTriangleVec4s * chunk_base],
+                                       CpuBounds::kTriangleVec4s * chunk_kept * sizeof(glm::vec4));
         }
         auto cmd = s.device->create_command_list();
         draw.timer.begin(*cmd);

@@ -71,13 +71,14 @@ glsl::BeamPoly shrunk(glsl::BeamPoly poly, float factor) {
 struct WorkItem {
     size_t draw = 0;
     uint32_t begin = 0, end = 0;    // pairs of the draw
-    std::vector<glm::vec4> triangles;  // compacted, two vec4 per kept pair
+    std::vector<glm::vec4> triangles;  // compacted, CpuBounds::kTriangleVec4s per kept pair
 };
 
 }  // namespace
 
 std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
-                                                 float margin_px) {
+                                                 float margin_px, glm::vec4* box) {
+    if (box) *box = glm::vec4(0.0f);
     if (poly.count < 3) return {glm::vec2(0.0f), glm::vec2(0.0f), glm::vec2(0.0f)};
     glm::vec2 px[NLBT_BEAM_POLY_WORK];
     glm::vec2 lo(INFINITY), hi(-INFINITY);
@@ -89,6 +90,7 @@ std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, con
     const float m = std::max(margin_px, 0.0f);
     lo -= m;
     hi += m;
+    if (box) *box = glm::vec4(lo, hi);
     // Legs along two sides of the grown box, so every corner lies ≥ m inside them; the hypotenuse
     // x'/w + y'/h = s, moved out until every corner lies ≥ m inside it too.
     const float w = std::max(hi.x - lo.x, 1e-3f), h = std::max(hi.y - lo.y, 1e-3f);
@@ -170,9 +172,11 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
                                                         job.mode, job.quick, ts->used);
                 if (job.polygons) out.polygons[first_pair[item.draw] + k] = pack(bound);
                 if (!job.triangles || bound.poly.count < 3) continue;
-                const auto t = beam_enclosing_triangle(shrunk(bound.poly, job.shrink), region, job.margin_px);
+                glm::vec4 box;
+                const auto t = beam_enclosing_triangle(shrunk(bound.poly, job.shrink), region, job.margin_px, &box);
                 item.triangles.emplace_back(t[0], t[1]);
                 item.triangles.emplace_back(t[2], glm::uintBitsToFloat(tri), 0.0f);
+                item.triangles.push_back(box);
                 if (job.count_pixels) ts->pixels[r.beam] += triangle_pixel_count(t, job.width, job.height);
             }
         }
@@ -199,10 +203,10 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
         out.triangles.reserve(total);
         size_t item = 0;
         for (size_t d = 0; d < batch.draws.size(); ++d) {
-            out.draw_first[d] = uint32_t(out.triangles.size() / 2);
+            out.draw_first[d] = uint32_t(out.triangles.size() / CpuBounds::kTriangleVec4s);
             for (; item < items.size() && items[item].draw == d; ++item)
                 out.triangles.insert(out.triangles.end(), items[item].triangles.begin(), items[item].triangles.end());
-            out.draw_count[d] = uint32_t(out.triangles.size() / 2) - out.draw_first[d];
+            out.draw_count[d] = uint32_t(out.triangles.size() / CpuBounds::kTriangleVec4s) - out.draw_first[d];
         }
     }
     return out;

@@ -13,8 +13,10 @@ namespace nlbt {
 // A triangle in atlas pixels that holds the convex polygon `poly` (ω1, ω2 corners) placed by `region`, every
 // corner at least margin_px inside each of its edges: the smallest of the four right triangles whose legs run
 // along the polygon's pixel box grown by the margin. All three corners at one point when poly has no area.
+// `box`, when given, gets the polygon's pixel box grown by the margin (lo.xy, hi.xy), which holds every pixel
+// centre within margin_px of the polygon too.
 std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
-                                                 float margin_px);
+                                                 float margin_px, glm::vec4* box = nullptr);
 
 // Pixel centres (i + ½, j + ½) of a width × height target inside the triangle, edges included: the fragments
 // a rasterizer generates for it, up to centres within its sub-pixel snapping of an edge. CpuTriangle's bounding_px.
@@ -33,8 +35,10 @@ struct CpuBoundJob {
 
 struct CpuBounds {
     std::vector<glsl::BeamPairPoly> polygons;  // job.polygons: per pair of the batch, in draw order
-    // job.triangles: two vec4 per pair with a non-empty polygon, in draw order: (corner 0, corner 1),
-    // (corner 2, the scene triangle's index as float bits, 0). Pairs no ray can hit are left out.
+    // job.triangles: kTriangleVec4s vec4 per pair with a non-empty polygon, in draw order: (corner 0, corner 1),
+    // (corner 2, the scene triangle's index as float bits, 0), the polygon's grown pixel box (lo, hi): the
+    // fragment stage discards what lies outside the box before any ray math. Pairs no ray can hit are left out.
+    static constexpr size_t kTriangleVec4s = 3;
     std::vector<glm::vec4> triangles;
     std::vector<uint32_t> draw_first, draw_count;  // per draw: its first entry of `triangles` (pairs) and count
     std::vector<uint64_t> pixels;                  // per beam: the fragments of its triangles (count_pixels)

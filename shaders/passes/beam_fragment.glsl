@@ -15,6 +15,7 @@ NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
 #ifdef NLBT_BEAM_FLAT_TRIANGLE
 layout(location = 0) flat in uint v_id;
 layout(location = 1) flat in vec4 v_q[3];
+layout(location = 4) flat in vec4 v_box;
 #else
 layout(location = 0) flat in uint v_triangle;
 #endif
@@ -38,6 +39,11 @@ void main() {
     // (After beam_tri.vert the CPU counts them from the triangles it uploads: on llvmpipe a fragment shader
     // with an atomic ran at less than half the speed, even with the counters on separate cache lines.)
     atomicAdd(counters[NLBT_COUNTER_INDEX(push.p.select.x, gl_FragCoord.xy)], 1u);
+#endif
+#ifdef NLBT_BEAM_FLAT_TRIANGLE
+    // The enclosing triangle reaches past its polygon's box at one corner: those pixels cost no ray.
+    if (gl_FragCoord.x < v_box.x || gl_FragCoord.y < v_box.y || gl_FragCoord.x > v_box.z || gl_FragCoord.y > v_box.w)
+        discard;
 #endif
     const BeamRegion r = regions[push.p.draw.x];
     // ω from the pixel centre, not from interpolants: the same pixel gets the very same ray whatever

@@ -6,7 +6,8 @@
 #include "shared/bindings.h"
 #include "shared/beam_pass.h"
 
-// Per kept pair two vec4 (engine/beam/cpu_bounds.hpp): corners 0 and 1, then corner 2 and the scene triangle.
+// Per kept pair three vec4 (engine/beam/cpu_bounds.hpp, CpuBounds::kTriangleVec4s): corners 0 and 1, corner 2
+// and the scene triangle, the polygon's pixel box.
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_POLYS)) readonly buffer Enclosing { vec4 enclosing[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLES)) readonly buffer Triangles { vec4 corners[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLE_IDS)) readonly buffer TriangleIds { uint triangle_ids[]; };
@@ -17,11 +18,13 @@ NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
 // vertex here rather than by every fragment lane, where a software rasterizer gathers them lane by lane.
 layout(location = 0) flat out uint v_id;
 layout(location = 1) flat out vec4 v_q[3];
+layout(location = 4) flat out vec4 v_box;  // the polygon's pixel box (lo.xy, hi.xy), grown by the margin
 
 void main() {
     const uint vid = uint(NLBT_VERTEX_INDEX);
     const uint pair = push.p.select.z + vid / 3u, corner = vid % 3u;
-    const vec4 e0 = enclosing[2u * pair], e1 = enclosing[2u * pair + 1u];
+    const vec4 e0 = enclosing[3u * pair], e1 = enclosing[3u * pair + 1u];
+    v_box = enclosing[3u * pair + 2u];
     const uint tri = floatBitsToUint(e1.z);
     v_id = triangle_ids[tri];
     for (uint k = 0u; k < 3u; ++k) v_q[k] = corners[3u * tri + k];
