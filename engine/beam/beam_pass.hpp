@@ -97,8 +97,11 @@ struct BeamDraw {
     bool read_polygons = true;
     // Cpu and CpuTriangle, tight only: a pair whose quick bound (glsl::beam_bound_quick) spans at most
     // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
+    // With `quick`, tight refines only first-round polygons of at least kRefineMinPx pixels: on a CPU the
+    // refinement's eight planes cost ~10 µs a pair, more than the fragments it saves on smaller ones.
     bool quick = false;
     static constexpr float kQuickBoxPx = 16.0f;
+    static constexpr float kRefineMinPx = 64.0f;
     gpu::TimerStage timer;  // GPU time of the pass's submissions, one span each
 };
 

@@ -53,6 +53,13 @@ glsl::BeamBound cpu_bound(const glsl::BeamInfo& b, const glsl::BeamRegion& regio
         }
     }
     ++used[2];
+    if (quick) {
+        // Pixels per unit of base barycentric area in this region.
+        const glm::vec2 c1 = glm::vec2(region.p12.x, region.p12.y) - glm::vec2(region.p3.x, region.p3.y);
+        const glm::vec2 c2 = glm::vec2(region.p12.z, region.p12.w) - glm::vec2(region.p3.x, region.p3.y);
+        const float px_per_area = std::abs(c1.x * c2.y - c1.y * c2.x);
+        return glsl::beam_bound_refined(b, q1, q2, q3, mode, BeamDraw::kRefineMinPx / std::max(px_per_area, 1e-30f));
+    }
     return glsl::beam_bound(b, q1, q2, q3, mode);
 }
 

@@ -385,7 +385,9 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
 NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes);
 #endif
 
-NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
+// refine_min_area: the refinement (C0 and S3) runs only for first-round polygons of at least this area (base
+// barycentric units; the base is 0.5). 0: always. Skipping it is conservative (the first round is), only looser.
+NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t, float refine_min_area) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const vec3 nb = beam_xyz(b.normal);
     const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
@@ -407,11 +409,12 @@ NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t) {
     int planes = 0;
     BeamPoly poly = beam_tight_round(b, t, beam_poly_base(), e1, e2, e3, 0, NLBT_BEAM_TIGHT_PLANES - 1, planes);
     if (planes == 0) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
+    const bool refine = poly.count >= 3 && (refine_min_area <= 0.0f || beam_poly_area(poly) >= refine_min_area);
 #if NLBT_BEAM_TIGHT_REFINE
-    if (b.info.x == NLBT_BEAM_C0 && poly.count >= 3) poly = beam_tight_refine(b, t, poly, planes);
+    if (b.info.x == NLBT_BEAM_C0 && refine) poly = beam_tight_refine(b, t, poly, planes);
 #endif
 #if NLBT_BEAM_S3_REFINE
-    if (b.info.x == NLBT_BEAM_S3 && poly.count >= 3) poly = beam_s3_refine(b, t, poly, planes);
+    if (b.info.x == NLBT_BEAM_S3 && refine) poly = beam_s3_refine(b, t, poly, planes);
 #endif
     poly = beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(poly)), NLBT_BEAM_POLY_MAX);
     return beam_bound_of(poly, planes > 1 ? NLBT_CASE_AFFINE : NLBT_CASE_GENERAL, planes, 0);
@@ -532,8 +535,9 @@ NLBT_FN bool beam_box_empty(BeamInfo b, vec3 lo, vec3 hi) {
 
 // ---- entry point ---------------------------------------------------------------------------------------
 
-// Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*.
-NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
+// Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*; `tight` refines
+// polygons of at least refine_min_area (beam_bound_tight).
+NLBT_FN BeamBound beam_bound_refined(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode, float refine_min_area) {
     if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
     if (mode == NLBT_BOUND_FULL) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const BeamTri t = beam_tri(b, q1, q2, q3);
@@ -543,11 +547,16 @@ NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
     } else if (mode == NLBT_BOUND_HOU) {
         r = beam_bound_hou(b, t);
     } else {
-        r = beam_bound_tight(b, t);
+        r = beam_bound_tight(b, t, refine_min_area);
     }
     r.poly = beam_poly_convex(beam_poly_reduce(beam_poly_convex(beam_poly_dedupe(r.poly)), NLBT_BEAM_POLY_MAX));
     if (r.poly.count < 3) r.table2_case = NLBT_CASE_EMPTY;
     return r;
+}
+
+// Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*.
+NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
+    return beam_bound_refined(b, q1, q2, q3, mode, 0.0f);
 }
 
 NLBT_GLSL_NAMESPACE_END
