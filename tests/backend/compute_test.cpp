@@ -227,6 +227,30 @@ void main() {
 }
 )";
 
+// The column quads in white (the shaders live as long as the pipeline).
+struct ColumnPipeline {
+    std::unique_ptr<Shader> vs, fs;
+    std::unique_ptr<Pipeline> pipeline;
+};
+
+ColumnPipeline column_pipeline(Device& device) {
+    ColumnPipeline out;
+    auto vs = device.create_shader({ShaderStage::Vertex, "column.vert", kColumnVert});
+    auto fs = device.create_shader({ShaderStage::Fragment, "white.frag", kWhiteFrag});
+    REQUIRE(vs.has_value());
+    REQUIRE(fs.has_value());
+    out.vs = std::move(vs).value();
+    out.fs = std::move(fs).value();
+    GraphicsPipelineDesc pd;
+    pd.vertex = out.vs.get();
+    pd.fragment = out.fs.get();
+    pd.color_formats = {Format::RGBA8Unorm};
+    auto pipeline = device.create_pipeline(pd);
+    REQUIRE_MESSAGE(pipeline.has_value(), (pipeline ? std::string() : pipeline.error().message));
+    out.pipeline = std::move(pipeline).value();
+    return out;
+}
+
 // Which of the four columns of a 32×8 RGBA8 target are white (checked on every pixel of the column).
 std::vector<int> white_columns(Device& device, const Texture& target) {
     std::vector<uint8_t> px(32 * 8 * 4);
@@ -250,16 +274,7 @@ TEST_CASE("draw_indirect: single, multi, indexed and GPU-counted draws from argu
     auto writer = compute_pipeline(*device, "args.comp", kWriteArgs,
                                    {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer},
                                     {2, BindingType::StorageBuffer}});
-    auto vs = device->create_shader({ShaderStage::Vertex, "column.vert", kColumnVert});
-    auto fs = device->create_shader({ShaderStage::Fragment, "white.frag", kWhiteFrag});
-    REQUIRE(vs.has_value());
-    REQUIRE(fs.has_value());
-    GraphicsPipelineDesc pd;
-    pd.vertex = vs->get();
-    pd.fragment = fs->get();
-    pd.color_formats = {Format::RGBA8Unorm};
-    auto pipeline = device->create_pipeline(pd);
-    REQUIRE_MESSAGE(pipeline.has_value(), (pipeline ? std::string() : pipeline.error().message));
+    const ColumnPipeline columns = column_pipeline(*device);
     const uint32_t indirect = BufferUsageStorage | BufferUsageIndirect;
     auto args = buffer(*device, 4 * sizeof(DrawIndirectArgs), indirect);
     auto indexed_args = buffer(*device, 4 * sizeof(DrawIndexedIndirectArgs), indirect);
@@ -305,7 +320,7 @@ TEST_CASE("draw_indirect: single, multi, indexed and GPU-counted draws from argu
         RenderPassDesc rp;
         rp.colors = {{target->get(), LoadOp::Clear}};
         cl->begin_render_pass(rp);
-        cl->bind_pipeline(**pipeline);
+        cl->bind_pipeline(*columns.pipeline);
         if (c.draw.indexed) cl->bind_index_buffer(*indices);
         cl->draw_indirect(c.draw);
         cl->end_render_pass();
@@ -332,16 +347,7 @@ void main() {
 )";
     auto work = compute_pipeline(*device, "busy.comp", busy, {{0, BindingType::StorageBuffer}});
     auto out = buffer(*device, (1u << 20) * 4);
-    auto vs = device->create_shader({ShaderStage::Vertex, "column.vert", kColumnVert});
-    auto fs = device->create_shader({ShaderStage::Fragment, "white.frag", kWhiteFrag});
-    REQUIRE(vs.has_value());
-    REQUIRE(fs.has_value());
-    GraphicsPipelineDesc pd;
-    pd.vertex = vs->get();
-    pd.fragment = fs->get();
-    pd.color_formats = {Format::RGBA8Unorm};
-    auto pipeline = device->create_pipeline(pd);
-    REQUIRE(pipeline.has_value());
+    const ColumnPipeline columns = column_pipeline(*device);
     auto target = device->create_texture({32, 8, Format::RGBA8Unorm, TextureUsageColorTarget, "timestamp target"});
     REQUIRE(target.has_value());
     auto pool = device->create_query_pool({QueryType::Timestamp, 3});
@@ -356,7 +362,7 @@ void main() {
     RenderPassDesc rp;
     rp.colors = {{target->get(), LoadOp::Clear}};
     cl->begin_render_pass(rp);
-    cl->bind_pipeline(**pipeline);
+    cl->bind_pipeline(*columns.pipeline);
     cl->draw(24);
     cl->write_timestamp(**pool, 1);
     cl->end_render_pass();
