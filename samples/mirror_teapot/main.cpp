@@ -39,6 +39,8 @@ const std::string kHelp =
         "                     triangles, 1280x1024, 2000 BT triangles, a 2048 atlas: the paper's Fig. 1)\n"
         "  --width W, --height H  image size (default: the scale's)\n"
         "  --time T           seconds into the animation of the first frame (default 0)\n"
+        "  --butterflies N    butterflies (780 triangles each at the paper scale, 120 at the small one;\n"
+        "                     default: the scale's, 24 or 5), the scene size for scaling sweeps\n"
         "  --frames N         N frames at 30 frames a second, one PNG each (default 1); progress on stderr\n"
         "  --compare          also trace the Embree reference (one bounce, the same placeholder for a\n"
         "                     mirror seen in the mirror), write GPU | Embree | error map side by side and\n"
@@ -63,6 +65,7 @@ struct SampleOptions {
     bool paper = false;
     int width = 0, height = 0, frames = 1;
     float time = 0.0f;
+    int butterflies = -1;  // -1: the scale's
     bool compare = false, validation = false;
     std::string out = "out/mirror_teapot";
     std::string gltf;
@@ -72,7 +75,7 @@ struct SampleOptions {
 // Every argument checked before anything is built, so a typo costs nothing.
 Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
     std::set<std::string> value_options = {"--backend", "--scale",  "--width", "--height",
-                                           "--time",    "--frames", "--out",   "--write-gltf"};
+                                           "--time",    "--frames", "--out",   "--write-gltf", "--butterflies"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
     auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation"});
     if (!parsed) return parsed.error();
@@ -100,6 +103,9 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     if (!frames) return frames.error();
     auto time = args.get_double("--time", 0.0, -1e6, 1e6);
     if (!time) return time.error();
+    auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
+    if (!butterflies) return butterflies.error();
+    o.butterflies = *butterflies;
     auto beam = cli::parse_beam_options(args, preset->beam);
     if (!beam) return beam.error();
     o.width = *width, o.height = *height, o.frames = *frames, o.time = float(*time), o.beam = *beam;
@@ -158,6 +164,7 @@ nlohmann::json stats_json(const BeamFrameStats& s) {
 int run(const SampleOptions& o) {
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = o.paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
+    scene_options.butterflies = o.butterflies;
     samples::MirrorTeapotScene teapot = samples::build_mirror_teapot_scene(scene_options);
     samples::update_mirror_teapot_scene(teapot, o.time);
     const std::vector<int> deforming = teapot.deforming_meshes();

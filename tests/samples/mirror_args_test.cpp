@@ -55,6 +55,7 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     CHECK(help.output.find("usage: mirror_teapot") != std::string::npos);
     CHECK(help.output.find("--compare") != std::string::npos);
     CHECK(help.output.find("--bt-triangles") != std::string::npos);
+    CHECK(help.output.find("--butterflies") != std::string::npos);
 
     expect_sample_refuses("--backend metal", "--backend metal");
     expect_sample_refuses("--backend embree", "--backend embree");  // the reference comes with --compare
@@ -63,6 +64,8 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--height abc", "--height abc");
     expect_sample_refuses("--frames 0", "--frames 0");
     expect_sample_refuses("--time nan", "--time nan");
+    expect_sample_refuses("--butterflies -1", "--butterflies -1");
+    expect_sample_refuses("--butterflies many", "--butterflies many");
     expect_sample_refuses("--param c2", "--param c2");
     expect_sample_refuses("--bounding loose", "--bounding loose");
     expect_sample_refuses("--bt-triangles 0", "--bt-triangles 0");
