@@ -488,7 +488,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         }
         cmd->end_render_pass();
         draw.timer.end(*cmd);
-        s.device->wait(s.device->submit(*cmd));
+        // No wait: the next chunk's uploads are ordered after this submission's reads (the backends track it), and
+        // readbacks wait for what they read.
+        s.device->submit(*cmd);
         if (keep_polygons && st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             const auto tc = Clock::now();
             s.device->read_buffer(*s.polys, 0, chunk.pairs * sizeof(glsl::BeamPairPoly), &st.polygons[chunk.first_pair]);
@@ -499,7 +501,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
 
     const auto tc = Clock::now();
     std::vector<uint32_t> counts(counter_words, 0u);
-    if (!counts.empty()) s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
+    // CpuTriangle counts its fragments on the CPU: nothing to read back, and no wait for the GPU here.
+    if (!counts.empty() && !triangles)
+        s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
     st.bounding_px.assign(batch.beams.size(), 0);
     for (size_t b = 0; b < batch.beams.size(); ++b)
         for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot)

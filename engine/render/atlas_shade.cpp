@@ -19,6 +19,7 @@ struct AtlasShadePass::Impl {
     std::unique_ptr<gpu::QueryPool> texels;  // one occlusion query per group draw: the texels it shaded
     std::unique_ptr<gpu::Sampler> nearest;
     std::vector<int> groups;  // texture groups in use: 0 = untextured, k + 1 = scene texture k
+    bool counted = false;     // the last shade() recorded its occlusion queries
 
     Status ensure_triangles(size_t bytes) {
         bytes = std::max<size_t>(bytes, 16);
@@ -101,7 +102,7 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     return std::unique_ptr<AtlasShadePass>(new AtlasShadePass(std::move(im)));
 }
 
-Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
+Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
                                        std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
                                        gpu::Texture& color, gpu::Texture& depth, gpu::TimerStage timer) {
     Impl& s = *impl_;
@@ -160,13 +161,18 @@ Result<uint64_t> AtlasShadePass::shade(const EyePass& eye, const SceneFrame& fra
     }
     cmd->end_render_pass();
     timer.end(*cmd);
-    s.device->wait(s.device->submit(*cmd));
+    s.device->submit(*cmd);
+    s.counted = s.texels != nullptr;
+    return ok();
+}
+
+uint64_t AtlasShadePass::covered_texels() {
+    Impl& s = *impl_;
+    if (!s.counted) return 0;
+    std::vector<uint64_t> counts(s.groups.size(), 0);
+    s.device->read_queries(*s.texels, 0, uint32_t(counts.size()), counts.data());
     uint64_t covered = 0;
-    if (s.texels) {
-        std::vector<uint64_t> counts(s.groups.size(), 0);
-        s.device->read_queries(*s.texels, 0, uint32_t(counts.size()), counts.data());
-        for (uint64_t n : counts) covered += n;
-    }
+    for (uint64_t n : counts) covered += n;
     return covered;
 }
 

@@ -22,11 +22,13 @@ public:
     ~AtlasShadePass();
 
     // Shades `hits` (RGBA32Uint, sampled) into `color` (RGBA32Float, same size), using `depth` (D32Float, same
-    // size; overwritten) to classify the texels by texture group. Returns the number of texels holding a hit
-    // (0 where the device has no exact occlusion queries). `eye` provides the materials and textures.
-    Result<uint64_t> shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
-                           const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
-                           gpu::TimerStage timer = {});
+    // size; overwritten) to classify the texels by texture group. Submits without waiting for the GPU.
+    // `eye` provides the materials and textures.
+    Status shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
+                 const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth, gpu::TimerStage timer = {});
+    // The texels the last shade() found holding a hit (waits for it; 0 where the device has no exact occlusion
+    // queries).
+    uint64_t covered_texels();
 
 private:
     struct Impl;

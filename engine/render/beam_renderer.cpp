@@ -541,11 +541,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     // 4. Shading of the atlas.
     const auto t_shade = Clock::now();
     // The beam pass's depth is spent: the shading reuses it to classify the texels.
-    auto covered = s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color, *s.targets.depth,
-                                  {s.timer.get(), Impl::kTimedShade});
-    if (!covered) return covered.error();
-    st.covered_px = *covered;
-    st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
+    NLBT_TRY(s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color, *s.targets.depth,
+                            {s.timer.get(), Impl::kTimedShade}));
     st.ms.shade = ms_since(t_shade);
 
     // 5. The composite: every mirror draw's BT triangles → their beams' regions this frame.
@@ -594,9 +591,12 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.gpu_ms.composite = gpu[Impl::kTimedComposite];
         st.gpu_timed = true;
     }
+    // Statistics once the frame is done: the image readback has waited for the GPU.
     uint32_t unmapped = 0;
     s.device->read_buffer(*s.eye_counters, 0, sizeof(unmapped), &unmapped);
     st.unmapped_mirror_px = unmapped;
+    st.covered_px = s.shade->covered_texels();
+    st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
     st.ms.composite = ms_since(t_comp);
     st.ms.total = ms_since(t_total);
     return image;

@@ -83,6 +83,9 @@ struct BeamFrameStats {
     size_t lod_pairs_saved = 0;    // (beam, triangle) pairs those levels left out
     double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
     size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
+    // Wall time of each stage on the CPU. The beam pass and the shading submit without waiting for the GPU (the
+    // frame waits once, for the image), so what the GPU does for them shows in gpu_ms, and in the wall time of the
+    // stage that waits: the composite.
     struct {
         double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
         double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)

@@ -110,7 +110,10 @@ TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON
         if (m["gpu_ms"].is_object()) {
             CHECK(m["gpu_ms"]["beams"].get<double>() > 0.0);
             CHECK(m["gpu_ms"]["shade"].get<double>() > 0.0);
-            CHECK(m["gpu_ms"]["beams"].get<double>() <= m["ms"]["beams"].get<double>() * 1.05 + 1.0);
+            // One queue, and the frame waits for its image: the GPU's spans fit in the frame's wall time.
+            const double gpu = m["gpu_ms"]["beams"].get<double>() + m["gpu_ms"]["shade"].get<double>() +
+                               m["gpu_ms"]["composite"].get<double>();
+            CHECK(gpu <= m["ms"]["wall"].get<double>() * 1.05 + 1.0);
         }
         for (const char* stage : {"tree", "cull", "beams", "composite", "total"}) CHECK(m["ms"].contains(stage));
         CHECK(m["beams"].get<double>() > 0.0);
