@@ -89,7 +89,7 @@ Result<std::unique_ptr<PairPipeline>> PairPipeline::create(gpu::Device& device) 
     if (!raster) return raster.error();
     s->raster = std::move(raster).value();
 
-    auto vs = device.create_shader({gpu::ShaderStage::Vertex, "passes/atlas_shade.vert", ""});
+    auto vs = device.create_shader({gpu::ShaderStage::Vertex, "passes/fullscreen.vert", ""});
     if (!vs) return vs.error();
     s->resolve_vs = std::move(vs).value();
     auto fs = device.create_shader({gpu::ShaderStage::Fragment, "passes/pair_resolve.frag", ""});

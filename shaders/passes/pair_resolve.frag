@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Pair pipeline, last stage: the visibility buffer (nearest t's bits, its triangle, the owning beam) into the
 // hit target the rest of the frame reads (RGBA32Uint: id + 1, t negated on the back side, u, v; zero where
-// nothing was hit), one full-atlas triangle (passes/atlas_shade.vert). t is the stored one, exactly the
+// nothing was hit), one full-atlas triangle (passes/fullscreen.vert). t is the stored one, exactly the
 // rasterizer's; the barycentrics come from the winner's ray once more.
 #include "shared/bindings.h"
 #include "shared/beam_pass.h"
