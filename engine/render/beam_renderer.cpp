@@ -227,9 +227,6 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const glm::vec3 a(batch.triangles[3 * t]), b(batch.triangles[3 * t + 1]), c(batch.triangles[3 * t + 2]);
         facing[t] = glm::vec4(glm::cross(b - a, c - a), batch.triangles[3 * t].w);
     }
-    auto faces = [&](const glsl::BeamInfo& beam, uint32_t t) {
-        return glsl::beam_may_face(beam, glm::vec3(facing[t]), facing[t].w);
-    };
     // Clusters: aligned blocks of kCluster triangles of the frame's list, boxed once a frame. A beam first tests
     // a cluster's sphere against its cone, then the box (beam_box_empty), and only then the cluster's own
     // triangles: most triangles inside a beam's cone are still out of its reach (85 % at the paper's scale), and
@@ -299,14 +296,14 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
         const TreeBeam& tb = *job.beam;
         const uint32_t region = uint32_t(tb.region);
         ClusterTest cluster{&tb.info, &clusters};
+        // Its cluster first, then the triangle's own sphere and facing.
+        auto reachable = [&](uint32_t t) {
+            return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) &&
+                   glsl::beam_may_face(tb.info, glm::vec3(facing[t]), facing[t].w);
+        };
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
             after_object_cull += r.count();
-            emit_runs(draws, region, r.first, r.end, [&](uint32_t t) {
-                return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) &&
-                               faces(tb.info, t)
-                           ? 1
-                           : 0;
-            });
+            emit_runs(draws, region, r.first, r.end, [&](uint32_t t) { return reachable(t) ? 1 : 0; });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
         // lid) as a mirror in a mirror — the placeholder, like the reference at one bounce — rather than what
@@ -324,10 +321,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
-            return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) &&
-                               faces(tb.info, t)
-                           ? 1
-                           : 0;
+            return reachable(t) ? 1 : 0;
         });
         cluster_rejected += cluster.rejected;
     };

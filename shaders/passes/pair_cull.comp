@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Pair pipeline, stage 1 (§4.7.1 per triangle): one workgroup per chunk of a beam's draw; each invocation
-// cone-culls one scene triangle (beam_may_reach on its bounding sphere, the CPU tree's test) and leaves out
+// cone-culls one scene triangle (beam_may_reach on its bounding sphere, the CPU tree's test, and beam_may_face
+// for single-sided ones) and leaves out
 // the beam's own base's fine triangles; survivors are appended to the pair list, and the next stage's
 // dispatch arguments grow with it.
 #include "shared/bindings.h"
@@ -40,6 +41,10 @@ void main() {
         const vec4 sphere = beam_triangle_sphere(corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
                                                  corners[3u * tri + 2u].xyz);
         if (!beam_may_reach(beams[c.draw.x], sphere.xyz, sphere.w)) return;
+        // Single-sided triangles facing away from every ray of the beam (the CPU culling's beam_may_face).
+        const vec3 n = cross(corners[3u * tri + 1u].xyz - corners[3u * tri].xyz,
+                             corners[3u * tri + 2u].xyz - corners[3u * tri].xyz);
+        if (!beam_may_face(beams[c.draw.x], n, corners[3u * tri].w)) return;
     }
     if (excluded(c, tri)) return;
     const uint at = atomicAdd(counts[NLBT_PAIR_COUNT_PAIRS], 1u);
