@@ -521,7 +521,7 @@ NLBT_FN bool beam_box_empty(BeamInfo b, vec3 lo, vec3 hi) {
         reach = max(reach, length(q - pl.origin));
         const float h = dot(q - pl.origin, pl.n);
         for (int j = 0; j < 3; ++j) {
-            const vec2 w = beam_plane_coords(pl, q - (h / dot(e[j], pl.n)) * e[j]);
+            const vec2 w = beam_transfer(pl, q, h, e[j]);
             size = max(size, max(abs(w.x), abs(w.y)));
             for (int k = 0; k < 6; ++k) m[k] = min(m[k], dot(beam_axis(k), w));
         }

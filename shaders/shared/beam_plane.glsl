@@ -73,6 +73,11 @@ NLBT_FN float beam_plane_dual(BeamPlane pl, vec2 g) {
     return length(g.x * pl.m2 - g.y * pl.m1) / pl.area2;
 }
 
+// Transfer(q, e, Πa): q moved along e onto the plane, as base barycentrics; h = (q − origin)·n, its height.
+NLBT_FN vec2 beam_transfer(BeamPlane pl, vec3 q, float h, vec3 e) {
+    return beam_plane_coords(pl, q - (h / dot(e, pl.n)) * e);
+}
+
 // The nine transfers Transfer(Qi, ej, Πa) (Table 2), as base barycentrics. q are relative to the centroid.
 NLBT_FN BeamPoints beam_transfers(BeamPlane pl, vec3 q1, vec3 q2, vec3 q3, vec3 e1, vec3 e2, vec3 e3) {
     BeamPoints pts;
@@ -87,7 +92,7 @@ NLBT_FN BeamPoints beam_transfers(BeamPlane pl, vec3 q1, vec3 q2, vec3 q3, vec3 
     for (int i = 0; i < 3; ++i) {
         const float h = dot(q[i] - pl.origin, pl.n);
         for (int j = 0; j < 3; ++j) {
-            pts.p[3 * i + j] = beam_plane_coords(pl, q[i] - (h / dot(e[j], pl.n)) * e[j]);
+            pts.p[3 * i + j] = beam_transfer(pl, q[i], h, e[j]);
         }
     }
     pts.count = 9;
