@@ -102,19 +102,19 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     return std::unique_ptr<AtlasShadePass>(new AtlasShadePass(std::move(im)));
 }
 
-Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
-                                       std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
-                                       gpu::Texture& color, gpu::Texture& depth, gpu::TimerStage timer) {
+Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
+                             const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
+                             gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (hits.desc().width != color.desc().width || hits.desc().height != color.desc().height)
         return Error::invalid("atlas shading: hit and colour targets differ in size");
+    if (depth.desc().width != hits.desc().width || depth.desc().height != hits.desc().height ||
+        depth.desc().format != gpu::Format::D32Float)
+        return Error::invalid("atlas shading: the depth target must be D32Float of the hit target's size");
     NLBT_TRY(s.ensure_triangles(triangles.size_bytes()));
     if (!triangles.empty()) s.device->write_buffer(*s.triangles, 0, triangles.data(), triangles.size_bytes());
     const glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
-    if (depth.desc().width != hits.desc().width || depth.desc().height != hits.desc().height ||
-        depth.desc().format != gpu::Format::D32Float)
-        return Error::invalid("atlas shading: the depth target must be D32Float of the hit target's size");
 
     auto cmd = s.device->create_command_list();
     timer.begin(*cmd);
