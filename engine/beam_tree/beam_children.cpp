@@ -72,9 +72,9 @@ struct ParentView {
 ParentView view_from_parent(const TreeBeam& parent, float path_scale, const WorldInterface& wi, uint32_t v,
                             bool inside) {
     const glm::vec3 q = wi.positions[v];
-    const BeamProjection pr = project_onto_beam(parent.info, q);
-    const glm::vec3 d = glsl::beam_direction(parent.info, pr.omega);
-    const glm::vec3 o = glsl::beam_origin(parent.info, pr.omega);
+    const BeamRayThrough ray = beam_ray_through(parent.info, q);
+    const BeamProjection& pr = ray.projection;
+    const glm::vec3 d = ray.direction, o = ray.origin;
     ParentView pv;
     pv.omega = pr.omega;
     pv.parent_unit = glm::normalize(d);
@@ -154,17 +154,26 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
             (glm::length(glsl::beam_xyz(parent.beam.dirs[0])) + glm::length(glsl::beam_xyz(parent.beam.dirs[1])) +
              glm::length(glsl::beam_xyz(parent.beam.dirs[2]))) /
             3.0f;
-        // Only interfaces the parent's culling kept: the parent renders exactly those, so only they can
-        // show its children's pictures (and never its own reflector).
-        for (uint32_t d : tree.draws_of(size_t(j))) {
-            const int f = interface_of_draw[d];
-            if (f < 0) continue;
+        // Only interfaces the parent renders can show its children's pictures: those its culling kept, and its
+        // own reflector (a mirror beam draws it too, so that it sees its own concave parts: self-reflection).
+        std::vector<int> seen;
+        for (uint32_t d : tree.draws_of(size_t(j)))
+            if (interface_of_draw[d] >= 0) seen.push_back(interface_of_draw[d]);
+        if (parent.interface >= 0 && std::find(seen.begin(), seen.end(), parent.interface) == seen.end())
+            seen.push_back(parent.interface);
+        const SelfReach self = self_reach(parent);
+        for (const int f : seen) {
             const WorldInterface& wi = interfaces[size_t(f)];
             const bool inside = parent.medium == f;
             for (size_t t = 0; t < wi.triangle_count(); ++t) {
-                // A beam on its own refractor from inside: not its own base triangle.
+                // On its own interface: not its base triangle (its rays start there), and only triangles reaching
+                // into the half-space its rays leave into (a convex reflector never sees itself).
                 if (f == parent.interface && int(t) == parent.bt_triangle) continue;
                 stats.candidates += 1;
+                if (f == parent.interface && !self.reaches(wi.corner(t, 0), wi.corner(t, 1), wi.corner(t, 2))) {
+                    stats.self_hidden += 1;
+                    continue;
+                }
                 const glm::vec4 s = wi.face_spheres[t];
                 if (!glsl::beam_cone_meets_sphere(parent.info, glm::vec3(s), s.w)) {
                     stats.outside_parent += 1;

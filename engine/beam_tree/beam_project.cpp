@@ -130,7 +130,8 @@ float beam_box_density(const glsl::BeamInfo& info, const AtlasRegion& region, co
     glm::vec3 corner[8];
     glm::vec2 texel[8];
     for (int c = 0; c < 8; ++c) {
-        corner[c] = glm::vec3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z);
+        corner[c] =
+            glm::vec3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z);
         const BeamProjection p = project_c0(info, corner[c]);
         if (!p.exact || !(p.t > 0.0f)) return 0.0f;
         texel[c] = region.texel_of(p.omega);
@@ -150,6 +151,41 @@ BeamProjection project_onto_beam(const glsl::BeamInfo& info, glm::vec3 q) {
     const BeamProjection c0 = project_c0(info, q);
     if (info.info.x == NLBT_BEAM_C0) return c0;
     return refine(info, q, c0);
+}
+
+BeamRayThrough beam_ray_through(const glsl::BeamInfo& info, glm::vec3 q) {
+    BeamRayThrough r;
+    r.projection = project_onto_beam(info, q);
+    unsigned kind = info.info.x;
+    const glm::vec3 w = r.projection.omega;
+    if (kind == NLBT_BEAM_S3 && std::min({w.x, w.y, w.z}) < -1e-3f) {
+        r.projection = project_c0(info, q);
+        kind = NLBT_BEAM_C0;
+    }
+    r.origin = glsl::beam_origin_as(info, r.projection.omega, kind);
+    r.direction = glsl::beam_direction_as(info, r.projection.omega, kind);
+    return r;
+}
+
+SelfReach self_reach(const TreeBeam& beam) {
+    const glm::vec3 p1 = glsl::beam_xyz(beam.beam.base[0]), p2 = glsl::beam_xyz(beam.beam.base[1]),
+                    p3 = glsl::beam_xyz(beam.beam.base[2]);
+    glm::vec3 n = glm::cross(p2 - p1, p3 - p1);
+    const float len = glm::length(n);
+    SelfReach r;
+    if (!(len > 0.0f)) return r;  // degenerate: no plane to judge by, everything passes
+    n /= len;
+    // The side the surface's normals face (the rays' side for a mirror seen from outside), the other one for a beam
+    // travelling inside its refractor. Not the directions' side: a silhouette beam's rays may dip below the base.
+    const glm::vec3 outward = glsl::beam_xyz(beam.beam.normals[0]) + glsl::beam_xyz(beam.beam.normals[1]) +
+                              glsl::beam_xyz(beam.beam.normals[2]);
+    const bool inside = beam.medium >= 0 && beam.medium == beam.interface;
+    r.normal = (glm::dot(n, outward) >= 0.0f) != inside ? n : -n;
+    r.offset = glm::dot(r.normal, p1);
+    const float size = std::max({glm::length(p2 - p1), glm::length(p3 - p1), glm::length(p3 - p2)});
+    r.margin = 1e-3f * size;
+    r.valid = true;
+    return r;
 }
 
 }  // namespace nlbt

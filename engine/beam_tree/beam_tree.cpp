@@ -19,7 +19,6 @@ namespace {
 constexpr int kMaxDepth = 16;
 constexpr float kMaxBumpDelta = 0.5235988f;  // 30°, the paper's cap
 
-
 std::string where(const Scene& scene, const SceneFrame& frame, size_t i, int draw) {
     std::string s = "build_beam_tree: interface " + std::to_string(i) + " (draw " + std::to_string(draw);
     if (draw >= 0 && size_t(draw) < frame.draws.size()) {
@@ -127,9 +126,10 @@ Status add_level(BeamTree& tree, std::vector<Candidate>& candidates, int level,
     out.first = int(tree.beams.size());
     out.count = int(candidates.size());
     out.atlas = std::move(atlas.value());
-    const unsigned kind = options.parameterization == BeamParameterization::S3     ? NLBT_BEAM_S3
-                          : options.parameterization == BeamParameterization::Bump ? NLBT_BEAM_BUMP
-                                                                                   : NLBT_BEAM_C0;
+    const BeamParameterization param = level == 1 ? options.parameterization : options.deep_parameterization;
+    const unsigned kind = param == BeamParameterization::S3     ? NLBT_BEAM_S3
+                          : param == BeamParameterization::Bump ? NLBT_BEAM_BUMP
+                                                                : NLBT_BEAM_C0;
     for (size_t i = 0; i < candidates.size(); ++i) {
         const Candidate& c = candidates[i];
         const WorldInterface& wi = interfaces[size_t(c.interface)];

@@ -37,7 +37,11 @@ struct BeamTreeOptions {
     // Tree levels below the eye beam: 1 is one bounce. Every level is built the same way (levels ≥ 2
     // project onto nonlinear parents and blend directions by Eq. 5).
     int max_depth = 1;
-    BeamParameterization parameterization = BeamParameterization::C0;
+    BeamParameterization parameterization = BeamParameterization::C0;  // of level 1
+    // Of levels ≥ 2. C0 by default: S3's PN control directions (App. B.1) suit the nearly parallel rays a reflector
+    // sends from the eye, but a level-2 beam's vertex directions can differ by tens of degrees, and S3's interior
+    // then leaves the true field by up to 100° where C0 stays within 10° (tests/mirror/multi_bounce_test.cpp).
+    BeamParameterization deep_parameterization = BeamParameterization::C0;
     float bump_delta = 0.0f;  // Bump: the largest perturbation angle δ, radians (the paper caps it at 30°)
     float bump_frequency = 1.0f;
     float bump_phase = 0.0f;
@@ -80,6 +84,7 @@ struct BeamTreeStats {
     std::vector<int> beams_per_level;  // [k]: level k + 1
     size_t candidates = 0;             // (parent, BT triangle) pairs considered
     size_t back_facing = 0;            // of those, facing away from the parent's rays
+    size_t self_hidden = 0;            // of those, on the parent's own interface but out of its rays' half-space
     size_t outside_parent = 0;         // of those, outside the parent (eye: the view frustum)
     size_t degenerate = 0;             // zero-area bases, dropped
     size_t tir_vertices = 0;           // refractor vertex directions that fell back to reflection
@@ -142,6 +147,25 @@ Result<BeamTree> build_beam_tree(const Scene& scene, const SceneFrame& frame, st
 
 // ---- the pieces, for tests and for the scheduler ----
 
+// Where a beam's rays may meet its own interface again (self-reflection, a refractor's far side): every ray starts
+// on the base triangle and leaves into the side of its plane that the surface's normals face (the inside for a beam
+// travelling in its refractor), so only what reaches into that half-space by more than `margin` (10^-3 of the
+// base's longest side) can be hit. A convex reflector thus never sees itself; the teapot's body sees its spout and
+// handle, the lid its knob. Rays that leave below the base's plane (a silhouette's smooth normals) would meet the
+// surface at t ≈ 0 only: left out alike.
+struct SelfReach {
+    glm::vec3 normal{0.0f};  // the base plane's unit normal, on the rays' side
+    float offset = 0.0f;     // dot(normal, a point of the base)
+    float margin = 0.0f;
+    bool valid = false;  // false (a degenerate base): everything may be reached
+    bool reaches(glm::vec3 a, glm::vec3 b, glm::vec3 c) const {
+        if (!valid) return true;
+        const float lim = offset + margin;
+        return glm::dot(normal, a) > lim || glm::dot(normal, b) > lim || glm::dot(normal, c) > lim;
+    }
+};
+SelfReach self_reach(const TreeBeam& beam);
+
 struct ScatterResult {
     glm::vec3 direction{0.0f};  // unit
     bool total_internal_reflection = false;
@@ -167,6 +191,16 @@ struct BeamProjection {
 // glsl::beam_planes_through); S3 and bump by Newton's method from the C0 answer. Of several
 // projections the one with t > 0 closest to the base triangle wins.
 BeamProjection project_onto_beam(const glsl::BeamInfo& info, glm::vec3 q);
+
+// The beam's ray through q, as a child vertex at q takes it from its parent (§4.5): the projection's ray. A cubic
+// (S3) beam's field holds inside its base only — beyond it the cubic runs off within a fraction of the base's size
+// (tens of degrees at a level-2 vertex) — so where q projects outside the base, the C0 projection and the linear
+// extrapolation of the vertex directions are taken instead (measured in tests/mirror/multi_bounce_test.cpp).
+struct BeamRayThrough {
+    BeamProjection projection;
+    glm::vec3 origin{0.0f}, direction{0.0f};  // direction not unit length
+};
+BeamRayThrough beam_ray_through(const glsl::BeamInfo& info, glm::vec3 q);
 
 // Texels per world unit at which `box` is seen through a beam whose base maps to `region` (§4.7.2: the object's
 // bounding box projected onto the beam): the largest ratio of projected to world length over the box's 12 edges,

@@ -154,8 +154,7 @@ TEST_CASE("two facing curved mirrors: Eq. 5 blends level-2 directions so adjacen
                     CHECK(it->second == b.beam.dirs[k]);  // continuity, bit for bit
                 if (parents[key].insert(b.parent).second) {
                     const glm::vec3 q = xyz(b.beam.base[k]);
-                    const BeamProjection pr = project_onto_beam(parent.info, q);
-                    const glm::vec3 d = glm::normalize(glsl::beam_direction(parent.info, pr.omega));
+                    const glm::vec3 d = glm::normalize(beam_ray_through(parent.info, q).direction);
                     alone[key].push_back(
                         scatter_direction(d, xyz(b.beam.normals[k]), SurfaceKind::Mirror, 1.0f).direction);
                 }

@@ -61,7 +61,7 @@ TEST_CASE("mirror teapot: beams per level and build / cull times at small and pa
             BeamTreeOptions o;
             o.aspect = 1280.0f / 1024.0f;
             o.parameterization = p;
-            o.max_depth = 2;  // one mirror: level 2 stays empty (a mirror never sees itself)
+            o.max_depth = 1;  // the eye's beams (self-reflection at level 2: the test below)
             std::vector<double> build, cull;
             BeamTree last;
             for (int frame = -1; frame < 5; ++frame) {
@@ -98,6 +98,45 @@ TEST_CASE("mirror teapot: beams per level and build / cull times at small and pa
                 for (uint32_t d : last.draws_of(b)) CHECK(int(d) != last.beams[b].draw);
         }
     }
+}
+
+// Self-reflection (SelfReach): the teapot is one mesh, so its spout, handle and knob seen in its body and lid are
+// level-2 beams on its own interface, each reaching into its parent's half-space; a convex reflector has none.
+TEST_CASE("mirror teapot: level 2 holds the teapot's own concave parts; a convex sphere never sees itself") {
+    TeapotRun run = teapot_run(samples::SceneScale::Small, 500);
+    BeamTreeOptions o;
+    o.aspect = 1280.0f / 1024.0f;
+    o.max_depth = 2;
+    auto tree = build_frame(run, 0.7f, o);
+    REQUIRE(tree.has_value());
+    REQUIRE(tree->levels.size() == 2);
+    const BeamLevel& l1 = tree->levels[0];
+    const BeamLevel& l2 = tree->levels[1];
+    std::set<int> parents;
+    for (int i = l2.first; i < l2.first + l2.count; ++i) {
+        const TreeBeam& b = tree->beams[size_t(i)];
+        const TreeBeam& p = tree->beams[size_t(b.parent)];
+        CHECK(b.interface == p.interface);
+        CHECK(b.bt_triangle != p.bt_triangle);
+        const SelfReach reach = self_reach(p);
+        CHECK(reach.reaches(glsl::beam_xyz(b.beam.base[0]), glsl::beam_xyz(b.beam.base[1]),
+                            glsl::beam_xyz(b.beam.base[2])));
+        parents.insert(b.parent);
+    }
+    MESSAGE("teapot: " << l1.count << " level-1 beams, " << parents.size() << " of them see the teapot itself; "
+                       << l2.count << " level-2 beams; " << tree->stats.self_hidden
+                       << " own BT triangles out of their parent's half-space");
+    CHECK(l2.count > 20);
+    CHECK(parents.size() < size_t(l1.count));  // the top of the lid sees only the room
+    CHECK(tree->stats.self_hidden > size_t(l2.count));
+
+    TestScene ball;
+    ball.add("ball", sphere_primitive(1.0f, 12, 24), SurfaceKind::Mirror, trs({0, 0, 0}));
+    ball.look_at({0.3f, 0.5f, 3.0f}, {0, 0, 0}, 1.0f);
+    auto convex = ball.build(o);
+    REQUIRE(convex.has_value());
+    CHECK(convex->levels.size() == 1);
+    CHECK(convex->stats.self_hidden > 0u);
 }
 
 TEST_CASE("mirror teapot: the bounds of the beam math stay conservative on the tree's beams (kept direction lengths)") {
