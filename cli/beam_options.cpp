@@ -6,8 +6,8 @@
 namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
-    static const std::set<std::string> names = {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams",
-                                                "--raster", "--lod", "--lod-error"};
+    static const std::set<std::string> names = {"--param",  "--bounding", "--bt-triangles", "--atlas",    "--max-beams",
+                                                "--raster", "--lod",      "--lod-error",    "--max-depth"};
     return names;
 }
 
@@ -18,7 +18,9 @@ const char* const kBeamOptionsHelp =
     "  --bt-triangles N   BT (beam-tracing) triangles per mirror mesh, at least 1 (default 256)\n"
     "  --atlas SIZE       texels of each tree level's square atlas (default 1024); too small for the\n"
     "                     beams is an error that names the size needed\n"
-    "  --max-beams N      the beam budget: a frame needing more beams is an error (default 4096)\n"
+    "  --max-depth N      levels of the beam tree, 1..8: 1 is one bounce, 2 shows a mirror in a mirror (default 2)\n"
+    "  --max-beams N      the beam budget per tree level: a level needing more beams is an error (default 4096)\n"
+    "  --placeholders     mirrors beyond the last level in magenta instead of their base colour (debugging)\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
@@ -60,6 +62,10 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     auto atlas = args.get_int("--atlas", o.atlas_size, -1000000000, 1000000000);
     if (!atlas) return atlas.error();
     o.atlas_size = *atlas;
+    auto depth = args.get_int("--max-depth", o.max_depth, -1000000000, 1000000000);
+    if (!depth) return depth.error();
+    o.max_depth = *depth;
+    if (args.has("--placeholders")) o.placeholders = true;
     auto max_beams = args.get_int("--max-beams", int(o.max_beams), 1, 1 << 24);
     if (!max_beams) return max_beams.error();
     o.max_beams = size_t(*max_beams);

@@ -95,10 +95,10 @@ int bench_plain(const Scene& scene, Renderer renderer, int width, int height, in
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
-    std::set<std::string> value_options = {"--backend", "--width", "--height",       "--frames",
+    std::set<std::string> value_options = {"--backend", "--width", "--height",        "--frames",
                                            "--scene",   "--scale", "--embree-frames", "--warmup"};
     value_options.insert(beam_option_names().begin(), beam_option_names().end());
-    auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation"});
+    auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation", "--placeholders"});
     if (!parsed) return fail(parsed.error());
     const Args& args = *parsed;
     if (args.has("--help")) {

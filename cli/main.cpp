@@ -1,9 +1,9 @@
 // nlbt: the command-line tool — render a glTF scene with a GPU backend or the Embree reference, compare images.
 #include "args.hpp"
+#include "beam_case_file.hpp"
 #include "beam_commands.hpp"
 #include "beam_options.hpp"
 #include "bench_command.hpp"
-#include "beam_case_file.hpp"
 #include "render_job.hpp"
 
 #include "core/image.hpp"
@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,20 +47,23 @@ const char* kMainHelp =
     "Run `nlbt COMMAND --help` for a command's options. Exit codes: 0 success, 1 runtime failure\n"
     "(no driver, out of memory, cannot write), 2 bad input (file, scene or arguments).\n";
 
-const std::string kRenderHelp = std::string(
-    "usage: nlbt render SCENE.gltf|SCENE.glb --backend vulkan|gl|embree --out OUT.png [options]\n"
-    "\n"
-    "Renders the scene from its first camera (or a default camera framing the scene, said on stderr).\n"
-    "On vulkan and gl a scene with mirrors (metallic 1, roughness 0) is beam traced: one bounce, a mirror seen\n"
-    "in a mirror shows a placeholder colour; the options below tune it (and are checked on every backend).\n"
-    "  --backend NAME     vulkan or gl (GPU rasterization), embree (the CPU ray-traced reference)\n"
-    "  --width W          image width in pixels (default 512, 1..16384)\n"
-    "  --height H         image height in pixels (default 512, 1..16384)\n"
-    "  --out OUT.png      the image, sRGB-encoded, top row first; written only when the render succeeds\n"
-    "  --time SECONDS     when to sample the scene's animations (default 0)\n"
-    "  --max-depth N      embree: reflection/refraction depth (default 8)\n"
-    "  --stats STATS.json timings and counts of the render\n"
-    "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n") + cli::kBeamOptionsHelp;
+const std::string kRenderHelp =
+    std::string(
+        "usage: nlbt render SCENE.gltf|SCENE.glb --backend vulkan|gl|embree --out OUT.png [options]\n"
+        "\n"
+        "Renders the scene from its first camera (or a default camera framing the scene, said on stderr).\n"
+        "On vulkan and gl a scene with mirrors (metallic 1, roughness 0) is beam traced to --max-depth levels; the\n"
+        "options below tune it (and are checked on every backend). --max-depth is Embree's depth too, and a path\n"
+        "beyond it shows the surface's base colour in every renderer (--placeholders: magenta instead).\n"
+        "  --backend NAME     vulkan or gl (GPU rasterization), embree (the CPU ray-traced reference)\n"
+        "  --width W          image width in pixels (default 512, 1..16384)\n"
+        "  --height H         image height in pixels (default 512, 1..16384)\n"
+        "  --out OUT.png      the image, sRGB-encoded, top row first; written only when the render succeeds\n"
+        "  --time SECONDS     when to sample the scene's animations (default 0)\n"
+
+        "  --stats STATS.json timings and counts of the render\n"
+        "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n") +
+    cli::kBeamOptionsHelp;
 
 const char* kCompareHelp =
     "usage: nlbt compare A.png B.png [--diff DIFF.png] [--threshold T]\n"
@@ -69,12 +72,10 @@ const char* kCompareHelp =
     "largest channel difference exceeds T/255 (default T = 2). --diff writes a difference image (brightness ×8,\n"
     "red where above T). --json prints one JSON object instead of text.\n";
 
-
 int cmd_render(const std::vector<std::string>& argv) {
-    std::set<std::string> value_options = {"--backend", "--width",  "--height",   "--out",
-                                           "--time",    "--stats", "--max-depth"};
+    std::set<std::string> value_options = {"--backend", "--width", "--height", "--out", "--time", "--stats"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
-    auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation"});
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation", "--placeholders"});
     if (!parsed) return fail(parsed.error());
     const cli::Args& args = *parsed;
     if (args.has("--help")) {
@@ -94,8 +95,6 @@ int cmd_render(const std::vector<std::string>& argv) {
     if (!height) return fail(height.error());
     auto time = args.get_double("--time", 0.0, -1e6, 1e6);
     if (!time) return fail(time.error());
-    auto depth = args.get_int("--max-depth", 8, 0, 64);
-    if (!depth) return fail(depth.error());
     auto beam = cli::parse_beam_options(args);
     if (!beam) return fail(beam.error());
 
@@ -113,14 +112,15 @@ int cmd_render(const std::vector<std::string>& argv) {
     request.width = *width;
     request.height = *height;
     request.time = float(*time);
-    request.max_depth = *depth;
+    request.max_depth = beam->max_depth;
     request.beam = *beam;
     request.validation = args.has("--validation");
     request.on_message = [](gpu::MessageSeverity, const std::string& m) { std::cerr << "nlbt: driver: " << m << "\n"; };
     auto result = cli::render_scene(*scene, request);
     if (!result) return fail(result.error());
     if (result->default_camera)
-        std::cerr << "nlbt: note: " << args.positional[0] << " has no camera; using a default camera framing the scene\n";
+        std::cerr << "nlbt: note: " << args.positional[0]
+                  << " has no camera; using a default camera framing the scene\n";
     if (result->default_lights)
         std::cerr << "nlbt: note: " << args.positional[0] << " has no lights; using a default directional light\n";
 
@@ -145,14 +145,19 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"bounding", cli::bound_mode_name(beam->bounding)},
                          {"bt_triangles", beam->bt_triangles},
                          {"atlas", beam->atlas_size},
+                         {"max_depth", beam->max_depth},
                          {"beams", b.beams},
+                         {"beams_per_level", b.beams_per_level},
+                         {"fragments_per_level", b.fragments_per_level},
+                         {"atlas_bytes", b.atlas_bytes},
                          {"scene_triangles", b.scene_triangles},
                          {"raster", b.pair_pipeline ? "pair" : "hardware"},
                          {"pairs_drawn", b.pairs_drawn},
                          {"pairs_before_cull", b.pairs_before_cull},
                          {"pairs_after_object_cull", b.pairs_after_object_cull},
                          {"pairs_cluster_empty", b.pairs_cluster_empty},
-                         {"pairs_quick", b.pairs_quick}, {"pairs_quick_empty", b.pairs_quick_empty},
+                         {"pairs_quick", b.pairs_quick},
+                         {"pairs_quick_empty", b.pairs_quick_empty},
                          {"pairs_large", b.pairs_large},
                          {"pair_resubmits", b.pair_resubmits},
                          {"lod", b.lod},
@@ -163,9 +168,13 @@ int cmd_render(const std::vector<std::string>& argv) {
                          {"overdraw", b.overdraw},
                          {"unmapped_mirror_px", b.unmapped_mirror_px},
                          {"ms",
-                          {{"tree", b.ms.tree}, {"cull", b.ms.cull}, {"beams", b.ms.beams}, {"bounds", b.ms.bounds},
+                          {{"tree", b.ms.tree},
+                           {"cull", b.ms.cull},
+                           {"beams", b.ms.beams},
+                           {"bounds", b.ms.bounds},
                            {"shade", b.ms.shade},
-                           {"composite", b.ms.composite}, {"total", b.ms.total}}},
+                           {"composite", b.ms.composite},
+                           {"total", b.ms.total}}},
                          {"gpu_ms", b.gpu_timed ? nlohmann::json{{"beams", b.gpu_ms.beams},
                                                                  {"shade", b.gpu_ms.shade},
                                                                  {"composite", b.gpu_ms.composite}}
@@ -231,5 +240,6 @@ int main(int argc, char** argv) {
     } catch (const std::bad_alloc&) {
         return fail(Error::runtime("out of memory"));
     }
-    return fail(Error::invalid("unknown command '" + command + "' (expected render, compare, bench, beam-case or overdraw; see --help)"));
+    return fail(Error::invalid("unknown command '" + command +
+                               "' (expected render, compare, bench, beam-case or overdraw; see --help)"));
 }

@@ -4,6 +4,7 @@
 
 #include "beam_case_file.hpp"
 #include "beam_options.hpp"
+#include "mirror_compare.hpp"
 #include "progress.hpp"
 
 #include "backends.hpp"
@@ -16,7 +17,6 @@
 namespace nlbt::cli {
 
 namespace {
-
 
 constexpr uint32_t kModes[] = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGHT};
 
@@ -113,11 +113,9 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
         if (timed && k - warmup < embree_frames) {
             // The reference rebuilds its BVH every frame, as a dynamic scene needs: that is part of its time.
             const auto t0 = Clock::now();
-            reference::ReferenceOptions options;
-            options.width = request.width;
-            options.height = request.height;
-            options.max_depth = 1;  // the GPU renderer's one bounce, its placeholder beyond
-            options.exceeded_placeholders = true;
+            // The GPU renderer's depth and fallback (the modes differ in bounding only).
+            const reference::ReferenceOptions options =
+                reference_options_for(modes[0].renderer->options(), request.width, request.height);
             auto ref = reference::render_reference(scene, frame, options);
             if (!ref) return ref.error();
             embree_ms += ms_since(t0);

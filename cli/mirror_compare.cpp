@@ -18,13 +18,19 @@ int largest_channel_diff(const uint8_t* a, const uint8_t* b) {
 
 }  // namespace
 
-Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
-                                                int bounces) {
+reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules, int width, int height) {
     reference::ReferenceOptions options;
     options.width = width;
     options.height = height;
-    options.max_depth = bounces;
-    options.exceeded_placeholders = true;
+    options.max_depth = rules.max_depth;
+    options.exceeded =
+        rules.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
+    return options;
+}
+
+Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
+                                                const BeamRenderOptions& rules) {
+    const reference::ReferenceOptions options = reference_options_for(rules, width, height);
     auto tracer = reference::ReferenceTracer::create(scene, frame, options);
     if (!tracer) return tracer.error();
     MirrorReference out;

@@ -1,9 +1,11 @@
 // A GPU image of a mirror scene against the Embree reference, as in the paper's Fig. 1: the reference traced with
-// the GPU renderer's one-bounce rules, the mask of mirror pixels, error statistics and the side-by-side picture.
+// the GPU renderer's rules (depth, fallback), the mask of mirror pixels, error statistics and the side-by-side picture.
 #pragma once
 
 #include "core/error.hpp"
 #include "core/image.hpp"
+#include "reference/reference_renderer.hpp"
+#include "render/beam_renderer.hpp"
 #include "scene/scene.hpp"
 
 #include <cstdint>
@@ -17,10 +19,13 @@ struct MirrorReference {
     double ms = 0.0;                   // tracing the image (BVH build and mask excluded)
 };
 
-// The reference of `frame` with max_depth `bounces` and exceeded_placeholders, so that a mirror seen in a mirror
-// shows the same placeholder colour as a GPU renderer tracing that many levels.
+// The reference's options that follow a beam renderer's rules: its depth, and what a path beyond it shows (the
+// fallback, or the placeholder with `placeholders`).
+reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules, int width, int height);
+
+// The reference of `frame` traced by the rules of a GPU renderer with `rules`.
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
-                                                int bounces = 1);
+                                                const BeamRenderOptions& rules);
 
 // The tolerances of issue 4: mirror pixels within 16/255, every pixel within 8/255 (largest RGB channel).
 constexpr int kMirrorTolerance = 16;

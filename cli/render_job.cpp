@@ -12,7 +12,6 @@
 
 namespace nlbt::cli {
 
-
 Result<Renderer> parse_renderer(const std::string& name) {
     if (name == "vulkan") return Renderer::Vulkan;
     if (name == "gl" || name == "opengl") return Renderer::OpenGL;
@@ -41,8 +40,12 @@ struct RenderSession::Impl {
 
 RenderSession::RenderSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RenderSession::~RenderSession() = default;
-const std::string& RenderSession::device() const { return impl_->device_name; }
-double RenderSession::setup_ms() const { return impl_->setup_ms; }
+const std::string& RenderSession::device() const {
+    return impl_->device_name;
+}
+double RenderSession::setup_ms() const {
+    return impl_->setup_ms;
+}
 
 Result<std::unique_ptr<RenderSession>> RenderSession::create(const Scene& scene, const RenderRequest& request) {
     auto impl = std::make_unique<Impl>();
@@ -109,6 +112,8 @@ Result<RenderResult> RenderSession::render(float time) {
         options.width = request.width;
         options.height = request.height;
         options.max_depth = request.max_depth;
+        options.exceeded =
+            request.beam.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
         auto image = reference::render_reference(scene, frame, options);
         if (!image) return image.error();
         out.render_ms = ms_since(t0);

@@ -25,20 +25,20 @@ struct RenderRequest {
     int width = 256;
     int height = 256;
     float time = 0.0f;
-    int max_depth = 8;          // Embree: mirror / refraction recursion
-    bool validation = false;    // Vulkan validation layer / GL debug output
-    BeamRenderOptions beam;     // GPU renderers, scenes with mirrors
+    int max_depth = 2;        // Embree: mirror / refraction recursion (the GPU's is beam.max_depth)
+    bool validation = false;  // Vulkan validation layer / GL debug output
+    BeamRenderOptions beam;   // GPU renderers, scenes with mirrors
     gpu::MessageCallback on_message;
 };
 
 struct RenderResult {
     ImageF image;
-    std::string device;         // what rendered it
+    std::string device;  // what rendered it
     size_t draws = 0;
     size_t triangles = 0;
     bool default_camera = false;
     bool default_lights = false;
-    double setup_ms = 0.0;      // device creation and scene upload (Embree: BVH build)
+    double setup_ms = 0.0;  // device creation and scene upload (Embree: BVH build)
     double render_ms = 0.0;
     double readback_ms = 0.0;
     bool beam_rendered = false;  // the beam renderer drew it; beam_stats hold its figures

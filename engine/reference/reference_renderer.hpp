@@ -7,7 +7,9 @@
 //  - shading is shaders/shared/shading.glsl compiled as C++, texture lookups follow the GPU's sampling rules;
 //  - no shadows unless ReferenceOptions::shadows.
 // Beyond the eye pass: Mirror surfaces reflect and Refractor surfaces refract (Snell, total internal reflection,
-// no Fresnel, untinted) about the interpolated normal, up to max_depth bounces; a path that needs more is black.
+// no Fresnel, untinted) about the interpolated normal, up to max_depth bounces; a path that needs more ends as
+// ReferenceOptions::exceeded says (by default the surface it reached, shaded as a diffuse one of its base colour:
+// the GPU renderer's fallback beyond its last tree level).
 //
 // Corner cases of interpolated normals, handled the same way every time: a bounce direction computed with the
 // shading normal that ends up on the wrong side of the triangle's plane (a reflection going below the surface, a
@@ -30,10 +32,17 @@
 
 namespace nlbt::reference {
 
+// How a path cut at max_depth ends: on the mirror or refractor it reached.
+enum class ExceededShading {
+    BaseColor,    // shaded as a diffuse surface of its base colour (the beam renderer's fallback)
+    Placeholder,  // shared/shading.glsl's placeholder_color (the beam renderer's `placeholders` debug option)
+    Black,
+};
+
 struct ReferenceOptions {
     int width = 0;
     int height = 0;
-    int max_depth = 8;  // mirror/refractor bounces after the primary hit; a path needing more is black
+    int max_depth = 8;  // mirror/refractor bounces after the primary hit; a path needing more ends as `exceeded`
     // Shadow rays towards every light (the eye pass has no shadows yet). Every surface occludes, from either side,
     // mirrors and refractors included (no light through glass).
     bool shadows = false;
@@ -42,9 +51,7 @@ struct ReferenceOptions {
     // Mirrors and refractors show shared/shading.glsl's placeholder_color instead of reflecting: what the eye
     // pass draws before the beam passes exist, for comparing against it.
     bool eye_pass_placeholders = false;
-    // A path cut at max_depth ends in the placeholder_color of the mirror/refractor it reached instead of black:
-    // what the GPU renderer shows for a mirror seen in a mirror while it traces fewer levels than needed.
-    bool exceeded_placeholders = false;
+    ExceededShading exceeded = ExceededShading::BaseColor;
     int threads = 0;  // rows are rendered on this many threads; 0: all hardware threads. Output does not depend on it.
 };
 
@@ -82,7 +89,7 @@ struct TraceResult {
     glm::vec3 color{0.0f};         // linear radiance
     bool hit = false;              // the first ray hit a surface
     int bounces = 0;               // specular bounces followed
-    bool depth_exceeded = false;   // the path was cut at max_depth (black, or see exceeded_placeholders)
+    bool depth_exceeded = false;   // the path was cut at max_depth (ended as ReferenceOptions::exceeded says)
     uint64_t rays = 0;             // rays cast, shadow rays included
     std::vector<PathVertex> path;  // filled when asked for
 };

@@ -115,32 +115,37 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
         PathVertex vertex{*hit, glm::normalize(ray.direction)};
 
         const bool specular = hit->kind == SurfaceKind::Mirror || hit->kind == SurfaceKind::Refractor;
+        bool fallback = false;  // a specular surface shaded as a diffuse one (ExceededShading::BaseColor)
         if (specular && !im.options.eye_pass_placeholders) {
             if (depth + 1 > im.options.max_depth) {
                 result.depth_exceeded = true;
-                result.color = im.options.exceeded_placeholders
-                                   ? glsl::placeholder_color(hit->kind == SurfaceKind::Mirror ? NLBT_KIND_MIRROR
-                                                                                              : NLBT_KIND_REFRACTOR)
-                                   : glm::vec3(0.0f);
+                if (im.options.exceeded != ExceededShading::BaseColor) {
+                    result.color = im.options.exceeded == ExceededShading::Placeholder
+                                       ? glsl::placeholder_color(hit->kind == SurfaceKind::Mirror ? NLBT_KIND_MIRROR
+                                                                                                  : NLBT_KIND_REFRACTOR)
+                                       : glm::vec3(0.0f);
+                    if (record_path) result.path.push_back(vertex);
+                    return result;
+                }
+                fallback = true;
+            } else {
+                const Bounce b = specular_bounce(*hit, vertex.incoming, g.material->ior);
+                vertex.outgoing = b.direction;
+                vertex.total_internal_reflection = b.total_internal_reflection;
                 if (record_path) result.path.push_back(vertex);
-                return result;
+                ++result.bounces;
+                ray = Ray{hit->position, b.direction, im.epsilon, std::numeric_limits<float>::infinity()};
+                skip_geometry = geometry;
+                skip_triangle = hit->triangle;
+                continue;
             }
-            const Bounce b = specular_bounce(*hit, vertex.incoming, g.material->ior);
-            vertex.outgoing = b.direction;
-            vertex.total_internal_reflection = b.total_internal_reflection;
-            if (record_path) result.path.push_back(vertex);
-            ++result.bounces;
-            ray = Ray{hit->position, b.direction, im.epsilon, std::numeric_limits<float>::infinity()};
-            skip_geometry = geometry;
-            skip_triangle = hit->triangle;
-            continue;
         }
         if (record_path) result.path.push_back(vertex);
 
         glm::vec4 base = g.material->base_color;
         if (g.image) base *= sample_base_color(*g.image, *g.texture, hit->texcoord);
         const glm::vec3 albedo(base);
-        if (specular) {
+        if (specular && !fallback) {
             result.color =
                 glsl::placeholder_color(hit->kind == SurfaceKind::Mirror ? NLBT_KIND_MIRROR : NLBT_KIND_REFRACTOR);
         } else if (hit->kind == SurfaceKind::Unlit) {

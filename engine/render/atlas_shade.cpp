@@ -18,8 +18,11 @@ struct AtlasShadePass::Impl {
     std::unique_ptr<gpu::Buffer> triangles, frame_ubo;
     std::unique_ptr<gpu::QueryPool> texels;  // one occlusion query per group draw: the texels it shaded
     std::unique_ptr<gpu::Sampler> nearest;
+    // Bound where AtlasMirrors gives nothing (the shader declares every binding; the flags say what it reads).
+    std::unique_ptr<gpu::Buffer> empty;
+    std::unique_ptr<gpu::Texture> empty_atlas;
     std::vector<int> groups;  // texture groups in use: 0 = untextured, k + 1 = scene texture k
-    bool counted = false;     // the last shade() recorded its occlusion queries
+    uint32_t shaded = 0;      // shade() calls since begin_frame(): each uses the next set of queries
 
     Status ensure_triangles(size_t bytes) {
         bytes = std::max<size_t>(bytes, 16);
@@ -70,7 +73,14 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
                      {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_SHADE_TRIANGLES, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture},
-                     {NLBT_SLOT_ATLAS_HITS, gpu::BindingType::SampledTexture}};
+                     {NLBT_SLOT_ATLAS_HITS, gpu::BindingType::SampledTexture},
+                     {NLBT_SLOT_MIRROR_DRAWS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_FINE_CANDIDATES, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BT_VERTICES, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_CHILD_RANGES, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_CHILD_BEAMS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_CHILD_ATLAS, gpu::BindingType::SampledTexture}};
     desc.push_constant_bytes = sizeof(glm::uvec4);
     desc.cull = gpu::CullMode::None;
     desc.color_formats = {gpu::Format::RGBA32Float};
@@ -85,10 +95,21 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     auto ubo = device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "shade frame"});
     if (!ubo) return ubo.error();
     im->frame_ubo = std::move(ubo).value();
-    auto s = device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
-                                    gpu::AddressMode::ClampToEdge});
+    auto s = device.create_sampler(
+        {gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge});
     if (!s) return s.error();
     im->nearest = std::move(s).value();
+    auto e = device.create_buffer({256, gpu::BufferUsageStorage, "atlas shading: no mirrors"});
+    if (!e) return e.error();
+    im->empty = std::move(e).value();
+    const std::vector<uint8_t> zeros(256, 0);
+    device.write_buffer(*im->empty, 0, zeros.data(), zeros.size());
+    auto ea = device.create_texture(
+        {1, 1, gpu::Format::RGBA32Float, gpu::TextureUsageSampled, "atlas shading: no child atlas"});
+    if (!ea) return ea.error();
+    im->empty_atlas = std::move(ea).value();
+    const float black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    device.write_texture(*im->empty_atlas, black);
     // Groups: untextured materials (and the default material), then each texture some material uses.
     im->groups.push_back(0);
     for (const Material& m : scene.materials)
@@ -97,13 +118,14 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
             im->groups.push_back(m.base_color_texture + 1);
     // Exact occlusion counts are optional (Vulkan's occlusionQueryPrecise): without them the covered texels are
     // not counted.
-    if (auto q = device.create_query_pool({gpu::QueryType::Occlusion, uint32_t(im->groups.size())}))
+    if (auto q = device.create_query_pool({gpu::QueryType::Occlusion, uint32_t(im->groups.size()) * kMaxLevels}))
         im->texels = std::move(q).value();
     return std::unique_ptr<AtlasShadePass>(new AtlasShadePass(std::move(im)));
 }
 
-Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
-                             const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
+Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
+                             std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
+                             gpu::Texture& color, gpu::Texture& depth, const AtlasMirrors* mirrors,
                              gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (hits.desc().width != color.desc().width || hits.desc().height != color.desc().height)
@@ -116,9 +138,12 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame, std::s
     const glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
 
+    if (s.shaded >= kMaxLevels)
+        return Error::invalid("atlas shading: more than " + std::to_string(kMaxLevels) + " levels in one frame");
+    const uint32_t first_query = s.shaded * uint32_t(s.groups.size());
     auto cmd = s.device->create_command_list();
     timer.begin(*cmd);
-    if (s.texels) cmd->reset_queries(*s.texels, 0, uint32_t(s.groups.size()));
+    if (s.texels) cmd->reset_queries(*s.texels, first_query, uint32_t(s.groups.size()));
     const gpu::Viewport viewport{0.0f, 0.0f, float(color.desc().width), float(color.desc().height), 0.0f, 1.0f};
     gpu::RenderPassDesc classify;
     classify.depth = &depth;
@@ -150,26 +175,43 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame, std::s
     cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
     cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
     cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
+    const AtlasMirrors none_given;
+    const AtlasMirrors& m = mirrors ? *mirrors : none_given;
+    const auto buffer_or_empty = [&](const gpu::Buffer* b) -> const gpu::Buffer& { return b ? *b : *s.empty; };
+    cmd->bind_buffer(NLBT_SLOT_MIRROR_DRAWS, buffer_or_empty(m.mirror_draws));
+    cmd->bind_buffer(NLBT_SLOT_FINE_CANDIDATES, buffer_or_empty(m.fine_candidates));
+    cmd->bind_buffer(NLBT_SLOT_BT_VERTICES, buffer_or_empty(m.bt_vertices));
+    cmd->bind_buffer(NLBT_SLOT_BT_TRIANGLES, buffer_or_empty(m.bt_triangles));
+    cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
+    cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
+    cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
+    const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
+                          m.child_beams && m.child_atlas && m.cell > 0 && m.columns > 0;
+    const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u);
     for (size_t g = 0; g < s.groups.size(); ++g) {
         const int group = s.groups[g];
         cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));
-        const glm::uvec4 push(uint32_t(group), 0u, 0u, 0u);
+        const glm::uvec4 push(uint32_t(group), m.cell, m.columns, flags);
         cmd->push_constants(&push, sizeof(push));
-        if (s.texels) cmd->begin_query(*s.texels, uint32_t(g));
+        if (s.texels) cmd->begin_query(*s.texels, first_query + uint32_t(g));
         cmd->draw(3);
-        if (s.texels) cmd->end_query(*s.texels, uint32_t(g));
+        if (s.texels) cmd->end_query(*s.texels, first_query + uint32_t(g));
     }
     cmd->end_render_pass();
     timer.end(*cmd);
     s.device->submit(*cmd);
-    s.counted = s.texels != nullptr;
+    ++s.shaded;
     return ok();
+}
+
+void AtlasShadePass::begin_frame() {
+    impl_->shaded = 0;
 }
 
 uint64_t AtlasShadePass::covered_texels() {
     Impl& s = *impl_;
-    if (!s.counted) return 0;
-    std::vector<uint64_t> counts(s.groups.size(), 0);
+    if (!s.texels || s.shaded == 0) return 0;
+    std::vector<uint64_t> counts(s.groups.size() * s.shaded, 0);
     s.device->read_queries(*s.texels, 0, uint32_t(counts.size()), counts.data());
     uint64_t covered = 0;
     for (uint64_t n : counts) covered += n;

@@ -13,9 +13,27 @@
 
 namespace nlbt {
 
+// What mirrors seen in the atlas show (§4.6): the pictures of the level below, found through the composite's
+// lookup (passes/mirror_lookup.glsl). Buffers are the beam renderer's; null child buffers: no level below.
+struct AtlasMirrors {
+    const gpu::Buffer* mirror_draws = nullptr;     // MirrorDrawData per frame draw
+    const gpu::Buffer* fine_candidates = nullptr;  // the fine→BT candidate lists
+    const gpu::Buffer* bt_vertices = nullptr;
+    const gpu::Buffer* bt_triangles = nullptr;
+    const gpu::Buffer* child_ranges = nullptr;  // ChildRange per beam (region) of the level shaded
+    const gpu::Buffer* child_beams = nullptr;   // ChildBeam list
+    const gpu::Texture* child_atlas = nullptr;  // the child level's shaded atlas (RGBA32Float)
+    // The shaded level's AtlasLayout: cell side and columns, for texel → region.
+    uint32_t cell = 0, columns = 0;
+    // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).
+    bool placeholders = false;
+};
+
 // Deferred: one full-atlas draw per base-colour texture of the scene (and one for untextured materials),
 // each shading the texels whose hit lies on a material of its group; texels without a hit keep the
 // background (opaque black, as the eye pass and the reference). Hit ids are indices into `triangles` + 1.
+// A hit on a mirror shows the child beam's picture (AtlasMirrors), else, beyond the last level, the mirror's base
+// colour shaded as a diffuse surface.
 class AtlasShadePass {
 public:
     static Result<std::unique_ptr<AtlasShadePass>> create(gpu::Device& device, const Scene& scene);
@@ -24,10 +42,15 @@ public:
     // Shades `hits` (RGBA32Uint, sampled) into `color` (RGBA32Float, same size), using `depth` (D32Float, same
     // size; overwritten) to classify the texels by texture group. Submits without waiting for the GPU.
     // `eye` provides the materials and textures.
+    // `mirrors` null: no mirror has a picture.
     Status shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
-                 const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth, gpu::TimerStage timer = {});
-    // The texels the last shade() found holding a hit (waits for it; 0 where the device has no exact occlusion
-    // queries).
+                 const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
+                 const AtlasMirrors* mirrors = nullptr, gpu::TimerStage timer = {});
+    // At most this many shade() calls between begin_frame() calls (one per tree level).
+    static constexpr uint32_t kMaxLevels = 8;
+    void begin_frame();
+    // The texels the shade() calls since begin_frame() found holding a hit (waits for them; 0 where the device has
+    // no exact occlusion queries).
     uint64_t covered_texels();
 
 private:

@@ -13,6 +13,7 @@
 #include "shared/composite_data.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -23,14 +24,13 @@ namespace nlbt {
 
 namespace {
 
-
 // A mirror primitive of the scene: its BT mesh and the map that textures it, and where they sit in the
 // composite's static buffers.
 struct MirrorPrimitive {
     int mesh = -1, primitive = -1;
     BtMesh bt;
     FineToBtMap map;
-    uint32_t fine_base = 0;    // its offset table in the candidate buffer
+    uint32_t fine_base = 0;  // its offset table in the candidate buffer
     uint32_t bt_triangle_base = 0;
 };
 
@@ -42,7 +42,11 @@ Status validate(const BeamRenderOptions& o) {
                               ": a mirror needs at least 1 BT triangle");
     if (o.atlas_size < 16 || o.atlas_size > 16384)
         return Error::invalid("--atlas " + std::to_string(o.atlas_size) + ": the atlas side must be within 16..16384");
-    if (o.max_beams < 1) return Error::invalid("beam budget 0: at least one beam must be allowed");
+    if (o.max_beams < 1) return Error::invalid("--max-beams 0: at least one beam must be allowed");
+    if (o.max_depth < 1 || o.max_depth > BeamRenderOptions::kMaxDepth)
+        return Error::invalid("--max-depth " + std::to_string(o.max_depth) +
+                              ": the beam tree's depth must be within 1.." +
+                              std::to_string(BeamRenderOptions::kMaxDepth));
     if (o.bounding > NLBT_BOUND_TIGHT)
         return Error::invalid("--bounding: unknown bounding mode " + std::to_string(o.bounding));
     if (!(o.lod_error_px > 0.0f) || !std::isfinite(o.lod_error_px))
@@ -70,27 +74,37 @@ struct BeamRenderer::Impl {
     enum TimedStage : uint32_t { kTimedBeams, kTimedShade, kTimedComposite, kTimedStages };
     std::unique_ptr<gpu::GpuTimer> timer;
     std::vector<MirrorPrimitive> mirrors;
-    std::map<std::pair<int, int>, size_t> mirror_of;  // (mesh, primitive) → mirrors index
-    std::map<std::pair<int, int>, LodChain> lods;     // (mesh, primitive) → its LOD chain (options.lod)
-    std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;        // static
+    std::map<std::pair<int, int>, size_t> mirror_of;               // (mesh, primitive) → mirrors index
+    std::map<std::pair<int, int>, LodChain> lods;                  // (mesh, primitive) → its LOD chain (options.lod)
+    std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;  // static
     std::unique_ptr<gpu::Buffer> mirror_draws, bt_regions, eye_counters;  // per frame
-    std::unique_ptr<gpu::Texture> atlas_color;
+    // Shaded atlases: level L writes [L % 2] and reads its child level's from [(L + 1) % 2].
+    std::array<std::unique_ptr<gpu::Texture>, 2> atlas_colors;
+    // Per level below the first: its beams as their parents' shading finds them ([k]: level k + 2).
+    std::vector<std::unique_ptr<gpu::Buffer>> child_ranges, child_beams;
     std::unique_ptr<gpu::Sampler> nearest;
     BeamTargets targets;
 
     Status build_mirrors();
-    // Per beam of the tree (level 1 only), the triangles of each object its culling kept: the object's LOD level
-    // chosen for that beam (options.lod), else its full mesh.
+    // Per beam of the tree, the triangles of each object its culling kept: the object's LOD level chosen for that
+    // beam (options.lod), else its full mesh. Mirrors are always drawn in full: a hit on one finds its child beam
+    // through the fine triangle's BT candidates.
     using ObjectRanges = std::vector<std::vector<FrameGeometry::Range>>;
     ObjectRanges object_ranges(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
-                               BeamFrameStats& st) const;
-    // The level-1 beams' draws in the tree's depth-first order: whole culled objects (the pair pipeline culls
+                               const std::vector<uint8_t>& mirror_draw, BeamFrameStats& st) const;
+    // One level's beams' draws in the tree's depth-first order: whole culled objects (the pair pipeline culls
     // their triangles on the GPU), or runs of the triangles that the CPU's per-triangle test keeps.
-    void whole_object_draws(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+    void whole_object_draws(const BeamTree& tree, int level, const SceneFrame& frame, FrameGeometry& geometry,
                             const ObjectRanges& objects, BeamBatch& batch, BeamFrameStats& st) const;
-    void cull_triangles(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
+    void cull_triangles(const BeamTree& tree, int level, const SceneFrame& frame, FrameGeometry& geometry,
                         const ObjectRanges& objects, const std::vector<glsl::ShadeTriangle>& shade_triangles,
                         BeamBatch& batch, BeamFrameStats& st) const;
+    // Renders one level's beams into targets (hits, depth).
+    Status render_level(const BeamTree& tree, int level, const SceneFrame& frame, FrameGeometry& geometry,
+                        const ObjectRanges& objects, const std::vector<glsl::ShadeTriangle>& shade_triangles,
+                        BeamBatch& batch, BeamFrameStats& st);
+    // Uploads how level `level`'s beams find their children (level + 1) for its shading.
+    Status upload_children(const BeamTree& tree, int level);
     Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
         bytes = std::max<size_t>(bytes, 16);
         if (b && b->desc().size >= bytes) return ok();
@@ -162,17 +176,19 @@ Status BeamRenderer::Impl::build_mirrors() {
 }
 
 BeamRenderer::Impl::ObjectRanges BeamRenderer::Impl::object_ranges(const BeamTree& tree, const SceneFrame& frame,
-                                                                   FrameGeometry& geometry, BeamFrameStats& st) const {
+                                                                   FrameGeometry& geometry,
+                                                                   const std::vector<uint8_t>& mirror_draw,
+                                                                   BeamFrameStats& st) const {
     ObjectRanges out(tree.beams.size());
-    const BeamLevel& level = tree.levels.at(0);
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
-        if (tb.level != 1) continue;
+        const BeamLevel& level = tree.levels.at(size_t(tb.level - 1));
         for (uint32_t d : tree.draws_of(size_t(b))) {
             int lod = 0;
-            if (const LodChain* chain = geometry.chain(d); chain && chain->levels.size() > 1) {
+            if (const LodChain* chain = geometry.chain(d); chain && chain->levels.size() > 1 && !mirror_draw[d]) {
                 const DrawItem& item = frame.draws[d];
-                const float density = beam_box_density(tb.info, level.atlas.regions[size_t(tb.region)], item.world_bounds);
+                const float density =
+                    beam_box_density(tb.info, level.atlas.regions[size_t(tb.region)], item.world_bounds);
                 lod = select_lod(*chain, max_scale(item.world), density, options.lod_error_px);
             }
             out[size_t(b)].push_back(geometry.range(d, lod));
@@ -185,11 +201,12 @@ BeamRenderer::Impl::ObjectRanges BeamRenderer::Impl::object_ranges(const BeamTre
     return out;
 }
 
-void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
-                                            const ObjectRanges& objects, BeamBatch& batch, BeamFrameStats& st) const {
+void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, int level, const SceneFrame& frame,
+                                            FrameGeometry& geometry, const ObjectRanges& objects, BeamBatch& batch,
+                                            BeamFrameStats& st) const {
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
-        if (tb.level != 1) continue;
+        if (tb.level != level) continue;
         const uint32_t region = uint32_t(tb.region);
         for (const FrameGeometry::Range& r : objects[size_t(b)]) {
             st.pairs_after_object_cull += r.count();
@@ -210,8 +227,8 @@ void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, const SceneFra
     }
 }
 
-void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& frame, FrameGeometry& geometry,
-                                        const ObjectRanges& objects,
+void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const SceneFrame& frame,
+                                        FrameGeometry& geometry, const ObjectRanges& objects,
                                         const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
                                         BeamFrameStats& st) const {
     // Kept triangles go out as runs; gaps of a few culled triangles are drawn anyway, which costs less than
@@ -306,21 +323,26 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
             emit_runs(draws, region, r.first, r.end, [&](uint32_t t) { return reachable(t) ? 1 : 0; });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
-        // lid) as a mirror in a mirror — the placeholder, like the reference at one bounce — rather than what
-        // lies behind them. Rays start on the coarse BT triangle, under the fine surface that bulges over it,
-        // so the fine triangles that may land on the base itself are left out: those the beam's rays would
-        // cross at t ≈ 0. (Leaving out the base's whole vertex ring too loses the knob seen in the lid and gains
-        // nothing: no false hit showed on the teapot with the base alone.)
+        // lid): a mirror in a mirror, shown by the next level's beams (or the fallback beyond the last level). Rays
+        // start on the coarse BT triangle, under the fine surface that bulges over it, so the fine triangles that may
+        // land on the base itself are left out: those the beam's rays would cross at t ≈ 0. (Leaving out the base's
+        // whole vertex ring too loses the knob seen in the lid and gains nothing: no false hit showed on the teapot
+        // with the base alone.)
         const DrawItem& own = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({own.mesh, own.primitive})];
         const uint32_t base = uint32_t(tb.bt_triangle);
         const FrameGeometry::Range own_range = job.own;
         const uint32_t own_first = own_range.first;
         after_object_cull += own_range.count();
+        // Of the rest, only what reaches into the half-space the rays leave into (SelfReach: the tree's rule
+        // for the child beams on the beam's own reflector).
+        const SelfReach self = self_reach(tb);
         emit_runs(draws, region, own_first, own_range.end, [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
+            const glsl::ShadeTriangle& st = shade_triangles[t];
+            if (!self.reaches(glm::vec3(st.p[0]), glm::vec3(st.p[1]), glm::vec3(st.p[2]))) return 0;
             return reachable(t) ? 1 : 0;
         });
         cluster_rejected += cluster.rejected;
@@ -329,7 +351,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, const SceneFrame& 
     std::vector<Job> order;
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
-        if (tb.level == 1) order.push_back({&tb, geometry.range(size_t(tb.draw), 0)});
+        if (tb.level == level) order.push_back({&tb, geometry.range(size_t(tb.draw), 0)});
     }
     const size_t threads = order.size() < 16 ? 1 : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::vector<BeamBatch::Draw>> draws(threads);
@@ -357,7 +379,7 @@ const BeamRenderOptions& BeamRenderer::options() const {
 }
 
 Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, const Scene& scene,
-                                                         const BeamRenderOptions& options) {
+                                                           const BeamRenderOptions& options) {
     NLBT_TRY(validate(options));
     const uint32_t max_size = device.info().max_texture_size;
     if (max_size && uint32_t(options.atlas_size) > max_size)
@@ -394,12 +416,15 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
         auto t = BeamTargets::create(device, a, a, false);
         if (!t) return t.error();
         im->targets = std::move(t).value();
-        auto c = device.create_texture(
-            {a, a, gpu::Format::RGBA32Float, gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "shaded atlas"});
-        if (!c) return c.error();
-        im->atlas_color = std::move(c).value();
-        auto s = device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
-                                        gpu::AddressMode::ClampToEdge});
+        // One shaded atlas for a one-level tree, two to alternate between levels for deeper ones.
+        for (int k = 0; k < (options.max_depth > 1 ? 2 : 1); ++k) {
+            auto c = device.create_texture({a, a, gpu::Format::RGBA32Float,
+                                            gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "shaded atlas"});
+            if (!c) return c.error();
+            im->atlas_colors[size_t(k)] = std::move(c).value();
+        }
+        auto s = device.create_sampler(
+            {gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge});
         if (!s) return s.error();
         im->nearest = std::move(s).value();
     }
@@ -419,6 +444,104 @@ Status BeamRenderer::update_meshes(std::span<const int> meshes) {
     return ok();
 }
 
+Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const SceneFrame& frame,
+                                        FrameGeometry& geometry, const ObjectRanges& objects,
+                                        const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
+                                        BeamFrameStats& st) {
+    // The level's beams, one region each (a beam's region index is its index in the level), and their culled draws
+    // in the tree's depth-first order.
+    const BeamLevel& lv = tree.levels.at(size_t(level - 1));
+    batch.beams.assign(size_t(lv.count), glsl::BeamInfo{});
+    batch.regions.assign(size_t(lv.count), glsl::BeamRegion{});
+    batch.draws.clear();
+    for (int k = 0; k < lv.count; ++k) {
+        const TreeBeam& tb = tree.beams[size_t(lv.first + k)];
+        batch.beams[size_t(tb.region)] = tb.info;
+        batch.regions[size_t(tb.region)] = beam_region(lv.atlas.regions[size_t(tb.region)]);
+    }
+    // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
+    // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
+    // a few of its triangles): on the GPU by the pair pipeline, else here.
+    const auto t_cull = Clock::now();
+    if (pairs) {
+        whole_object_draws(tree, level, frame, geometry, objects, batch, st);
+    } else {
+        cull_triangles(tree, level, frame, geometry, objects, shade_triangles, batch, st);
+    }
+    size_t drawn = 0;
+    for (const BeamBatch::Draw& d : batch.draws) drawn += d.count;
+    const double cull_ms = ms_since(t_cull);
+    st.ms.cull += cull_ms;
+    const auto t_beams = Clock::now();
+    const gpu::TimerStage beams_timer{timer.get(), kTimedBeams};
+    if (pairs) {
+        PairDraw draw;
+        draw.timer = beams_timer;
+        draw.mode = options.bounding;
+        draw.quick = options.quick_bound;
+        auto rendered = pairs->render(batch, fine.get(), draw, targets);
+        if (!rendered) return rendered.error();
+        for (uint64_t px : rendered->bounding_px) st.fragments += px;
+        st.pairs_drawn += rendered->pairs;  // after the GPU's culling
+        st.pairs_quick += rendered->quick;
+        st.pairs_large += rendered->large;
+        st.pair_resubmits += rendered->resubmits;
+        st.pair_pipeline = true;
+    } else {
+        st.pairs_drawn += drawn;
+        NLBT_TRY(beams->upload(batch));
+        BeamDraw draw;
+        draw.mode = options.bounding;
+        draw.source = resolved_bound_source(options, *device);
+        draw.read_polygons = false;
+        draw.quick = options.quick_bound;
+        draw.timer = beams_timer;
+        auto rendered = beams->render(draw, targets);
+        if (!rendered) return rendered.error();
+        for (uint64_t px : rendered->bounding_px) st.fragments += px;
+        st.ms.bounds += rendered->bound_ms;
+        st.pairs_quick += rendered->quick;
+        st.pairs_quick_empty += rendered->quick_empty;
+    }
+    st.ms.beams += ms_since(t_beams);
+    return ok();
+}
+
+Status BeamRenderer::Impl::upload_children(const BeamTree& tree, int level) {
+    // Per beam of `level` (by region), its children sorted by (draw, BT triangle), as ChildBeam records with their
+    // regions in the next level's atlas.
+    const BeamLevel& lv = tree.levels.at(size_t(level - 1));
+    const BeamLevel& next = tree.levels.at(size_t(level));
+    std::vector<glsl::ChildRange> ranges(size_t(std::max(lv.count, 1)));
+    std::vector<glsl::ChildBeam> list;
+    list.reserve(size_t(next.count));
+    for (int k = 0; k < lv.count; ++k) {
+        const TreeBeam& parent = tree.beams[size_t(lv.first + k)];
+        const uint32_t first = uint32_t(list.size());
+        for (int c = parent.first_child; c < parent.first_child + parent.child_count; ++c) {
+            const TreeBeam& child = tree.beams[size_t(c)];
+            const glsl::BeamRegion r = beam_region(next.atlas.regions[size_t(child.region)]);
+            glsl::ChildBeam cb{};
+            cb.key = glm::uvec4(uint32_t(child.draw), uint32_t(child.bt_triangle), 0u, 0u);
+            cb.p12 = r.p12;
+            cb.p3 = r.p3;
+            list.push_back(cb);
+        }
+        std::sort(list.begin() + first, list.end(), [](const glsl::ChildBeam& a, const glsl::ChildBeam& b) {
+            return a.key.x != b.key.x ? a.key.x < b.key.x : a.key.y < b.key.y;
+        });
+        ranges[size_t(parent.region)].range = glm::uvec4(first, uint32_t(list.size()) - first, 0u, 0u);
+    }
+    if (child_ranges.size() < size_t(level)) {
+        child_ranges.resize(size_t(level));
+        child_beams.resize(size_t(level));
+    }
+    NLBT_TRY(upload(child_ranges[size_t(level - 1)], ranges.data(), ranges.size() * sizeof(glsl::ChildRange),
+                    "child ranges"));
+    NLBT_TRY(upload(child_beams[size_t(level - 1)], list.data(), list.size() * sizeof(glsl::ChildBeam), "child beams"));
+    return ok();
+}
+
 Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int height, BeamFrameStats* stats) {
     Impl& s = *impl_;
     BeamFrameStats local;
@@ -426,8 +549,9 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     st = BeamFrameStats{};
     st.lod = s.options.lod;
     const auto t_total = Clock::now();
-    if (width <= 0 || height <= 0) return Error::invalid("image size " + std::to_string(width) + "x" +
-                                                         std::to_string(height) + " is not a picture");
+    if (width <= 0 || height <= 0)
+        return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                              " is not a picture");
     for (const DrawItem& d : frame.draws)
         st.scene_triangles += s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].indices.size() / 3;
 
@@ -436,7 +560,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         return it == s.mirror_of.end() ? nullptr : &s.mirrors[it->second].bt;
     });
     if (!interfaces) return interfaces.error();
-    // One bounce of mirrors for now: refractors keep the eye pass's placeholder.
+    // Mirrors for now: refractors keep the eye pass's placeholder.
     std::erase_if(*interfaces, [](const BeamInterface& in) { return in.kind != SurfaceKind::Mirror; });
     if (interfaces->empty()) {
         const auto t0 = Clock::now();
@@ -445,10 +569,12 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.ms.total = ms_since(t_total);
         return image;
     }
+    std::vector<uint8_t> mirror_draw(frame.draws.size(), 0);
+    for (const BeamInterface& in : *interfaces) mirror_draw[size_t(in.draw)] = 1;
 
-    // 1. The beam tree (CPU), with the culling.
+    // 1. The beam tree (CPU), with the culling of whole objects.
     BeamTreeOptions topt;
-    topt.max_depth = 1;
+    topt.max_depth = s.options.max_depth;
     topt.parameterization = s.options.parameterization;
     topt.max_beams_per_level = s.options.max_beams;
     topt.atlas.width = topt.atlas.height = s.options.atlas_size;
@@ -456,15 +582,20 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     auto tree = build_beam_tree(*s.scene, frame, *interfaces, topt);
     if (!tree) {
         std::string msg = tree.error().message;
-        if (msg.find("atlas") != std::string::npos) msg = "--atlas " + std::to_string(s.options.atlas_size) + ": " + msg;
+        if (msg.find("budget") != std::string::npos)
+            msg = "--max-beams " + std::to_string(s.options.max_beams) + ": " + msg;
+        else if (msg.find("atlas") != std::string::npos)
+            msg = "--atlas " + std::to_string(s.options.atlas_size) + ": " + msg;
         return Error{tree.error().kind, msg};
     }
     st.ms.tree = tree->stats.build_ms;
     st.ms.cull = tree->stats.cull_ms;
+    st.beams_per_level = tree->stats.beams_per_level;
+    st.beams = tree->beams.size();
+    st.pairs_before_cull = tree->stats.triangle_pairs;
 
-    // 2. The frame's scene triangles in world space, per draw, for the beam pass and the shading; the LOD levels
+    // 2. The frame's scene triangles in world space, per draw, for the beam passes and the shading; the LOD levels
     // the beams choose are added as they are asked for.
-    const auto t_beams = Clock::now();
     BeamBatch batch;
     std::vector<glsl::ShadeTriangle> shade_triangles;
     std::vector<const LodChain*> chains;
@@ -474,78 +605,17 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
             chains.push_back(it == s.lods.end() ? nullptr : &it->second);
         }
     FrameGeometry geometry(*s.scene, frame, std::move(chains), batch, shade_triangles);
-    const BeamRenderer::Impl::ObjectRanges objects = s.object_ranges(*tree, frame, geometry, st);
+    const auto t_objects = Clock::now();
+    const BeamRenderer::Impl::ObjectRanges objects = s.object_ranges(*tree, frame, geometry, mirror_draw, st);
+    st.ms.cull += ms_since(t_objects);
 
-    // 3. The level-1 beams, one region each (a beam's region index is its index in the level), and their
-    // culled draws in the tree's depth-first order.
-    const BeamLevel& level = tree->levels.at(0);
-    batch.beams.resize(size_t(level.count));
-    batch.regions.resize(size_t(level.count));
-    for (int k = 0; k < level.count; ++k) {
-        const TreeBeam& tb = tree->beams[size_t(level.first + k)];
-        batch.beams[size_t(tb.region)] = tb.info;
-        batch.regions[size_t(tb.region)] = beam_region(level.atlas.regions[size_t(tb.region)]);
-    }
-    // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
-    // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
-    // a few of its triangles): on the GPU by the pair pipeline, else here.
-    const auto t_cull = Clock::now();
-    if (s.pairs) {
-        s.whole_object_draws(*tree, frame, geometry, objects, batch, st);
-    } else {
-        s.cull_triangles(*tree, frame, geometry, objects, shade_triangles, batch, st);
-    }
-    for (const BeamBatch::Draw& d : batch.draws) st.pairs_drawn += d.count;
-    const double triangle_cull_ms = ms_since(t_cull);
-    st.ms.cull += triangle_cull_ms;
-    st.beams = size_t(level.count);
-    st.pairs_before_cull = tree->stats.triangle_pairs;
-    if (s.timer) s.timer->begin_frame();
-    const gpu::TimerStage beams_timer{s.timer.get(), Impl::kTimedBeams};
-    if (s.pairs) {
-        PairDraw draw;
-        draw.timer = beams_timer;
-        draw.mode = s.options.bounding;
-        draw.quick = s.options.quick_bound;
-        auto rendered = s.pairs->render(batch, s.fine.get(), draw, s.targets);
-        if (!rendered) return rendered.error();
-        for (uint64_t px : rendered->bounding_px) st.fragments += px;
-        st.pairs_drawn = rendered->pairs;  // after the GPU's culling
-        st.pairs_quick = rendered->quick;
-        st.pairs_large = rendered->large;
-        st.pair_resubmits = rendered->resubmits;
-        st.pair_pipeline = true;
-    } else {
-        NLBT_TRY(s.beams->upload(batch));
-        BeamDraw draw;
-        draw.mode = s.options.bounding;
-        draw.source = resolved_bound_source(s.options, *s.device);
-        draw.read_polygons = false;
-        draw.quick = s.options.quick_bound;
-        draw.timer = beams_timer;
-        auto rendered = s.beams->render(draw, s.targets);
-        if (!rendered) return rendered.error();
-        for (uint64_t px : rendered->bounding_px) st.fragments += px;
-        st.ms.bounds = rendered->bound_ms;
-        st.pairs_quick = rendered->quick;
-        st.pairs_quick_empty = rendered->quick_empty;
-    }
-    st.ms.beams = ms_since(t_beams) - triangle_cull_ms;
-
-    // 4. Shading of the atlas.
-    const auto t_shade = Clock::now();
-    // The beam pass's depth is spent: the shading reuses it to classify the texels.
-    NLBT_TRY(s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *s.atlas_color, *s.targets.depth,
-                            {s.timer.get(), Impl::kTimedShade}));
-    st.ms.shade = ms_since(t_shade);
-
-    // 5. The composite: every mirror draw's BT triangles → their beams' regions this frame.
-    const auto t_comp = Clock::now();
-    EyeComposite comp;
-    comp.composited.assign(frame.draws.size(), 0);
+    // Every mirror draw's BT triangles and world → object map: for the composite, and for the shading of levels
+    // whose beams see mirrors.
     std::vector<glsl::MirrorDrawData> mirror_draws(std::max<size_t>(frame.draws.size(), 1));
     std::vector<glsl::BeamRegion> regions;
     std::vector<uint32_t> region_base(frame.draws.size(), 0);
+    EyeComposite comp;
+    comp.composited.assign(frame.draws.size(), 0);
     for (const BeamInterface& in : *interfaces) {
         const DrawItem& d = frame.draws[size_t(in.draw)];
         const auto it = s.mirror_of.find({d.mesh, d.primitive});
@@ -555,16 +625,58 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         glsl::BeamRegion none{};
         none.p3.w = -1.0f;
         regions.insert(regions.end(), mp.bt.triangle_count(), none);
-        mirror_draws[size_t(in.draw)].info =
-            glm::uvec4(mp.fine_base, mp.bt_triangle_base, region_base[size_t(in.draw)], 1u);
+        glsl::MirrorDrawData& md = mirror_draws[size_t(in.draw)];
+        md.info = glm::uvec4(mp.fine_base, mp.bt_triangle_base, region_base[size_t(in.draw)], 1u);
+        const glm::mat4 to_object = glm::inverse(d.world);
+        for (int r = 0; r < 3; ++r) md.to_object[r] = glm::row(to_object, r);
         comp.composited[size_t(in.draw)] = 1;
-    }
-    for (int k = 0; k < level.count; ++k) {
-        const TreeBeam& tb = tree->beams[size_t(level.first + k)];
-        regions[region_base[size_t(tb.draw)] + size_t(tb.bt_triangle)] = batch.regions[size_t(tb.region)];
     }
     NLBT_TRY(s.upload(s.mirror_draws, mirror_draws.data(), mirror_draws.size() * sizeof(glsl::MirrorDrawData),
                       "mirror draws"));
+
+    // 3. The levels from the deepest up: beams into the atlas, then its shading, which reads the level below.
+    if (s.timer) s.timer->begin_frame();
+    s.shade->begin_frame();
+    const int depth = int(tree->levels.size());
+    const auto shaded = [&](int level) { return s.atlas_colors[s.atlas_colors[1] ? size_t(level) % 2 : 0].get(); };
+    st.fragments_per_level.assign(size_t(depth), 0);
+    st.pairs_per_level.assign(size_t(depth), 0);
+    for (int level = depth; level >= 1; --level) {
+        const uint64_t fragments_before = st.fragments;
+        const size_t pairs_before = st.pairs_drawn;
+        NLBT_TRY(s.render_level(*tree, level, frame, geometry, objects, shade_triangles, batch, st));
+        st.fragments_per_level[size_t(level - 1)] = st.fragments - fragments_before;
+        st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
+        const auto t_shade = Clock::now();
+        AtlasMirrors m;
+        m.mirror_draws = s.mirror_draws.get();
+        m.fine_candidates = s.fine.get();
+        m.bt_vertices = s.bt_vertices.get();
+        m.bt_triangles = s.bt_triangles.get();
+        m.placeholders = s.options.placeholders;
+        if (level < depth) {
+            NLBT_TRY(s.upload_children(*tree, level));
+            m.child_ranges = s.child_ranges[size_t(level - 1)].get();
+            m.child_beams = s.child_beams[size_t(level - 1)].get();
+            m.child_atlas = shaded(level + 1);
+            const AtlasLayout& layout = tree->levels[size_t(level - 1)].atlas;
+            m.cell = uint32_t(layout.cell);
+            m.columns = uint32_t(layout.cell > 0 ? layout.width / layout.cell : 0);
+        }
+        // The beam pass's depth is spent: the shading reuses it to classify the texels.
+        NLBT_TRY(s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *shaded(level), *s.targets.depth, &m,
+                                {s.timer.get(), Impl::kTimedShade}));
+        st.ms.shade += ms_since(t_shade);
+    }
+
+    // 4. The composite: every mirror draw's BT triangles → their level-1 beams' regions this frame.
+    const auto t_comp = Clock::now();
+    const BeamLevel& top = tree->levels.at(0);
+    for (int k = 0; k < top.count; ++k) {
+        const TreeBeam& tb = tree->beams[size_t(top.first + k)];
+        regions[region_base[size_t(tb.draw)] + size_t(tb.bt_triangle)] =
+            beam_region(top.atlas.regions[size_t(tb.region)]);
+    }
     NLBT_TRY(s.upload(s.bt_regions, regions.data(), regions.size() * sizeof(glsl::BeamRegion), "BT regions"));
     const uint32_t zeros[4] = {0, 0, 0, 0};
     NLBT_TRY(s.upload(s.eye_counters, zeros, sizeof(zeros), "composite counters"));
@@ -574,7 +686,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     comp.bt_triangles = s.bt_triangles.get();
     comp.bt_regions = s.bt_regions.get();
     comp.counters = s.eye_counters.get();
-    comp.atlas = s.atlas_color.get();
+    comp.atlas = shaded(1);
     comp.atlas_sampler = s.nearest.get();
     auto image = s.eye->render(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite});
     if (!image) return image.error();
@@ -591,6 +703,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     st.unmapped_mirror_px = unmapped;
     st.covered_px = s.shade->covered_texels();
     st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
+    const uint64_t texels = uint64_t(s.options.atlas_size) * uint64_t(s.options.atlas_size);
+    st.atlas_bytes = texels * (16 + 4) + texels * 16 * (s.atlas_colors[1] ? 2 : 1);
     st.ms.composite = ms_since(t_comp);
     st.ms.total = ms_since(t_total);
     return image;

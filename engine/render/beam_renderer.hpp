@@ -1,14 +1,19 @@
 // The whole method for one frame (§4–4.7): beam tree, culled per-beam passes, atlas shading, composite.
 //
 // Per frame: the BT meshes of the scene's mirrors (built once, in object space) are moved to world space
-// and the beam tree is built on the CPU (build_beam_tree); every level-1 beam then renders the scene
-// triangles its culling kept into its region of the level's atlas (BeamPass, depth-first in the tree's
-// render order); a shading pass turns the atlas's hits into colours with the shared shading model; the
-// eye pass finally draws the scene, texturing every mirror fragment from the atlas through the fine→BT
-// map (fine_mapping.hpp), evaluated per fragment so that BT borders leave no crack. A scene without
-// mirrors costs one eye pass. One bounce for now: a mirror seen in a mirror — another one, or another part of
-// the same one (the teapot's spout in its body) — shows placeholder_color (shared/shading.glsl), as the Embree
-// reference does with max_depth 1 and exceeded_placeholders.
+// and the beam tree is built on the CPU (build_beam_tree) to max_depth levels. The levels are then rendered from
+// the deepest up (§4.6): each level's beams render the scene triangles their culling kept into their regions of the
+// level's atlas (BeamPass or PairPipeline), and a shading pass turns the atlas's hits into colours with the shared
+// shading model — a hit on a mirror reading the picture of the child beam that carries it from the level below's
+// shaded atlas, by the composite's own lookup. The eye pass finally draws the scene, texturing every mirror fragment
+// from level 1's shaded atlas through the fine→BT map (fine_mapping.hpp), evaluated per fragment so that BT borders
+// leave no crack. A scene without mirrors costs one eye pass.
+//
+// Memory does not grow with depth: a level's hits and depth are spent once it is shaded, and its shaded atlas once
+// the level above is, so two shaded atlases and one hit/depth target serve any depth (the paper keeps n copies for
+// n bounces). Beyond the last level a mirror is shaded as a diffuse surface of its base colour (the Embree
+// reference's ExceededShading::BaseColor), or shows placeholder_color with `placeholders`. Refractors are not
+// rendered yet: they show the placeholder in the eye pass and the fallback inside beams.
 #pragma once
 
 #include "beam/beam_pass.hpp"
@@ -23,6 +28,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace nlbt {
 
@@ -35,7 +41,13 @@ struct BeamRenderOptions {
     int bt_triangles = 256;
     int atlas_size = 1024;  // texels, square; one atlas per tree level
     // More beams than this in one frame is an error (the tree can grow large with the BT count).
+    // Levels of the beam tree: 1 is one bounce (a mirror seen in a mirror shows the fallback), 2 shows it.
+    int max_depth = 2;
+    static constexpr int kMaxDepth = 8;
+    // More beams than this in one level of the tree is an error (the count can grow exponentially with depth).
     size_t max_beams = 4096;
+    // Mirrors beyond the last level show placeholder_color instead of their base colour (debugging).
+    bool placeholders = false;
     // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
     // vertex stage runs on one thread and is ~10x slower per pair than a CPU core, drawn as one enclosing
     // triangle a pair (CpuTriangle: 3 vertices instead of 21); else the GPU pre-pass (BeamPass's default).
@@ -65,24 +77,28 @@ BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::D
 Status validate(const BeamRenderOptions& options);
 
 struct BeamFrameStats {
-    size_t beams = 0;              // level-1 beams rendered
-    size_t scene_triangles = 0;    // triangles of the frame's draws
-    size_t pairs_drawn = 0;        // (beam, scene triangle) pairs sent to the beam pass after all culling
-    size_t pairs_before_cull = 0;  // (beam, scene triangle) pairs without culling
+    size_t beams = 0;                           // beams rendered, all levels
+    std::vector<int> beams_per_level;           // [k]: level k + 1
+    std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
+    std::vector<size_t> pairs_per_level;        // [k]: level k + 1's share of pairs_drawn
+    uint64_t atlas_bytes = 0;            // GPU memory of the atlases (hits, depth, two shaded atlases), any depth
+    size_t scene_triangles = 0;          // triangles of the frame's draws
+    size_t pairs_drawn = 0;              // (beam, scene triangle) pairs sent to the beam pass after all culling
+    size_t pairs_before_cull = 0;        // (beam, scene triangle) pairs without culling
     size_t pairs_after_object_cull = 0;  // after the tree's per-object culling, before the per-triangle one
-    size_t pairs_cluster_empty = 0;  // of those, in clusters of 32 triangles that no ray of the beam reaches
-    uint64_t fragments = 0;        // beam-pass fragments rasterized (bounding_px summed over beams)
-    uint64_t covered_px = 0;       // atlas texels holding a hit
-    bool pair_pipeline = false;    // the beams went through the pair pipeline (else BeamPass)
-    size_t pairs_quick = 0;        // pairs rasterized from the quick bound (pair pipeline, CPU bound sources)
-    size_t pairs_quick_empty = 0;  // CPU bound sources: pairs the quick bound showed no ray can hit
-    size_t pairs_large = 0;        // pair pipeline: pairs bounded by a polygon cut into tiles
-    int pair_resubmits = 0;        // pair pipeline: renders repeated because a list outgrew its buffer
-    bool lod = false;              // geometry LOD was on (BeamRenderOptions::lod)
-    size_t lod_object_pairs = 0;   // (beam, object) pairs drawn at a coarser LOD level than the full mesh
-    size_t lod_pairs_saved = 0;    // (beam, triangle) pairs those levels left out
-    double overdraw = 0.0;         // fragments / covered_px (0 when nothing is covered)
-    size_t unmapped_mirror_px = 0; // mirror pixels of the image whose BT triangle had no beam (should be 0)
+    size_t pairs_cluster_empty = 0;      // of those, in clusters of 32 triangles that no ray of the beam reaches
+    uint64_t fragments = 0;              // beam-pass fragments rasterized (bounding_px summed over beams)
+    uint64_t covered_px = 0;             // atlas texels holding a hit
+    bool pair_pipeline = false;          // the beams went through the pair pipeline (else BeamPass)
+    size_t pairs_quick = 0;              // pairs rasterized from the quick bound (pair pipeline, CPU bound sources)
+    size_t pairs_quick_empty = 0;        // CPU bound sources: pairs the quick bound showed no ray can hit
+    size_t pairs_large = 0;              // pair pipeline: pairs bounded by a polygon cut into tiles
+    int pair_resubmits = 0;              // pair pipeline: renders repeated because a list outgrew its buffer
+    bool lod = false;                    // geometry LOD was on (BeamRenderOptions::lod)
+    size_t lod_object_pairs = 0;         // (beam, object) pairs drawn at a coarser LOD level than the full mesh
+    size_t lod_pairs_saved = 0;          // (beam, triangle) pairs those levels left out
+    double overdraw = 0.0;               // fragments / covered_px (0 when nothing is covered)
+    size_t unmapped_mirror_px = 0;       // mirror pixels of the image whose BT triangle had no beam (should be 0)
     // Wall time of each stage on the CPU. The beam pass and the shading submit without waiting for the GPU (the
     // frame waits once, for the image), so what the GPU does for them shows in gpu_ms, and in the wall time of the
     // stage that waits: the composite.
@@ -103,7 +119,7 @@ public:
     // Uploads the scene and builds the BT meshes and fine→BT maps of its mirrors. Errors: bad options,
     // mirror meshes that cannot be simplified, device failures.
     static Result<std::unique_ptr<BeamRenderer>> create(gpu::Device& device, const Scene& scene,
-                                                       const BeamRenderOptions& options);
+                                                        const BeamRenderOptions& options);
     ~BeamRenderer();
 
     // The vertex data (positions, normals) of these meshes changed in the Scene since the last call

@@ -10,7 +10,8 @@ FrameGeometry::FrameGeometry(const Scene& scene, const SceneFrame& frame, std::v
     : scene_(scene), frame_(frame), chains_(std::move(chains)), batch_(batch), shade_(shade) {
     ranges_.resize(frame.draws.size());
     size_t total = 0;
-    for (const DrawItem& d : frame.draws) total += scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].triangle_count();
+    for (const DrawItem& d : frame.draws)
+        total += scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].triangle_count();
     batch_.triangles.reserve(batch_.triangles.size() + 3 * total);
     shade_.reserve(shade_.size() + total);
     for (size_t i = 0; i < frame.draws.size(); ++i) range(i, 0);
@@ -53,7 +54,7 @@ FrameGeometry::Range FrameGeometry::emit(size_t i, const std::vector<uint32_t>& 
         };
         tri.uv01 = glm::vec4(uv(0), uv(1));
         tri.uv2 = glm::vec4(uv(2), 0.0f, 0.0f);
-        tri.info = glm::uvec4(material, uint32_t(i), d.mirrored ? 1u : 0u, 0u);
+        tri.info = glm::uvec4(material, uint32_t(i), d.mirrored ? 1u : 0u, uint32_t(t / 3));
         // Without vertex normals: the flat normal (the winding's side).
         if (p.normals.empty()) {
             const glm::vec3 fn = glm::cross(glm::vec3(tri.p[1] - tri.p[0]), glm::vec3(tri.p[2] - tri.p[0]));

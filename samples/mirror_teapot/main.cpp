@@ -59,7 +59,6 @@ int fail(const Error& e) {
     return e.kind == ErrorKind::InvalidInput ? 2 : 1;
 }
 
-
 struct SampleOptions {
     gpu::BackendType backend = gpu::BackendType::Vulkan;
     bool paper = false;
@@ -74,10 +73,10 @@ struct SampleOptions {
 
 // Every argument checked before anything is built, so a typo costs nothing.
 Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
-    std::set<std::string> value_options = {"--backend", "--scale",  "--width", "--height",
-                                           "--time",    "--frames", "--out",   "--write-gltf", "--butterflies"};
+    std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",     "--time",
+                                           "--frames",  "--out",   "--write-gltf", "--butterflies"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
-    auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation"});
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders"});
     if (!parsed) return parsed.error();
     const cli::Args& args = *parsed;
     *help = args.has("--help");
@@ -132,10 +131,15 @@ std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
 
 nlohmann::json stats_json(const BeamFrameStats& s) {
     return {{"beams", s.beams},
+            {"beams_per_level", s.beams_per_level},
+            {"fragments_per_level", s.fragments_per_level},
+            {"pairs_per_level", s.pairs_per_level},
+            {"atlas_bytes", s.atlas_bytes},
             {"raster", s.pair_pipeline ? "pair" : "hardware"},
             {"pairs_after_object_cull", s.pairs_after_object_cull},
             {"pairs_cluster_empty", s.pairs_cluster_empty},
-            {"pairs_quick", s.pairs_quick}, {"pairs_quick_empty", s.pairs_quick_empty},
+            {"pairs_quick", s.pairs_quick},
+            {"pairs_quick_empty", s.pairs_quick_empty},
             {"pairs_large", s.pairs_large},
             {"pair_resubmits", s.pair_resubmits},
             {"lod", s.lod},
@@ -220,7 +224,7 @@ int run(const SampleOptions& o) {
         // Everything of a frame is computed before any of its files is written.
         Image8 reference_image, strip;
         if (o.compare) {
-            auto reference = cli::render_mirror_reference(teapot.scene, frame, o.width, o.height);
+            auto reference = cli::render_mirror_reference(teapot.scene, frame, o.width, o.height, o.beam);
             if (!reference) return fail(reference.error());
             reference_image = encode_srgb(reference->image);
             const cli::MirrorErrorStats e = cli::mirror_error_stats(gpu_image, reference_image, reference->mirror_mask);

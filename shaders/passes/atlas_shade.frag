@@ -5,6 +5,12 @@
 // after atlas_classify.frag wrote each texel's group as depth: the depth test EQUAL runs before this shader, so
 // it sees only texels with a hit of its own group (no per-texel branch on the material, no counter: the
 // occlusion query counts the texels).
+//
+// A hit on a mirror is what that mirror shows there: the picture of the child beam that the hit's parent beam (the
+// region this texel lies in) spawned on the mirror's BT triangle, read from the child level's shaded atlas by the
+// composite's own lookup (passes/mirror_lookup.glsl). Beyond the last level, or where no child beam carries the
+// point, the mirror is shaded as a diffuse surface of its base colour (the fallback the reference follows), or
+// with placeholder_color for debugging (NLBT_SHADE_PLACEHOLDER).
 #include "shared/bindings.h"
 #include "shared/composite_data.h"
 #include "shared/frame_data.h"
@@ -15,8 +21,64 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials 
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_TRIANGLES)) readonly buffer Triangles { ShadeTriangle tris[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_BASE_COLOR)) uniform sampler2D base_color_texture;
 layout(NLBT_SET_BINDING(NLBT_SLOT_ATLAS_HITS)) uniform usampler2D hits;
+// The child level (NLBT_SHADE_CHILDREN).
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MIRROR_DRAWS)) readonly buffer Mirrors { MirrorDrawData mirrors[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_FINE_CANDIDATES)) readonly buffer Fine { uint fine[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_VERTICES)) readonly buffer BtVertices { vec4 bt_vertices[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTriangles { uvec4 bt_triangles[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRanges { ChildRange child_ranges[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
+layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
+#include "passes/mirror_lookup.glsl"
 
-NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;  // x: texture group
+// x: texture group; y: the atlas layout's cell side, z: its columns (texel → region); w: NLBT_SHADE_* flags
+NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;
+
+// where: x the mirror's draw, y the parent's first ChildBeam, z their count. Binary search by (draw, BT triangle).
+BeamRegion mirror_region_of(uvec4 where, uint bt) {
+    uint lo = where.y, hi = where.y + where.z;
+    while (lo < hi) {
+        const uint mid = (lo + hi) / 2u;
+        const uvec2 k = children[mid].key.xy;
+        if (k.x < where.x || (k.x == where.x && k.y < bt))
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    BeamRegion r;
+    r.p12 = vec4(0.0);
+    r.p3 = vec4(0.0, 0.0, 0.0, -1.0);
+    if (lo < where.y + where.z && children[lo].key.x == where.x && children[lo].key.y == bt) {
+        r.p12 = children[lo].p12;
+        r.p3 = vec4(children[lo].p3.xy, 0.0, 0.0);
+    }
+    return r;
+}
+
+// The region (beam of this level) that texel holds: AtlasLayout's two triangles per square cell, the first above
+// the cell's free diagonal (local x + y < cell - 1), the second below it.
+uint region_of_texel(ivec2 texel) {
+    const uint cell = push.group.y;
+    const uvec2 c = uvec2(texel) / cell, local = uvec2(texel) - c * cell;
+    return 2u * (c.y * push.group.z + c.x) + (local.x + local.y >= cell ? 1u : 0u);
+}
+
+// What the mirror draw shows at world point p of its fine triangle, seen from this texel's beam.
+bool mirror_picture(uint draw, uint fine_triangle, vec3 p, out vec3 color) {
+    color = vec3(0.0);
+    if ((push.group.w & NLBT_SHADE_CHILDREN) == 0u) return false;
+    const MirrorDrawData md = mirrors[draw];
+    if (md.info.w == 0u) return false;
+    const uvec4 range = child_ranges[region_of_texel(ivec2(gl_FragCoord.xy))].range;
+    if (range.y == 0u) return false;
+    const vec3 object = vec3(dot(md.to_object[0], vec4(p, 1.0)), dot(md.to_object[1], vec4(p, 1.0)),
+                             dot(md.to_object[2], vec4(p, 1.0)));
+    vec2 at;
+    BeamRegion r;
+    if (!mirror_locate(md, uvec4(draw, range.x, range.y, 0u), fine_triangle, object, at, r)) return false;
+    color = mirror_read_region(child_atlas, at, r);
+    return true;
+}
 
 layout(early_fragment_tests) in;
 layout(location = 0) out vec4 out_color;
@@ -37,12 +99,15 @@ void main() {
     vec4 base = m.base_color;
     if (m.flags.y != 0u) base *= textureLod(base_color_texture, uv, 0.0);  // neighbours are other triangles: no derivatives
     const uint kind = m.flags.x;
+    const bool specular = kind == NLBT_KIND_MIRROR || kind == NLBT_KIND_REFRACTOR;
     vec3 color;
     if (kind == NLBT_KIND_UNLIT) {
         color = base.rgb;
-    } else if (kind == NLBT_KIND_MIRROR || kind == NLBT_KIND_REFRACTOR) {
-        color = placeholder_color(kind);  // a mirror seen in a mirror: one bounce for now
-    } else {
+    } else if (specular && mirror_picture(tri.info.y, tri.info.w, p, color)) {
+        // the child beam's picture
+    } else if (specular && (push.group.w & NLBT_SHADE_PLACEHOLDER) != 0u) {
+        color = placeholder_color(kind);
+    } else {  // diffuse, and the fallback of mirrors and refractors
         color = base.rgb * frame.ambient.rgb;
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;

@@ -5,52 +5,60 @@
 #define NLBT_BINDINGS_H
 
 // Eye pass (passes/eye.*): vertex pulling from storage buffers.
-#define NLBT_SLOT_FRAME 0        // uniform: FrameUniforms (camera, lights)
-#define NLBT_SLOT_POSITIONS 1    // storage: vec4 positions (object space)
-#define NLBT_SLOT_NORMALS 2      // storage: vec4 normals (object space)
-#define NLBT_SLOT_TEXCOORDS 3    // storage: vec2 texcoords
-#define NLBT_SLOT_DRAWS 4        // storage: DrawData per draw item
-#define NLBT_SLOT_MATERIALS 5    // storage: MaterialData per material
-#define NLBT_SLOT_BASE_COLOR 6   // sampled texture: the draw's base colour texture (sRGB)
+#define NLBT_SLOT_FRAME 0       // uniform: FrameUniforms (camera, lights)
+#define NLBT_SLOT_POSITIONS 1   // storage: vec4 positions (object space)
+#define NLBT_SLOT_NORMALS 2     // storage: vec4 normals (object space)
+#define NLBT_SLOT_TEXCOORDS 3   // storage: vec2 texcoords
+#define NLBT_SLOT_DRAWS 4       // storage: DrawData per draw item
+#define NLBT_SLOT_MATERIALS 5   // storage: MaterialData per material
+#define NLBT_SLOT_BASE_COLOR 6  // sampled texture: the draw's base colour texture (sRGB)
 
 // Beam pass (passes/beam.*, passes/beam_bound.vert): the nonlinear rasterizer (§4.2–4.3).
-#define NLBT_SLOT_BEAMS 7                // storage: BeamInfo per beam
-#define NLBT_SLOT_BEAM_REGIONS 8         // storage: BeamRegion per beam (its triangle in the atlas)
-#define NLBT_SLOT_BEAM_TRIANGLES 9       // storage: vec4 world positions, 3 per scene triangle
-#define NLBT_SLOT_BEAM_TRIANGLE_IDS 10   // storage: uint id per scene triangle
-#define NLBT_SLOT_BEAM_POLYS 11          // storage: BeamPairPoly per (beam, triangle) pair of a draw
-#define NLBT_SLOT_BEAM_COUNTERS 12       // storage: uint fragment counters (bounding_px)
+#define NLBT_SLOT_BEAMS 7               // storage: BeamInfo per beam
+#define NLBT_SLOT_BEAM_REGIONS 8        // storage: BeamRegion per beam (its triangle in the atlas)
+#define NLBT_SLOT_BEAM_TRIANGLES 9      // storage: vec4 world positions, 3 per scene triangle
+#define NLBT_SLOT_BEAM_TRIANGLE_IDS 10  // storage: uint id per scene triangle
+#define NLBT_SLOT_BEAM_POLYS 11         // storage: BeamPairPoly per (beam, triangle) pair of a draw
+#define NLBT_SLOT_BEAM_COUNTERS 12      // storage: uint fragment counters (bounding_px)
 
 // GPU-driven pair pipeline (passes/pair_*): with BEAMS, BEAM_REGIONS, BEAM_TRIANGLES, BEAM_TRIANGLE_IDS,
 // BEAM_POLYS (per large pair) and BEAM_COUNTERS (fragments per beam). Numbers repeat only between slots
 // that no pipeline of the pipeline uses together.
-#define NLBT_SLOT_PAIR_CHUNKS 1          // storage: PairChunk work list of the culling stage
-#define NLBT_SLOT_PAIR_LIST 2            // storage: uvec2 (beam, triangle) per kept pair
-#define NLBT_SLOT_PAIR_COUNTS 3          // storage: uint counters and dispatch arguments (NLBT_PAIR_*)
-#define NLBT_SLOT_PAIR_SMALL 4           // storage: PairHit per tile with a hit
-#define NLBT_SLOT_PAIR_LARGE 5           // storage: uvec4 (beam, triangle, box x0|y0<<16, box x1|y1<<16) per large pair
-#define NLBT_SLOT_PAIR_DEPTH 14          // storage: uint per atlas texel, the nearest t's bits (atomicMin)
-#define NLBT_SLOT_PAIR_WINNER 1          // storage: uint per atlas texel, the nearest hit's triangle (atomicMin)
-#define NLBT_SLOT_PAIR_OWNER 0           // storage: uint per atlas texel, the beam whose hit it holds (the one
-                                         // storage use of slot 0, FRAME's; they never share a pipeline)
-#define NLBT_SLOT_PAIR_EXCLUDE 4         // storage: uint fine→BT candidate lists (NLBT_PAIR_CHUNK_EXCLUDE)
-#define NLBT_SLOT_PAIR_TILES 10          // storage: uvec2 (large pair, tile x0 | y0 << 16) per tile
+#define NLBT_SLOT_PAIR_CHUNKS 1  // storage: PairChunk work list of the culling stage
+#define NLBT_SLOT_PAIR_LIST 2    // storage: uvec2 (beam, triangle) per kept pair
+#define NLBT_SLOT_PAIR_COUNTS 3  // storage: uint counters and dispatch arguments (NLBT_PAIR_*)
+#define NLBT_SLOT_PAIR_SMALL 4   // storage: PairHit per tile with a hit
+#define NLBT_SLOT_PAIR_LARGE 5   // storage: uvec4 (beam, triangle, box x0|y0<<16, box x1|y1<<16) per large pair
+#define NLBT_SLOT_PAIR_DEPTH 14  // storage: uint per atlas texel, the nearest t's bits (atomicMin)
+#define NLBT_SLOT_PAIR_WINNER 1  // storage: uint per atlas texel, the nearest hit's triangle (atomicMin)
+#define NLBT_SLOT_PAIR_OWNER \
+    0                             // storage: uint per atlas texel, the beam whose hit it holds (the one
+                                  // storage use of slot 0, FRAME's; they never share a pipeline)
+#define NLBT_SLOT_PAIR_EXCLUDE 4  // storage: uint fine→BT candidate lists (NLBT_PAIR_CHUNK_EXCLUDE)
+#define NLBT_SLOT_PAIR_TILES 10   // storage: uvec2 (large pair, tile x0 | y0 << 16) per tile
 
 // The passes below reuse storage slots of passes they never share a pipeline with (slots end at 14; each
 // number keeps one resource type).
 // Mirror composite (passes/eye_mirror.*): mirrors of the eye pass textured from the shaded atlas.
-#define NLBT_SLOT_COMPOSITE_COUNTERS 3   // storage: uint counters (x: mirror fragments with no beam)
-#define NLBT_SLOT_INDICES 7              // storage: uint indices of the eye pass (vertex pulling by triangle)
-#define NLBT_SLOT_MIRROR_DRAWS 8         // storage: MirrorDrawData per draw
-#define NLBT_SLOT_FINE_CANDIDATES 9      // storage: uint per-fine-triangle offsets, then candidate BT triangles
-#define NLBT_SLOT_BT_VERTICES 10         // storage: vec4 position, vec4 normal per BT vertex (object space)
-#define NLBT_SLOT_BT_TRIANGLES 11        // storage: uvec4 BT triangle (absolute vertex indices)
-#define NLBT_SLOT_BT_REGIONS 12          // storage: BeamRegion per (mirror draw, BT triangle); p3.w < 0: no beam
-#define NLBT_SLOT_ATLAS 13               // sampled texture: the shaded atlas (RGBA32Float, read by texelFetch)
+#define NLBT_SLOT_COMPOSITE_COUNTERS 3  // storage: uint counters (x: mirror fragments with no beam)
+#define NLBT_SLOT_INDICES 7             // storage: uint indices of the eye pass (vertex pulling by triangle)
+#define NLBT_SLOT_MIRROR_DRAWS 8        // storage: MirrorDrawData per draw
+#define NLBT_SLOT_FINE_CANDIDATES 9     // storage: uint per-fine-triangle offsets, then candidate BT triangles
+#define NLBT_SLOT_BT_VERTICES 10        // storage: vec4 position, vec4 normal per BT vertex (object space)
+#define NLBT_SLOT_BT_TRIANGLES 11       // storage: uvec4 BT triangle (absolute vertex indices)
+#define NLBT_SLOT_BT_REGIONS 12         // storage: BeamRegion per (mirror draw, BT triangle); p3.w < 0: no beam
+#define NLBT_SLOT_ATLAS 13              // sampled texture: the shaded atlas (RGBA32Float, read by texelFetch)
 
 // Atlas shading (passes/atlas_shade.*): the beam pass's hits → colours (with FRAME, MATERIALS, BASE_COLOR).
-#define NLBT_SLOT_SHADE_TRIANGLES 7      // storage: ShadeTriangle per scene triangle of the frame
-#define NLBT_SLOT_ATLAS_HITS 13          // sampled texture: the hit target (RGBA32Uint)
+#define NLBT_SLOT_SHADE_TRIANGLES 7  // storage: ShadeTriangle per scene triangle of the frame
+#define NLBT_SLOT_ATLAS_HITS 13      // sampled texture: the hit target (RGBA32Uint)
+// ... and of a level with a child level (with MIRROR_DRAWS, FINE_CANDIDATES, BT_VERTICES, BT_TRIANGLES):
+#define NLBT_SLOT_CHILD_RANGES 12  // storage: ChildRange per beam of the level shaded
+#define NLBT_SLOT_CHILD_BEAMS 3    // storage: ChildBeam, per parent sorted by (draw, BT triangle)
+#define NLBT_SLOT_CHILD_ATLAS \
+    14  // sampled texture: the child level's shaded atlas (the one sampled use of 14;
+        // GL's texture units and Vulkan's per-pipeline layouts keep it apart from
+        // PAIR_DEPTH's storage)
 
 // Per-fragment counters (the beam pass's bounding_px where the GPU counts it) are spread over slots on
 // separate 64-byte lines: software rasterizers shade 64x64-pixel tiles on several threads at once, and atomics of
@@ -59,6 +67,6 @@
 #define NLBT_COUNTER_SLOTS 4u
 #define NLBT_COUNTER_STRIDE 16u  // uints from one slot to the next
 #define NLBT_COUNTER_INDEX(c, xy) \
-    (((c) * NLBT_COUNTER_SLOTS + ((uint((xy).x) >> 6u) & 1u) + 2u * ((uint((xy).y) >> 6u) & 1u)) * NLBT_COUNTER_STRIDE)
+    (((c)*NLBT_COUNTER_SLOTS + ((uint((xy).x) >> 6u) & 1u) + 2u * ((uint((xy).y) >> 6u) & 1u)) * NLBT_COUNTER_STRIDE)
 
 #endif

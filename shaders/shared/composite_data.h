@@ -9,11 +9,12 @@ NLBT_GLSL_NAMESPACE_BEGIN
 
 // A scene triangle of the frame as the atlas shading reads it: world corners and normals, texture coordinates.
 struct ShadeTriangle {
-    vec4 p[3];    // xyz world positions
-    vec4 n[3];    // xyz world normals (not normalised)
-    vec4 uv01;    // texture coordinates of corners 0 (xy) and 1 (zw)
-    vec4 uv2;     // xy: of corner 2
-    uvec4 info;   // x: material index, y: draw, z: 1 when the draw's transform mirrors
+    vec4 p[3];   // xyz world positions
+    vec4 n[3];   // xyz world normals (not normalised)
+    vec4 uv01;   // texture coordinates of corners 0 (xy) and 1 (zw)
+    vec4 uv2;    // xy: of corner 2
+    uvec4 info;  // x: material index, y: draw, z: 1 when the draw's transform mirrors, w: the triangle's index in
+                 // the index list it came from (of a mirror or refractor: its fine triangle, level 0 always)
 };
 
 // Atlas shading classifies every texel with a hit by the texture group of its material (0: untextured, k + 1:
@@ -22,11 +23,28 @@ struct ShadeTriangle {
 // below 2^24.
 #define NLBT_SHADE_GROUP_DEPTH(group) (float((group) + 1u) * (1.0f / 16777216.0f))
 
-// Per draw of the eye pass: how a mirror draw finds its BT triangles (unused for other draws).
+// Per draw of the frame: how a mirror draw finds its BT triangles (unused for other draws).
 struct MirrorDrawData {
     uvec4 info;  // x: first entry of the draw's fine-triangle offset table in the candidate buffer,
                  // y: first BT triangle (NLBT_SLOT_BT_TRIANGLES), z: first region (NLBT_SLOT_BT_REGIONS), w: 1 = mirror
+    vec4 to_object[3];  // rows of the world → object affine map (the BT mesh lives in object space)
 };
+
+// The child beams of one tree level as the atlas shading of the level above finds them (§4.6): per parent beam
+// (the region index of the level being shaded) the range of its children in the ChildBeam list, sorted by
+// (draw, BT triangle) so that a hit on a mirror finds the child beam that carries the picture by binary search.
+struct ChildRange {
+    uvec4 range;  // x: first ChildBeam, y: count
+};
+struct ChildBeam {
+    uvec4 key;  // x: the draw of the child's reflector, y: its BT triangle (within the draw's primitive)
+    vec4 p12;   // the child's region in the child level's atlas (BeamRegion's fields)
+    vec4 p3;
+};
+
+// AtlasShadePush.group.w flags.
+#define NLBT_SHADE_CHILDREN 1u     // a child level exists: mirror hits read its shaded atlas
+#define NLBT_SHADE_PLACEHOLDER 2u  // mirror hits without a child show placeholder_color (debug) instead of the fallback
 
 NLBT_GLSL_NAMESPACE_END
 

@@ -45,17 +45,18 @@ std::vector<int> dynamic_meshes() {
 struct Reference {
     ImageF image;
     std::vector<uint8_t> mirror;  // per pixel: the primary ray hits the mirror
-    // Mirror pixels whose reflected ray meets the mirror again (the teapot's spout in its body): one bounce
-    // shows the placeholder there in the reference, and the reflector's own surface is absent from its beams.
+    // Mirror pixels whose reflected ray meets the mirror again (the teapot's spout in its body, its knob in the lid):
+    // the second level's beams, or the fallback beyond it.
     std::vector<uint8_t> self;
 };
 
+// Traced by the beam renderer's default rules: its depth, the base-colour fallback beyond it.
 Reference reference_at(const SceneFrame& frame) {
     reference::ReferenceOptions o;
     o.width = kWidth;
     o.height = kHeight;
-    o.max_depth = 1;
-    o.exceeded_placeholders = true;
+    o.max_depth = BeamRenderOptions{}.max_depth;
+    o.exceeded = reference::ExceededShading::BaseColor;
     auto tracer = reference::ReferenceTracer::create(shared().scene.scene, frame, o);
     REQUIRE_MESSAGE(tracer.has_value(), (tracer ? std::string() : tracer.error().message));
     Reference r;
@@ -67,7 +68,7 @@ Reference reference_at(const SceneFrame& frame) {
             const auto tr = (*tracer)->trace((*tracer)->camera_ray(x, y), true);
             const size_t i = size_t(y) * kWidth + size_t(x);
             r.mirror[i] = !tr.path.empty() && tr.path[0].hit.kind == SurfaceKind::Mirror;
-            r.self[i] = r.mirror[i] && tr.depth_exceeded;
+            r.self[i] = r.mirror[i] && (tr.bounces >= 2 || tr.depth_exceeded);
         }
     return r;
 }
@@ -132,8 +133,8 @@ test::TestScene sphere_room() {
 TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 95 % of the mirror") {
     test::TestScene room = sphere_room();
     reference::ReferenceOptions o = test::options(kWidth, kHeight);
-    o.max_depth = 1;
-    o.exceeded_placeholders = true;
+    o.max_depth = BeamRenderOptions{}.max_depth;
+    o.exceeded = reference::ExceededShading::BaseColor;
     auto tracer = reference::ReferenceTracer::create(room.scene, room.frame, o);
     REQUIRE(tracer.has_value());
     const Image8 expected = encode_srgb((*tracer)->render());
@@ -170,9 +171,9 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
     test::check_no_messages();
 }
 
-// The teapot reflects its spout, handle and lid (a mirror in a mirror: the reference shows the placeholder
-// there), and its small, curved reflection of the checkered floor is high-frequency at this size, so single
-// samples disagree more than on the sphere: these thresholds pin today's figures (docs/PERFORMANCE.md).
+// The teapot reflects its spout, handle and lid (a mirror in a mirror: the second level's beams), and its small, curved
+// reflection of the checkered floor is high-frequency at this size, so single samples disagree more than on the sphere:
+// these thresholds pin today's figures (docs/PERFORMANCE.md).
 TEST_CASE("the mirror teapot against Embree") {
     const SceneFrame frame = frame_at(0.7f);
     const Reference ref = reference_at(frame);
@@ -191,11 +192,10 @@ TEST_CASE("the mirror teapot against Embree") {
         const double single16 = fraction_within(actual, expected, single, 16, &single_px);
         std::vector<uint8_t> all(ref.mirror.size(), 1);
         const double all8 = fraction_within(actual, expected, all, 8);
-        MESSAGE(name << ": " << mirror_px << " mirror px, " << 100.0 * within16 << " % within 16/255; the "
-                     << single_px << " that reflect no mirror: " << 100.0 * single16 << " %; all pixels "
-                     << 100.0 * all8 << " % within 8/255; beams " << st.beams << ", pairs " << st.pairs_drawn
-                     << " of " << st.pairs_before_cull << ", overdraw " << st.overdraw << ", unmapped "
-                     << st.unmapped_mirror_px);
+        MESSAGE(name << ": " << mirror_px << " mirror px, " << 100.0 * within16 << " % within 16/255; the " << single_px
+                     << " that reflect no mirror: " << 100.0 * single16 << " %; all pixels " << 100.0 * all8
+                     << " % within 8/255; beams " << st.beams << ", pairs " << st.pairs_drawn << " of "
+                     << st.pairs_before_cull << ", overdraw " << st.overdraw << ", unmapped " << st.unmapped_mirror_px);
         CHECK(mirror_px > 2000u);
         CHECK(st.unmapped_mirror_px <= mirror_px / 1000);
         CHECK(single16 >= 0.74);
@@ -239,11 +239,11 @@ TEST_CASE("geometry LOD draws fewer pairs and stays within its error budget of f
         size_t n = 0;
         const double same = fraction_within(images[k], images[0], single, 16, &n);
         const double within16 = fraction_within(images[k], expected, single, 16);
-        MESSAGE("LOD at " << budgets[k] << " texel(s): " << stats[k].lod_object_pairs << " (beam, object) pairs coarser, "
-                          << stats[k].pairs_after_object_cull << " pairs after object culling (off: "
-                          << stats[0].pairs_after_object_cull << "), " << 100.0 * (1.0 - same) << " % of " << n
-                          << " mirror px changed by > 16/255; against Embree " << 100.0 * within16 << " % within 16/255 (off "
-                          << 100.0 * off16 << " %)");
+        MESSAGE("LOD at " << budgets[k] << " texel(s): " << stats[k].lod_object_pairs
+                          << " (beam, object) pairs coarser, " << stats[k].pairs_after_object_cull
+                          << " pairs after object culling (off: " << stats[0].pairs_after_object_cull << "), "
+                          << 100.0 * (1.0 - same) << " % of " << n << " mirror px changed by > 16/255; against Embree "
+                          << 100.0 * within16 << " % within 16/255 (off " << 100.0 * off16 << " %)");
         CHECK(stats[k].lod_object_pairs > 0u);
         CHECK(stats[k].lod_pairs_saved > 0u);
         CHECK(stats[k].pairs_after_object_cull + stats[k].lod_pairs_saved == stats[0].pairs_after_object_cull);
@@ -253,7 +253,8 @@ TEST_CASE("geometry LOD draws fewer pairs and stays within its error budget of f
     }
     CHECK(stats[2].lod_pairs_saved >= stats[1].lod_pairs_saved);
     test::expect_images_close("mirror_teapot_lod." + test::backend_label(), images[1], images[0], 16, 0.01);
-    CHECK(write_png(test::artifact_dir() + "/mirror_teapot_lod." + test::backend_label() + ".png", images[2]).has_value());
+    CHECK(write_png(test::artifact_dir() + "/mirror_teapot_lod." + test::backend_label() + ".png", images[2])
+              .has_value());
     test::check_no_messages();
 }
 
@@ -314,7 +315,8 @@ TEST_CASE("parameters that cannot work are errors that name the option") {
 // The GPU-driven pair pipeline (culling, quick bounds and the compute raster) gives the hardware path's
 // image: the same rays, the same nearest hits. `full` through it holds every hit, so a bound that lost one
 // would show as a difference between its tight and full images.
-// Skipped by default: its compute shaders take minutes to compile on a cold Mesa cache (test_mirror_pair.*, ctest -L slow).
+// Skipped by default: its compute shaders take minutes to compile on a cold Mesa cache (test_mirror_pair.*, ctest -L
+// slow).
 TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bounds miss nothing against full" *
           doctest::skip()) {
     test::TestScene room = sphere_room();
@@ -343,7 +345,8 @@ TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bo
     MESSAGE("pair pipeline: " << 100.0 * same_hw << " % of pixels within 1/255 of the hardware path; tight vs full "
                               << 100.0 * same_full << " % identical; pairs " << tight.pairs_drawn << " (quick "
                               << tight.pairs_quick << ", large " << tight.pairs_large << "), fragments "
-                              << tight.fragments << " (full " << full.fragments << ", hardware " << hw.fragments << ")");
+                              << tight.fragments << " (full " << full.fragments << ", hardware " << hw.fragments
+                              << ")");
     CHECK(same_hw >= 0.999);
     CHECK(same_full == 1.0);
     CHECK(tight.covered_px == full.covered_px);

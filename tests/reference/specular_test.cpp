@@ -200,7 +200,7 @@ TEST_CASE("a right-angle prism reflects totally inside above the critical angle 
     }
 }
 
-TEST_CASE("paths longer than max_depth end black; each bounce is one more ray") {
+TEST_CASE("paths longer than max_depth end as ExceededShading says; each bounce is one more ray") {
     // The eye ray goes down -z, mirror 1 at the origin sends it to +x, mirror 2 at x = 3 sends it up +z to a red quad.
     TestScene s;
     const int m = s.add_material(mirror());
@@ -213,6 +213,7 @@ TEST_CASE("paths longer than max_depth end black; each bounce is one more ray") 
         CAPTURE(depth);
         auto o = options(4, 4);
         o.max_depth = depth;
+        o.exceeded = reference::ExceededShading::Black;
         const auto r = make_tracer(s, o)->trace(ray, true);
         CHECK(r.hit);
         if (depth >= 2) {
@@ -235,16 +236,25 @@ TEST_CASE("paths longer than max_depth end black; each bounce is one more ray") 
     hall.add(quad({-1, -1, 1}, {0, 2, 0}, {2, 0, 0}, hm));
     auto o = options(4, 4);
     o.max_depth = 8;
+    o.exceeded = reference::ExceededShading::Black;
     const auto r = make_tracer(hall, o)->trace(Ray{{0.1f, 0.2f, 0}, {0, 0, -1}});
     CHECK(r.depth_exceeded);
     CHECK(r.bounces == 8);
     CHECK(r.rays == 9);
     CHECK(r.color == glm::vec3(0.0f));
-    // exceeded_placeholders: the cut path shows the placeholder of the mirror it reached instead.
-    o.exceeded_placeholders = true;
+    // Placeholder: the cut path shows the placeholder of the mirror it reached instead.
+    o.exceeded = reference::ExceededShading::Placeholder;
     const auto p = make_tracer(hall, o)->trace(Ray{{0.1f, 0.2f, 0}, {0, 0, -1}});
     CHECK(p.depth_exceeded);
     CHECK(p.color == glsl::placeholder_color(NLBT_KIND_MIRROR));
+    // BaseColor (the default, the beam renderer's fallback): the mirror it reached, shaded as a diffuse surface of
+    // its base colour — without lights, the ambient term alone.
+    o.exceeded = reference::ExceededShading::BaseColor;
+    const auto b = make_tracer(hall, o)->trace(Ray{{0.1f, 0.2f, 0}, {0, 0, -1}});
+    CHECK(b.depth_exceeded);
+    CHECK(b.rays == 9);
+    REQUIRE(hall.frame.lights.empty());
+    check_vec(b.color, glm::vec3(mirror().base_color) * NLBT_AMBIENT);
 }
 
 TEST_CASE("interpolated normals that would send a reflection below the surface fall back to the flat normal") {

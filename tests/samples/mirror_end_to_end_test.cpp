@@ -25,8 +25,9 @@ std::string log_name() {
     return "mirror_e2e_" + backend_label() + ".log";
 }
 
-// Few BT triangles and a small atlas keep the beam passes short on a software rasterizer.
-const std::string kSmallBeams = " --bt-triangles 64 --atlas 128";
+// Few BT triangles and a small atlas keep the beam passes short on a software rasterizer (the default two levels:
+// about 700 beams in the second).
+const std::string kSmallBeams = " --bt-triangles 64 --atlas 256";
 
 }  // namespace
 
@@ -58,6 +59,10 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
     for (const auto& frame : stats["frames"]) {
         CAPTURE(frame.dump());
         CHECK(frame["beams"].get<int>() > 0);
+        REQUIRE(frame["beams_per_level"].size() == 2);  // the teapot sees its spout, handle and lid
+        CHECK(frame["beams_per_level"][0].get<int>() + frame["beams_per_level"][1].get<int>() ==
+              frame["beams"].get<int>());
+        CHECK(frame["atlas_bytes"].get<uint64_t>() == 256ull * 256 * (16 + 4 + 2 * 16));
         CHECK(frame["pairs_drawn"].get<int>() <= frame["pairs_before_cull"].get<int>());
         const auto& c = frame["compare"];
         // The teapot stands in the middle of the view: a good share of the pixels are mirror.
@@ -91,8 +96,7 @@ TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
                             " --frames 1 --embree-frames 1 --warmup 0 --width 96 --height 64 --json" + kSmallBeams +
-                            " > " + path +
-                            " 2>/dev/null";
+                            " > " + path + " 2>/dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     const nlohmann::json j = read_json(path);
     REQUIRE(j.is_object());

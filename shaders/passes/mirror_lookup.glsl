@@ -1,0 +1,96 @@
+// A point of a fine mirror → its picture in a shaded atlas (§4.4): the one lookup of the eye composite
+// (eye_mirror.frag, level 1) and of the atlas shading (atlas_shade.frag: a mirror seen inside a beam, read from the
+// child level). The point finds its place on the BT mesh by the shell projection over its fine triangle's candidate
+// BT triangles (engine/bt/fine_mapping.hpp, shared/bt_locate.glsl), which depends on the position alone, so points
+// on both sides of a BT edge agree: no crack. The region is then read bilinearly over the texels the beam owns
+// (centres inside its base triangle, the beam pass's rule), so no texel of a neighbouring region or of the gap leaks
+// in.
+//
+// The including shader declares the buffers `fine` (NLBT_SLOT_FINE_CANDIDATES), `bt_vertices` and `bt_triangles`,
+// and defines where a BT triangle's picture is:
+//     BeamRegion mirror_region_of(uvec4 where, uint bt);  // p3.w < 0: no beam carries BT triangle bt
+// `where` is the caller's context (the composite: the draw's MirrorDrawData info; the shading: the parent's
+// children).
+#ifndef NLBT_MIRROR_LOOKUP_GLSL
+#define NLBT_MIRROR_LOOKUP_GLSL
+
+#include "shared/beam_pass.h"
+#include "shared/beam_ray.glsl"
+#include "shared/bt_locate.glsl"
+#include "shared/composite_data.h"
+
+BeamRegion mirror_region_of(uvec4 where, uint bt);
+
+BtTriangle mirror_bt_triangle(uint t) {
+    const uvec4 i = bt_triangles[t];
+    BtTriangle r;
+    r.v0 = bt_vertices[2u * i.x].xyz;
+    r.v1 = bt_vertices[2u * i.y].xyz;
+    r.v2 = bt_vertices[2u * i.z].xyz;
+    r.n0 = bt_vertices[2u * i.x + 1u].xyz;
+    r.n1 = bt_vertices[2u * i.y + 1u].xyz;
+    r.n2 = bt_vertices[2u * i.z + 1u].xyz;
+    return r;
+}
+
+// The point `object` (the mirror's object space) of fine triangle `fine_triangle` of the mirror draw `md`: the
+// pixel position of its picture in the atlas (`at`) and the region holding it. False when no candidate BT triangle
+// has a beam (candidates without one — facing away at a silhouette — are passed over while another has one: a
+// visible point then reads the nearest picture rather than none).
+bool mirror_locate(MirrorDrawData md, uvec4 where, uint fine_triangle, vec3 object, out vec2 at, out BeamRegion r) {
+    const uint table = md.info.x + fine_triangle;
+    const uint first = fine[table], last = fine[table + 1u];
+    vec4 best = vec4(-1.0, -1.0, -1.0, 0.0);
+    bool found = false;
+    for (uint c = first; c < last; ++c) {
+        const uint t = fine[c];
+        const BeamRegion candidate = mirror_region_of(where, t);
+        if (candidate.p3.w < 0.0) continue;
+        const vec4 l = bt_project(mirror_bt_triangle(md.info.y + t), object);
+        if (!found || bt_better(l, best)) {
+            best = l;
+            r = candidate;
+        }
+        found = true;
+    }
+    if (!found) {
+        at = vec2(0.0);
+        return false;
+    }
+    best = bt_clamped(best);
+    at = best.x * r.p12.xy + best.y * r.p12.zw + best.z * r.p3.xy;
+    return true;
+}
+
+bool mirror_owned(ivec2 texel, BeamRegion r) {
+    const vec3 w = beam_omega_2d(vec2(texel) + 0.5, r.p12.xy, r.p12.zw, r.p3.xy);
+    return !(w.x < 0.0 || w.y < 0.0 || w.z < 0.0);
+}
+
+// Bilinear over the owned texels of `atlas` around p (pixels); where none of the four is owned (a sharp corner),
+// the owned texel nearest the region's centroid along the way there.
+vec3 mirror_read_region(sampler2D atlas, vec2 p, BeamRegion r) {
+    const vec2 q = p - 0.5;
+    const ivec2 base = ivec2(floor(q));
+    const vec2 f = q - vec2(base);
+    vec3 sum = vec3(0.0);
+    float weight = 0.0;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+            const ivec2 texel = base + ivec2(i, j);
+            if (!mirror_owned(texel, r)) continue;
+            const float wt = (i == 0 ? 1.0 - f.x : f.x) * (j == 0 ? 1.0 - f.y : f.y);
+            sum += wt * texelFetch(atlas, texel, 0).rgb;
+            weight += wt;
+        }
+    if (weight > 1e-4) return sum / weight;
+    const vec2 middle = (r.p12.xy + r.p12.zw + r.p3.xy) / 3.0;
+    const vec2 step = normalize(middle - p) * 0.5;
+    for (int k = 1; k <= 16; ++k) {
+        const ivec2 texel = ivec2(floor(p + float(k) * step));
+        if (mirror_owned(texel, r)) return texelFetch(atlas, texel, 0).rgb;
+    }
+    return texelFetch(atlas, ivec2(floor(middle)), 0).rgb;
+}
+
+#endif
