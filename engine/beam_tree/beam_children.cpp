@@ -80,6 +80,7 @@ ParentView view_from_parent(const TreeBeam& parent, float path_scale, const Worl
     pv.parent_unit = glm::normalize(d);
     // The parent's |d(ω)| interpolates its path lengths (scaled to a mean of 1 by beam_prepare).
     pv.dir = scatter_vertex(wi, v, pv.parent_unit, glm::length(d) * path_scale + glm::distance(q, o), inside);
+    pv.dir.outside = pr.exact ? std::max(0.0f, -std::min({pr.omega.x, pr.omega.y, pr.omega.z})) : INFINITY;
     return pv;
 }
 
@@ -162,6 +163,10 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
         if (parent.interface >= 0 && std::find(seen.begin(), seen.end(), parent.interface) == seen.end())
             seen.push_back(parent.interface);
         const SelfReach self = self_reach(parent);
+        const glm::vec3 b0 = glsl::beam_xyz(parent.beam.base[0]), b1 = glsl::beam_xyz(parent.beam.base[1]),
+                        b2 = glsl::beam_xyz(parent.beam.base[2]);
+        const glm::vec4 parent_base((b0 + b1 + b2) / 3.0f,
+                                    std::max({glm::distance(b0, b1), glm::distance(b1, b2), glm::distance(b2, b0)}));
         for (const int f : seen) {
             const WorldInterface& wi = interfaces[size_t(f)];
             const bool inside = parent.medium == f;
@@ -212,6 +217,8 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
                 cand.triangle = int(t);
                 cand.tau = projected_area(parent.info, w);
                 cand.medium = child_medium(wi, f, parent.medium, cand.dirs);
+                cand.parent_medium = parent.medium;
+                cand.parent_base = parent_base;
                 out.push_back(cand);
             }
         }
@@ -219,8 +226,65 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
     return out;
 }
 
-void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces) {
-    // Eq. 5: d_{Q,k} = Σ_i Σ_{j ∈ group k} τ_ij d_ij over the child beams (BT triangle i, parent j) at Q.
+void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces,
+                      DirectionBlend blend) {
+    // Covering: per (interface, vertex, parent group), the parents whose base holds the vertex's projection give
+    // the rays that really pass through it. Where the field folds (rays from two parts of a refractor's near side
+    // cross on its far side), several distant parents hold it: a child takes those nearest its own parent (within
+    // that parent's size of the nearest), their τ-weighted mean and their verdict on total internal reflection.
+    constexpr float kInside = 1e-3f;
+    struct Cover {
+        glm::vec3 centre{0.0f};
+        float weight = 0.0f;
+        glm::vec3 unit{0.0f};
+        float length = 0.0f;
+        bool tir = false;
+    };
+    std::map<std::array<int, 3>, std::vector<Cover>> covers;
+    const auto vertex_key = [&](const Candidate& c, int k) {
+        const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
+        return std::array<int, 3>{c.interface, v, c.parent_group};
+    };
+    if (blend == DirectionBlend::Covering) {
+        for (const Candidate& c : candidates)
+            for (int k = 0; k < 3; ++k) {
+                const VertexDirection& d = c.dirs[size_t(k)];
+                if (!(d.outside <= kInside)) continue;
+                // A sliver's zero τ still counts.
+                covers[vertex_key(c, k)].push_back({glm::vec3(c.parent_base), c.tau + 1e-6f, d.unit, d.length, d.tir});
+            }
+        for (Candidate& c : candidates) {
+            bool changed = false;
+            for (int k = 0; k < 3; ++k) {
+                const auto it = covers.find(vertex_key(c, k));
+                if (it == covers.end()) continue;
+                const glm::vec3 centre(c.parent_base);
+                float nearest = INFINITY;
+                for (const Cover& cv : it->second) nearest = std::min(nearest, glm::distance(cv.centre, centre));
+                const float reach = nearest + c.parent_base.w;
+                glm::vec3 dir[2] = {glm::vec3(0.0f), glm::vec3(0.0f)};
+                float length[2] = {0.0f, 0.0f}, weight[2] = {0.0f, 0.0f};
+                for (const Cover& cv : it->second) {
+                    if (glm::distance(cv.centre, centre) > reach) continue;
+                    dir[cv.tir] += cv.weight * cv.unit;
+                    length[cv.tir] += cv.weight * cv.length;
+                    weight[cv.tir] += cv.weight;
+                }
+                // The verdict of the larger weight; a refracted and a reflected ray are never averaged.
+                const bool tir = weight[1] > weight[0];
+                if (glm::length(dir[tir]) <= 1e-12f) continue;
+                VertexDirection& d = c.dirs[size_t(k)];
+                d.unit = glm::normalize(dir[tir]);
+                d.length = length[tir] / weight[tir];
+                changed = changed || d.tir != tir;
+                d.tir = tir;
+                d.outside = 0.0f;
+            }
+            if (changed) c.medium = child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs);
+        }
+    }
+    // Eq. 5: d_{Q,k} = Σ_i Σ_{j ∈ group k} τ_ij d_ij over the child beams (BT triangle i, parent j) at Q, for the
+    // vertices no parent covers (Covering) or all of them (Eq5).
     struct Sum {
         glm::vec3 dir{0.0f}, dir_plain{0.0f};
         float length = 0.0f, length_plain = 0.0f, weight = 0.0f;
@@ -232,11 +296,13 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
     // direction are different rays (the TIR boundary is a real discontinuity), never averaged.
     std::map<std::array<int, 4>, Sum> sums;
     const auto key = [&](const Candidate& c, int k) {
-        const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
-        return std::array<int, 4>{c.interface, v, c.parent_group, int(c.dirs[size_t(k)].tir)};
+        const std::array<int, 3> v = vertex_key(c, k);
+        return std::array<int, 4>{v[0], v[1], v[2], int(c.dirs[size_t(k)].tir)};
     };
+    const auto covered = [&](const Candidate& c, int k) { return covers.count(vertex_key(c, k)) > 0; };
     for (const Candidate& c : candidates) {
         for (int k = 0; k < 3; ++k) {
+            if (covered(c, k)) continue;
             Sum& s = sums[key(c, k)];
             const VertexDirection& d = c.dirs[size_t(k)];
             s.dir += c.tau * d.unit;
@@ -251,6 +317,7 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
     }
     for (Candidate& c : candidates) {
         for (int k = 0; k < 3; ++k) {
+            if (covered(c, k)) continue;
             const Sum& s = sums[key(c, k)];
             if (!s.several_parents) continue;  // one parent: its direction as computed, bit for bit
             VertexDirection& d = c.dirs[size_t(k)];

@@ -232,7 +232,7 @@ Result<BeamTree> build_beam_tree(const Scene& scene, const SceneFrame& frame, st
             level == 1 ? eye_children(eye, world, tree.stats)
                        : beam_children(tree, tree.levels.back(), world, interface_of_draw, tree.stats);
         if (candidates.empty()) break;
-        if (level > 1) blend_directions(candidates, world);
+        if (level > 1) blend_directions(candidates, world, options.blend);
         NLBT_TRY(add_level(tree, candidates, level, world, options));
         next_group = assign_groups(tree, tree.levels.back(), world, next_group);
         const auto c0 = std::chrono::steady_clock::now();

@@ -33,6 +33,18 @@ Result<std::vector<BeamInterface>> find_beam_interfaces(
     const Scene& scene, const SceneFrame& frame,
     const std::function<const BtMesh*(int mesh, int primitive)>& bt_mesh_of);
 
+// How a BT vertex of level ≥ 2 combines the directions that the parents of one connected group give it (§4.5).
+enum class DirectionBlend {
+    // The rays that really pass through the vertex: those of the parents whose base holds its projection, averaged
+    // by Eq. 5's τ among themselves (total internal reflection decided by them too); the paper's Eq. 5 where no
+    // parent holds it. Measured on a glass sphere's exit beams: mean error 35.7° with Eq5 (extrapolated parents
+    // refract the wrong way or reflect totally), see tests/mirror/multi_bounce_test.cpp.
+    Covering,
+    // The paper's Eq. 5: every parent of the group weighted by τ, the projected area of the triangle on its base,
+    // reflected and refracted directions kept apart.
+    Eq5,
+};
+
 struct BeamTreeOptions {
     // Tree levels below the eye beam: 1 is one bounce. Every level is built the same way (levels ≥ 2
     // project onto nonlinear parents and blend directions by Eq. 5).
@@ -42,6 +54,7 @@ struct BeamTreeOptions {
     // sends from the eye, but a level-2 beam's vertex directions can differ by tens of degrees, and S3's interior
     // then leaves the true field by up to 100° where C0 stays within 10° (tests/mirror/multi_bounce_test.cpp).
     BeamParameterization deep_parameterization = BeamParameterization::C0;
+    DirectionBlend blend = DirectionBlend::Covering;
     float bump_delta = 0.0f;  // Bump: the largest perturbation angle δ, radians (the paper caps it at 30°)
     float bump_frequency = 1.0f;
     float bump_phase = 0.0f;

@@ -35,6 +35,9 @@ struct VertexDirection {
     glm::vec3 unit{0.0f};
     float length = 0.0f;  // unfolded path length from the eye
     bool tir = false;
+    // How far the vertex's projection onto the parent lies outside the parent's base (barycentric units; 0 inside,
+    // infinite where no projection was found): a direction from outside is the parent's field extrapolated.
+    float outside = 0.0f;
 };
 
 // A child beam before preparation: the parent, the BT triangle and what its vertices got from the parent.
@@ -46,6 +49,8 @@ struct Candidate {
     std::array<VertexDirection, 3> dirs{};
     float tau = 0.0f;  // Eq. 5: projected area of the triangle on the parent's base (level ≥ 2)
     int medium = -1;   // TreeBeam::medium of the child
+    int parent_medium = -1;
+    glm::vec4 parent_base{0.0f};  // xyz: the centroid of the parent's base, w: its longest side (level ≥ 2)
 };
 
 // Level 1: the BT triangles seen by the eye.
@@ -57,8 +62,10 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
                                      const std::vector<WorldInterface>& interfaces,
                                      const std::vector<int>& interface_of_draw, BeamTreeStats& stats);
 
-// Eq. 5: blends the directions every BT vertex got from the parents of one connected group.
-void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces);
+// Eq. 5 (DirectionBlend): the directions every BT vertex got from the parents of one connected group, blended;
+// the children's media follow their blended vertices' total internal reflection.
+void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces,
+                      DirectionBlend blend);
 
 // Connected groups of one level (TreeBeam::group), numbered from first_group.
 int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<WorldInterface>& interfaces,

@@ -184,6 +184,9 @@ BeamRenderer::Impl::ObjectRanges BeamRenderer::Impl::object_ranges(const BeamTre
         const TreeBeam& tb = tree.beams[size_t(b)];
         const BeamLevel& level = tree.levels.at(size_t(tb.level - 1));
         for (uint32_t d : tree.draws_of(size_t(b))) {
+            // The beam's own interface (kept in the list of a beam inside its refractor) has its own draw, with the
+            // fine triangles under the base left out (whole_object_draws, cull_triangles).
+            if (int(d) == tb.draw) continue;
             int lod = 0;
             if (const LodChain* chain = geometry.chain(d); chain && chain->levels.size() > 1 && !mirror_draw[d]) {
                 const DrawItem& item = frame.draws[d];
@@ -560,8 +563,6 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         return it == s.mirror_of.end() ? nullptr : &s.mirrors[it->second].bt;
     });
     if (!interfaces) return interfaces.error();
-    // Mirrors for now: refractors keep the eye pass's placeholder.
-    std::erase_if(*interfaces, [](const BeamInterface& in) { return in.kind != SurfaceKind::Mirror; });
     if (interfaces->empty()) {
         const auto t0 = Clock::now();
         auto image = s.eye->render(frame, width, height);

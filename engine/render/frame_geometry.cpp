@@ -34,8 +34,11 @@ FrameGeometry::Range FrameGeometry::emit(size_t i, const std::vector<uint32_t>& 
     const DrawItem& d = frame_.draws[i];
     const Primitive& p = scene_.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
     const uint32_t material = p.material < 0 ? uint32_t(scene_.materials.size()) : uint32_t(p.material);
-    // Single-sided surfaces are seen from their front only, in reflections too (the reference culls alike).
-    const float sides = scene_.material(p.material).double_sided ? 1.0f : (d.mirrored ? -2.0f : -1.0f);
+    // Single-sided surfaces are seen from their front only, in reflections too (the reference culls alike);
+    // refractors from both sides (rays inside meet their far side from within).
+    const Material& mat = scene_.material(p.material);
+    const bool both = mat.double_sided || mat.kind() == SurfaceKind::Refractor;
+    const float sides = both ? 1.0f : (d.mirrored ? -2.0f : -1.0f);
     Range out;
     out.first = uint32_t(shade_.size());
     for (size_t t = 0; t + 2 < indices.size(); t += 3) {

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 using namespace nlbt;
 
@@ -50,9 +51,33 @@ test::TestScene two_spheres() {
     return t;
 }
 
+// A glass sphere (ior 1.5) before a checkered floor and coloured walls: refracted beams enter it at level 1 and leave
+// through its far side at level 2.
+test::TestScene glass_sphere() {
+    test::TestScene t;
+    const int glass = t.add_material(test::refractor(1.5f));
+    Material floor = test::diffuse({1, 1, 1});
+    floor.base_color_texture = test::add_checker_texture(t.scene, 8, {230, 220, 200}, {40, 60, 140});
+    const int floor_m = t.add_material(floor);
+    t.add(test::sphere({0, 0, 0}, 1.0f, 64, 32, glass));
+    t.add(test::quad({-8, -1, 8}, {16, 0, 0}, {0, 0, -16}, floor_m));
+    t.add(test::quad({-8, -1, -6}, {16, 0, 0}, {0, 8, 0}, t.add_material(test::diffuse({0.8f, 0.2f, 0.2f}))));
+    t.add(test::quad({-5, -1, 8}, {0, 0, -16}, {0, 8, 0}, t.add_material(test::diffuse({0.2f, 0.7f, 0.3f}))));
+    t.add(test::quad({5, -1, -8}, {0, 0, 16}, {0, 8, 0}, t.add_material(test::diffuse({0.9f, 0.8f, 0.2f}))));
+    t.add(test::quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(test::diffuse({0.3f, 0.5f, 0.9f}))));
+    t.frame.camera = test::look_at({0.3f, 0.6f, 3.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
+    t.frame.lights = {test::directional(glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)), {1, 1, 1}, 3.0f)};
+    for (DrawItem& d : t.frame.draws) {
+        for (const glm::vec3& p : t.scene.meshes[size_t(d.mesh)].primitives[0].positions)
+            d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
+        t.frame.bounds.extend(d.world_bounds);
+    }
+    return t;
+}
+
 struct Reference {
     Image8 image;
-    std::vector<uint8_t> mirror;  // the camera ray's first hit is a mirror
+    std::vector<uint8_t> mirror;  // the camera ray's first hit is a mirror or a refractor
     std::vector<uint8_t> deep;    // ... and its path bounces at least twice (or is cut at the depth)
 };
 
@@ -70,7 +95,8 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
         for (int x = 0; x < kWidth; ++x) {
             const auto tr = (*tracer)->trace((*tracer)->camera_ray(x, y), true);
             const size_t i = size_t(y) * kWidth + size_t(x);
-            r.mirror[i] = !tr.path.empty() && tr.path[0].hit.kind == SurfaceKind::Mirror;
+            r.mirror[i] = !tr.path.empty() &&
+                          (tr.path[0].hit.kind == SurfaceKind::Mirror || tr.path[0].hit.kind == SurfaceKind::Refractor);
             r.deep[i] = r.mirror[i] && (tr.bounces >= 2 || (tr.depth_exceeded && depth >= 2));
         }
     return r;
@@ -132,22 +158,64 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
     test::check_no_messages();
 }
 
-// The level-2 beams' rays against the reference's second bounce: for camera rays that bounce from one sphere to the
-// other, the child beam that the first sphere's level-1 beam spawned on the BT triangle holding the second hit must
-// exist, and its ray there must leave in the reference's direction (both measured at the reference's hit points, so
-// the level-1 beams' own error, S3 against the smooth sphere, is part of it). Levels ≥ 2 are C0 by default; S3 there
-// is reported beside (BeamTreeOptions::deep_parameterization).
-TEST_CASE("level-2 beams carry the reference's second-bounce rays") {
-    const test::TestScene s = two_spheres();
-    std::vector<BtMesh> bt;
-    for (int d = 0; d < 2; ++d) {
-        auto mesh = build_bt_mesh(s.scene.meshes[size_t(s.frame.draws[size_t(d)].mesh)].primitives[0], 300);
+// Refraction is approximate today: the exit beams' directions are 13.5 deg off on average (the direction test below),
+// so the refracted picture is recognisable but its shapes wander: 64 % of the refractor's pixels within 16/255 at
+// depth 2 (issue 9 asks 95 %; docs/PERFORMANCE.md).
+TEST_CASE("a glass sphere refracts the room through its near and far sides (depth 2) against Embree") {
+    const test::TestScene scene = glass_sphere();
+    for (int depth : {2}) {
+        CAPTURE(depth);
+        const Reference ref = reference_of(scene, depth, false);
+        BeamRenderOptions o;
+        o.parameterization = BeamParameterization::S3;
+        o.bt_triangles = 300;
+        o.max_depth = depth;
+        auto renderer = BeamRenderer::create(device(), scene.scene, o);
+        REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
+        BeamFrameStats st;
+        auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
+        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+        const Image8 actual = encode_srgb(*image);
+        size_t glass_px = 0;
+        const double within16 = fraction_within(actual, ref.image, ref.mirror, 16, &glass_px);
+        std::string levels;
+        for (int n : st.beams_per_level) levels += (levels.empty() ? "" : " + ") + std::to_string(n);
+        MESSAGE("glass depth " << depth << ": " << glass_px << " refractor px " << 100.0 * within16
+                               << " % within 16/255; beams " << levels << ", overdraw " << st.overdraw);
+        CHECK(glass_px > 8000u);
+        CHECK(st.unmapped_mirror_px == 0u);
+        CHECK(within16 >= 0.60);
+        const std::string base = "glass_sphere_depth" + std::to_string(depth) + "." + test::backend_label();
+        CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
+        CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", ref.image).has_value());
+    }
+    test::check_no_messages();
+}
+
+// The level-2 beams' rays against the reference's second bounce: for camera rays that meet two interfaces (one
+// sphere, then the other; or a glass sphere's near side, then its far side), the child beam that the level-1 beam
+// holding the first hit spawned on the BT triangle holding the second must exist, and its ray there must leave in the
+// reference's direction (both measured at the reference's hit points, so the level-1 beams' own error, S3 against the
+// smooth sphere, is part of it).
+struct DirectionStats {
+    size_t samples = 0, missing = 0, beyond2 = 0, beyond10 = 0, first_beyond2 = 0;
+    double mean = 0.0, worst = 0.0, first_mean = 0.0;
+};
+
+DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameterization deep,
+                                        DirectionBlend blend = DirectionBlend::Covering) {
+    std::map<int, BtMesh> bt;  // per interface draw
+    for (size_t d = 0; d < s.frame.draws.size(); ++d) {
+        const Primitive& prim = s.scene.meshes[size_t(s.frame.draws[d].mesh)].primitives[0];
+        const SurfaceKind kind = s.scene.material(prim.material).kind();
+        if (kind != SurfaceKind::Mirror && kind != SurfaceKind::Refractor) continue;
+        auto mesh = build_bt_mesh(prim, 300);
         REQUIRE(mesh.has_value());
-        bt.push_back(std::move(mesh).value());
+        bt[int(d)] = std::move(mesh).value();
     }
     auto interfaces = find_beam_interfaces(s.scene, s.frame, [&](int mesh, int) -> const BtMesh* {
-        for (int d = 0; d < 2; ++d)
-            if (s.frame.draws[size_t(d)].mesh == mesh) return &bt[size_t(d)];
+        for (const auto& [d, m] : bt)
+            if (s.frame.draws[size_t(d)].mesh == mesh) return &m;
         return nullptr;
     });
     REQUIRE(interfaces.has_value());
@@ -155,67 +223,90 @@ TEST_CASE("level-2 beams carry the reference's second-bounce rays") {
     o.max_depth = 2;
     auto tracer = reference::ReferenceTracer::create(s.scene, s.frame, o);
     REQUIRE(tracer.has_value());
-    // The exact shell location of a world point on a sphere's BT mesh (every BT triangle a candidate).
+    // The exact shell location of a world point on a BT mesh (every BT triangle a candidate).
     auto locate = [&](int draw, glm::vec3 world) {
         const glm::vec3 object = glm::vec3(glm::inverse(s.frame.draws[size_t(draw)].world) * glm::vec4(world, 1.0f));
-        std::vector<uint32_t> all(bt[size_t(draw)].triangle_count());
+        const BtMesh& m = bt.at(draw);
+        std::vector<uint32_t> all(m.triangle_count());
         for (size_t t = 0; t < all.size(); ++t) all[t] = uint32_t(t);
-        return locate_on_bt(bt[size_t(draw)], all.data(), all.size(), object);
+        return locate_on_bt(m, all.data(), all.size(), object);
     };
     auto angle_deg = [](glm::vec3 a, glm::vec3 b) {
         return std::acos(std::clamp(double(glm::dot(glm::normalize(a), glm::normalize(b))), -1.0, 1.0)) * 180.0 / M_PI;
     };
-    for (BeamParameterization deep : {BeamParameterization::C0, BeamParameterization::S3}) {
-        BeamTreeOptions to;
-        to.max_depth = 2;
-        to.parameterization = BeamParameterization::S3;
-        to.deep_parameterization = deep;
-        to.atlas.width = to.atlas.height = 1024;
-        to.aspect = float(kWidth) / float(kHeight);
-        auto tree = build_beam_tree(s.scene, s.frame, *interfaces, to);
-        REQUIRE(tree.has_value());
-        size_t samples = 0, missing = 0, beyond2 = 0, beyond10 = 0, first_beyond2 = 0;
-        double sum = 0.0, worst = 0.0, first_sum = 0.0;
-        for (int y = 0; y < kHeight; y += 2)
-            for (int x = 0; x < kWidth; x += 2) {
-                const auto tr = (*tracer)->trace((*tracer)->camera_ray(x, y), true);
-                if (tr.path.size() < 3 || tr.path[0].hit.draw > 1 || tr.path[1].hit.draw > 1) continue;
-                const int da = tr.path[0].hit.draw, db = tr.path[1].hit.draw;
-                const BtLocation la = locate(da, tr.path[0].hit.position), lb = locate(db, tr.path[1].hit.position);
-                const TreeBeam* parent = nullptr;
-                for (const TreeBeam& b : tree->beams)
-                    if (b.level == 1 && b.draw == da && b.bt_triangle == la.triangle) parent = &b;
-                if (!parent) continue;
-                ++samples;
-                const double first = angle_deg(glsl::beam_direction(parent->info, la.bary), tr.path[0].outgoing);
-                first_sum += first;
-                first_beyond2 += first > 2.0;
-                const TreeBeam* child = nullptr;
-                for (int c = parent->first_child; c < parent->first_child + parent->child_count; ++c)
-                    if (tree->beams[size_t(c)].draw == db && tree->beams[size_t(c)].bt_triangle == lb.triangle)
-                        child = &tree->beams[size_t(c)];
-                if (!child) {
-                    ++missing;
-                    continue;
-                }
-                const double a = angle_deg(glsl::beam_direction(child->info, lb.bary), tr.path[1].outgoing);
-                sum += a;
-                worst = std::max(worst, a);
-                beyond2 += a > 2.0;
-                beyond10 += a > 10.0;
+    BeamTreeOptions to;
+    to.max_depth = 2;
+    to.parameterization = BeamParameterization::S3;
+    to.deep_parameterization = deep;
+    to.blend = blend;
+    to.atlas.width = to.atlas.height = 1024;
+    to.aspect = float(kWidth) / float(kHeight);
+    auto tree = build_beam_tree(s.scene, s.frame, *interfaces, to);
+    REQUIRE(tree.has_value());
+    DirectionStats st;
+    double sum = 0.0, first_sum = 0.0;
+    for (int y = 0; y < kHeight; y += 2)
+        for (int x = 0; x < kWidth; x += 2) {
+            const auto tr = (*tracer)->trace((*tracer)->camera_ray(x, y), true);
+            if (tr.path.size() < 3 || !bt.count(tr.path[0].hit.draw) || !bt.count(tr.path[1].hit.draw)) continue;
+            const int da = tr.path[0].hit.draw, db = tr.path[1].hit.draw;
+            const BtLocation la = locate(da, tr.path[0].hit.position), lb = locate(db, tr.path[1].hit.position);
+            const TreeBeam* parent = nullptr;
+            for (const TreeBeam& b : tree->beams)
+                if (b.level == 1 && b.draw == da && b.bt_triangle == la.triangle) parent = &b;
+            if (!parent) continue;
+            ++st.samples;
+            const double first = angle_deg(glsl::beam_direction(parent->info, la.bary), tr.path[0].outgoing);
+            first_sum += first;
+            st.first_beyond2 += first > 2.0;
+            const TreeBeam* child = nullptr;
+            for (int c = parent->first_child; c < parent->first_child + parent->child_count; ++c)
+                if (tree->beams[size_t(c)].draw == db && tree->beams[size_t(c)].bt_triangle == lb.triangle)
+                    child = &tree->beams[size_t(c)];
+            if (!child) {
+                ++st.missing;
+                continue;
             }
-        const double mean = samples > missing ? sum / double(samples - missing) : 0.0;
-        MESSAGE("levels >= 2 " << (deep == BeamParameterization::C0 ? "C0" : "S3") << ": " << samples
-                               << " second-bounce samples, " << missing << " without their child beam; direction error "
-                               << "mean " << mean << " deg, worst " << worst << ", " << beyond2 << " beyond 2 deg, "
-                               << beyond10 << " beyond 10 (level 1: mean "
-                               << first_sum / double(std::max<size_t>(samples, 1)) << " deg, " << first_beyond2
-                               << " beyond 2)");
-        CHECK(samples > 200u);
-        CHECK(missing <= samples / 100);
+            const double a = angle_deg(glsl::beam_direction(child->info, lb.bary), tr.path[1].outgoing);
+            sum += a;
+            st.worst = std::max(st.worst, a);
+            st.beyond2 += a > 2.0;
+            st.beyond10 += a > 10.0;
+        }
+    st.mean = st.samples > st.missing ? sum / double(st.samples - st.missing) : 0.0;
+    st.first_mean = first_sum / double(std::max<size_t>(st.samples, 1));
+    MESSAGE("levels >= 2 " << (deep == BeamParameterization::C0 ? "C0" : "S3")
+                           << std::string(blend == DirectionBlend::Covering ? ", covering" : ", Eq. 5") << ": " << st.samples
+                           << " second-bounce samples, " << st.missing << " without their child beam; direction error "
+                           << "mean " << st.mean << " deg, worst " << st.worst << ", " << st.beyond2
+                           << " beyond 2 deg, " << st.beyond10 << " beyond 10 (level 1: mean " << st.first_mean
+                           << " deg, " << st.first_beyond2 << " beyond 2)");
+    return st;
+}
+
+// Levels ≥ 2 are C0 by default; S3 there is reported beside (BeamTreeOptions::deep_parameterization).
+TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror spheres") {
+    for (BeamParameterization deep : {BeamParameterization::C0, BeamParameterization::S3}) {
+        const DirectionStats st = second_bounce_directions(two_spheres(), deep);
+        CHECK(st.samples > 200u);
+        CHECK(st.missing <= st.samples / 100);
         if (deep == BeamParameterization::C0) {
-            CHECK(mean <= 2.5);
-            CHECK(beyond10 <= samples / 33);
+            CHECK(st.mean <= 2.5);
+            CHECK(st.beyond10 <= st.samples / 100);
         }
     }
+    // The paper's Eq. 5 beside: about the same mean, more outliers.
+    const DirectionStats eq5 = second_bounce_directions(two_spheres(), BeamParameterization::C0, DirectionBlend::Eq5);
+    CHECK(eq5.samples > 200u);
+}
+
+// Today's figures, pinned: mean 13.5 deg, 2,201 of 4,800 samples beyond 10 deg (Eq. 5 alone: 35.7 deg).
+TEST_CASE("level-2 beams carry the reference's second-bounce rays: a glass sphere's exit") {
+    const DirectionStats covering = second_bounce_directions(glass_sphere(), BeamParameterization::C0);
+    CHECK(covering.samples > 2000u);
+    CHECK(covering.missing <= covering.samples / 100);
+    CHECK(covering.mean <= 15.0);
+    CHECK(covering.beyond10 <= covering.samples / 2);
+    const DirectionStats eq5 = second_bounce_directions(glass_sphere(), BeamParameterization::C0, DirectionBlend::Eq5);
+    CHECK(covering.mean < eq5.mean);
 }
