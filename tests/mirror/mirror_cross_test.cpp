@@ -1,5 +1,6 @@
 // GL against Vulkan on the mirror renderer: the same beams, atlas and composite, so at most 0.5 % of the pixels
 // may differ by more than 2/255 (issue 4).
+#include "multi_bounce_scenes.hpp"
 #include "test_support.hpp"
 
 #include "mirror_teapot/dynamic_scene.hpp"
@@ -33,5 +34,29 @@ TEST_CASE("GL and Vulkan render the same mirror teapot") {
         }
     }
     CHECK(test::expect_images_close("mirror_cross", images[0], images[1], 2, 0.005));
+    test::check_no_messages();
+}
+
+// The multiple-bounce scenes (depth 2): mirrors seen in mirrors, a refractor's near and far side.
+TEST_CASE("GL and Vulkan render the same two mirror spheres and glass sphere at depth 2") {
+    const test::TestScene scenes[2] = {test::two_spheres(), test::glass_sphere()};
+    const char* names[2] = {"two_spheres_cross", "glass_sphere_cross"};
+    for (int k = 0; k < 2; ++k) {
+        CAPTURE(names[k]);
+        std::vector<Image8> images;
+        for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
+            auto device = gpu::create_device(type, test::test_device_options());
+            REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
+            BeamRenderOptions o;
+            o.bt_triangles = 300;
+            o.max_depth = 2;
+            auto r = BeamRenderer::create(**device, scenes[k].scene, o);
+            REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
+            auto image = (*r)->render(scenes[k].frame, 256, 192);
+            REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+            images.push_back(encode_srgb(*image));
+        }
+        CHECK(test::expect_images_close(names[k], images[0], images[1], 2, 0.005));
+    }
     test::check_no_messages();
 }

@@ -1,5 +1,6 @@
 // Beam trees deeper than one level (§4.6) on the backend under test, against the Embree reference traced to the
 // same depth with the same fallback beyond it: two mirror spheres that see each other.
+#include "multi_bounce_scenes.hpp"
 #include "test_scenes.hpp"
 #include "test_support.hpp"
 
@@ -17,6 +18,8 @@
 #include <map>
 
 using namespace nlbt;
+using test::glass_sphere;
+using test::two_spheres;
 
 namespace {
 
@@ -25,54 +28,6 @@ constexpr int kWidth = 256, kHeight = 192;
 gpu::Device& device() {
     static std::unique_ptr<gpu::Device> d = test::create_test_device();
     return *d;
-}
-
-// Two smooth mirror spheres side by side in a lit room (checkered floor, coloured walls): each shows the other, and
-// the other's picture of itself at depth 3.
-test::TestScene two_spheres() {
-    test::TestScene t;
-    const int mirror = t.add_material(test::mirror());
-    Material floor = test::diffuse({1, 1, 1});
-    floor.base_color_texture = test::add_checker_texture(t.scene, 8, {230, 220, 200}, {40, 60, 140});
-    const int floor_m = t.add_material(floor);
-    t.add(test::sphere({-1.15f, 0, 0}, 1.0f, 64, 32, mirror));
-    t.add(test::sphere({1.15f, 0, 0}, 1.0f, 64, 32, mirror));
-    t.add(test::quad({-8, -1, 8}, {16, 0, 0}, {0, 0, -16}, floor_m));
-    t.add(test::quad({-8, -1, -6}, {16, 0, 0}, {0, 8, 0}, t.add_material(test::diffuse({0.8f, 0.2f, 0.2f}))));
-    t.add(test::quad({-5, -1, 8}, {0, 0, -16}, {0, 8, 0}, t.add_material(test::diffuse({0.2f, 0.7f, 0.3f}))));
-    t.add(test::quad({5, -1, -8}, {0, 0, 16}, {0, 8, 0}, t.add_material(test::diffuse({0.9f, 0.8f, 0.2f}))));
-    t.frame.camera = test::look_at({0.0f, 0.9f, 4.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
-    t.frame.lights = {test::directional(glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)), {1, 1, 1}, 3.0f)};
-    for (DrawItem& d : t.frame.draws) {
-        for (const glm::vec3& p : t.scene.meshes[size_t(d.mesh)].primitives[0].positions)
-            d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
-        t.frame.bounds.extend(d.world_bounds);
-    }
-    return t;
-}
-
-// A glass sphere (ior 1.5) before a checkered floor and coloured walls: refracted beams enter it at level 1 and leave
-// through its far side at level 2.
-test::TestScene glass_sphere() {
-    test::TestScene t;
-    const int glass = t.add_material(test::refractor(1.5f));
-    Material floor = test::diffuse({1, 1, 1});
-    floor.base_color_texture = test::add_checker_texture(t.scene, 8, {230, 220, 200}, {40, 60, 140});
-    const int floor_m = t.add_material(floor);
-    t.add(test::sphere({0, 0, 0}, 1.0f, 64, 32, glass));
-    t.add(test::quad({-8, -1, 8}, {16, 0, 0}, {0, 0, -16}, floor_m));
-    t.add(test::quad({-8, -1, -6}, {16, 0, 0}, {0, 8, 0}, t.add_material(test::diffuse({0.8f, 0.2f, 0.2f}))));
-    t.add(test::quad({-5, -1, 8}, {0, 0, -16}, {0, 8, 0}, t.add_material(test::diffuse({0.2f, 0.7f, 0.3f}))));
-    t.add(test::quad({5, -1, -8}, {0, 0, 16}, {0, 8, 0}, t.add_material(test::diffuse({0.9f, 0.8f, 0.2f}))));
-    t.add(test::quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(test::diffuse({0.3f, 0.5f, 0.9f}))));
-    t.frame.camera = test::look_at({0.3f, 0.6f, 3.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
-    t.frame.lights = {test::directional(glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)), {1, 1, 1}, 3.0f)};
-    for (DrawItem& d : t.frame.draws) {
-        for (const glm::vec3& p : t.scene.meshes[size_t(d.mesh)].primitives[0].positions)
-            d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
-        t.frame.bounds.extend(d.world_bounds);
-    }
-    return t;
 }
 
 struct Reference {
@@ -276,8 +231,9 @@ DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameteri
     st.mean = st.samples > st.missing ? sum / double(st.samples - st.missing) : 0.0;
     st.first_mean = first_sum / double(std::max<size_t>(st.samples, 1));
     MESSAGE("levels >= 2 " << (deep == BeamParameterization::C0 ? "C0" : "S3")
-                           << std::string(blend == DirectionBlend::Covering ? ", covering" : ", Eq. 5") << ": " << st.samples
-                           << " second-bounce samples, " << st.missing << " without their child beam; direction error "
+                           << std::string(blend == DirectionBlend::Covering ? ", covering" : ", Eq. 5") << ": "
+                           << st.samples << " second-bounce samples, " << st.missing
+                           << " without their child beam; direction error "
                            << "mean " << st.mean << " deg, worst " << st.worst << ", " << st.beyond2
                            << " beyond 2 deg, " << st.beyond10 << " beyond 10 (level 1: mean " << st.first_mean
                            << " deg, " << st.first_beyond2 << " beyond 2)");

@@ -1,0 +1,15 @@
+// The scenes of the multiple-bounce tests: two mirror spheres that see each other, a glass sphere in a room.
+#pragma once
+
+#include "test_scenes.hpp"
+
+namespace nlbt::test {
+
+// Two smooth mirror spheres side by side in a lit room (checkered floor, coloured walls): each shows the other, and
+// the other's picture of itself at depth 3.
+TestScene two_spheres();
+// A glass sphere (ior 1.5) before a checkered floor and coloured walls: refracted beams enter it at level 1 and leave
+// through its far side at level 2.
+TestScene glass_sphere();
+
+}  // namespace nlbt::test
