@@ -90,10 +90,24 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     return o;
 }
 
+const char* const kEnvironmentHelp =
+    "  --environment black|sky\n"
+    "                     what rays that leave the scene see, in every renderer: black, or a procedural sky\n";
+
+Result<Environment> parse_environment(const Args& args, Environment fallback) {
+    const auto e = args.get("--environment");
+    if (!e) return fallback;
+    if (*e == "black") return Environment::Black;
+    if (*e == "sky") return Environment::Sky;
+    return Error::invalid("--environment " + *e + ": unknown environment (expected black or sky)");
+}
+
 bool scene_has_mirrors(const Scene& scene) {
     for (const Mesh& mesh : scene.meshes)
         for (const Primitive& p : mesh.primitives)
-            if (scene.material(p.material).kind() == SurfaceKind::Mirror) return true;
+            if (const SurfaceKind k = scene.material(p.material).kind();
+                k == SurfaceKind::Mirror || k == SurfaceKind::Refractor)
+                return true;
     return false;
 }
 

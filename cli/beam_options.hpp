@@ -25,7 +25,12 @@ const char* parameterization_name(BeamParameterization p);
 // is an InvalidInput error naming the option.
 Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults = {});
 
-// Whether some primitive of the scene has a perfect-mirror material (the scenes BeamRenderer is for).
+// --environment black|sky (shared/environment.glsl): what rays that leave the scene see; `fallback` when absent.
+// Error (InvalidInput) for another name.
+Result<Environment> parse_environment(const Args& args, Environment fallback);
+extern const char* const kEnvironmentHelp;
+
+// Whether some primitive of the scene has a perfect-mirror or refractor material (the scenes BeamRenderer is for).
 bool scene_has_mirrors(const Scene& scene);
 
 // The mirror-teapot scene's sizes and renderer defaults per scale: "small" for tests, "paper" for the

@@ -52,7 +52,7 @@ const std::string kBenchHelp =
         "                     times the first frame: at the paper's scale paper and hou modes take\n"
         "                     minutes a frame, and the first frame differs only by first-use costs)\n"
         "  --validation       Vulkan validation layer / GL debug output\n") +
-    kBeamOptionsHelp;
+    kEnvironmentHelp + kBeamOptionsHelp;
 
 // Times the eye pass or the reference: the behaviour for scenes without mirrors.
 int bench_plain(const Scene& scene, Renderer renderer, int width, int height, int frames) {
@@ -95,8 +95,8 @@ int bench_plain(const Scene& scene, Renderer renderer, int width, int height, in
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
-    std::set<std::string> value_options = {"--backend", "--width", "--height",        "--frames",
-                                           "--scene",   "--scale", "--embree-frames", "--warmup"};
+    std::set<std::string> value_options = {"--backend", "--width",         "--height", "--frames",     "--scene",
+                                           "--scale",   "--embree-frames", "--warmup", "--environment"};
     value_options.insert(beam_option_names().begin(), beam_option_names().end());
     auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation", "--placeholders"});
     if (!parsed) return fail(parsed.error());
@@ -134,6 +134,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!warmup) return fail(warmup.error());
     auto beam = parse_beam_options(args, teapot ? preset->beam : BeamRenderOptions{});
     if (!beam) return fail(beam.error());
+    auto environment = parse_environment(args, Environment::Black);
+    if (!environment) return fail(environment.error());
 
     MirrorBenchRequest request;
     request.validation = args.has("--validation");
@@ -148,6 +150,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!teapot) {
         auto scene = load_gltf(args.positional[0]);
         if (!scene) return fail(scene.error());
+        if (args.get("--environment")) scene->environment = *environment;
         if (*renderer == Renderer::Embree || !scene_has_mirrors(*scene))
             return bench_plain(*scene, *renderer, *width, *height, *frames);
         request.scene_name = args.positional[0];
@@ -160,6 +163,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
     samples::MirrorTeapotScene s = samples::build_mirror_teapot_scene(scene_options);
+    s.scene.environment = *environment;
     const std::vector<int> deforming = s.deforming_meshes();
     request.scene_name = preset->paper ? "teapot (paper scale)" : "teapot (small scale)";
     auto report = run_mirror_bench(

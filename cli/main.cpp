@@ -62,6 +62,8 @@ const std::string kRenderHelp =
         "  --time SECONDS     when to sample the scene's animations (default 0)\n"
 
         "  --stats STATS.json timings and counts of the render\n"
+        "  --environment black|sky\n"
+        "                     what rays that leave the scene see, in every renderer (default black)\n"
         "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n") +
     cli::kBeamOptionsHelp;
 
@@ -105,6 +107,9 @@ int cmd_render(const std::vector<std::string>& argv) {
     auto scene = load_gltf(args.positional[0], load_options);
     for (const auto& w : warnings) std::cerr << "nlbt: warning: " << w << "\n";
     if (!scene) return fail(scene.error());
+    auto environment = cli::parse_environment(args, scene->environment);
+    if (!environment) return fail(environment.error());
+    scene->environment = *environment;
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
     cli::RenderRequest request;

@@ -46,7 +46,8 @@ struct ReferenceOptions {
     // Shadow rays towards every light (the eye pass has no shadows yet). Every surface occludes, from either side,
     // mirrors and refractors included (no light through glass).
     bool shadows = false;
-    // Radiance (rgb) and alpha of rays that hit nothing: opaque black, as the eye pass clears.
+    // Radiance (rgb) and alpha of rays that hit nothing where the frame's environment is Black (as the eye pass
+    // clears); with Environment::Sky they see shared/environment.glsl's sky, opaque.
     glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
     // Mirrors and refractors show shared/shading.glsl's placeholder_color instead of reflecting: what the eye
     // pass draws before the beam passes exist, for comparing against it.

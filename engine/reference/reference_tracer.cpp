@@ -3,6 +3,7 @@
 #include "render/shading_data.hpp"
 
 // The very shading code of the GPU eye pass, compiled as C++ (see shaders/shared/glsl_cpp.h).
+#include "shared/environment.glsl"
 #include "shared/glsl_cpp.h"
 #include "shared/shading.glsl"
 
@@ -70,6 +71,7 @@ Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& sc
     impl->scene = &scene;
     impl->options = options;
     impl->camera = frame.camera;
+    impl->environment = frame.environment;
     impl->world_lights = frame.lights;
     for (const WorldLight& light : frame.lights) impl->lights.push_back(to_shading_light(light));
     NLBT_TRY(impl->build(frame));
@@ -106,7 +108,8 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
         ++result.rays;
         const std::optional<RayHit> hit = im.intersect(ray, skip_geometry, skip_triangle);
         if (!hit) {
-            result.color = glm::vec3(im.options.background);
+            result.color = im.environment == Environment::Sky ? glsl::environment_radiance(NLBT_ENV_SKY, ray.direction)
+                                                              : glm::vec3(im.options.background);
             return result;
         }
         if (depth == 0) result.hit = true;
@@ -188,7 +191,7 @@ ImageF ReferenceTracer::render(RenderStats* stats) const {
                 p[0] = r.color.x;
                 p[1] = r.color.y;
                 p[2] = r.color.z;
-                p[3] = r.hit ? 1.0f : o.background.w;
+                p[3] = r.hit || impl_->environment != Environment::Black ? 1.0f : o.background.w;
             }
         }
         rays += local_rays;

@@ -41,6 +41,7 @@ struct ReferenceTracer::Impl {
     const Scene* scene = nullptr;
     ReferenceOptions options;
     CameraView camera;
+    Environment environment = Environment::Black;  // the frame's: what rays that hit nothing see
     std::vector<WorldLight> world_lights;
     std::vector<glsl::ShadingLight> lights;
     std::vector<GeometryRecord> geometries;  // index = Embree geometry id
@@ -62,6 +63,5 @@ struct ReferenceTracer::Impl {
 
 // Checks everything create() promises to check; the frame may then be used without further checks.
 Status validate_frame(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options);
-
 
 }  // namespace nlbt::reference

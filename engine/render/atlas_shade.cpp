@@ -12,13 +12,14 @@ namespace nlbt {
 struct AtlasShadePass::Impl {
     gpu::Device* device = nullptr;
     const Scene* scene = nullptr;
-    std::unique_ptr<gpu::Shader> vert, classify_frag, frag;
+    std::unique_ptr<gpu::Shader> vert, classify_frag, frag, sky_frag;
     // classify: each hit texel's texture group as depth; shade: one draw per group, depth test EQUAL.
     std::unique_ptr<gpu::Pipeline> classify, pipeline;
+    std::unique_ptr<gpu::Pipeline> sky;  // the texels without a hit: the environment along their rays
     std::unique_ptr<gpu::Buffer> triangles, frame_ubo;
     std::unique_ptr<gpu::QueryPool> texels;  // one occlusion query per group draw: the texels it shaded
     std::unique_ptr<gpu::Sampler> nearest;
-    // Bound where AtlasMirrors gives nothing (the shader declares every binding; the flags say what it reads).
+    // Bound where AtlasLevel gives nothing (the shader declares every binding; the flags say what it reads).
     std::unique_ptr<gpu::Buffer> empty;
     std::unique_ptr<gpu::Texture> empty_atlas;
     std::vector<int> groups;  // texture groups in use: 0 = untextured, k + 1 = scene texture k
@@ -92,6 +93,18 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     auto p = device.create_pipeline(desc);
     if (!p) return p.error();
     im->pipeline = std::move(p).value();
+    auto sf = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_sky.frag", ""});
+    if (!sf) return sf.error();
+    im->sky_frag = std::move(sf).value();
+    gpu::GraphicsPipelineDesc sky = desc;
+    sky.fragment = im->sky_frag.get();
+    sky.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                    {NLBT_SLOT_BEAMS, gpu::BindingType::StorageBuffer},
+                    {NLBT_SLOT_BEAM_REGIONS, gpu::BindingType::StorageBuffer}};
+    sky.debug_name = "atlas shading: environment";
+    auto skp = device.create_pipeline(sky);
+    if (!skp) return skp.error();
+    im->sky = std::move(skp).value();
     auto ubo = device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "shade frame"});
     if (!ubo) return ubo.error();
     im->frame_ubo = std::move(ubo).value();
@@ -125,7 +138,7 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
 
 Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
                              std::span<const glsl::ShadeTriangle> triangles, const gpu::Texture& hits,
-                             gpu::Texture& color, gpu::Texture& depth, const AtlasMirrors* mirrors,
+                             gpu::Texture& color, gpu::Texture& depth, const AtlasLevel* mirrors,
                              gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (hits.desc().width != color.desc().width || hits.desc().height != color.desc().height)
@@ -175,8 +188,8 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
     cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
     cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
-    const AtlasMirrors none_given;
-    const AtlasMirrors& m = mirrors ? *mirrors : none_given;
+    const AtlasLevel none_given;
+    const AtlasLevel& m = mirrors ? *mirrors : none_given;
     const auto buffer_or_empty = [&](const gpu::Buffer* b) -> const gpu::Buffer& { return b ? *b : *s.empty; };
     cmd->bind_buffer(NLBT_SLOT_MIRROR_DRAWS, buffer_or_empty(m.mirror_draws));
     cmd->bind_buffer(NLBT_SLOT_FINE_CANDIDATES, buffer_or_empty(m.fine_candidates));
@@ -196,6 +209,15 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
         if (s.texels) cmd->begin_query(*s.texels, first_query + uint32_t(g));
         cmd->draw(3);
         if (s.texels) cmd->end_query(*s.texels, first_query + uint32_t(g));
+    }
+    if (frame.environment != Environment::Black && m.beams && m.regions && m.beam_count > 0 && m.cell > 0) {
+        cmd->bind_pipeline(*s.sky);
+        cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+        cmd->bind_buffer(NLBT_SLOT_BEAMS, *m.beams);
+        cmd->bind_buffer(NLBT_SLOT_BEAM_REGIONS, *m.regions);
+        const glm::uvec4 push(NLBT_SHADE_NO_HIT_GROUP, m.cell, m.columns, m.beam_count);
+        cmd->push_constants(&push, sizeof(push));
+        cmd->draw(3);
     }
     cmd->end_render_pass();
     timer.end(*cmd);

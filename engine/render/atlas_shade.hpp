@@ -13,9 +13,13 @@
 
 namespace nlbt {
 
-// What mirrors seen in the atlas show (§4.6): the pictures of the level below, found through the composite's
-// lookup (passes/mirror_lookup.glsl). Buffers are the beam renderer's; null child buffers: no level below.
-struct AtlasMirrors {
+// The tree level an atlas holds: its beams (texels without a hit show the environment along their rays), and what
+// mirrors seen in it show (§4.6): the pictures of the level below, found through the composite's lookup
+// (passes/mirror_lookup.glsl). Buffers are the beam renderer's; null child buffers: no level below.
+struct AtlasLevel {
+    const gpu::Buffer* beams = nullptr;    // BeamInfo per beam (region) of the level
+    const gpu::Buffer* regions = nullptr;  // BeamRegion per beam
+    uint32_t beam_count = 0;
     const gpu::Buffer* mirror_draws = nullptr;     // MirrorDrawData per frame draw
     const gpu::Buffer* fine_candidates = nullptr;  // the fine→BT candidate lists
     const gpu::Buffer* bt_vertices = nullptr;
@@ -30,9 +34,10 @@ struct AtlasMirrors {
 };
 
 // Deferred: one full-atlas draw per base-colour texture of the scene (and one for untextured materials),
-// each shading the texels whose hit lies on a material of its group; texels without a hit keep the
-// background (opaque black, as the eye pass and the reference). Hit ids are indices into `triangles` + 1.
-// A hit on a mirror shows the child beam's picture (AtlasMirrors), else, beyond the last level, the mirror's base
+// each shading the texels whose hit lies on a material of its group; texels without a hit show the frame's
+// environment along their beam's ray (opaque black by default, as the eye pass and the reference). Hit ids are
+// indices into `triangles` + 1.
+// A hit on a mirror shows the child beam's picture (AtlasLevel), else, beyond the last level, the mirror's base
 // colour shaded as a diffuse surface.
 class AtlasShadePass {
 public:
@@ -45,7 +50,7 @@ public:
     // `mirrors` null: no mirror has a picture.
     Status shade(const EyePass& eye, const SceneFrame& frame, std::span<const glsl::ShadeTriangle> triangles,
                  const gpu::Texture& hits, gpu::Texture& color, gpu::Texture& depth,
-                 const AtlasMirrors* mirrors = nullptr, gpu::TimerStage timer = {});
+                 const AtlasLevel* mirrors = nullptr, gpu::TimerStage timer = {});
     // At most this many shade() calls between begin_frame() calls (one per tree level).
     static constexpr uint32_t kMaxLevels = 8;
     void begin_frame();

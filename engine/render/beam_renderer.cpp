@@ -82,6 +82,8 @@ struct BeamRenderer::Impl {
     std::array<std::unique_ptr<gpu::Texture>, 2> atlas_colors;
     // Per level below the first: its beams as their parents' shading finds them ([k]: level k + 2).
     std::vector<std::unique_ptr<gpu::Buffer>> child_ranges, child_beams;
+    // Per level ([k]: level k + 1): its beams and regions, for the shading's environment along their rays.
+    std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions;
     std::unique_ptr<gpu::Sampler> nearest;
     BeamTargets targets;
 
@@ -649,7 +651,21 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.fragments_per_level[size_t(level - 1)] = st.fragments - fragments_before;
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
-        AtlasMirrors m;
+        AtlasLevel m;
+        if (s.level_beams.size() < size_t(level)) {
+            s.level_beams.resize(size_t(level));
+            s.level_regions.resize(size_t(level));
+        }
+        NLBT_TRY(s.upload(s.level_beams[size_t(level - 1)], batch.beams.data(),
+                          batch.beams.size() * sizeof(glsl::BeamInfo), "level beams"));
+        NLBT_TRY(s.upload(s.level_regions[size_t(level - 1)], batch.regions.data(),
+                          batch.regions.size() * sizeof(glsl::BeamRegion), "level regions"));
+        m.beams = s.level_beams[size_t(level - 1)].get();
+        m.regions = s.level_regions[size_t(level - 1)].get();
+        m.beam_count = uint32_t(batch.beams.size());
+        const AtlasLayout& layout = tree->levels[size_t(level - 1)].atlas;
+        m.cell = uint32_t(layout.cell);
+        m.columns = uint32_t(layout.cell > 0 ? layout.width / layout.cell : 0);
         m.mirror_draws = s.mirror_draws.get();
         m.fine_candidates = s.fine.get();
         m.bt_vertices = s.bt_vertices.get();
@@ -660,9 +676,6 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
             m.child_ranges = s.child_ranges[size_t(level - 1)].get();
             m.child_beams = s.child_beams[size_t(level - 1)].get();
             m.child_atlas = shaded(level + 1);
-            const AtlasLayout& layout = tree->levels[size_t(level - 1)].atlas;
-            m.cell = uint32_t(layout.cell);
-            m.columns = uint32_t(layout.cell > 0 ? layout.width / layout.cell : 0);
         }
         // The beam pass's depth is spent: the shading reuses it to classify the texels.
         NLBT_TRY(s.shade->shade(*s.eye, frame, shade_triangles, *s.targets.hits, *shaded(level), *s.targets.depth, &m,

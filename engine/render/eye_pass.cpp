@@ -17,7 +17,6 @@ namespace nlbt {
 
 namespace {
 
-
 struct PushData {
     glm::uvec4 draw;  // x = draw index, y = 1 when the world transform mirrors (front faces flip)
 };
@@ -31,7 +30,9 @@ gpu::AddressMode address_mode(WrapMode mode) {
     return gpu::AddressMode::Repeat;
 }
 
-gpu::Filter filter(FilterMode mode) { return mode == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear; }
+gpu::Filter filter(FilterMode mode) {
+    return mode == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear;
+}
 
 template <typename T>
 Result<std::unique_ptr<T>> check(Result<std::unique_ptr<T>> r, const char* what) {
@@ -63,6 +64,9 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
     std::unique_ptr<gpu::Shader> mirror_shaders[2];
     std::unique_ptr<gpu::Pipeline> mirror_pipelines[3];  // the composite's, by gpu::CullMode; made on first use
+    // The environment behind everything (passes/eye_sky.*): where no draw wrote depth; made on first use.
+    std::unique_ptr<gpu::Shader> sky_shaders[2];
+    std::unique_ptr<gpu::Pipeline> sky_pipeline;
     std::unique_ptr<gpu::Texture> color, depth;
 
     Status upload_geometry();
@@ -72,6 +76,7 @@ struct EyePass::Impl {
                           std::unique_ptr<gpu::Pipeline> (&out)[3]);
     Status create_pipelines();
     Status create_mirror_pipelines();
+    Status create_sky_pipeline();
     Status ensure_targets(int width, int height);
 };
 
@@ -127,8 +132,9 @@ Status EyePass::Impl::upload_materials() {
         d.params = glm::vec4(m.metallic, m.roughness, m.transmission, m.ior);
         data.push_back(d);
     }
-    auto b = check(device->create_buffer({data.size() * sizeof(glsl::MaterialData), gpu::BufferUsageStorage, "materials"}),
-                   "materials");
+    auto b =
+        check(device->create_buffer({data.size() * sizeof(glsl::MaterialData), gpu::BufferUsageStorage, "materials"}),
+              "materials");
     if (!b) return b.error();
     materials = std::move(b).value();
     device->write_buffer(*materials, 0, data.data(), data.size() * sizeof(glsl::MaterialData));
@@ -142,8 +148,9 @@ Status EyePass::Impl::upload_materials() {
         if (!tex) return tex.error();
         device->write_texture(**tex, img.rgba.data());
         textures.push_back(std::move(tex).value());
-        auto s = check(device->create_sampler({filter(t.mag), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
-                       "sampler");
+        auto s = check(
+            device->create_sampler({filter(t.mag), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
+            "sampler");
         if (!s) return s.error();
         samplers.push_back(std::move(s).value());
     }
@@ -159,8 +166,9 @@ Status EyePass::Impl::upload_materials() {
 }
 
 // The eye pass's pipelines over one shader pair: one per cull mode, depth-tested, into RGBA32F + D32.
-Status EyePass::Impl::make_pipelines(const char* vert_name, const char* frag_name, std::vector<gpu::BindingDesc> bindings,
-                                     const char* name, std::unique_ptr<gpu::Shader> (&shaders)[2],
+Status EyePass::Impl::make_pipelines(const char* vert_name, const char* frag_name,
+                                     std::vector<gpu::BindingDesc> bindings, const char* name,
+                                     std::unique_ptr<gpu::Shader> (&shaders)[2],
                                      std::unique_ptr<gpu::Pipeline> (&out)[3]) {
     auto v = device->create_shader({gpu::ShaderStage::Vertex, vert_name, ""});
     if (!v) return v.error();
@@ -186,6 +194,32 @@ Status EyePass::Impl::make_pipelines(const char* vert_name, const char* frag_nam
         if (!p) return p.error();
         out[int(cull)] = std::move(p).value();
     }
+    return ok();
+}
+
+Status EyePass::Impl::create_sky_pipeline() {
+    if (sky_pipeline) return ok();
+    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye_sky.vert", ""});
+    if (!v) return v.error();
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye_sky.frag", ""});
+    if (!f) return f.error();
+    sky_shaders[0] = std::move(v).value();
+    sky_shaders[1] = std::move(f).value();
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex = sky_shaders[0].get();
+    desc.fragment = sky_shaders[1].get();
+    desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer}};
+    desc.cull = gpu::CullMode::None;
+    desc.depth_test = true;
+    desc.depth_write = false;
+    desc.depth_compare = gpu::CompareOp::LessOrEqual;  // at the far plane: only where nothing was drawn
+    desc.color_formats = {gpu::Format::RGBA32Float};
+    desc.has_depth = true;
+    desc.depth_format = gpu::Format::D32Float;
+    desc.debug_name = "eye pass: environment";
+    auto p = device->create_pipeline(desc);
+    if (!p) return p.error();
+    sky_pipeline = std::move(p).value();
     return ok();
 }
 
@@ -258,8 +292,8 @@ Status EyePass::update_mesh(int mesh) {
     for (size_t p = 0; p < m.primitives.size(); ++p) {
         const Primitive& prim = m.primitives[p];
         const Impl::PrimitiveRange& r = s.ranges[size_t(mesh)][p];
-        const size_t next = p + 1 < m.primitives.size() ? size_t(s.ranges[size_t(mesh)][p + 1].vertex_offset)
-                                                        : size_t(-1);
+        const size_t next =
+            p + 1 < m.primitives.size() ? size_t(s.ranges[size_t(mesh)][p + 1].vertex_offset) : size_t(-1);
         if (prim.indices.size() != r.index_count ||
             (next != size_t(-1) && prim.positions.size() != next - size_t(r.vertex_offset)))
             return Error::invalid("eye pass: mesh " + std::to_string(mesh) + " primitive " + std::to_string(p) +
@@ -274,7 +308,8 @@ Status EyePass::update_mesh(int mesh) {
         if (pos.empty()) continue;
         const size_t offset = size_t(r.vertex_offset) * sizeof(glm::vec4);
         if (offset + pos.size() * sizeof(glm::vec4) > s.positions->desc().size)
-            return Error::invalid("eye pass: mesh " + std::to_string(mesh) + " grew; only positions and normals may change");
+            return Error::invalid("eye pass: mesh " + std::to_string(mesh) +
+                                  " grew; only positions and normals may change");
         s.device->write_buffer(*s.positions, offset, pos.data(), pos.size() * sizeof(glm::vec4));
         s.device->write_buffer(*s.normals, offset, nrm.data(), nrm.size() * sizeof(glm::vec4));
     }
@@ -295,6 +330,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
                                const EyeComposite* composite, gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (composite) NLBT_TRY(s.create_mirror_pipelines());
+    if (frame.environment != Environment::Black) NLBT_TRY(s.create_sky_pipeline());
     const uint32_t max_size = s.device->info().max_texture_size;
     if (width <= 0 || height <= 0 || (max_size && (uint32_t(width) > max_size || uint32_t(height) > max_size)))
         return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -317,8 +353,9 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
     }
     if (draws.empty()) draws.emplace_back();
     if (draws.size() > s.draws_capacity) {
-        auto b = check(s.device->create_buffer({draws.size() * sizeof(glsl::DrawData), gpu::BufferUsageStorage, "draws"}),
-                       "draw records");
+        auto b =
+            check(s.device->create_buffer({draws.size() * sizeof(glsl::DrawData), gpu::BufferUsageStorage, "draws"}),
+                  "draw records");
         if (!b) return b.error();
         s.draws = std::move(b).value();
         s.draws_capacity = draws.size();
@@ -349,7 +386,8 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
         const DrawItem& d = frame.draws[i];
         const Primitive& prim = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
         const Material& m = s.scene->material(prim.material);
-        gpu::CullMode cull = m.double_sided ? gpu::CullMode::None : (d.mirrored ? gpu::CullMode::Front : gpu::CullMode::Back);
+        gpu::CullMode cull =
+            m.double_sided ? gpu::CullMode::None : (d.mirrored ? gpu::CullMode::Front : gpu::CullMode::Back);
         const auto& r = s.ranges[size_t(d.mesh)][size_t(d.primitive)];
         if (composite && i < composite->composited.size() && composite->composited[i]) {
             cmd->bind_pipeline(*s.mirror_pipelines[int(cull)]);
@@ -394,6 +432,11 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
         cmd->draw_indexed(r.index_count, 1, r.first_index, r.vertex_offset);
         ++st.draws;
         st.triangles += r.index_count / 3;
+    }
+    if (frame.environment != Environment::Black) {
+        cmd->bind_pipeline(*s.sky_pipeline);
+        cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+        cmd->draw(3);
     }
     cmd->end_render_pass();
     timer.end(*cmd);

@@ -1,6 +1,7 @@
 // Conversions shared by the GPU eye pass and the Embree reference, so both shade from the same numbers.
 #include "render/shading_data.hpp"
 
+#include "shared/environment.glsl"
 #include "shared/shading.glsl"
 
 #include <algorithm>
@@ -22,10 +23,11 @@ glsl::ShadingLight to_shading_light(const WorldLight& light) {
 glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect) {
     glsl::FrameData fd{};
     fd.view_projection = frame.camera.projection(aspect) * frame.camera.view();
+    fd.inverse_view_projection = glm::inverse(fd.view_projection);
     fd.camera_position = frame.camera.world[3];
     fd.ambient = glm::vec4(glm::vec3(NLBT_AMBIENT), 0.0f);
     const size_t nl = std::min<size_t>(frame.lights.size(), NLBT_MAX_LIGHTS);
-    fd.counts = glm::uvec4(uint32_t(nl), 0, 0, 0);
+    fd.counts = glm::uvec4(uint32_t(nl), frame.environment == Environment::Sky ? NLBT_ENV_SKY : NLBT_ENV_BLACK, 0, 0);
     for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
     return fd;
 }

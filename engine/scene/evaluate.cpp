@@ -232,6 +232,7 @@ SceneFrame evaluate_scene(const Scene& scene, const EvaluateOptions& options) {
         frame.lights.push_back(key);
         frame.default_lights = true;
     }
+    frame.environment = scene.environment;
     return frame;
 }
 

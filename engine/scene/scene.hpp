@@ -44,14 +44,14 @@ struct Material {
     glm::vec4 base_color{1.0f};   // linear
     int base_color_texture = -1;  // index into Scene::textures; sRGB-encoded texels
     int base_color_texcoord = 0;
-    float metallic = 1.0f;        // glTF defaults
+    float metallic = 1.0f;  // glTF defaults
     float roughness = 1.0f;
     int normal_texture = -1;
     float normal_scale = 1.0f;
     bool double_sided = false;
-    bool unlit = false;           // KHR_materials_unlit
-    float transmission = 0.0f;    // KHR_materials_transmission
-    float ior = 1.5f;             // KHR_materials_ior
+    bool unlit = false;         // KHR_materials_unlit
+    float transmission = 0.0f;  // KHR_materials_transmission
+    float ior = 1.5f;           // KHR_materials_ior
 
     // The project's one reading of a material (README: "material meaning").
     SurfaceKind kind() const {
@@ -71,7 +71,10 @@ struct Aabb {
         max = glm::max(max, p);
     }
     void extend(const Aabb& b) {
-        if (!b.empty()) { extend(b.min); extend(b.max); }
+        if (!b.empty()) {
+            extend(b.min);
+            extend(b.max);
+        }
     }
 };
 
@@ -97,7 +100,7 @@ struct Camera {
     float yfov = 0.8f;                  // radians
     std::optional<float> aspect_ratio;  // the renderers use the output's aspect; kept for reference
     float znear = 0.01f;
-    std::optional<float> zfar;          // absent: infinite projection
+    std::optional<float> zfar;  // absent: infinite projection
 };
 
 enum class LightType { Directional, Point, Spot };
@@ -106,8 +109,8 @@ struct Light {
     std::string name;
     LightType type = LightType::Point;
     glm::vec3 color{1.0f};
-    float intensity = 1.0f;          // candela (point, spot) or lux (directional), as in KHR_lights_punctual
-    std::optional<float> range;      // absent: unlimited
+    float intensity = 1.0f;      // candela (point, spot) or lux (directional), as in KHR_lights_punctual
+    std::optional<float> range;  // absent: unlimited
     float inner_cone_angle = 0.0f;
     float outer_cone_angle = 0.7853982f;
 };
@@ -133,8 +136,8 @@ struct AnimationChannel {
     int node = -1;
     AnimationPath path = AnimationPath::Translation;
     Interpolation interpolation = Interpolation::Linear;
-    std::vector<float> times;           // seconds, strictly increasing
-    std::vector<glm::vec4> values;      // xyz for T/S, xyzw quaternion for R; 3 per key for CubicSpline
+    std::vector<float> times;       // seconds, strictly increasing
+    std::vector<glm::vec4> values;  // xyz for T/S, xyzw quaternion for R; 3 per key for CubicSpline
 };
 
 struct Animation {
@@ -142,10 +145,17 @@ struct Animation {
     std::vector<AnimationChannel> channels;
 };
 
+// What rays that leave the scene see (shared/environment.glsl, every renderer alike).
+enum class Environment {
+    Black,  // opaque black: a glTF scene's default
+    Sky,    // the procedural sky (environment_radiance)
+};
+
 struct Scene {
-    std::string source;          // file it came from, for messages
+    std::string source;  // file it came from, for messages
+    Environment environment = Environment::Black;
     std::vector<Node> nodes;
-    std::vector<int> roots;      // nodes of the glTF default scene
+    std::vector<int> roots;  // nodes of the glTF default scene
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<SceneTexture> textures;
@@ -171,13 +181,13 @@ struct DrawItem {
 };
 
 struct CameraView {
-    glm::mat4 world{1.0f};   // camera to world (camera looks down -z, +y up)
+    glm::mat4 world{1.0f};  // camera to world (camera looks down -z, +y up)
     float yfov = 0.8f;
     float znear = 0.01f;
     std::optional<float> zfar;
-    bool is_default = false; // placed by the engine because the scene has none
+    bool is_default = false;  // placed by the engine because the scene has none
 
-    glm::mat4 view() const;                                  // world to camera
+    glm::mat4 view() const;  // world to camera
     // Clip space with depth in [0, 1] and NDC y pointing down the image: NDC y = -1 is the top row,
     // so that row 0 of every render target is the top of the picture on both APIs.
     glm::mat4 projection(float aspect) const;
@@ -199,8 +209,9 @@ struct SceneFrame {
     std::vector<DrawItem> draws;
     CameraView camera;
     std::vector<WorldLight> lights;
-    bool default_lights = false;  // the scene has no lights, so the engine placed one
-    Aabb bounds;                  // of all draws
+    bool default_lights = false;                   // the scene has no lights, so the engine placed one
+    Aabb bounds;                                   // of all draws
+    Environment environment = Environment::Black;  // the scene's
 };
 
 }  // namespace nlbt

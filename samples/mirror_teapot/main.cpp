@@ -42,8 +42,8 @@ const std::string kHelp =
         "  --butterflies N    butterflies (780 triangles each at the paper scale, 120 at the small one;\n"
         "                     default: the scale's, 24 or 5), the scene size for scaling sweeps\n"
         "  --frames N         N frames at 30 frames a second, one PNG each (default 1); progress on stderr\n"
-        "  --compare          also trace the Embree reference (one bounce, the same placeholder for a\n"
-        "                     mirror seen in the mirror), write GPU | Embree | error map side by side and\n"
+        "  --compare          also trace the Embree reference (the renderer's --max-depth and the same fallback\n"
+        "                     beyond it), write GPU | Embree | error map side by side and\n"
         "                     print the share of mirror pixels within 16/255 and of all pixels within\n"
         "                     8/255 (error map: grey = difference x8, red = beyond the pixel's tolerance,\n"
         "                     blue tint = mirror pixels)\n"
@@ -51,6 +51,8 @@ const std::string kHelp =
         "                     ... with --frames), BACKEND_embree.png and BACKEND_compare.png with\n"
         "                     --compare, BACKEND_stats.json\n"
         "  --write-gltf FILE  also write the scene, posed at --time, as .gltf or .glb (for nlbt render)\n"
+        "  --environment black|sky\n"
+        "                     what rays that leave the scene see (default sky, a procedural sky)\n"
         "  --validation       Vulkan validation layer / GL debug output\n") +
     cli::kBeamOptionsHelp + "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
 
@@ -65,6 +67,7 @@ struct SampleOptions {
     int width = 0, height = 0, frames = 1;
     float time = 0.0f;
     int butterflies = -1;  // -1: the scale's
+    Environment environment = Environment::Sky;
     bool compare = false, validation = false;
     std::string out = "out/mirror_teapot";
     std::string gltf;
@@ -73,8 +76,8 @@ struct SampleOptions {
 
 // Every argument checked before anything is built, so a typo costs nothing.
 Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
-    std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",     "--time",
-                                           "--frames",  "--out",   "--write-gltf", "--butterflies"};
+    std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",      "--time",
+                                           "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
     auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders"});
     if (!parsed) return parsed.error();
@@ -105,6 +108,9 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
     if (!butterflies) return butterflies.error();
     o.butterflies = *butterflies;
+    auto environment = cli::parse_environment(args, Environment::Sky);
+    if (!environment) return environment.error();
+    o.environment = *environment;
     auto beam = cli::parse_beam_options(args, preset->beam);
     if (!beam) return beam.error();
     o.width = *width, o.height = *height, o.frames = *frames, o.time = float(*time), o.beam = *beam;
@@ -170,6 +176,7 @@ int run(const SampleOptions& o) {
     scene_options.scale = o.paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
     scene_options.butterflies = o.butterflies;
     samples::MirrorTeapotScene teapot = samples::build_mirror_teapot_scene(scene_options);
+    teapot.scene.environment = o.environment;
     samples::update_mirror_teapot_scene(teapot, o.time);
     const std::vector<int> deforming = teapot.deforming_meshes();
 

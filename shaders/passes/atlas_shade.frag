@@ -29,6 +29,7 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTrian
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRanges { ChildRange child_ranges[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
+#include "passes/atlas_region.glsl"
 #include "passes/mirror_lookup.glsl"
 
 // x: texture group; y: the atlas layout's cell side, z: its columns (texel → region); w: NLBT_SHADE_* flags
@@ -55,13 +56,6 @@ BeamRegion mirror_region_of(uvec4 where, uint bt) {
     return r;
 }
 
-// The region (beam of this level) that texel holds: AtlasLayout's two triangles per square cell, the first above
-// the cell's free diagonal (local x + y < cell - 1), the second below it.
-uint region_of_texel(ivec2 texel) {
-    const uint cell = push.group.y;
-    const uvec2 c = uvec2(texel) / cell, local = uvec2(texel) - c * cell;
-    return 2u * (c.y * push.group.z + c.x) + (local.x + local.y >= cell ? 1u : 0u);
-}
 
 // What the mirror draw shows at world point p of its fine triangle, seen from this texel's beam.
 bool mirror_picture(uint draw, uint fine_triangle, vec3 p, out vec3 color) {
@@ -69,7 +63,7 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, out vec3 color) {
     if ((push.group.w & NLBT_SHADE_CHILDREN) == 0u) return false;
     const MirrorDrawData md = mirrors[draw];
     if (md.info.w == 0u) return false;
-    const uvec4 range = child_ranges[region_of_texel(ivec2(gl_FragCoord.xy))].range;
+    const uvec4 range = child_ranges[atlas_region_of_texel(ivec2(gl_FragCoord.xy), push.group.y, push.group.z)].range;
     if (range.y == 0u) return false;
     const vec3 object = vec3(dot(md.to_object[0], vec4(p, 1.0)), dot(md.to_object[1], vec4(p, 1.0)),
                              dot(md.to_object[2], vec4(p, 1.0)));

@@ -22,6 +22,8 @@ struct ShadeTriangle {
 // by its group's draw, and texels of other groups never reach the fragment shader. Exact in D32 for any group
 // below 2^24.
 #define NLBT_SHADE_GROUP_DEPTH(group) (float((group) + 1u) * (1.0f / 16777216.0f))
+// The group whose depth is the cleared 1.0: the texels without a hit (the environment's draw).
+#define NLBT_SHADE_NO_HIT_GROUP 16777215u
 
 // Per draw of the frame: how a mirror draw finds its BT triangles (unused for other draws).
 struct MirrorDrawData {

@@ -8,9 +8,10 @@ NLBT_GLSL_NAMESPACE_BEGIN
 
 struct FrameData {
     mat4 view_projection;
-    vec4 camera_position;  // xyz
-    vec4 ambient;          // rgb ambient radiance factor (multiplies albedo)
-    uvec4 counts;          // x = number of lights
+    mat4 inverse_view_projection;  // clip → world: the direction of a pixel's ray (the environment)
+    vec4 camera_position;          // xyz
+    vec4 ambient;                  // rgb ambient radiance factor (multiplies albedo)
+    uvec4 counts;                  // x = number of lights, y = environment (NLBT_ENV_*, shared/environment.glsl)
     ShadingLight lights[NLBT_MAX_LIGHTS];
 };
 

@@ -34,6 +34,7 @@ struct Reference {
     Image8 image;
     std::vector<uint8_t> mirror;  // the camera ray's first hit is a mirror or a refractor
     std::vector<uint8_t> deep;    // ... and its path bounces at least twice (or is cut at the depth)
+    std::vector<uint8_t> miss;    // the camera ray hits nothing
 };
 
 Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
@@ -46,6 +47,7 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
     r.image = encode_srgb((*tracer)->render());
     r.mirror.resize(size_t(kWidth) * kHeight);
     r.deep.resize(r.mirror.size());
+    r.miss.resize(r.mirror.size());
     for (int y = 0; y < kHeight; ++y)
         for (int x = 0; x < kWidth; ++x) {
             const auto tr = (*tracer)->trace((*tracer)->camera_ray(x, y), true);
@@ -53,6 +55,7 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
             r.mirror[i] = !tr.path.empty() &&
                           (tr.path[0].hit.kind == SurfaceKind::Mirror || tr.path[0].hit.kind == SurfaceKind::Refractor);
             r.deep[i] = r.mirror[i] && (tr.bounces >= 2 || (tr.depth_exceeded && depth >= 2));
+            r.miss[i] = !tr.hit;
         }
     return r;
 }
@@ -144,6 +147,41 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
         CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
         CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", ref.image).has_value());
     }
+    test::check_no_messages();
+}
+
+// The environment (shared/environment.glsl): camera rays, beam rays of every level and the reference's rays that
+// leave the scene all see the same procedural sky.
+TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' reflections of it match Embree") {
+    test::TestScene scene = two_spheres();
+    scene.scene.environment = Environment::Sky;
+    scene.frame.environment = Environment::Sky;
+    // Without the walls (draws 3..5: the spheres and the floor stay), so that the sky shows behind the spheres too.
+    scene.frame.draws.resize(3);
+    const Reference ref = reference_of(scene, 2, false);
+    BeamRenderOptions o;
+    o.parameterization = BeamParameterization::S3;
+    o.bt_triangles = 300;
+    auto renderer = BeamRenderer::create(device(), scene.scene, o);
+    REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
+    auto image = (*renderer)->render(scene.frame, kWidth, kHeight);
+    REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+    const Image8 actual = encode_srgb(*image);
+    std::vector<uint8_t> rest(ref.mirror.size());
+    for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
+    size_t mirror_px = 0, rest_px = 0, sky_px = 0;
+    const double mirror16 = fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
+    const double rest2 = fraction_within(actual, ref.image, rest, 2, &rest_px);
+    for (size_t i = 0; i < rest.size(); ++i) sky_px += ref.miss[i];
+    MESSAGE("sky: " << mirror_px << " mirror px " << 100.0 * mirror16 << " % within 16/255; the other " << rest_px
+                    << " px (" << sky_px << " of them sky) " << 100.0 * rest2 << " % within 2/255");
+    CHECK(sky_px > 2000u);
+    CHECK(mirror_px > 2000u);
+    CHECK(rest2 >= 0.995);
+    CHECK(mirror16 >= 0.93);
+    CHECK(write_png(test::artifact_dir() + "/two_spheres_sky." + test::backend_label() + ".png", actual).has_value());
+    CHECK(write_png(test::artifact_dir() + "/two_spheres_sky." + test::backend_label() + ".embree.png", ref.image)
+              .has_value());
     test::check_no_messages();
 }
 

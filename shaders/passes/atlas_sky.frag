@@ -1,0 +1,30 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Atlas shading of the texels without a hit (depth EQUAL at the cleared 1.0, NLBT_SHADE_NO_HIT_GROUP): the frame's
+// environment along the beam's ray through the texel — the region the texel lies in gives the beam, the texel's
+// centre its ω (extrapolated in the guard band, as the beam pass renders it).
+#include "shared/beam_pass.h"
+#include "shared/beam_ray.glsl"
+#include "shared/bindings.h"
+#include "shared/environment.glsl"
+#include "shared/frame_data.h"
+#include "passes/atlas_region.glsl"
+
+layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
+
+// x: NLBT_SHADE_NO_HIT_GROUP; y: the layout's cell side, z: its columns; w: the level's beam count
+NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;
+
+layout(early_fragment_tests) in;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    const ivec2 texel = ivec2(gl_FragCoord.xy);
+    const uint r = atlas_region_of_texel(texel, push.group.y, push.group.z);
+    if (r >= push.group.w) discard;  // cells beyond the last beam: never read
+    const BeamRegion reg = regions[r];
+    const vec3 w = beam_omega_2d(vec2(texel) + 0.5, reg.p12.xy, reg.p12.zw, reg.p3.xy);
+    out_color = vec4(environment_radiance(frame.counts.y, beam_direction(beams[r], w)), 1.0);
+}
