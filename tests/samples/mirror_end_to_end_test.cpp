@@ -92,6 +92,35 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
     CHECK(render_stats["beam"]["bounding"] == "tight");
 }
 
+TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the same depth, under the sky") {
+    const std::string out = artifact_dir() + "/multi_bounce_" + backend_label();
+    std::filesystem::remove_all(out);
+    const ProgramRun r = run_program(MULTI_BOUNCE_EXE,
+                                     "--backend " + backend_label() +
+                                         " --width 128 --height 96 --time 0.7 --compare --bt-triangles 48 --atlas 512 "
+                                         "--out " +
+                                         out,
+                                     log_name());
+    CAPTURE(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string b = out + "/" + backend_label();
+    for (const char* suffix : {".png", "_embree.png", "_compare.png", "_stats.json"}) {
+        const std::string file = b + suffix;
+        CHECK_MESSAGE(std::filesystem::exists(file), file);
+    }
+    const nlohmann::json stats = read_json(b + "_stats.json");
+    REQUIRE(stats.is_object());
+    REQUIRE(stats["frames"].size() == 1);
+    const auto& frame = stats["frames"][0];
+    CAPTURE(frame.dump());
+    REQUIRE(frame["beams_per_level"].size() == 2);  // each teapot shows the other: a second level
+    CHECK(frame["beams_per_level"][1].get<int>() > 0);
+    CHECK(frame["unmapped_mirror_px"].get<int>() == 0);
+    const auto& c = frame["compare"];
+    CHECK(c["mirror_pixels"].get<int>() > 128 * 96 / 30);
+    CHECK(c["all_within_8"].get<double>() > 0.8);  // the sky and the floor: the same eye pass
+}
+
 TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +

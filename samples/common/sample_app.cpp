@@ -1,0 +1,293 @@
+// The shared frame loop of the sample programs (samples/common/sample_app.hpp).
+#include "common/sample_app.hpp"
+
+#include "args.hpp"
+#include "beam_case_file.hpp"
+#include "beam_options.hpp"
+#include "mirror_compare.hpp"
+#include "progress.hpp"
+
+#include "backends.hpp"
+#include "core/image.hpp"
+#include "render/beam_renderer.hpp"
+#include "scene/evaluate.hpp"
+#include "scene/gltf_writer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace nlbt::samples {
+namespace {
+
+// The program being run (one per process).
+const char* g_name = "sample";
+std::function<MirrorTeapotScene(const TeapotSceneOptions&)> g_build;
+std::function<void(BeamRenderOptions&)> g_beam_defaults;
+
+std::string usage(const SampleProgram& p) {
+    return std::string("usage: ") + p.name +
+           " [--backend vulkan|gl] [--scale small|paper] [--frames N] [--compare]\n"
+           "       [--out DIR] [options]\n\n" +
+           p.description + "\n" +
+           std::string(
+               "  --backend NAME     vulkan (default) or gl\n"
+               "  --scale S          small (a few thousand triangles, 320x240; default) or paper (the Fig. 1 scene\n"
+               "                     at about 78K triangles, 1280x1024, 2000 BT triangles, a 2048 atlas)\n"
+               "  --width W, --height H  image size (default: the scale's)\n"
+               "  --time T           seconds into the animation of the first frame (default 0)\n"
+               "  --butterflies N    butterflies (780 triangles each at the paper scale, 120 at the small one;\n"
+               "                     default: the scale's, 24 or 5), the scene size for scaling sweeps\n"
+               "  --frames N         N frames at 30 frames a second, one PNG each (default 1); progress on stderr\n"
+               "  --compare          also trace the Embree reference (the renderer's --max-depth and the same "
+               "fallback\n"
+               "                     beyond it), write GPU | Embree | error map side by side and\n"
+               "                     print the share of mirror pixels within 16/255 and of all pixels within\n"
+               "                     8/255 (error map: grey = difference x8, red = beyond the pixel's tolerance,\n"
+               "                     blue tint = mirror pixels)\n"
+               "  --out DIR          output folder (default out/NAME): BACKEND.png (BACKEND_0000.png,\n"
+               "                     ... with --frames), BACKEND_embree.png and BACKEND_compare.png with\n"
+               "                     --compare, BACKEND_stats.json\n"
+               "  --write-gltf FILE  also write the scene, posed at --time, as .gltf or .glb (for nlbt render)\n"
+               "  --environment black|sky\n"
+               "                     what rays that leave the scene see (default sky, a procedural sky)\n"
+               "  --validation       Vulkan validation layer / GL debug output\n") +
+           cli::kBeamOptionsHelp +
+           "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
+}
+
+int fail(const Error& e) {
+    std::cerr << g_name << ": error: " << e.message << "\n";
+    return e.kind == ErrorKind::InvalidInput ? 2 : 1;
+}
+
+struct SampleOptions {
+    gpu::BackendType backend = gpu::BackendType::Vulkan;
+    bool paper = false;
+    int width = 0, height = 0, frames = 1;
+    float time = 0.0f;
+    int butterflies = -1;  // -1: the scale's
+    Environment environment = Environment::Sky;
+    bool compare = false, validation = false;
+    std::string out;  // default: out/NAME
+    std::string gltf;
+    BeamRenderOptions beam;
+};
+
+// Every argument checked before anything is built, so a typo costs nothing.
+Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
+    std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",      "--time",
+                                           "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
+    value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders"});
+    if (!parsed) return parsed.error();
+    const cli::Args& args = *parsed;
+    *help = args.has("--help");
+    SampleOptions o;
+    o.out = std::string("out/") + g_name;
+    if (*help) return o;
+    if (!args.positional.empty())
+        return Error::invalid("unexpected argument '" + args.positional[0] + "' (see --help)");
+    const std::string backend = args.get("--backend").value_or("vulkan");
+    if (backend == "vulkan")
+        o.backend = gpu::BackendType::Vulkan;
+    else if (backend == "gl" || backend == "opengl")
+        o.backend = gpu::BackendType::OpenGL;
+    else
+        return Error::invalid("--backend " + backend + ": unknown backend (expected vulkan or gl)");
+    auto preset = cli::teapot_preset(args.get("--scale").value_or("small"));
+    if (!preset) return preset.error();
+    o.paper = preset->paper;
+    auto width = args.get_int("--width", preset->width, 1, 16384);
+    if (!width) return width.error();
+    auto height = args.get_int("--height", preset->height, 1, 16384);
+    if (!height) return height.error();
+    auto frames = args.get_int("--frames", 1, 1, 100000);
+    if (!frames) return frames.error();
+    auto time = args.get_double("--time", 0.0, -1e6, 1e6);
+    if (!time) return time.error();
+    auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
+    if (!butterflies) return butterflies.error();
+    o.butterflies = *butterflies;
+    auto environment = cli::parse_environment(args, Environment::Sky);
+    if (!environment) return environment.error();
+    o.environment = *environment;
+    if (g_beam_defaults) g_beam_defaults(preset->beam);
+    auto beam = cli::parse_beam_options(args, preset->beam);
+    if (!beam) return beam.error();
+    o.width = *width, o.height = *height, o.frames = *frames, o.time = float(*time), o.beam = *beam;
+    o.compare = args.has("--compare");
+    o.validation = args.has("--validation");
+    if (auto out = args.get("--out")) {
+        if (out->empty()) return Error::invalid("--out needs a folder name");
+        o.out = *out;
+    }
+    if (auto gltf = args.get("--write-gltf")) {
+        const std::string ext = std::filesystem::path(*gltf).extension().string();
+        if (ext != ".gltf" && ext != ".glb")
+            return Error::invalid("--write-gltf " + *gltf + ": expected a .gltf or .glb file name");
+        o.gltf = *gltf;
+    }
+    return o;
+}
+
+std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
+    char index[16] = "";
+    if (o.frames > 1) std::snprintf(index, sizeof(index), "_%04d", k);
+    return o.out + "/" + gpu::backend_name(o.backend) + index + suffix;
+}
+
+nlohmann::json stats_json(const BeamFrameStats& s) {
+    return {{"beams", s.beams},
+            {"beams_per_level", s.beams_per_level},
+            {"fragments_per_level", s.fragments_per_level},
+            {"pairs_per_level", s.pairs_per_level},
+            {"atlas_bytes", s.atlas_bytes},
+            {"raster", s.pair_pipeline ? "pair" : "hardware"},
+            {"pairs_after_object_cull", s.pairs_after_object_cull},
+            {"pairs_cluster_empty", s.pairs_cluster_empty},
+            {"pairs_quick", s.pairs_quick},
+            {"pairs_quick_empty", s.pairs_quick_empty},
+            {"pairs_large", s.pairs_large},
+            {"pair_resubmits", s.pair_resubmits},
+            {"lod", s.lod},
+            {"lod_object_pairs", s.lod_object_pairs},
+            {"lod_pairs_saved", s.lod_pairs_saved},
+            {"scene_triangles", s.scene_triangles},
+            {"pairs_drawn", s.pairs_drawn},
+            {"pairs_before_cull", s.pairs_before_cull},
+            {"fragments", s.fragments},
+            {"overdraw", s.overdraw},
+            {"unmapped_mirror_px", s.unmapped_mirror_px},
+            {"ms",
+             {{"tree", s.ms.tree},
+              {"cull", s.ms.cull},
+              {"beams", s.ms.beams},
+              {"bounds", s.ms.bounds},
+              {"shade", s.ms.shade},
+              {"composite", s.ms.composite},
+              {"total", s.ms.total}}},
+            {"gpu_ms", s.gpu_timed ? nlohmann::json{{"beams", s.gpu_ms.beams},
+                                                    {"shade", s.gpu_ms.shade},
+                                                    {"composite", s.gpu_ms.composite}}
+                                   : nlohmann::json(nullptr)}};
+}
+
+int run(const SampleOptions& o) {
+    TeapotSceneOptions scene_options;
+    scene_options.scale = o.paper ? SceneScale::Paper : SceneScale::Small;
+    scene_options.butterflies = o.butterflies;
+    MirrorTeapotScene teapot = g_build(scene_options);
+    teapot.scene.environment = o.environment;
+    update_mirror_teapot_scene(teapot, o.time);
+    const std::vector<int> deforming = teapot.deforming_meshes();
+
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) return fail(Error::runtime(o.out + ": cannot create the output folder (" + ec.message() + ")"));
+    if (!o.gltf.empty()) {
+        if (auto st = write_gltf(teapot.scene, o.gltf); !st) return fail(st.error());
+        std::cerr << g_name << ": wrote " << o.gltf << "\n";
+    }
+
+    gpu::DeviceOptions device_options;
+    device_options.validation = o.validation;
+    device_options.on_message = [](gpu::MessageSeverity, const std::string& m) {
+        std::cerr << g_name << ": driver: " << m << "\n";
+    };
+    auto device = gpu::create_device(o.backend, device_options);
+    if (!device) return fail(device.error());
+    auto renderer = BeamRenderer::create(**device, teapot.scene, o.beam);
+    if (!renderer) return fail(renderer.error());
+
+    nlohmann::json report;
+    report["backend"] = gpu::backend_name(o.backend);
+    report["device"] = (*device)->info().device_name + " (" + (*device)->info().api_version + ")";
+    report["scale"] = o.paper ? "paper" : "small";
+    report["width"] = o.width;
+    report["height"] = o.height;
+    report["param"] = cli::parameterization_name(o.beam.parameterization);
+    report["bounding"] = cli::bound_mode_name(o.beam.bounding);
+    report["bt_triangles"] = o.beam.bt_triangles;
+    report["atlas"] = o.beam.atlas_size;
+    report["frames"] = nlohmann::json::array();
+
+    EvaluateOptions eval;
+    eval.aspect = float(o.width) / float(o.height);
+    cli::Progress progress(g_name, "frame", o.frames);
+    for (int k = 0; k < o.frames; ++k) {
+        eval.time = o.time + float(k) / 30.0f;
+        if (k > 0) update_mirror_teapot_scene(teapot, eval.time);
+        if (auto st = (*renderer)->update_meshes(deforming); !st) return fail(st.error());
+        const SceneFrame frame = evaluate_scene(teapot.scene, eval);
+        BeamFrameStats stats;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto image = (*renderer)->render(frame, o.width, o.height, &stats);
+        if (!image) return fail(image.error());
+        const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const Image8 gpu_image = encode_srgb(*image);
+        nlohmann::json entry = stats_json(stats);
+        entry["time"] = eval.time;
+        entry["ms"]["wall"] = wall_ms;
+        entry["file"] = frame_name(o, k, ".png");
+        // Everything of a frame is computed before any of its files is written.
+        Image8 reference_image, strip;
+        if (o.compare) {
+            auto reference = cli::render_mirror_reference(teapot.scene, frame, o.width, o.height, o.beam);
+            if (!reference) return fail(reference.error());
+            reference_image = encode_srgb(reference->image);
+            const cli::MirrorErrorStats e = cli::mirror_error_stats(gpu_image, reference_image, reference->mirror_mask);
+            strip = cli::comparison_strip(gpu_image, reference_image, reference->mirror_mask);
+            entry["compare"] = {{"mirror_pixels", e.mirror_pixels},
+                                {"mirror_within_16", e.mirror_within},
+                                {"all_within_8", e.all_within},
+                                {"max_mirror_diff", e.max_mirror_diff},
+                                {"psnr_db", std::isinf(e.psnr_db) ? nlohmann::json("inf") : nlohmann::json(e.psnr_db)},
+                                {"embree_ms", reference->ms},
+                                {"file", frame_name(o, k, "_compare.png")}};
+            std::printf(
+                "frame %d (t = %.3f s): mirror pixels within 16/255: %.2f %% of %lld; all pixels within "
+                "8/255: %.2f %%; largest mirror difference %d/255; PSNR %.1f dB\n",
+                k, double(eval.time), 100.0 * e.mirror_within, (long long)e.mirror_pixels, 100.0 * e.all_within,
+                e.max_mirror_diff, e.psnr_db);
+        }
+        if (auto st = write_png(frame_name(o, k, ".png"), gpu_image); !st) return fail(st.error());
+        if (o.compare) {
+            if (auto st = write_png(frame_name(o, k, "_embree.png"), reference_image); !st) return fail(st.error());
+            if (auto st = write_png(frame_name(o, k, "_compare.png"), strip); !st) return fail(st.error());
+        }
+        report["frames"].push_back(entry);
+        if (o.frames > 1) progress.step(k + 1);
+    }
+    const std::string stats_path = o.out + "/" + gpu::backend_name(o.backend) + "_stats.json";
+    if (auto st = write_text_file(stats_path, report.dump(2) + "\n"); !st) return fail(st.error());
+    std::printf("%s: %d frame(s) on %s in %s (stats: %s)\n", g_name, o.frames,
+                report["device"].get<std::string>().c_str(), o.out.c_str(), stats_path.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int sample_main(const SampleProgram& program, int argc, char** argv) {
+    g_name = program.name;
+    g_build = program.build;
+    g_beam_defaults = program.beam_defaults;
+    try {
+        bool help = false;
+        auto options = parse_options(std::vector<std::string>(argv + 1, argv + argc), &help);
+        if (!options) return fail(options.error());
+        if (help) {
+            std::cout << usage(program);
+            return 0;
+        }
+        return run(*options);
+    } catch (const std::bad_alloc&) {
+        return fail(Error::runtime("out of memory"));
+    }
+}
+
+}  // namespace nlbt::samples

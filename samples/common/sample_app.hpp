@@ -1,0 +1,26 @@
+// The frame loop every sample program of the paper's effects shares: options, the scene posed frame by frame, the
+// beam renderer on Vulkan or OpenGL, optionally the Embree reference with the same rules, error figures, files.
+#pragma once
+
+#include "mirror_teapot/dynamic_scene.hpp"
+
+#include "render/beam_renderer.hpp"
+
+#include <functional>
+
+namespace nlbt::samples {
+
+struct SampleProgram {
+    const char* name;         // program name: messages, the default output folder out/NAME
+    const char* description;  // the usage text's paragraph about the scene
+    // Builds the scene posed at t = 0; update_mirror_teapot_scene poses it later.
+    std::function<MirrorTeapotScene(const TeapotSceneOptions&)> build;
+    // Adjusts the scale's beam-renderer defaults (before the command line's options apply); may be empty.
+    std::function<void(BeamRenderOptions&)> beam_defaults;
+};
+
+// Parses argv (the usage text with --help), runs the frames, returns the exit code: 0 success, 1 runtime failure,
+// 2 bad arguments.
+int sample_main(const SampleProgram& program, int argc, char** argv);
+
+}  // namespace nlbt::samples
