@@ -9,6 +9,7 @@
 #include "render_job.hpp"
 
 #include "mirror_teapot/dynamic_scene.hpp"
+#include "multi_bounce/two_teapots.hpp"
 #include "scene/gltf_loader.hpp"
 
 #include <nlohmann/json.hpp>
@@ -43,7 +44,8 @@ const std::string kBenchHelp =
         "the wall time, readback included), per-stage ms (tree, cull, beams, shade, composite, total,\n"
         "wall), beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw; the Embree\n"
         "reference's ms per frame (BVH build included); ratio_paper_over_hou, ratio_tight_over_hou.\n"
-        "  --scene teapot     the dynamic mirror teapot of the paper's Fig. 1 instead of a file\n"
+        "  --scene NAME       instead of a file: teapot, the dynamic mirror teapot of the paper's Fig. 1, or\n"
+        "                     fig8a, two mirror teapots that see each other (samples/multi_bounce)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
         "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
@@ -109,16 +111,17 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot (see --help)"));
-    if (scene_name && *scene_name != "teapot")
-        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot)"));
-    if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene teapot only"));
+        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot|fig8a (see --help)"));
+    if (scene_name && *scene_name != "teapot" && *scene_name != "fig8a")
+        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot or fig8a)"));
+    if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene only"));
     auto backend = args.get("--backend");
     if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
     auto renderer = parse_renderer(*backend);
     if (!renderer) return fail(renderer.error());
     if (scene_name && *renderer == Renderer::Embree)
-        return fail(Error::invalid("bench --scene teapot needs --backend vulkan|gl (Embree is timed in the same run)"));
+        return fail(Error::invalid("bench --scene " + *scene_name +
+                                   " needs --backend vulkan|gl (Embree is timed in the same run)"));
     auto preset = teapot_preset(args.get("--scale").value_or("small"));
     if (!preset) return fail(preset.error());
     const bool teapot = scene_name.has_value();
@@ -132,6 +135,11 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!embree_frames) return fail(embree_frames.error());
     auto warmup = args.get_int("--warmup", 1, 0, 100);
     if (!warmup) return fail(warmup.error());
+    const bool fig8a = scene_name && *scene_name == "fig8a";
+    if (fig8a) {  // the multi_bounce sample's defaults: its second level holds about 5,300 beams
+        preset->beam.max_beams = std::max<size_t>(preset->beam.max_beams, 16384);
+        preset->beam.atlas_size = std::max(preset->beam.atlas_size, 2048);
+    }
     auto beam = parse_beam_options(args, teapot ? preset->beam : BeamRenderOptions{});
     if (!beam) return fail(beam.error());
     auto environment = parse_environment(args, Environment::Black);
@@ -162,10 +170,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     }
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
-    samples::MirrorTeapotScene s = samples::build_mirror_teapot_scene(scene_options);
+    samples::MirrorTeapotScene s =
+        fig8a ? samples::build_two_teapots_scene(scene_options) : samples::build_mirror_teapot_scene(scene_options);
     s.scene.environment = *environment;
     const std::vector<int> deforming = s.deforming_meshes();
-    request.scene_name = preset->paper ? "teapot (paper scale)" : "teapot (small scale)";
+    request.scene_name = std::string(fig8a ? "fig8a: two teapots" : "teapot") +
+                         (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
         s.scene,
         [&](float t) {

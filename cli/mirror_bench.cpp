@@ -27,6 +27,7 @@ struct ModeTotals {
     double gpu_beams = 0, gpu_shade = 0, gpu_composite = 0;
     bool gpu_timed = true;
     double beam_count = 0, scene_triangles = 0, pairs_drawn = 0, pairs_before_cull = 0, fragments = 0, covered = 0;
+    std::vector<double> beams_per_level;  // summed per level
     int frames = 0;
 
     void add(const BeamFrameStats& s, double wall) {
@@ -38,11 +39,15 @@ struct ModeTotals {
         beam_count += double(s.beams), scene_triangles += double(s.scene_triangles);
         pairs_drawn += double(s.pairs_drawn), pairs_before_cull += double(s.pairs_before_cull);
         fragments += double(s.fragments), covered += double(s.covered_px);
+        if (beams_per_level.size() < s.beams_per_level.size()) beams_per_level.resize(s.beams_per_level.size(), 0.0);
+        for (size_t k = 0; k < s.beams_per_level.size(); ++k) beams_per_level[k] += double(s.beams_per_level[k]);
         ++frames;
     }
     double fps() const { return wall_ms > 0 ? 1000.0 * frames / wall_ms : 0.0; }
     nlohmann::json json() const {
         const double n = frames;
+        std::vector<double> per_level;
+        for (double b : beams_per_level) per_level.push_back(b / n);
         return {{"fps", fps()},
                 {"ms",
                  {{"tree", tree / n},
@@ -59,6 +64,7 @@ struct ModeTotals {
                                                       {"composite", gpu_composite / n}}
                                      : nlohmann::json(nullptr)},
                 {"beams", beam_count / n},
+                {"beams_per_level", per_level},
                 {"scene_triangles", scene_triangles / n},
                 {"pairs_drawn", pairs_drawn / n},
                 {"pairs_before_cull", pairs_before_cull / n},

@@ -138,6 +138,9 @@ TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON
         CAPTURE(mode);
         const auto& m = j["modes"][mode];
         CHECK(m["fps"].get<double>() > 0.0);
+        REQUIRE(m["beams_per_level"].size() == 2);  // the default depth; the teapot sees itself
+        CHECK(m["beams_per_level"][0].get<double>() + m["beams_per_level"][1].get<double>() ==
+              doctest::Approx(m["beams"].get<double>()));
         // GPU time of the stages where the device has timestamps (both of this machine's drivers do).
         CHECK(m["gpu_ms"].is_object());
         if (m["gpu_ms"].is_object()) {
