@@ -14,6 +14,7 @@
 #include <cmath>
 
 using namespace nlbt;
+using test::fraction_within;
 
 namespace {
 
@@ -71,21 +72,6 @@ Reference reference_at(const SceneFrame& frame) {
             r.self[i] = r.mirror[i] && (tr.bounces >= 2 || tr.depth_exceeded);
         }
     return r;
-}
-
-// Fraction of the masked pixels whose largest sRGB channel difference is at most `tolerance`/255.
-double fraction_within(const Image8& a, const Image8& b, const std::vector<uint8_t>& mask, int tolerance,
-                       size_t* count = nullptr) {
-    size_t n = 0, good = 0;
-    for (size_t i = 0; i < mask.size(); ++i) {
-        if (!mask[i]) continue;
-        int d = 0;
-        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[4 * i + c]) - int(b.rgba[4 * i + c])));
-        ++n;
-        good += d <= tolerance;
-    }
-    if (count) *count = n;
-    return n ? double(good) / double(n) : 1.0;
 }
 
 Image8 render(BeamRenderer& r, const SceneFrame& frame, BeamFrameStats* st = nullptr) {

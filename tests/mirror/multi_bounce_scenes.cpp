@@ -2,28 +2,42 @@
 #include "multi_bounce_scenes.hpp"
 
 namespace nlbt::test {
+namespace {
 
-// Two smooth mirror spheres side by side in a lit room (checkered floor, coloured walls): each shows the other, and
-// the other's picture of itself at depth 3.
-TestScene two_spheres() {
-    TestScene t;
-    const int mirror_m = t.add_material(mirror());
+// A checkered floor at y = -1 and three coloured walls (back red, left green, right yellow), open towards the camera
+// and the sky: draws 1 + n .. 4 + n after the n objects added before.
+void add_room(TestScene& t) {
     Material floor = diffuse({1, 1, 1});
     floor.base_color_texture = add_checker_texture(t.scene, 8, {230, 220, 200}, {40, 60, 140});
     const int floor_m = t.add_material(floor);
-    t.add(sphere({-1.15f, 0, 0}, 1.0f, 64, 32, mirror_m));
-    t.add(sphere({1.15f, 0, 0}, 1.0f, 64, 32, mirror_m));
     t.add(quad({-8, -1, 8}, {16, 0, 0}, {0, 0, -16}, floor_m));
     t.add(quad({-8, -1, -6}, {16, 0, 0}, {0, 8, 0}, t.add_material(diffuse({0.8f, 0.2f, 0.2f}))));
     t.add(quad({-5, -1, 8}, {0, 0, -16}, {0, 8, 0}, t.add_material(diffuse({0.2f, 0.7f, 0.3f}))));
     t.add(quad({5, -1, -8}, {0, 0, 16}, {0, 8, 0}, t.add_material(diffuse({0.9f, 0.8f, 0.2f}))));
-    t.frame.camera = look_at({0.0f, 0.9f, 4.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
+}
+
+// The light, and the world bounds every draw needs for culling.
+void finish(TestScene& t) {
     t.frame.lights = {directional(glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)), {1, 1, 1}, 3.0f)};
     for (DrawItem& d : t.frame.draws) {
         for (const glm::vec3& p : t.scene.meshes[size_t(d.mesh)].primitives[0].positions)
             d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
         t.frame.bounds.extend(d.world_bounds);
     }
+}
+
+}  // namespace
+
+// Two smooth mirror spheres side by side in a lit room (checkered floor, coloured walls): each shows the other, and
+// the other's picture of itself at depth 3.
+TestScene two_spheres() {
+    TestScene t;
+    const int mirror_m = t.add_material(mirror());
+    t.add(sphere({-1.15f, 0, 0}, 1.0f, 64, 32, mirror_m));
+    t.add(sphere({1.15f, 0, 0}, 1.0f, 64, 32, mirror_m));
+    add_room(t);
+    t.frame.camera = look_at({0.0f, 0.9f, 4.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
+    finish(t);
     return t;
 }
 
@@ -32,22 +46,11 @@ TestScene two_spheres() {
 TestScene glass_sphere() {
     TestScene t;
     const int glass = t.add_material(refractor(1.5f));
-    Material floor = diffuse({1, 1, 1});
-    floor.base_color_texture = add_checker_texture(t.scene, 8, {230, 220, 200}, {40, 60, 140});
-    const int floor_m = t.add_material(floor);
     t.add(sphere({0, 0, 0}, 1.0f, 64, 32, glass));
-    t.add(quad({-8, -1, 8}, {16, 0, 0}, {0, 0, -16}, floor_m));
-    t.add(quad({-8, -1, -6}, {16, 0, 0}, {0, 8, 0}, t.add_material(diffuse({0.8f, 0.2f, 0.2f}))));
-    t.add(quad({-5, -1, 8}, {0, 0, -16}, {0, 8, 0}, t.add_material(diffuse({0.2f, 0.7f, 0.3f}))));
-    t.add(quad({5, -1, -8}, {0, 0, 16}, {0, 8, 0}, t.add_material(diffuse({0.9f, 0.8f, 0.2f}))));
+    add_room(t);
     t.add(quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(diffuse({0.3f, 0.5f, 0.9f}))));
     t.frame.camera = look_at({0.3f, 0.6f, 3.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
-    t.frame.lights = {directional(glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)), {1, 1, 1}, 3.0f)};
-    for (DrawItem& d : t.frame.draws) {
-        for (const glm::vec3& p : t.scene.meshes[size_t(d.mesh)].primitives[0].positions)
-            d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
-        t.frame.bounds.extend(d.world_bounds);
-    }
+    finish(t);
     return t;
 }
 

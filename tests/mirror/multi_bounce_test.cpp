@@ -18,6 +18,7 @@
 #include <map>
 
 using namespace nlbt;
+using test::fraction_within;
 using test::glass_sphere;
 using test::two_spheres;
 
@@ -60,18 +61,25 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
     return r;
 }
 
-double fraction_within(const Image8& a, const Image8& b, const std::vector<uint8_t>& mask, int tolerance,
-                       size_t* count = nullptr) {
-    size_t n = 0, good = 0;
-    for (size_t i = 0; i < mask.size(); ++i) {
-        if (!mask[i]) continue;
-        int d = 0;
-        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[4 * i + c]) - int(b.rgba[4 * i + c])));
-        ++n;
-        good += d <= tolerance;
-    }
-    if (count) *count = n;
-    return n ? double(good) / double(n) : 1.0;
+// The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics.
+Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels) {
+    BeamRenderOptions o;
+    o.parameterization = BeamParameterization::S3;
+    o.bt_triangles = 300;
+    o.max_depth = depth;
+    auto renderer = BeamRenderer::create(device(), scene.scene, o);
+    REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
+    auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
+    REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+    levels.clear();
+    for (int n : st.beams_per_level) levels += (levels.empty() ? "" : " + ") + std::to_string(n);
+    return encode_srgb(*image);
+}
+
+void write_pair(const std::string& base, const Image8& actual, const Image8& expected) {
+    CHECK(write_png(test::artifact_dir() + "/" + base + "." + test::backend_label() + ".png", actual).has_value());
+    CHECK(write_png(test::artifact_dir() + "/" + base + "." + test::backend_label() + ".embree.png", expected)
+              .has_value());
 }
 
 }  // namespace
@@ -81,21 +89,12 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
     for (int depth : {1, 2, 3}) {
         CAPTURE(depth);
         const Reference ref = reference_of(scene, depth, false);
-        BeamRenderOptions o;
-        o.parameterization = BeamParameterization::S3;
-        o.bt_triangles = 300;
-        o.max_depth = depth;
-        auto renderer = BeamRenderer::create(device(), scene.scene, o);
-        REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
         BeamFrameStats st;
-        auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
-        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
-        const Image8 actual = encode_srgb(*image);
+        std::string levels;
+        const Image8 actual = render_beams(scene, depth, st, levels);
         size_t mirror_px = 0, deep_px = 0;
         const double within16 = fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
         const double deep16 = fraction_within(actual, ref.image, ref.deep, 16, &deep_px);
-        std::string levels;
-        for (int n : st.beams_per_level) levels += (levels.empty() ? "" : " + ") + std::to_string(n);
         MESSAGE("depth " << depth << ": " << mirror_px << " mirror px " << 100.0 * within16 << " % within 16/255; "
                          << deep_px << " that bounce twice or more: " << 100.0 * deep16 << " %; beams " << levels
                          << ", overdraw " << st.overdraw << ", atlas " << st.atlas_bytes / (1 << 20) << " MiB");
@@ -109,9 +108,7 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
             CHECK(deep_px > 1000u);
             CHECK(deep16 >= 0.82);
         }
-        const std::string base = "two_spheres_depth" + std::to_string(depth) + "." + test::backend_label();
-        CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
-        CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", ref.image).has_value());
+        write_pair("two_spheres_depth" + std::to_string(depth), actual, ref.image);
     }
     test::check_no_messages();
 }
@@ -124,28 +121,17 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
     for (int depth : {2}) {
         CAPTURE(depth);
         const Reference ref = reference_of(scene, depth, false);
-        BeamRenderOptions o;
-        o.parameterization = BeamParameterization::S3;
-        o.bt_triangles = 300;
-        o.max_depth = depth;
-        auto renderer = BeamRenderer::create(device(), scene.scene, o);
-        REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
         BeamFrameStats st;
-        auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
-        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
-        const Image8 actual = encode_srgb(*image);
+        std::string levels;
+        const Image8 actual = render_beams(scene, depth, st, levels);
         size_t glass_px = 0;
         const double within16 = fraction_within(actual, ref.image, ref.mirror, 16, &glass_px);
-        std::string levels;
-        for (int n : st.beams_per_level) levels += (levels.empty() ? "" : " + ") + std::to_string(n);
         MESSAGE("glass depth " << depth << ": " << glass_px << " refractor px " << 100.0 * within16
                                << " % within 16/255; beams " << levels << ", overdraw " << st.overdraw);
         CHECK(glass_px > 8000u);
         CHECK(st.unmapped_mirror_px == 0u);
         CHECK(within16 >= 0.60);
-        const std::string base = "glass_sphere_depth" + std::to_string(depth) + "." + test::backend_label();
-        CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
-        CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", ref.image).has_value());
+        write_pair("glass_sphere_depth" + std::to_string(depth), actual, ref.image);
     }
     test::check_no_messages();
 }
@@ -159,14 +145,9 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
     // Without the walls (draws 3..5: the spheres and the floor stay), so that the sky shows behind the spheres too.
     scene.frame.draws.resize(3);
     const Reference ref = reference_of(scene, 2, false);
-    BeamRenderOptions o;
-    o.parameterization = BeamParameterization::S3;
-    o.bt_triangles = 300;
-    auto renderer = BeamRenderer::create(device(), scene.scene, o);
-    REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
-    auto image = (*renderer)->render(scene.frame, kWidth, kHeight);
-    REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
-    const Image8 actual = encode_srgb(*image);
+    BeamFrameStats st;
+    std::string levels;
+    const Image8 actual = render_beams(scene, 2, st, levels);
     std::vector<uint8_t> rest(ref.mirror.size());
     for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
     size_t mirror_px = 0, rest_px = 0, sky_px = 0;
@@ -179,9 +160,7 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
     CHECK(mirror_px > 2000u);
     CHECK(rest2 >= 0.995);
     CHECK(mirror16 >= 0.93);
-    CHECK(write_png(test::artifact_dir() + "/two_spheres_sky." + test::backend_label() + ".png", actual).has_value());
-    CHECK(write_png(test::artifact_dir() + "/two_spheres_sky." + test::backend_label() + ".embree.png", ref.image)
-              .has_value());
+    write_pair("two_spheres_sky", actual, ref.image);
     test::check_no_messages();
 }
 

@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -20,7 +21,9 @@ gpu::BackendType backend_under_test() {
     return gpu::BackendType::Vulkan;
 }
 
-std::string backend_label() { return gpu::backend_name(backend_under_test()); }
+std::string backend_label() {
+    return gpu::backend_name(backend_under_test());
+}
 
 gpu::DeviceOptions test_device_options() {
     gpu::DeviceOptions options;
@@ -42,7 +45,9 @@ std::unique_ptr<gpu::Device> create_test_device() {
     return std::move(device).value();
 }
 
-const std::vector<std::string>& device_messages() { return g_messages; }
+const std::vector<std::string>& device_messages() {
+    return g_messages;
+}
 
 void clear_device_messages() {
     std::lock_guard lock(g_mutex);
@@ -70,8 +75,8 @@ std::string source_path(const std::string& relative) {
 bool expect_images_close(const std::string& name, const Image8& actual, const Image8& expected, int tolerance,
                          double max_fraction_over) {
     if (actual.width != expected.width || actual.height != expected.height) {
-        FAIL_CHECK(name << ": sizes differ (" << actual.width << "x" << actual.height << " against "
-                        << expected.width << "x" << expected.height << ")");
+        FAIL_CHECK(name << ": sizes differ (" << actual.width << "x" << actual.height << " against " << expected.width
+                        << "x" << expected.height << ")");
         return false;
     }
     const ImageDifference d = compare_images(actual, expected, tolerance);
@@ -89,6 +94,20 @@ bool expect_images_close(const std::string& name, const Image8& actual, const Im
                      << "/255, max diff " << d.max_channel_diff << ", PSNR " << d.psnr_db << " dB");
     }
     return pass;
+}
+
+double fraction_within(const Image8& a, const Image8& b, const std::vector<uint8_t>& mask, int tolerance,
+                       size_t* count) {
+    size_t n = 0, good = 0;
+    for (size_t i = 0; i < mask.size(); ++i) {
+        if (!mask[i]) continue;
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[4 * i + c]) - int(b.rgba[4 * i + c])));
+        ++n;
+        good += d <= tolerance;
+    }
+    if (count) *count = n;
+    return n ? double(good) / double(n) : 1.0;
 }
 
 }  // namespace nlbt::test

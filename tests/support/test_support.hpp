@@ -35,4 +35,9 @@ std::string source_path(const std::string& relative);
 bool expect_images_close(const std::string& name, const Image8& actual, const Image8& expected, int tolerance,
                          double max_fraction_over);
 
+// The fraction of the pixels where mask is set whose largest RGB channel difference is at most `tolerance` (1/255
+// units; 1 when the mask is empty); `count` gets the number of masked pixels.
+double fraction_within(const Image8& a, const Image8& b, const std::vector<uint8_t>& mask, int tolerance,
+                       size_t* count = nullptr);
+
 }  // namespace nlbt::test
