@@ -65,7 +65,7 @@ void check_structure(const BeamTree& tree) {
     }
 }
 
-TEST_CASE("two facing planar mirrors: level-2 rays pass exactly through the doubly mirrored eye") {
+TEST_CASE("two facing planar mirrors, depth 4: every level's rays pass exactly through its mirrored eye") {
     TestScene s;
     // A at z = 0 facing +z; B at z = 4 facing -z (rotated half a turn about y), both 3 x 3 grids.
     s.add("A", grid_primitive(3), SurfaceKind::Mirror, trs({0, 0, 0}, {0, 1, 0}, 0.0f, {2.0f, 2.0f, 1.0f}));
@@ -74,21 +74,22 @@ TEST_CASE("two facing planar mirrors: level-2 rays pass exactly through the doub
     const glm::vec3 eye(0.2f, 0.4f, 2.5f);
     s.look_at(eye, {0, 0, 0}, 0.9f);
     BeamTreeOptions o;
-    o.max_depth = 3;
+    o.max_depth = 4;
     auto tree = s.build(o);
     REQUIRE(tree.has_value());
     check_structure(tree.value());
-    REQUIRE(tree->levels.size() >= 2);
+    REQUIRE(tree->levels.size() == 4);  // the mirrors see each other at every level
     const glm::vec3 e1 = mirror_point(eye, {0, 0, 0}, {0, 0, 1});  // A's virtual eye
     const glm::vec3 e2 = mirror_point(e1, {0, 0, 4}, {0, 0, -1});  // then B's
     const glm::vec3 e3 = mirror_point(e2, {0, 0, 0}, {0, 0, 1});
-    MESSAGE("beams per level: " << tree->levels[0].count << " + " << tree->levels[1].count
-                                << (tree->levels.size() > 2 ? " + " + std::to_string(tree->levels[2].count) : ""));
-    float worst[3] = {0, 0, 0};
+    const glm::vec3 e4 = mirror_point(e3, {0, 0, 4}, {0, 0, -1});
+    MESSAGE("beams per level: " << tree->levels[0].count << " + " << tree->levels[1].count << " + "
+                                << tree->levels[2].count << " + " << tree->levels[3].count);
+    float worst[4] = {0, 0, 0, 0};
     std::set<int> groups2;
     int keeps_a = 0;
     for (const TreeBeam& b : tree->beams) {
-        const glm::vec3 virt = b.level == 1 ? e1 : b.level == 2 ? e2 : e3;
+        const glm::vec3 virt = b.level == 1 ? e1 : b.level == 2 ? e2 : b.level == 3 ? e3 : e4;
         if (b.level == 1) CHECK(b.interface == 0);  // B is behind the camera
         if (b.level == 2) {
             CHECK(b.interface == 1);
@@ -109,9 +110,12 @@ TEST_CASE("two facing planar mirrors: level-2 rays pass exactly through the doub
                 CHECK(glm::dot(v, u) < 0.0f);
             }
     }
-    MESSAGE("relative miss of the virtual eye per level: " << worst[0] << ", " << worst[1] << ", " << worst[2]);
+    MESSAGE("relative miss of the virtual eye per level: " << worst[0] << ", " << worst[1] << ", " << worst[2] << ", "
+                                                           << worst[3]);
     CHECK(worst[0] < 1e-5f);
     CHECK(worst[1] < 1e-4f);
+    CHECK(worst[2] < 1e-4f);
+    CHECK(worst[3] < 1e-4f);
     CHECK(groups2.size() == 1);  // one connected group on B
     CHECK(keeps_a > 10);
 }
