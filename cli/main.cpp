@@ -75,7 +75,8 @@ const char* kCompareHelp =
     "red where above T). --json prints one JSON object instead of text.\n";
 
 int cmd_render(const std::vector<std::string>& argv) {
-    std::set<std::string> value_options = {"--backend", "--width", "--height", "--out", "--time", "--stats"};
+    std::set<std::string> value_options = {"--backend", "--width", "--height",     "--out",
+                                           "--time",    "--stats", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
     auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation", "--placeholders"});
     if (!parsed) return fail(parsed.error());
@@ -99,6 +100,8 @@ int cmd_render(const std::vector<std::string>& argv) {
     if (!time) return fail(time.error());
     auto beam = cli::parse_beam_options(args);
     if (!beam) return fail(beam.error());
+    auto environment = cli::parse_environment(args, Environment::Black);  // checked before the file is read
+    if (!environment) return fail(environment.error());
 
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> warnings;
@@ -107,9 +110,7 @@ int cmd_render(const std::vector<std::string>& argv) {
     auto scene = load_gltf(args.positional[0], load_options);
     for (const auto& w : warnings) std::cerr << "nlbt: warning: " << w << "\n";
     if (!scene) return fail(scene.error());
-    auto environment = cli::parse_environment(args, scene->environment);
-    if (!environment) return fail(environment.error());
-    scene->environment = *environment;
+    if (args.get("--environment")) scene->environment = *environment;
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
     cli::RenderRequest request;

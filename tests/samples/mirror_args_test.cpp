@@ -81,6 +81,9 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--frobnicate", "unknown option --frobnicate");
     expect_sample_refuses("teapot.gltf", "unexpected argument 'teapot.gltf'");
     expect_sample_refuses("--frames", "--frames needs a value");
+    expect_sample_refuses("--max-depth 0", "--max-depth 0");
+    expect_sample_refuses("--max-depth 9", "--max-depth 9");
+    expect_sample_refuses("--environment fog", "--environment fog");
 }
 
 TEST_CASE("nlbt render: the beam options are checked, on every backend, with the option named") {
@@ -95,11 +98,13 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
         expect_render_refuses(b + " --raster fast", "--raster fast");
         expect_render_refuses(b + " --lod 1", "--lod 1");
         expect_render_refuses(b + " --lod on --lod-error -1", "--lod-error -1");
+        expect_render_refuses(b + " --max-depth 0", "--max-depth 0");
+        expect_render_refuses(b + " --environment fog", "--environment fog");
     }
     const ProgramRun help = run_program(NLBT_EXE, "render --help", "mirror_args.log");
     CHECK(help.exit_code == 0);
-    for (const char* option :
-         {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod", "--lod-error"})
+    for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod",
+                               "--lod-error", "--max-depth", "--placeholders", "--environment"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 
@@ -115,6 +120,9 @@ TEST_CASE("nlbt bench --scene: bad scene names, scales and combinations are refu
     expect_bench_refuses("--scene teapot --backend gl --param q", "--param q");
     const std::string scene = nlbt::test::source_path("tests/data/gltf/mirror_plane.gltf");
     expect_bench_refuses(scene + " --scene teapot --backend vulkan", "not both");
-    expect_bench_refuses(scene + " --scale paper --backend vulkan", "--scale applies to --scene teapot");
+    expect_bench_refuses(scene + " --scale paper --backend vulkan", "--scale applies to --scene");
+    expect_bench_refuses("--scene fig8a --backend embree", "--backend vulkan|gl");
+    expect_bench_refuses("--scene teapot --backend vulkan --environment fog", "--environment fog");
+    expect_bench_refuses("--scene teapot --backend vulkan --max-depth 9", "--max-depth 9");
     expect_bench_refuses("--backend vulkan", "--scene teapot");
 }
