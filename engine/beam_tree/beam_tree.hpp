@@ -145,11 +145,11 @@ struct BeamTree {
 //
 // Culling (Eq. 6): a beam keeps the draws whose world bounding sphere meets its bounding cone and reaches
 // in front of its base plane (the cone alone reaches back behind the reflector, to its apex), except
-// its own reflector (a beam refracted into a refractor keeps it: its far side is what the beam sees). One bounce cannot
-// show a mirror inside a mirror: another reflector kept in a beam's list is drawn there with the shading's
-// placeholder_color (magenta for mirrors, cyan for refractors) until its own beams exist at the next level; the
-// reflector's own surface (the teapot's spout in its body) is absent from its beams, since beams start on it and would
-// hit it at t ≈ 0.
+// its own reflector (a beam refracted into a refractor keeps it: its far side is what the beam sees). Another
+// reflector kept in a beam's list shows the pictures of its beams at the next level (or, beyond the last level, the
+// renderer's fallback); the beam's own reflector is drawn by the renderer apart, without the fine triangles under its
+// base and without what lies outside the half-space its rays leave into (SelfReach), and its children on it are the
+// self-reflection (the teapot's spout in its body).
 //
 // Errors (InvalidInput): bad options; an interface whose draw is out of range or repeated, whose BT
 // mesh is missing, empty or malformed, or whose material is not a mirror or refractor; a level with
