@@ -1,6 +1,6 @@
 # The nlbt command-line tool, and nlbt_app: the render job it shares with the image tests.
 add_library(nlbt_app STATIC render_job.cpp args.cpp beam_case_file.cpp plot.cpp beam_commands.cpp beam_options.cpp
-  bench_command.cpp mirror_bench.cpp mirror_compare.cpp progress.cpp)
+  bench_command.cpp mirror_bench.cpp mirror_compare.cpp progress.cpp beam_stats_json.cpp)
 target_include_directories(nlbt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference nlohmann_json::nlohmann_json
   PRIVATE nlbt_warnings nlbt_sample_scenes)

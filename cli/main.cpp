@@ -3,6 +3,7 @@
 #include "beam_case_file.hpp"
 #include "beam_commands.hpp"
 #include "beam_options.hpp"
+#include "beam_stats_json.hpp"
 #include "bench_command.hpp"
 #include "render_job.hpp"
 
@@ -147,44 +148,12 @@ int cmd_render(const std::vector<std::string>& argv) {
                    {"readback", result->readback_ms}};
         if (result->beam_rendered) {
             const BeamFrameStats& b = result->beam_stats;
-            j["beam"] = {{"param", cli::parameterization_name(beam->parameterization)},
-                         {"bounding", cli::bound_mode_name(beam->bounding)},
-                         {"bt_triangles", beam->bt_triangles},
-                         {"atlas", beam->atlas_size},
-                         {"max_depth", beam->max_depth},
-                         {"beams", b.beams},
-                         {"beams_per_level", b.beams_per_level},
-                         {"fragments_per_level", b.fragments_per_level},
-                         {"atlas_bytes", b.atlas_bytes},
-                         {"scene_triangles", b.scene_triangles},
-                         {"raster", b.pair_pipeline ? "pair" : "hardware"},
-                         {"pairs_drawn", b.pairs_drawn},
-                         {"pairs_before_cull", b.pairs_before_cull},
-                         {"pairs_after_object_cull", b.pairs_after_object_cull},
-                         {"pairs_cluster_empty", b.pairs_cluster_empty},
-                         {"pairs_quick", b.pairs_quick},
-                         {"pairs_quick_empty", b.pairs_quick_empty},
-                         {"pairs_large", b.pairs_large},
-                         {"pair_resubmits", b.pair_resubmits},
-                         {"lod", b.lod},
-                         {"lod_object_pairs", b.lod_object_pairs},
-                         {"lod_pairs_saved", b.lod_pairs_saved},
-                         {"fragments", b.fragments},
-                         {"covered_px", b.covered_px},
-                         {"overdraw", b.overdraw},
-                         {"unmapped_mirror_px", b.unmapped_mirror_px},
-                         {"ms",
-                          {{"tree", b.ms.tree},
-                           {"cull", b.ms.cull},
-                           {"beams", b.ms.beams},
-                           {"bounds", b.ms.bounds},
-                           {"shade", b.ms.shade},
-                           {"composite", b.ms.composite},
-                           {"total", b.ms.total}}},
-                         {"gpu_ms", b.gpu_timed ? nlohmann::json{{"beams", b.gpu_ms.beams},
-                                                                 {"shade", b.gpu_ms.shade},
-                                                                 {"composite", b.gpu_ms.composite}}
-                                                : nlohmann::json(nullptr)}};
+            j["beam"] = cli::beam_stats_json(b);
+            j["beam"]["param"] = cli::parameterization_name(beam->parameterization);
+            j["beam"]["bounding"] = cli::bound_mode_name(beam->bounding);
+            j["beam"]["bt_triangles"] = beam->bt_triangles;
+            j["beam"]["atlas"] = beam->atlas_size;
+            j["beam"]["max_depth"] = beam->max_depth;
         }
         if (auto st = write_text_file(*stats_path, j.dump(2) + "\n"); !st) return fail(st.error());
     }

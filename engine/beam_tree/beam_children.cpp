@@ -278,7 +278,6 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
                 d.length = length[tir] / weight[tir];
                 changed = changed || d.tir != tir;
                 d.tir = tir;
-                d.outside = 0.0f;
             }
             if (changed) c.medium = child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs);
         }

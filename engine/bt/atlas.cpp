@@ -1,6 +1,8 @@
 // The BT texture's layout: cells, their two triangles, guard bands, texel <-> barycentric.
 #include "bt/atlas.hpp"
 
+#include "shared/atlas_region.glsl"
+
 #include <cmath>
 #include <string>
 
@@ -45,10 +47,9 @@ int AtlasLayout::owner_of_texel(int i, int j) const {
     const int columns = width / cell;
     const int cx = i / cell, cy = j / cell;
     if (cx >= columns || cy >= height / cell) return -1;
-    const size_t first = 2 * (size_t(cy) * size_t(columns) + size_t(cx));
-    for (size_t r = first; r < first + 2 && r < regions.size(); ++r)
-        if (regions[r].owns_texel(i, j)) return int(r);
-    return -1;
+    // The one candidate (the free diagonal between a cell's two triangles belongs to neither), as the shading finds it.
+    const size_t r = glsl::atlas_region_of_texel(glm::ivec2(i, j), uint32_t(cell), uint32_t(columns));
+    return r < regions.size() && regions[r].owns_texel(i, j) ? int(r) : -1;
 }
 
 Result<AtlasLayout> layout_atlas(size_t triangle_count, const AtlasOptions& options) {

@@ -652,17 +652,19 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
         AtlasLevel m;
-        if (s.level_beams.size() < size_t(level)) {
-            s.level_beams.resize(size_t(level));
-            s.level_regions.resize(size_t(level));
+        if (frame.environment != Environment::Black) {  // only the environment's draw reads them
+            if (s.level_beams.size() < size_t(level)) {
+                s.level_beams.resize(size_t(level));
+                s.level_regions.resize(size_t(level));
+            }
+            NLBT_TRY(s.upload(s.level_beams[size_t(level - 1)], batch.beams.data(),
+                              batch.beams.size() * sizeof(glsl::BeamInfo), "level beams"));
+            NLBT_TRY(s.upload(s.level_regions[size_t(level - 1)], batch.regions.data(),
+                              batch.regions.size() * sizeof(glsl::BeamRegion), "level regions"));
+            m.beams = s.level_beams[size_t(level - 1)].get();
+            m.regions = s.level_regions[size_t(level - 1)].get();
+            m.beam_count = uint32_t(batch.beams.size());
         }
-        NLBT_TRY(s.upload(s.level_beams[size_t(level - 1)], batch.beams.data(),
-                          batch.beams.size() * sizeof(glsl::BeamInfo), "level beams"));
-        NLBT_TRY(s.upload(s.level_regions[size_t(level - 1)], batch.regions.data(),
-                          batch.regions.size() * sizeof(glsl::BeamRegion), "level regions"));
-        m.beams = s.level_beams[size_t(level - 1)].get();
-        m.regions = s.level_regions[size_t(level - 1)].get();
-        m.beam_count = uint32_t(batch.beams.size());
         const AtlasLayout& layout = tree->levels[size_t(level - 1)].atlas;
         m.cell = uint32_t(layout.cell);
         m.columns = uint32_t(layout.cell > 0 ? layout.width / layout.cell : 0);

@@ -4,6 +4,7 @@
 #include "args.hpp"
 #include "beam_case_file.hpp"
 #include "beam_options.hpp"
+#include "beam_stats_json.hpp"
 #include "mirror_compare.hpp"
 #include "progress.hpp"
 
@@ -141,42 +142,6 @@ std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
     return o.out + "/" + gpu::backend_name(o.backend) + index + suffix;
 }
 
-nlohmann::json stats_json(const BeamFrameStats& s) {
-    return {{"beams", s.beams},
-            {"beams_per_level", s.beams_per_level},
-            {"fragments_per_level", s.fragments_per_level},
-            {"pairs_per_level", s.pairs_per_level},
-            {"atlas_bytes", s.atlas_bytes},
-            {"raster", s.pair_pipeline ? "pair" : "hardware"},
-            {"pairs_after_object_cull", s.pairs_after_object_cull},
-            {"pairs_cluster_empty", s.pairs_cluster_empty},
-            {"pairs_quick", s.pairs_quick},
-            {"pairs_quick_empty", s.pairs_quick_empty},
-            {"pairs_large", s.pairs_large},
-            {"pair_resubmits", s.pair_resubmits},
-            {"lod", s.lod},
-            {"lod_object_pairs", s.lod_object_pairs},
-            {"lod_pairs_saved", s.lod_pairs_saved},
-            {"scene_triangles", s.scene_triangles},
-            {"pairs_drawn", s.pairs_drawn},
-            {"pairs_before_cull", s.pairs_before_cull},
-            {"fragments", s.fragments},
-            {"overdraw", s.overdraw},
-            {"unmapped_mirror_px", s.unmapped_mirror_px},
-            {"ms",
-             {{"tree", s.ms.tree},
-              {"cull", s.ms.cull},
-              {"beams", s.ms.beams},
-              {"bounds", s.ms.bounds},
-              {"shade", s.ms.shade},
-              {"composite", s.ms.composite},
-              {"total", s.ms.total}}},
-            {"gpu_ms", s.gpu_timed ? nlohmann::json{{"beams", s.gpu_ms.beams},
-                                                    {"shade", s.gpu_ms.shade},
-                                                    {"composite", s.gpu_ms.composite}}
-                                   : nlohmann::json(nullptr)}};
-}
-
 int run(const SampleOptions& o) {
     TeapotSceneOptions scene_options;
     scene_options.scale = o.paper ? SceneScale::Paper : SceneScale::Small;
@@ -230,7 +195,7 @@ int run(const SampleOptions& o) {
         if (!image) return fail(image.error());
         const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const Image8 gpu_image = encode_srgb(*image);
-        nlohmann::json entry = stats_json(stats);
+        nlohmann::json entry = cli::beam_stats_json(stats);
         entry["time"] = eval.time;
         entry["ms"]["wall"] = wall_ms;
         entry["file"] = frame_name(o, k, ".png");

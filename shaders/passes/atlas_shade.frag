@@ -29,7 +29,7 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTrian
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRanges { ChildRange child_ranges[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
-#include "passes/atlas_region.glsl"
+#include "shared/atlas_region.glsl"
 #include "passes/mirror_lookup.glsl"
 
 // x: texture group; y: the atlas layout's cell side, z: its columns (texel → region); w: NLBT_SHADE_* flags

@@ -8,7 +8,7 @@
 #include "shared/bindings.h"
 #include "shared/environment.glsl"
 #include "shared/frame_data.h"
-#include "passes/atlas_region.glsl"
+#include "shared/atlas_region.glsl"
 
 layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };

@@ -1,0 +1,13 @@
+// A beam-rendered frame's statistics (BeamFrameStats) as JSON: the one key set of `nlbt render --stats` and the
+// sample programs' BACKEND_stats.json.
+#pragma once
+
+#include "render/beam_renderer.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace nlbt::cli {
+
+nlohmann::json beam_stats_json(const BeamFrameStats& s);
+
+}  // namespace nlbt::cli
