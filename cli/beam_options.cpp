@@ -3,11 +3,14 @@
 
 #include "beam_case_file.hpp"
 
+#include <cstdio>
+
 namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
-    static const std::set<std::string> names = {"--param",  "--bounding", "--bt-triangles", "--atlas",    "--max-beams",
-                                                "--raster", "--lod",      "--lod-error",    "--max-depth"};
+    static const std::set<std::string> names = {"--param",     "--bounding", "--bt-triangles", "--bt-error",
+                                                "--bt-max",    "--atlas",    "--max-beams",    "--raster",
+                                                "--lod",       "--lod-error", "--max-depth"};
     return names;
 }
 
@@ -15,11 +18,16 @@ const char* const kBeamOptionsHelp =
     "  --param c0|s3      beam parameterization of curved mirrors (default s3)\n"
     "  --bounding MODE    beam bounding triangles: paper (Table 2), hou (Hou et al. 2006), tight, full\n"
     "                     (default tight, the fastest conservative one)\n"
-    "  --bt-triangles N   BT (beam-tracing) triangles per mirror mesh, at least 1 (default 256)\n"
+    "  --bt-triangles N|auto\n"
+    "                     BT (beam-tracing) triangles per mirror mesh, at least 1; auto (the default): the\n"
+    "                     fewest whose reflection error meets --bt-error, at most --bt-max\n"
+    "  --bt-error DEG     auto BT meshes: 95 % of a mirror reflects within DEG degrees of its fine surface's\n"
+    "                     mirror direction (default 2)\n"
+    "  --bt-max N         auto BT meshes: at most N triangles per mirror mesh (default 2048)\n"
     "  --atlas SIZE       texels of each tree level's square atlas (default 1024); too small for the\n"
     "                     beams is an error that names the size needed\n"
     "  --max-depth N      levels of the beam tree, 1..8: 1 is one bounce, 2 shows a mirror in a mirror (default 2)\n"
-    "  --max-beams N      the beam budget per tree level: a level needing more beams is an error (default 4096)\n"
+    "  --max-beams N      the beam budget per tree level: a level needing more beams is an error (default 16384)\n"
     "  --placeholders     mirrors beyond the last level in magenta instead of their base colour (debugging)\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
@@ -56,9 +64,19 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
         o.bounding = *mode;
     }
     // Wide ranges here; validate() owns the real limits and says why a value cannot work.
-    auto bt = args.get_int("--bt-triangles", o.bt_triangles, -1000000000, 1000000000);
-    if (!bt) return bt.error();
-    o.bt_triangles = *bt;
+    if (args.get("--bt-triangles") == std::optional<std::string>("auto")) {
+        o.bt_triangles.reset();
+    } else if (args.has("--bt-triangles")) {
+        auto bt = args.get_int("--bt-triangles", 0, -1000000000, 1000000000);
+        if (!bt) return Error::invalid(bt.error().message + " (or auto)");
+        o.bt_triangles = *bt;
+    }
+    auto bt_error = args.get_double("--bt-error", o.bt_error_degrees, -1e9, 1e9);
+    if (!bt_error) return bt_error.error();
+    o.bt_error_degrees = float(*bt_error);
+    auto bt_max = args.get_int("--bt-max", o.bt_max_triangles, -1000000000, 1000000000);
+    if (!bt_max) return bt_max.error();
+    o.bt_max_triangles = *bt_max;
     auto atlas = args.get_int("--atlas", o.atlas_size, -1000000000, 1000000000);
     if (!atlas) return atlas.error();
     o.atlas_size = *atlas;
@@ -100,6 +118,26 @@ Result<Environment> parse_environment(const Args& args, Environment fallback) {
     if (*e == "black") return Environment::Black;
     if (*e == "sky") return Environment::Sky;
     return Error::invalid("--environment " + *e + ": unknown environment (expected black or sky)");
+}
+
+std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMeshInfo> meshes,
+                                       const BeamRenderOptions& options) {
+    std::vector<std::string> notes;
+    const auto degrees = [](float d) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.1f", double(d));
+        return std::string(text);
+    };
+    for (const BtMeshInfo& m : meshes) {
+        if (!m.chosen || m.bound_met) continue;
+        const std::string& name = scene.meshes.at(size_t(m.mesh)).name;
+        notes.push_back("mirror mesh '" + name + "' primitive " + std::to_string(m.primitive) + ": " +
+                        std::to_string(m.bt_triangles) + " BT triangles (--bt-max " +
+                        std::to_string(options.bt_max_triangles) + ") reflect within " + degrees(m.error_degrees) +
+                        " degrees, not the " + degrees(options.bt_error_degrees) +
+                        " asked (--bt-error); a larger --bt-max follows the surface closer, at more beams");
+    }
+    return notes;
 }
 
 bool scene_has_mirrors(const Scene& scene) {

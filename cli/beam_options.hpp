@@ -9,7 +9,9 @@
 #include "scene/scene.hpp"
 
 #include <set>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace nlbt::cli {
 
@@ -29,6 +31,11 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
 // Error (InvalidInput) for another name.
 Result<Environment> parse_environment(const Args& args, Environment fallback);
 extern const char* const kEnvironmentHelp;
+
+// One line per BT mesh chosen by the error bound that could not meet it (capped by --bt-max), saying the error
+// reached and the options to change; none when every bound was met or the counts were given.
+std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMeshInfo> meshes,
+                                       const BeamRenderOptions& options);
 
 // Whether some primitive of the scene has a perfect-mirror or refractor material (the scenes BeamRenderer is for).
 bool scene_has_mirrors(const Scene& scene);

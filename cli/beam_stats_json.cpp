@@ -3,8 +3,23 @@
 
 namespace nlbt::cli {
 
+nlohmann::json bt_triangles_json(const BeamRenderOptions& o) {
+    return o.bt_triangles ? nlohmann::json(*o.bt_triangles) : nlohmann::json("auto");
+}
+
 nlohmann::json beam_stats_json(const BeamFrameStats& s) {
-    return {{"beams", s.beams},
+    nlohmann::json bt = nlohmann::json::array();
+    for (const BtMeshInfo& m : s.bt_meshes)
+        bt.push_back({{"mesh", m.mesh},
+                      {"primitive", m.primitive},
+                      {"fine_triangles", m.fine_triangles},
+                      {"bt_triangles", m.bt_triangles},
+                      {"chosen", m.chosen},
+                      {"bound_met", m.bound_met},
+                      {"error_deg_q95", m.error_degrees},
+                      {"error_deg_mean", m.mean_error_degrees}});
+    return {{"bt_meshes", bt},
+            {"beams", s.beams},
             {"beams_per_level", s.beams_per_level},
             {"fragments_per_level", s.fragments_per_level},
             {"pairs_per_level", s.pairs_per_level},

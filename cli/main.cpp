@@ -130,6 +130,9 @@ int cmd_render(const std::vector<std::string>& argv) {
                   << " has no camera; using a default camera framing the scene\n";
     if (result->default_lights)
         std::cerr << "nlbt: note: " << args.positional[0] << " has no lights; using a default directional light\n";
+    if (result->beam_rendered)
+        for (const std::string& note : cli::bt_mesh_notes(*scene, result->beam_stats.bt_meshes, *beam))
+            std::cerr << "nlbt: note: " << note << "\n";
 
     if (auto st = write_png(*out, encode_srgb(result->image)); !st) return fail(st.error());
     if (auto stats_path = args.get("--stats")) {
@@ -151,7 +154,7 @@ int cmd_render(const std::vector<std::string>& argv) {
             j["beam"] = cli::beam_stats_json(b);
             j["beam"]["param"] = cli::parameterization_name(beam->parameterization);
             j["beam"]["bounding"] = cli::bound_mode_name(beam->bounding);
-            j["beam"]["bt_triangles"] = beam->bt_triangles;
+            j["beam"]["bt_triangles"] = cli::bt_triangles_json(*beam);
             j["beam"]["atlas"] = beam->atlas_size;
             j["beam"]["max_depth"] = beam->max_depth;
         }

@@ -1,5 +1,7 @@
 // The bounding modes of the beam renderer timed side by side, frame by frame, on one device.
 #include "mirror_bench.hpp"
+
+#include "beam_stats_json.hpp"
 #include "core/clock.hpp"
 
 #include "beam_case_file.hpp"
@@ -140,7 +142,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["param"] = parameterization_name(request.beam.parameterization);
     j["raster"] = request.beam.raster == BeamRenderOptions::Raster::PairPipeline ? "pair" : "hardware";
     j["lod"] = request.beam.lod;
-    j["bt_triangles"] = request.beam.bt_triangles;
+    j["bt_triangles"] = bt_triangles_json(request.beam);
     j["atlas"] = request.beam.atlas_size;
     for (size_t m = 0; m < std::size(kModes); ++m) j["modes"][bound_mode_name(kModes[m])] = modes[m].json();
     j["embree"] = {{"ms", embree_frames > 0 ? embree_ms / embree_frames : 0.0}, {"frames", embree_frames}};

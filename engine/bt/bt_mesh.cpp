@@ -13,6 +13,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -124,16 +125,15 @@ size_t live_faces(const OmMesh& mesh) {
     return n;
 }
 
-void decimate(OmMesh& mesh, size_t target, const BtMeshOptions& options, bool shape_constraints) {
-    Decimater decimater(mesh);
+void setup_decimater(Decimater& decimater, const BtMeshOptions& options, bool shape_constraints) {
     ModQuadric::Handle quadric;
     decimater.add(quadric);
     decimater.module(quadric).unset_max_err();  // priority only: the target decides where to stop
     ModNormalFlipping::Handle flipping;
     decimater.add(flipping);
     decimater.module(flipping).set_max_normal_deviation(options.max_normal_deviation_degrees);
-    ModAspectRatio::Handle aspect;
     if (shape_constraints) {
+        ModAspectRatio::Handle aspect;
         decimater.add(aspect);
         decimater.module(aspect).set_binary(true);
         decimater.module(aspect).set_aspect_ratio(options.max_aspect_ratio);
@@ -141,7 +141,6 @@ void decimate(OmMesh& mesh, size_t target, const BtMeshOptions& options, bool sh
     const bool ready = decimater.initialize();
     assert(ready);
     (void)ready;
-    decimater.decimate_to_faces(0, target);
 }
 
 }  // namespace
@@ -163,15 +162,10 @@ void compute_bt_neighbors(BtMesh& mesh) {
     }
 }
 
-Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const BtMeshOptions& options) {
-    const size_t fine_triangles = fine.triangle_count();
-    if (target_triangles < 1)
-        return Error::invalid("build_bt_mesh: target_triangles must be at least 1, got " +
-                              std::to_string(target_triangles));
-    if (fine_triangles == 0) return Error::invalid("build_bt_mesh: the fine mesh has no triangles");
-    if (size_t(target_triangles) > fine_triangles)
-        return Error::invalid("build_bt_mesh: asked for " + std::to_string(target_triangles) +
-                              " BT triangles but the fine mesh has only " + std::to_string(fine_triangles));
+namespace {
+
+Status check_fine_mesh(const Primitive& fine) {
+    if (fine.triangle_count() == 0) return Error::invalid("build_bt_mesh: the fine mesh has no triangles");
     for (const glm::vec3& p : fine.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return Error::invalid("build_bt_mesh: the fine mesh has a non-finite vertex position");
@@ -182,41 +176,13 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
     if (!fine.normals.empty() && fine.normals.size() != fine.positions.size())
         return Error::invalid("build_bt_mesh: the fine mesh has " + std::to_string(fine.normals.size()) +
                               " normals for " + std::to_string(fine.positions.size()) + " vertices");
+    return ok();
+}
 
-    const Welded welded = weld_positions(fine.positions, 1e-6f * bounds_diagonal(fine.positions));
-    auto converted = to_openmesh(fine, welded);
-    if (!converted) return converted.error();
-    OmMesh& mesh = converted->mesh;
-    const size_t target = size_t(target_triangles);
-    // Parts before decimation: collapses never join or remove one.
-    const std::vector<int32_t> parts = vertex_parts(mesh);
-    // Each vertex's index before decimation, which the per-vertex tables (parts, sources, normal sums) use:
-    // the garbage collection between the two passes renumbers the vertices.
-    OpenMesh::VPropHandleT<int> original;
-    mesh.add_property(original);
-    for (auto v : mesh.vertices()) mesh.property(original, v) = v.idx();
-    if (mesh.n_faces() > target) {
-        mesh.request_vertex_status();
-        mesh.request_edge_status();
-        mesh.request_face_status();
-        mesh.request_face_normals();
-        mesh.update_face_normals();
-        decimate(mesh, target, options, /*shape_constraints=*/true);
-        // Well-shaped triangles are preferred, not required: finish without the shape limit. A new decimater
-        // must not see the deleted elements of the first pass (its quadric set-up walks every face).
-        if (live_faces(mesh) > target) {
-            mesh.garbage_collection();
-            decimate(mesh, target, options, /*shape_constraints=*/false);
-        }
-        const size_t reached = live_faces(mesh);
-        if (reached > target)
-            return Error::invalid("build_bt_mesh: the fine mesh (" + std::to_string(fine_triangles) +
-                                  " triangles) can be simplified only to " + std::to_string(reached) +
-                                  " triangles, not to the " + std::to_string(target) +
-                                  " asked: every further collapse would change its topology");
-    }
-
-    // Read back, dropping the vertices the collapses removed.
+// Reads the live part of a (partly decimated) mesh back, without touching it: deleted and isolated vertices
+// are skipped, so the decimation can go on afterwards.
+BtMesh read_back(const OmMesh& mesh, const FineAsOpenMesh& converted, const std::vector<int32_t>& parts,
+                 OpenMesh::VPropHandleT<int> original) {
     BtMesh bt;
     std::vector<int64_t> remap(mesh.n_vertices(), -1);
     for (auto v : mesh.vertices()) {
@@ -226,8 +192,8 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
         const auto p = mesh.point(v);
         const size_t o = size_t(mesh.property(original, v));
         bt.positions.emplace_back(p[0], p[1], p[2]);
-        bt.normals.push_back(converted->normal_sum[o]);
-        bt.source_vertex.push_back(converted->source[o]);
+        bt.normals.push_back(converted.normal_sum[o]);
+        bt.source_vertex.push_back(converted.source[o]);
     }
     std::vector<glm::vec3> face_normal_sum(bt.positions.size(), glm::vec3(0.0f));
     for (auto f : mesh.faces()) {
@@ -251,10 +217,90 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
         const float len = glm::length(bt.normals[v]);
         bt.normals[v] = len > 1e-6f ? bt.normals[v] / len : glm::normalize(face_normal_sum[v]);
     }
-    bt.fine_vertex_part.reserve(fine.positions.size());
-    for (uint32_t om : converted->of_fine) bt.fine_vertex_part.push_back(om == UINT32_MAX ? -1 : parts[om]);
+    bt.fine_vertex_part.reserve(converted.of_fine.size());
+    for (uint32_t om : converted.of_fine) bt.fine_vertex_part.push_back(om == UINT32_MAX ? -1 : parts[om]);
     compute_bt_neighbors(bt);
     return bt;
+}
+
+}  // namespace
+
+Result<std::vector<BtMesh>> build_bt_mesh_ladder(const Primitive& fine, std::span<const int> targets,
+                                                 const BtMeshOptions& options) {
+    const size_t fine_triangles = fine.triangle_count();
+    NLBT_TRY(check_fine_mesh(fine));
+    if (targets.empty()) return Error::invalid("build_bt_mesh: no target triangle count given");
+    for (size_t i = 0; i < targets.size(); ++i) {
+        if (targets[i] < 1)
+            return Error::invalid("build_bt_mesh: target_triangles must be at least 1, got " +
+                                  std::to_string(targets[i]));
+        if (size_t(targets[i]) > fine_triangles)
+            return Error::invalid("build_bt_mesh: asked for " + std::to_string(targets[i]) +
+                                  " BT triangles but the fine mesh has only " + std::to_string(fine_triangles));
+        if (i > 0 && targets[i] >= targets[i - 1])
+            return Error::invalid("build_bt_mesh: the target counts must fall strictly (" +
+                                  std::to_string(targets[i - 1]) + " then " + std::to_string(targets[i]) + ")");
+    }
+
+    const Welded welded = weld_positions(fine.positions, 1e-6f * bounds_diagonal(fine.positions));
+    auto converted = to_openmesh(fine, welded);
+    if (!converted) return converted.error();
+    OmMesh& mesh = converted->mesh;
+    // Parts before decimation: collapses never join or remove one.
+    const std::vector<int32_t> parts = vertex_parts(mesh);
+    // Each vertex's index before decimation, which the per-vertex tables (parts, sources, normal sums) use:
+    // the garbage collection between the two passes renumbers the vertices.
+    OpenMesh::VPropHandleT<int> original;
+    mesh.add_property(original);
+    for (auto v : mesh.vertices()) mesh.property(original, v) = v.idx();
+    mesh.request_vertex_status();
+    mesh.request_edge_status();
+    mesh.request_face_status();
+    mesh.request_face_normals();
+    mesh.update_face_normals();
+
+    std::vector<BtMesh> out;
+    out.reserve(targets.size());
+    // One decimater goes down the whole ladder (its quadrics carry on from rung to rung), shape-constrained
+    // until a rung cannot be reached that way; from there on without the shape limit.
+    std::optional<Decimater> decimater;
+    bool shaped = true;
+    for (const int t : targets) {
+        const size_t target = size_t(t);
+        if (!decimater) {
+            decimater.emplace(mesh);
+            setup_decimater(*decimater, options, shaped);
+        }
+        // The decimater counts the mesh's faces, the ones earlier rungs deleted among them (no garbage collection
+        // between rungs: it would renumber what the decimater holds).
+        if (live_faces(mesh) > target) decimater->decimate_to_faces(0, target + (mesh.n_faces() - live_faces(mesh)));
+        // Well-shaped triangles are preferred, not required: finish without the shape limit. A new decimater
+        // must not see the deleted elements of the earlier passes (its quadric set-up walks every face).
+        if (live_faces(mesh) > target && shaped) {
+            decimater.reset();
+            mesh.garbage_collection();
+            shaped = false;
+            decimater.emplace(mesh);
+            setup_decimater(*decimater, options, shaped);
+            decimater->decimate_to_faces(0, target);
+        }
+        const size_t reached = live_faces(mesh);
+        if (reached > target && !out.empty()) break;  // the rungs below cannot be reached either
+        if (reached > target)
+            return Error::invalid("build_bt_mesh: the fine mesh (" + std::to_string(fine_triangles) +
+                                  " triangles) can be simplified only to " + std::to_string(reached) +
+                                  " triangles, not to the " + std::to_string(target) +
+                                  " asked: every further collapse would change its topology");
+        out.push_back(read_back(mesh, *converted, parts, original));
+    }
+    return out;
+}
+
+Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const BtMeshOptions& options) {
+    const int targets[] = {target_triangles};
+    auto ladder = build_bt_mesh_ladder(fine, targets, options);
+    if (!ladder) return ladder.error();
+    return std::move(ladder->front());
 }
 
 BtMesh bt_mesh_from_procedural(const Primitive& mesh) {

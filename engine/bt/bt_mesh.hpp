@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace nlbt {
@@ -55,6 +56,14 @@ struct BtMeshOptions {
 // triangle count; a fine mesh with no triangles, non-finite positions, or that cannot be decimated
 // as far as asked (every remaining collapse would break the topology); a mesh OpenMesh cannot hold.
 Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const BtMeshOptions& options = {});
+
+// The same simplification read back at several counts, strictly falling, from one pass: one decimater walks
+// down the ladder, its quadrics carrying on from rung to rung, so each rung is (up to the heap's order among
+// equal priorities) what build_bt_mesh makes of it, for the cost of one build. The ladder stops at the first
+// rung the decimation cannot reach (the result then has fewer meshes than targets, the lowest rungs missing).
+// Errors: build_bt_mesh's (for the first rung), and targets that do not fall.
+Result<std::vector<BtMesh>> build_bt_mesh_ladder(const Primitive& fine, std::span<const int> targets,
+                                                 const BtMeshOptions& options = {});
 
 // A mesh that serves as its own BT mesh: the coarse base mesh of a procedural surface (the
 // paper's water: a base mesh with sinusoidal vertex motion, subdivided for rendering). Welds

@@ -4,6 +4,7 @@
 
 #include "beam/beam_pass.hpp"
 #include "beam/pair_pipeline.hpp"
+#include "bt/bt_resolution.hpp"
 #include "bt/fine_mapping.hpp"
 #include "render/atlas_shade.hpp"
 #include "render/eye_pass.hpp"
@@ -37,9 +38,15 @@ struct MirrorPrimitive {
 }  // namespace
 
 Status validate(const BeamRenderOptions& o) {
-    if (o.bt_triangles < 1)
-        return Error::invalid("--bt-triangles " + std::to_string(o.bt_triangles) +
+    if (o.bt_triangles && *o.bt_triangles < 1)
+        return Error::invalid("--bt-triangles " + std::to_string(*o.bt_triangles) +
                               ": a mirror needs at least 1 BT triangle");
+    if (!(o.bt_error_degrees > 0.0f) || !(o.bt_error_degrees < 90.0f))
+        return Error::invalid("--bt-error " + std::to_string(o.bt_error_degrees) +
+                              ": the BT meshes' reflection error bound must be within (0, 90) degrees");
+    if (o.bt_max_triangles < 1)
+        return Error::invalid("--bt-max " + std::to_string(o.bt_max_triangles) +
+                              ": at least 1 BT triangle per mirror must be allowed");
     if (o.atlas_size < 16 || o.atlas_size > 16384)
         return Error::invalid("--atlas " + std::to_string(o.atlas_size) + ": the atlas side must be within 16..16384");
     if (o.max_beams < 1) return Error::invalid("--max-beams 0: at least one beam must be allowed");
@@ -75,6 +82,7 @@ struct BeamRenderer::Impl {
     std::unique_ptr<gpu::GpuTimer> timer;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;               // (mesh, primitive) → mirrors index
+    std::vector<BtMeshInfo> bt_infos;                         // per mirror, as mirrors
     std::map<std::pair<int, int>, LodChain> lods;                  // (mesh, primitive) → its LOD chain (options.lod)
     std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;  // static
     std::unique_ptr<gpu::Buffer> mirror_draws, bt_regions, eye_counters;  // per frame
@@ -125,6 +133,7 @@ struct BeamRenderer::Impl {
 Status BeamRenderer::Impl::build_mirrors() {
     mirrors.clear();
     mirror_of.clear();
+    bt_infos.clear();
     std::vector<uint32_t> fine_data;
     std::vector<glm::vec4> vertices;
     std::vector<glm::uvec4> triangles;
@@ -139,20 +148,44 @@ Status BeamRenderer::Impl::build_mirrors() {
             mp.mesh = int(m);
             mp.primitive = int(p);
             const size_t fine_triangles = prim.indices.size() / 3;
-            if (fine_triangles <= size_t(options.bt_triangles)) {
-                mp.bt = bt_mesh_from_procedural(prim);  // coarse enough already: its own BT mesh
-            } else {
-                auto bt = build_bt_mesh(prim, options.bt_triangles);
-                if (!bt)
-                    return Error::invalid("mirror mesh '" + mesh.name + "' primitive " + std::to_string(p) + ": " +
-                                          bt.error().message);
-                mp.bt = std::move(bt).value();
-            }
-            auto map = map_fine_to_bt(prim, mp.bt);
-            if (!map)
+            const auto failed = [&](const Error& e) {
                 return Error::invalid("mirror mesh '" + mesh.name + "' primitive " + std::to_string(p) + ": " +
-                                      map.error().message);
-            mp.map = std::move(map).value();
+                                      e.message);
+            };
+            BtMeshInfo info;
+            info.mesh = int(m);
+            info.primitive = int(p);
+            info.fine_triangles = fine_triangles;
+            if (!options.bt_triangles) {
+                BtResolutionOptions ro;
+                ro.max_error_degrees = options.bt_error_degrees;
+                ro.max_triangles = options.bt_max_triangles;
+                ro.min_triangles = std::min(ro.min_triangles, ro.max_triangles);
+                auto chosen = build_bt_mesh_for_error(prim, ro);
+                if (!chosen) return failed(chosen.error());
+                mp.bt = std::move(chosen->mesh);
+                mp.map = std::move(chosen->map);
+                info.chosen = true;
+                info.bound_met = chosen->bound_met;
+                info.error_degrees = chosen->error.reflection.quantile_degrees;
+                info.mean_error_degrees = chosen->error.reflection.mean_degrees;
+            } else {
+                if (fine_triangles <= size_t(*options.bt_triangles)) {
+                    mp.bt = bt_mesh_from_procedural(prim);  // coarse enough already: its own BT mesh
+                } else {
+                    auto bt = build_bt_mesh(prim, *options.bt_triangles);
+                    if (!bt) return failed(bt.error());
+                    mp.bt = std::move(bt).value();
+                }
+                auto map = map_fine_to_bt(prim, mp.bt);
+                if (!map) return failed(map.error());
+                mp.map = std::move(map).value();
+                const BtMeshError error = measure_bt_error(prim, mp.bt, mp.map);
+                info.error_degrees = error.reflection.quantile_degrees;
+                info.mean_error_degrees = error.reflection.mean_degrees;
+            }
+            info.bt_triangles = mp.bt.triangle_count();
+            bt_infos.push_back(info);
             // Candidate buffer: the offset table (absolute indices), then the candidates.
             mp.fine_base = uint32_t(fine_data.size());
             const uint32_t list_base = mp.fine_base + uint32_t(mp.map.candidate_offset.size());
@@ -383,6 +416,10 @@ const BeamRenderOptions& BeamRenderer::options() const {
     return impl_->options;
 }
 
+std::span<const BtMeshInfo> BeamRenderer::bt_meshes() const {
+    return impl_->bt_infos;
+}
+
 Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, const Scene& scene,
                                                            const BeamRenderOptions& options) {
     NLBT_TRY(validate(options));
@@ -553,6 +590,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     BeamFrameStats& st = stats ? *stats : local;
     st = BeamFrameStats{};
     st.lod = s.options.lod;
+    if (stats) st.bt_meshes = s.bt_infos;
     const auto t_total = Clock::now();
     if (width <= 0 || height <= 0)
         return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +

@@ -36,16 +36,21 @@ struct BeamRenderOptions {
     BeamParameterization parameterization = BeamParameterization::S3;
     // NLBT_BOUND_PAPER / HOU / TIGHT / FULL (shared/beam_types.h). Default: the fastest conservative one.
     unsigned bounding = NLBT_BOUND_TIGHT;
-    // BT triangles per mirror primitive (build_bt_mesh's target; a primitive with fewer fine triangles
-    // serves as its own BT mesh). At least 1.
-    int bt_triangles = 256;
+    // BT triangles per mirror/refractor primitive. Unset (the default): chosen per primitive, once, from the
+    // reflection error its BT mesh makes (bt/bt_resolution.hpp: 95 % of the surface, seen from every side,
+    // reflects within bt_error_degrees of the fine surface's mirror direction), at most bt_max_triangles; see
+    // BeamRenderer::bt_meshes for what was chosen. Set: exactly this many (build_bt_mesh's target), at least 1.
+    // Either way a primitive with no more fine triangles serves as its own BT mesh.
+    std::optional<int> bt_triangles;
+    float bt_error_degrees = 2.0f;
+    int bt_max_triangles = 2048;  // the paper's teapot count
     int atlas_size = 1024;  // texels, square; one atlas per tree level
     // More beams than this in one frame is an error (the tree can grow large with the BT count).
     // Levels of the beam tree: 1 is one bounce (a mirror seen in a mirror shows the fallback), 2 shows it.
     int max_depth = 2;
     static constexpr int kMaxDepth = 8;
     // More beams than this in one level of the tree is an error (the count can grow exponentially with depth).
-    size_t max_beams = 4096;
+    size_t max_beams = 16384;
     // Mirrors beyond the last level show placeholder_color instead of their base colour (debugging).
     bool placeholders = false;
     // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
@@ -76,7 +81,18 @@ BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::D
 // Validates options (messages name the option: "--bt-triangles 0: ...").
 Status validate(const BeamRenderOptions& options);
 
+// The BT mesh of one mirror/refractor primitive, as BeamRenderer::create built it.
+struct BtMeshInfo {
+    int mesh = -1, primitive = -1;
+    size_t fine_triangles = 0, bt_triangles = 0;
+    bool chosen = false;            // by the error bound (BeamRenderOptions::bt_triangles unset)
+    bool bound_met = true;          // chosen: the bound was met within bt_max_triangles
+    float error_degrees = 0;        // the reflection error's 95 % quantile (bt/bt_resolution.hpp), any choice
+    float mean_error_degrees = 0;   // its area-weighted mean
+};
+
 struct BeamFrameStats {
+    std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (static: BeamRenderer::bt_meshes)
     size_t beams = 0;                           // beams rendered, all levels
     std::vector<int> beams_per_level;           // [k]: level k + 1
     std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
@@ -125,6 +141,9 @@ public:
     // The vertex data (positions, normals) of these meshes changed in the Scene since the last call
     // (deforming objects): re-uploads them. Meshes keep their vertex and index counts.
     Status update_meshes(std::span<const int> meshes);
+
+    // The BT mesh of each mirror/refractor primitive, as built by create (in scene order).
+    std::span<const BtMeshInfo> bt_meshes() const;
 
     // Renders `frame` (an evaluation of the scene given to create) as linear RGBA, row 0 at the top.
     // Errors (InvalidInput): a size the device cannot render; more beams than max_beams; an atlas

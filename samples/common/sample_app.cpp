@@ -168,6 +168,8 @@ int run(const SampleOptions& o) {
     if (!device) return fail(device.error());
     auto renderer = BeamRenderer::create(**device, teapot.scene, o.beam);
     if (!renderer) return fail(renderer.error());
+    for (const std::string& note : cli::bt_mesh_notes(teapot.scene, (*renderer)->bt_meshes(), o.beam))
+        std::cerr << g_name << ": note: " << note << "\n";
 
     nlohmann::json report;
     report["backend"] = gpu::backend_name(o.backend);
@@ -177,7 +179,7 @@ int run(const SampleOptions& o) {
     report["height"] = o.height;
     report["param"] = cli::parameterization_name(o.beam.parameterization);
     report["bounding"] = cli::bound_mode_name(o.beam.bounding);
-    report["bt_triangles"] = o.beam.bt_triangles;
+    report["bt_triangles"] = cli::bt_triangles_json(o.beam);
     report["atlas"] = o.beam.atlas_size;
     report["frames"] = nlohmann::json::array();
 

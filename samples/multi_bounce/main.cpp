@@ -13,9 +13,12 @@ int main(int argc, char** argv) {
          "the other's picture of it at depth 3, and its own spout, handle and knob; a creature walks around\n"
          "them and butterflies flap over a checkered floor, every deforming mesh re-posed each frame.",
          [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_two_teapots_scene(o); },
-         // The second level holds about 5,300 beams at the small scale's 256 BT triangles per teapot: a larger beam
-         // budget and atlas than one mirror needs.
+         // Two mirrors that see each other and themselves: the second level's beams grow with the square of the BT
+         // count (about 5,300 at 256 BT triangles per teapot, 33,000 at the error bound's full 992), so the BT meshes
+         // are capped below what the bound asks (the stats say by how much) and the atlas is larger than one mirror
+         // needs.
          [](nlbt::BeamRenderOptions& b) {
+             b.bt_max_triangles = std::min(b.bt_max_triangles, 384);
              b.max_beams = std::max<size_t>(b.max_beams, 16384);
              b.atlas_size = std::max(b.atlas_size, 2048);
          }},

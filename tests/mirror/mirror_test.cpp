@@ -10,6 +10,8 @@
 
 #include <doctest/doctest.h>
 
+#include <optional>
+
 #include <algorithm>
 #include <cmath>
 
@@ -116,7 +118,7 @@ test::TestScene sphere_room() {
 
 }  // namespace
 
-TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 95 % of the mirror") {
+TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 95 % of the mirror, 93 % at defaults") {
     test::TestScene room = sphere_room();
     reference::ReferenceOptions o = test::options(kWidth, kHeight);
     o.max_depth = BeamRenderOptions{}.max_depth;
@@ -130,12 +132,21 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
             const auto hit = (*tracer)->intersect((*tracer)->camera_ray(x, y));
             mirror[size_t(y) * kWidth + size_t(x)] = hit && hit->kind == SurfaceKind::Mirror;
         }
-    for (BeamParameterization p : {BeamParameterization::S3, BeamParameterization::C0}) {
-        const std::string name = p == BeamParameterization::S3 ? "s3" : "c0";
+    // 300 BT triangles, and the defaults (the BT count chosen by the error bound): as a new user renders it.
+    struct Config {
+        const char* name;
+        BeamParameterization param;
+        std::optional<int> bt_triangles;
+        double within;
+    };
+    for (const Config& c : {Config{"s3", BeamParameterization::S3, 300, 0.95},
+                            Config{"c0", BeamParameterization::C0, 300, 0.85},
+                            Config{"default", BeamRenderOptions{}.parameterization, std::nullopt, 0.93}}) {
+        const std::string name = c.name;
         CAPTURE(name);
         BeamRenderOptions ro;
-        ro.parameterization = p;
-        ro.bt_triangles = 300;
+        ro.parameterization = c.param;
+        ro.bt_triangles = c.bt_triangles;
         auto renderer = BeamRenderer::create(*shared().device, room.scene, ro);
         REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
         BeamFrameStats st;
@@ -149,7 +160,15 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
                           << st.unmapped_mirror_px);
         CHECK(mirror_px > 10000u);
         CHECK(st.unmapped_mirror_px == 0u);
-        CHECK(within16 >= (p == BeamParameterization::S3 ? 0.95 : 0.85));
+        CHECK(within16 >= c.within);
+        REQUIRE(st.bt_meshes.size() == 1);
+        CHECK(st.bt_meshes[0].chosen == !c.bt_triangles);
+        if (!c.bt_triangles) {
+            MESSAGE("default BT mesh: " << st.bt_meshes[0].bt_triangles << " of " << st.bt_meshes[0].fine_triangles
+                                        << " triangles, reflection error q95 " << st.bt_meshes[0].error_degrees);
+            CHECK(st.bt_meshes[0].bound_met);
+            CHECK(st.bt_meshes[0].error_degrees <= BeamRenderOptions{}.bt_error_degrees);
+        }
         const std::string base = "mirror_sphere_" + name + "." + test::backend_label();
         CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
         CHECK(write_png(test::artifact_dir() + "/" + base + ".embree.png", expected).has_value());
