@@ -2,8 +2,10 @@
 #include "beam_options.hpp"
 
 #include "beam_case_file.hpp"
+#include "scene/environment_map.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 namespace nlbt::cli {
 
@@ -109,15 +111,29 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
 }
 
 const char* const kEnvironmentHelp =
-    "  --environment black|sky\n"
-    "                     what rays that leave the scene see, in every renderer: black, or a procedural sky\n";
+    "  --environment black|sky|FILE\n"
+    "                     what rays that leave the scene see, in every renderer: black, a procedural sky, or\n"
+    "                     an equirectangular image (.hdr linear; .png, .jpg sRGB; top row the zenith)\n";
 
-Result<Environment> parse_environment(const Args& args, Environment fallback) {
+Result<EnvironmentChoice> parse_environment(const Args& args, Environment fallback) {
+    EnvironmentChoice choice;
+    choice.kind = fallback;
     const auto e = args.get("--environment");
-    if (!e) return fallback;
-    if (*e == "black") return Environment::Black;
-    if (*e == "sky") return Environment::Sky;
-    return Error::invalid("--environment " + *e + ": unknown environment (expected black or sky)");
+    if (!e) return choice;
+    if (*e == "black") {
+        choice.kind = Environment::Black;
+    } else if (*e == "sky") {
+        choice.kind = Environment::Sky;
+    } else {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(*e, ec))
+            return Error::invalid("--environment " + *e + ": no such file (expected black, sky or an image file)");
+        auto map = load_environment_map(*e);
+        if (!map) return map.error();
+        choice.kind = Environment::Map;
+        choice.map = std::move(map).value();
+    }
+    return choice;
 }
 
 std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMeshInfo> meshes,

@@ -27,9 +27,18 @@ const char* parameterization_name(BeamParameterization p);
 // is an InvalidInput error naming the option.
 Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults = {});
 
-// --environment black|sky (shared/environment.glsl): what rays that leave the scene see; `fallback` when absent.
-// Error (InvalidInput) for another name.
-Result<Environment> parse_environment(const Args& args, Environment fallback);
+// --environment black|sky|FILE (shared/environment.glsl): what rays that leave the scene see; `fallback` when absent.
+// FILE: an equirectangular image (scene/environment_map.hpp). Errors (InvalidInput, the option named): a name that is
+// neither black, sky nor a readable image.
+struct EnvironmentChoice {
+    Environment kind = Environment::Black;
+    ImageF map;  // kind == Environment::Map
+    void apply(Scene& scene) const {
+        scene.environment = kind;
+        scene.environment_map = map;
+    }
+};
+Result<EnvironmentChoice> parse_environment(const Args& args, Environment fallback);
 extern const char* const kEnvironmentHelp;
 
 // One line per BT mesh chosen by the error bound that could not meet it (capped by --bt-max), saying the error

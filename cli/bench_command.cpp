@@ -10,6 +10,7 @@
 
 #include "mirror_teapot/dynamic_scene.hpp"
 #include "multi_bounce/two_teapots.hpp"
+#include "refraction/glass_sphere.hpp"
 #include "scene/gltf_loader.hpp"
 
 #include <nlohmann/json.hpp>
@@ -45,7 +46,8 @@ const std::string kBenchHelp =
         "wall), beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw; the Embree\n"
         "reference's ms per frame (BVH build included); ratio_paper_over_hou, ratio_tight_over_hou.\n"
         "  --scene NAME       instead of a file: teapot, the dynamic mirror teapot of the paper's Fig. 1, or\n"
-        "                     fig8a, two mirror teapots that see each other (samples/multi_bounce)\n"
+        "                     fig8a, two mirror teapots that see each other (samples/multi_bounce), or\n"
+        "                     fig8b, a glass sphere refracting the same scene (samples/refraction)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
         "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
@@ -111,9 +113,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot|fig8a (see --help)"));
-    if (scene_name && *scene_name != "teapot" && *scene_name != "fig8a")
-        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot or fig8a)"));
+        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot|fig8a|fig8b (see --help)"));
+    if (scene_name && *scene_name != "teapot" && *scene_name != "fig8a" && *scene_name != "fig8b")
+        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot, fig8a or fig8b)"));
     if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene only"));
     auto backend = args.get("--backend");
     if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
@@ -135,8 +137,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!embree_frames) return fail(embree_frames.error());
     auto warmup = args.get_int("--warmup", 1, 0, 100);
     if (!warmup) return fail(warmup.error());
-    const bool fig8a = scene_name && *scene_name == "fig8a";
-    if (fig8a) {  // the multi_bounce sample's defaults: its second level holds about 5,300 beams
+    const bool fig8a = scene_name && *scene_name == "fig8a", fig8b = scene_name && *scene_name == "fig8b";
+    if (fig8a) {  // the multi_bounce sample's defaults (samples/multi_bounce/main.cpp)
+        preset->beam.bt_max_triangles = std::min(preset->beam.bt_max_triangles, 384);
         preset->beam.max_beams = std::max<size_t>(preset->beam.max_beams, 16384);
         preset->beam.atlas_size = std::max(preset->beam.atlas_size, 2048);
     }
@@ -158,7 +161,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!teapot) {
         auto scene = load_gltf(args.positional[0]);
         if (!scene) return fail(scene.error());
-        if (args.get("--environment")) scene->environment = *environment;
+        if (args.get("--environment")) environment->apply(*scene);
         if (*renderer == Renderer::Embree || !scene_has_mirrors(*scene))
             return bench_plain(*scene, *renderer, *width, *height, *frames);
         request.scene_name = args.positional[0];
@@ -171,10 +174,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
     samples::MirrorTeapotScene s =
-        fig8a ? samples::build_two_teapots_scene(scene_options) : samples::build_mirror_teapot_scene(scene_options);
-    s.scene.environment = *environment;
+        fig8a   ? samples::build_two_teapots_scene(scene_options)
+        : fig8b ? samples::build_glass_sphere_scene(scene_options)
+                : samples::build_mirror_teapot_scene(scene_options);
+    environment->apply(s.scene);
     const std::vector<int> deforming = s.deforming_meshes();
-    request.scene_name = std::string(fig8a ? "fig8a: two teapots" : "teapot") +
+    request.scene_name = std::string(fig8a ? "fig8a: two teapots" : fig8b ? "fig8b: glass sphere" : "teapot") +
                          (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
         s.scene,

@@ -63,8 +63,9 @@ const std::string kRenderHelp =
         "  --time SECONDS     when to sample the scene's animations (default 0)\n"
 
         "  --stats STATS.json timings and counts of the render\n"
-        "  --environment black|sky\n"
-        "                     what rays that leave the scene see, in every renderer (default black)\n"
+        "  --environment black|sky|FILE\n"
+        "                     what rays that leave the scene see, in every renderer: black (the default), a\n"
+        "                     procedural sky, or an equirectangular image (.hdr linear; .png, .jpg sRGB)\n"
         "  --validation       Vulkan validation layer / GL debug output; messages go to stderr\n") +
     cli::kBeamOptionsHelp;
 
@@ -111,7 +112,7 @@ int cmd_render(const std::vector<std::string>& argv) {
     auto scene = load_gltf(args.positional[0], load_options);
     for (const auto& w : warnings) std::cerr << "nlbt: warning: " << w << "\n";
     if (!scene) return fail(scene.error());
-    if (args.get("--environment")) scene->environment = *environment;
+    if (args.get("--environment")) environment->apply(*scene);
     const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
     cli::RenderRequest request;

@@ -42,7 +42,8 @@ Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneF
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const auto hit = (*tracer)->intersect((*tracer)->camera_ray(x, y));
-            if (hit && hit->kind == SurfaceKind::Mirror) out.mirror_mask[size_t(y) * size_t(width) + size_t(x)] = 1;
+            if (hit && (hit->kind == SurfaceKind::Mirror || hit->kind == SurfaceKind::Refractor))
+                out.mirror_mask[size_t(y) * size_t(width) + size_t(x)] = 1;
         }
     return out;
 }

@@ -15,7 +15,7 @@ namespace nlbt::cli {
 
 struct MirrorReference {
     ImageF image;                      // linear RGBA, row 0 at the top
-    std::vector<uint8_t> mirror_mask;  // per pixel: 1 where the camera ray's first hit is a Mirror surface
+    std::vector<uint8_t> mirror_mask;  // per pixel: 1 where the camera ray's first hit is a mirror or a refractor
     double ms = 0.0;                   // tracing the image (BVH build and mask excluded)
 };
 

@@ -3,7 +3,8 @@
 add_library(nlbt_sample_scenes STATIC
   mirror_teapot/creature.cpp
   mirror_teapot/dynamic_scene.cpp
-  multi_bounce/two_teapots.cpp)
+  multi_bounce/two_teapots.cpp
+  refraction/glass_sphere.cpp)
 target_include_directories(nlbt_sample_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nlbt_sample_scenes PUBLIC nlbt_core PRIVATE nlbt_warnings)
 
@@ -18,3 +19,7 @@ target_link_libraries(mirror_teapot PRIVATE nlbt_sample_app nlbt_warnings)
 # The Fig. 8a program: two mirror teapots that see each other, beam traced to --max-depth levels.
 add_executable(multi_bounce multi_bounce/main.cpp)
 target_link_libraries(multi_bounce PRIVATE nlbt_sample_app nlbt_warnings)
+
+# The Fig. 8b program: a glass sphere refracting the dynamic scene, into the glass and out again.
+add_executable(refraction refraction/main.cpp)
+target_link_libraries(refraction PRIVATE nlbt_sample_app nlbt_warnings)

@@ -4,6 +4,7 @@
 
 // The very shading code of the GPU eye pass, compiled as C++ (see shaders/shared/glsl_cpp.h).
 #include "shared/environment.glsl"
+#include "scene/environment_map.hpp"
 #include "shared/glsl_cpp.h"
 #include "shared/shading.glsl"
 
@@ -109,7 +110,9 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
         const std::optional<RayHit> hit = im.intersect(ray, skip_geometry, skip_triangle);
         if (!hit) {
             result.color = im.environment == Environment::Sky ? glsl::environment_radiance(NLBT_ENV_SKY, ray.direction)
-                                                              : glm::vec3(im.options.background);
+                           : im.environment == Environment::Map
+                               ? sample_environment_map(im.scene->environment_map, ray.direction)
+                               : glm::vec3(im.options.background);
             return result;
         }
         if (depth == 0) result.hit = true;

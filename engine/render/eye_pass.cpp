@@ -8,6 +8,7 @@
 #include "shared/frame_data.h"
 #include "shared/shading.glsl"
 
+#include <glm/gtc/packing.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <chrono>
@@ -60,6 +61,8 @@ struct EyePass::Impl {
     std::vector<std::unique_ptr<gpu::Sampler>> samplers;  // per SceneTexture
     std::unique_ptr<gpu::Texture> white;
     std::unique_ptr<gpu::Sampler> white_sampler;
+    std::unique_ptr<gpu::Texture> environment;  // Scene::environment_map, RGBA16Float; 1x1 black without one
+    std::unique_ptr<gpu::Sampler> environment_sampler;
     std::unique_ptr<gpu::Shader> shaders[2];      // vertex, fragment
     std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
     std::unique_ptr<gpu::Shader> mirror_shaders[2];
@@ -162,6 +165,31 @@ Status EyePass::Impl::upload_materials() {
     auto ws = check(device->create_sampler({}), "sampler");
     if (!ws) return ws.error();
     white_sampler = std::move(ws).value();
+
+    // The environment map, linear, as half floats (filterable on every device).
+    const ImageF& map = scene->environment_map;
+    const bool has_map = map.width > 0 && map.height > 0;
+    if (has_map && map.rgba.size() != size_t(map.width) * size_t(map.height) * 4)
+        return Error::invalid("Scene::environment_map: " + std::to_string(map.rgba.size()) + " floats for a " +
+                              std::to_string(map.width) + "x" + std::to_string(map.height) + " RGBA image");
+    if (scene->environment == Environment::Map && !has_map)
+        return Error::invalid("Scene::environment is Map but Scene::environment_map is empty (--environment FILE)");
+    const uint32_t ew = has_map ? uint32_t(map.width) : 1u, eh = has_map ? uint32_t(map.height) : 1u;
+    std::vector<uint16_t> halves(size_t(ew) * eh * 4, 0);
+    if (has_map)
+        for (size_t i = 0; i < halves.size(); ++i) halves[i] = glm::packHalf1x16(std::min(map.rgba[i], 65504.0f));
+    else
+        halves[3] = glm::packHalf1x16(1.0f);
+    auto et = check(device->create_texture({ew, eh, gpu::Format::RGBA16Float, gpu::TextureUsageSampled, "environment"}),
+                    "environment map");
+    if (!et) return et.error();
+    environment = std::move(et).value();
+    device->write_texture(*environment, halves.data());
+    auto es = check(device->create_sampler({gpu::Filter::Linear, gpu::Filter::Linear, gpu::AddressMode::Repeat,
+                                            gpu::AddressMode::ClampToEdge}),
+                    "environment sampler");
+    if (!es) return es.error();
+    environment_sampler = std::move(es).value();
     return ok();
 }
 
@@ -208,7 +236,8 @@ Status EyePass::Impl::create_sky_pipeline() {
     gpu::GraphicsPipelineDesc desc;
     desc.vertex = sky_shaders[0].get();
     desc.fragment = sky_shaders[1].get();
-    desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer}};
+    desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                     {NLBT_SLOT_ENVIRONMENT, gpu::BindingType::SampledTexture}};
     desc.cull = gpu::CullMode::None;
     desc.depth_test = true;
     desc.depth_write = false;
@@ -326,6 +355,14 @@ const gpu::Sampler& EyePass::sampler(int scene_texture) const {
     return scene_texture < 0 ? *impl_->white_sampler : *impl_->samplers[size_t(scene_texture)];
 }
 
+const gpu::Texture& EyePass::environment_map() const {
+    return *impl_->environment;
+}
+
+const gpu::Sampler& EyePass::environment_sampler() const {
+    return *impl_->environment_sampler;
+}
+
 Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats,
                                const EyeComposite* composite, gpu::TimerStage timer) {
     Impl& s = *impl_;
@@ -436,6 +473,7 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
     if (frame.environment != Environment::Black) {
         cmd->bind_pipeline(*s.sky_pipeline);
         cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+        cmd->bind_texture(NLBT_SLOT_ENVIRONMENT, *s.environment, *s.environment_sampler);
         cmd->draw(3);
     }
     cmd->end_render_pass();

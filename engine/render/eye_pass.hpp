@@ -55,6 +55,10 @@ public:
     const gpu::Buffer& materials() const;
     const gpu::Texture& texture(int scene_texture) const;  // -1: a white texel
     const gpu::Sampler& sampler(int scene_texture) const;
+    // The scene's environment map (Environment::Map; a black texel without one) and its sampler (linear, u
+    // repeating, v clamped), for the passes that draw the environment (NLBT_SLOT_ENVIRONMENT).
+    const gpu::Texture& environment_map() const;
+    const gpu::Sampler& environment_sampler() const;
 
 private:
     struct Impl;

@@ -1,6 +1,8 @@
 // The engine's scene graph: what a glTF file (or a procedural sample) becomes, independent of any API.
 #pragma once
 
+#include "core/image.hpp"
+
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -149,11 +151,14 @@ struct Animation {
 enum class Environment {
     Black,  // opaque black: a glTF scene's default
     Sky,    // the procedural sky (environment_radiance)
+    Map,    // Scene::environment_map, an equirectangular image (environment_map_uv)
 };
 
 struct Scene {
     std::string source;  // file it came from, for messages
     Environment environment = Environment::Black;
+    // Environment::Map's image: linear RGB, latitude-longitude (scene/environment_map.hpp), at least 2x1.
+    ImageF environment_map;
     std::vector<Node> nodes;
     std::vector<int> roots;  // nodes of the glTF default scene
     std::vector<Mesh> meshes;

@@ -47,15 +47,16 @@ std::string usage(const SampleProgram& p) {
                "  --compare          also trace the Embree reference (the renderer's --max-depth and the same "
                "fallback\n"
                "                     beyond it), write GPU | Embree | error map side by side and\n"
-               "                     print the share of mirror pixels within 16/255 and of all pixels within\n"
-               "                     8/255 (error map: grey = difference x8, red = beyond the pixel's tolerance,\n"
-               "                     blue tint = mirror pixels)\n"
+               "                     print the share of mirror pixels (mirrors and refractors seen directly)\n"
+               "                     within 16/255 and of all pixels within 8/255 (error map: grey = difference\n"
+               "                     x8, red = beyond the pixel's tolerance, blue tint = mirror pixels)\n"
                "  --out DIR          output folder (default out/NAME): BACKEND.png (BACKEND_0000.png,\n"
                "                     ... with --frames), BACKEND_embree.png and BACKEND_compare.png with\n"
                "                     --compare, BACKEND_stats.json\n"
                "  --write-gltf FILE  also write the scene, posed at --time, as .gltf or .glb (for nlbt render)\n"
-               "  --environment black|sky\n"
-               "                     what rays that leave the scene see (default sky, a procedural sky)\n"
+               "  --environment black|sky|FILE\n"
+               "                     what rays that leave the scene see: black, a procedural sky (the default),\n"
+               "                     or an equirectangular image (.hdr linear; .png, .jpg sRGB)\n"
                "  --validation       Vulkan validation layer / GL debug output\n") +
            cli::kBeamOptionsHelp +
            "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
@@ -72,7 +73,7 @@ struct SampleOptions {
     int width = 0, height = 0, frames = 1;
     float time = 0.0f;
     int butterflies = -1;  // -1: the scale's
-    Environment environment = Environment::Sky;
+    cli::EnvironmentChoice environment;
     bool compare = false, validation = false;
     std::string out;  // default: out/NAME
     std::string gltf;
@@ -147,7 +148,7 @@ int run(const SampleOptions& o) {
     scene_options.scale = o.paper ? SceneScale::Paper : SceneScale::Small;
     scene_options.butterflies = o.butterflies;
     MirrorTeapotScene teapot = g_build(scene_options);
-    teapot.scene.environment = o.environment;
+    o.environment.apply(teapot.scene);
     update_mirror_teapot_scene(teapot, o.time);
     const std::vector<int> deforming = teapot.deforming_meshes();
 

@@ -11,6 +11,12 @@
 #include "shared/atlas_region.glsl"
 
 layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
+layout(NLBT_SET_BINDING(NLBT_SLOT_ENVIRONMENT)) uniform sampler2D environment_map;
+
+vec3 environment(vec3 dir) {
+    if (frame.counts.y == NLBT_ENV_MAP) return textureLod(environment_map, environment_map_uv(dir), 0.0).rgb;
+    return environment_radiance(frame.counts.y, dir);
+}
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
 
@@ -26,5 +32,5 @@ void main() {
     if (r >= push.group.w) discard;  // cells beyond the last beam: never read
     const BeamRegion reg = regions[r];
     const vec3 w = beam_omega_2d(vec2(texel) + 0.5, reg.p12.xy, reg.p12.zw, reg.p3.xy);
-    out_color = vec4(environment_radiance(frame.counts.y, beam_direction(beams[r], w)), 1.0);
+    out_color = vec4(environment(beam_direction(beams[r], w)), 1.0);
 }

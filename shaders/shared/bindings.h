@@ -12,6 +12,9 @@
 #define NLBT_SLOT_DRAWS 4       // storage: DrawData per draw item
 #define NLBT_SLOT_MATERIALS 5   // storage: MaterialData per material
 #define NLBT_SLOT_BASE_COLOR 6  // sampled texture: the draw's base colour texture (sRGB)
+// The environment passes (eye_sky.frag, atlas_sky.frag), which draw no material: the equirectangular environment
+// map (RGBA16Float, linear; a black texel when the frame has none), u repeating, v clamped.
+#define NLBT_SLOT_ENVIRONMENT 6
 
 // Beam pass (passes/beam.*, passes/beam_bound.vert): the nonlinear rasterizer (§4.2–4.3).
 #define NLBT_SLOT_BEAMS 7               // storage: BeamInfo per beam

@@ -164,6 +164,55 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
     test::check_no_messages();
 }
 
+// An equirectangular environment map (Environment::Map): the eye pass's background, the beams' rays that leave the
+// scene and the reference all read the same image, bilinearly, u repeating (the seam behind the camera at -z... +z).
+TEST_CASE("under an equirectangular environment map: background and reflections of it match Embree") {
+    test::TestScene scene = two_spheres();
+    // A smooth map (bands by latitude, a hue turn by longitude, brighter than 1 near the zenith: HDR values).
+    ImageF map(128, 64);
+    for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+            const float lon = 6.2831853f * (float(x) + 0.5f) / float(map.width);
+            const float lat = (float(y) + 0.5f) / float(map.height);
+            float* p = map.pixel(x, y);
+            p[0] = 0.5f + 0.4f * std::cos(lon) + 1.5f * std::max(0.0f, 0.3f - lat);
+            p[1] = 0.5f + 0.4f * std::sin(lon);
+            p[2] = 0.2f + 0.6f * lat;
+            p[3] = 1.0f;
+        }
+    scene.scene.environment = Environment::Map;
+    scene.scene.environment_map = map;
+    scene.frame.environment = Environment::Map;
+    scene.frame.draws.resize(3);  // no walls: the map shows behind the spheres
+    const Reference ref = reference_of(scene, 2, false);
+    BeamFrameStats st;
+    std::string levels;
+    const Image8 actual = render_beams(scene, 2, st, levels);
+    std::vector<uint8_t> rest(ref.mirror.size());
+    for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
+    size_t mirror_px = 0, rest_px = 0, miss_px = 0;
+    const double mirror16 = fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
+    const double rest2 = fraction_within(actual, ref.image, rest, 2, &rest_px);
+    for (size_t i = 0; i < rest.size(); ++i) miss_px += ref.miss[i];
+    MESSAGE("environment map: " << mirror_px << " mirror px " << 100.0 * mirror16 << " % within 16/255; the other "
+                                << rest_px << " px (" << miss_px << " of them the map) " << 100.0 * rest2
+                                << " % within 2/255");
+    CHECK(miss_px > 2000u);
+    CHECK(mirror_px > 2000u);
+    CHECK(rest2 >= 0.99);
+    CHECK(mirror16 >= 0.9);
+    write_pair("two_spheres_map", actual, ref.image);
+
+    // Environment::Map without an image is an error, not a black sky.
+    scene.scene.environment_map = ImageF();
+    BeamRenderOptions o;
+    o.bt_triangles = 64;
+    auto bad = BeamRenderer::create(device(), scene.scene, o);
+    REQUIRE(!bad);
+    CHECK(bad.error().message.find("environment_map") != std::string::npos);
+    test::check_no_messages();
+}
+
 // The level-2 beams' rays against the reference's second bounce: for camera rays that meet two interfaces (one
 // sphere, then the other; or a glass sphere's near side, then its far side), the child beam that the level-1 beam
 // holding the first hit spawned on the BT triangle holding the second must exist, and its ray there must leave in the

@@ -13,5 +13,6 @@ nlbt_add_test(test_mirror_compare SOURCES mirror_compare_test.cpp LIBS nlbt_app)
 nlbt_add_test(test_mirror_end_to_end SOURCES mirror_end_to_end_test.cpp LIBS nlohmann_json::nlohmann_json PER_BACKEND)
 target_compile_definitions(test_mirror_end_to_end PRIVATE NLBT_EXE="$<TARGET_FILE:nlbt>"
                                                           MIRROR_TEAPOT_EXE="$<TARGET_FILE:mirror_teapot>"
-                                                          MULTI_BOUNCE_EXE="$<TARGET_FILE:multi_bounce>")
-add_dependencies(test_mirror_end_to_end nlbt mirror_teapot multi_bounce)
+                                                          MULTI_BOUNCE_EXE="$<TARGET_FILE:multi_bounce>"
+                                                          REFRACTION_EXE="$<TARGET_FILE:refraction>")
+add_dependencies(test_mirror_end_to_end nlbt mirror_teapot multi_bounce refraction)

@@ -100,11 +100,17 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
         expect_render_refuses(b + " --lod on --lod-error -1", "--lod-error -1");
         expect_render_refuses(b + " --max-depth 0", "--max-depth 0");
         expect_render_refuses(b + " --environment fog", "--environment fog");
+        expect_render_refuses(b + " --bt-error 0", "--bt-error 0");
+        expect_render_refuses(b + " --bt-max 0", "--bt-max 0");
+        expect_render_refuses(b + " --bt-triangles auto --bt-error 95", "--bt-error 95");
     }
+    // A file that is not an image, as the environment: refused, the file named.
+    const std::string not_image = nlbt::test::source_path("tests/data/gltf/mirror_plane.gltf");
+    expect_render_refuses("--backend vulkan --environment " + not_image, "cannot read the image");
     const ProgramRun help = run_program(NLBT_EXE, "render --help", "mirror_args.log");
     CHECK(help.exit_code == 0);
     for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod",
-                               "--lod-error", "--max-depth", "--placeholders", "--environment"})
+                               "--lod-error", "--max-depth", "--placeholders", "--environment", "--bt-error", "--bt-max"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 
@@ -122,6 +128,7 @@ TEST_CASE("nlbt bench --scene: bad scene names, scales and combinations are refu
     expect_bench_refuses(scene + " --scene teapot --backend vulkan", "not both");
     expect_bench_refuses(scene + " --scale paper --backend vulkan", "--scale applies to --scene");
     expect_bench_refuses("--scene fig8a --backend embree", "--backend vulkan|gl");
+    expect_bench_refuses("--scene fig8c --backend vulkan", "--scene fig8c");
     expect_bench_refuses("--scene teapot --backend vulkan --environment fog", "--environment fog");
     expect_bench_refuses("--scene teapot --backend vulkan --max-depth 9", "--max-depth 9");
     expect_bench_refuses("--backend vulkan", "--scene teapot");

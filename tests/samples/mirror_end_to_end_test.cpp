@@ -121,6 +121,51 @@ TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the 
     CHECK(c["all_within_8"].get<double>() > 0.8);  // the sky and the floor: the same eye pass
 }
 
+TEST_CASE("refraction --compare: a glass sphere into and out of the glass, the refractor's pixels compared") {
+    const std::string out = artifact_dir() + "/refraction_" + backend_label();
+    std::filesystem::remove_all(out);
+    const ProgramRun r = run_program(REFRACTION_EXE,
+                                     "--backend " + backend_label() +
+                                         " --width 128 --height 96 --time 0.7 --compare --bt-triangles 96 --atlas 512 "
+                                         "--out " +
+                                         out,
+                                     log_name());
+    CAPTURE(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string b = out + "/" + backend_label();
+    for (const char* suffix : {".png", "_embree.png", "_compare.png", "_stats.json"}) {
+        const std::string file = b + suffix;
+        CHECK_MESSAGE(std::filesystem::exists(file), file);
+    }
+    const nlohmann::json stats = read_json(b + "_stats.json");
+    REQUIRE(stats["frames"].size() == 1);
+    const auto& frame = stats["frames"][0];
+    CAPTURE(frame.dump());
+    REQUIRE(frame["beams_per_level"].size() == 2);  // into the sphere, and out of it
+    CHECK(frame["beams_per_level"][1].get<int>() > 0);
+    REQUIRE(frame["bt_meshes"].size() == 1);
+    CHECK(frame["bt_meshes"][0]["bt_triangles"].get<int>() >= 95);
+    const auto& c = frame["compare"];
+    CHECK(c["mirror_pixels"].get<int>() > 128 * 96 / 40);  // the glass counts as a specular surface
+    CHECK(c["all_within_8"].get<double>() > 0.8);
+}
+
+TEST_CASE("nlbt bench --scene fig8b: the glass sphere, two levels, every mode") {
+    const std::string path = artifact_dir() + "/bench_fig8b_" + backend_label() + ".json";
+    const std::string cmd = std::string(NLBT_EXE) + " bench --scene fig8b --backend " + backend_label() +
+                            " --frames 1 --embree-frames 1 --warmup 0 --width 64 --height 48 --json" + kSmallBeams +
+                            " > " + path + " 2>/dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const nlohmann::json j = read_json(path);
+    CAPTURE(j.dump());
+    CHECK(j["scene"].get<std::string>().find("fig8b") != std::string::npos);
+    for (const char* mode : {"paper", "hou", "tight"}) {
+        CAPTURE(mode);
+        REQUIRE(j["modes"][mode]["beams_per_level"].size() == 2);
+        CHECK(j["modes"][mode]["beams_per_level"][1].get<int>() > 0);
+    }
+}
+
 TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
