@@ -10,9 +10,9 @@
 namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
-    static const std::set<std::string> names = {"--param",     "--bounding", "--bt-triangles", "--bt-error",
-                                                "--bt-max",    "--atlas",    "--max-beams",    "--raster",
-                                                "--lod",       "--lod-error", "--max-depth"};
+    static const std::set<std::string> names = {"--param",  "--bounding",  "--bt-triangles", "--bt-error",
+                                                "--bt-max", "--atlas",     "--max-beams",    "--raster",
+                                                "--lod",    "--lod-error", "--max-depth"};
     return names;
 }
 
@@ -31,6 +31,8 @@ const char* const kBeamOptionsHelp =
     "  --max-depth N      levels of the beam tree, 1..8: 1 is one bounce, 2 shows a mirror in a mirror (default 2)\n"
     "  --max-beams N      the beam budget per tree level: a level needing more beams is an error (default 16384)\n"
     "  --placeholders     mirrors beyond the last level in magenta instead of their base colour (debugging)\n"
+    "  --fresnel          refractors also reflect, by Schlick's Fresnel term (two beams per refractor BT\n"
+    "                     triangle; the Embree reference alike); default: pure refractors\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
@@ -86,6 +88,7 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     if (!depth) return depth.error();
     o.max_depth = *depth;
     if (args.has("--placeholders")) o.placeholders = true;
+    if (args.has("--fresnel")) o.fresnel = true;
     auto max_beams = args.get_int("--max-beams", int(o.max_beams), 1, 1 << 24);
     if (!max_beams) return max_beams.error();
     o.max_beams = size_t(*max_beams);

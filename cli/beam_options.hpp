@@ -15,7 +15,8 @@
 
 namespace nlbt::cli {
 
-// The option names parse_beam_options reads (add them to parse_args' value options; --placeholders is a flag).
+// The option names parse_beam_options reads (add them to parse_args' value options; --placeholders and --fresnel are
+// flags).
 const std::set<std::string>& beam_option_names();
 // Help lines for those options, indented like the commands' other options.
 extern const char* const kBeamOptionsHelp;

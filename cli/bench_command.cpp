@@ -102,7 +102,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     std::set<std::string> value_options = {"--backend", "--width",         "--height", "--frames",     "--scene",
                                            "--scale",   "--embree-frames", "--warmup", "--environment"};
     value_options.insert(beam_option_names().begin(), beam_option_names().end());
-    auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation", "--placeholders"});
+    auto parsed = parse_args(argv, value_options, {"--help", "--json", "--validation", "--placeholders", "--fresnel"});
     if (!parsed) return fail(parsed.error());
     const Args& args = *parsed;
     if (args.has("--help")) {
@@ -173,13 +173,14 @@ int cmd_bench(const std::vector<std::string>& argv) {
     }
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
-    samples::MirrorTeapotScene s =
-        fig8a   ? samples::build_two_teapots_scene(scene_options)
-        : fig8b ? samples::build_glass_sphere_scene(scene_options)
-                : samples::build_mirror_teapot_scene(scene_options);
+    samples::MirrorTeapotScene s = fig8a   ? samples::build_two_teapots_scene(scene_options)
+                                   : fig8b ? samples::build_glass_sphere_scene(scene_options)
+                                           : samples::build_mirror_teapot_scene(scene_options);
     environment->apply(s.scene);
     const std::vector<int> deforming = s.deforming_meshes();
-    request.scene_name = std::string(fig8a ? "fig8a: two teapots" : fig8b ? "fig8b: glass sphere" : "teapot") +
+    request.scene_name = std::string(fig8a   ? "fig8a: two teapots"
+                                     : fig8b ? "fig8b: glass sphere"
+                                             : "teapot") +
                          (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
         s.scene,

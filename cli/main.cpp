@@ -80,7 +80,7 @@ int cmd_render(const std::vector<std::string>& argv) {
     std::set<std::string> value_options = {"--backend", "--width", "--height",     "--out",
                                            "--time",    "--stats", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
-    auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation", "--placeholders"});
+    auto parsed = cli::parse_args(argv, value_options, {"--help", "--validation", "--placeholders", "--fresnel"});
     if (!parsed) return fail(parsed.error());
     const cli::Args& args = *parsed;
     if (args.has("--help")) {

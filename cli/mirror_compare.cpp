@@ -25,6 +25,7 @@ reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules
     options.max_depth = rules.max_depth;
     options.exceeded =
         rules.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
+    options.fresnel = rules.fresnel;
     return options;
 }
 

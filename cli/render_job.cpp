@@ -114,6 +114,7 @@ Result<RenderResult> RenderSession::render(float time) {
         options.max_depth = request.max_depth;
         options.exceeded =
             request.beam.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
+        options.fresnel = request.beam.fresnel;
         auto image = reference::render_reference(scene, frame, options);
         if (!image) return image.error();
         out.render_ms = ms_since(t0);

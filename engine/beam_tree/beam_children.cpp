@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <numeric>
 
@@ -39,9 +40,26 @@ VertexDirection scatter_vertex(const WorldInterface& wi, uint32_t v, glm::vec3 u
     return {s.direction, length, s.total_internal_reflection};
 }
 
+// The Fresnel reflection beside a refractor's candidate: the same parent rays, mirrored about the same normals.
+Candidate fresnel_sibling(const Candidate& refracted, const WorldInterface& wi,
+                          const std::array<glm::vec3, 3>& incoming, bool inside) {
+    Candidate r = refracted;
+    r.reflection = true;
+    for (int k = 0; k < 3; ++k) {
+        const uint32_t v = wi.vertex(size_t(refracted.triangle), k);
+        const ScatterResult s =
+            scatter_direction(incoming[size_t(k)], wi.normals[v], SurfaceKind::Mirror, wi.ior, inside);
+        r.dirs[size_t(k)].unit = s.direction;
+        r.dirs[size_t(k)].tir = false;
+    }
+    r.medium = refracted.parent_medium;
+    return r;
+}
+
 // The medium of a child beam on interface f (TreeBeam::medium) from its parent's and its vertices' TIR.
-int child_medium(const WorldInterface& wi, int f, int parent_medium, const std::array<VertexDirection, 3>& d) {
-    if (wi.kind != SurfaceKind::Refractor) return parent_medium;
+int child_medium(const WorldInterface& wi, int f, int parent_medium, const std::array<VertexDirection, 3>& d,
+                 bool reflection = false) {
+    if (wi.kind != SurfaceKind::Refractor || reflection) return parent_medium;
     const int tir = int(d[0].tir) + int(d[1].tir) + int(d[2].tir);
     if (tir >= 2) return parent_medium;  // mostly reflected: stays where it was
     return parent_medium == f ? -1 : f;  // refracted: leaves f, or enters it
@@ -84,6 +102,171 @@ ParentView view_from_parent(const TreeBeam& parent, float path_scale, const Worl
     return pv;
 }
 
+// Solves the n x n system a x = b (3 right-hand sides) by Gaussian elimination with partial pivoting; a and b are
+// overwritten, b with x. False when a is singular.
+bool solve_dense(std::vector<double>& a, std::vector<glm::dvec3>& b, size_t n) {
+    for (size_t col = 0; col < n; ++col) {
+        size_t pivot = col;
+        for (size_t r = col + 1; r < n; ++r)
+            if (std::abs(a[r * n + col]) > std::abs(a[pivot * n + col])) pivot = r;
+        if (!(std::abs(a[pivot * n + col]) > 1e-12)) return false;
+        if (pivot != col) {
+            for (size_t c = 0; c < n; ++c) std::swap(a[col * n + c], a[pivot * n + c]);
+            std::swap(b[col], b[pivot]);
+        }
+        for (size_t r = col + 1; r < n; ++r) {
+            const double f = a[r * n + col] / a[col * n + col];
+            if (f == 0.0) continue;
+            for (size_t c = col; c < n; ++c) a[r * n + c] -= f * a[col * n + c];
+            b[r] -= f * b[col];
+        }
+    }
+    for (size_t r = n; r-- > 0;) {
+        glm::dvec3 x = b[r];
+        for (size_t c = r + 1; c < n; ++c) x -= a[r * n + c] * b[c];
+        b[r] = x / a[r * n + r];
+    }
+    return true;
+}
+
+// The rays of a level's parents scatter exactly where they land; a child's C0 field (its vertex directions blended by
+// barycentrics) should match them there. Covering gives a vertex the rays that pass through it where some parent's
+// base holds it, Eq. 5 elsewhere extrapolates a parent's field — and far outside a base (a glass sphere's exit beams:
+// up to 2.6 base sizes) that ray is arbitrary while the same child's inside carries real rays. Nor is one direction
+// per vertex right for every parent: behind a lens the exit field turns fast across one far-side BT triangle, and the
+// part of it each parent's rays reach wants its own linear field (one shared field per vertex, fitted to all parents'
+// rays, measured 25.6 deg mean error on the glass sphere, against 5.0 per parent and 13.5 with Covering alone). So per
+// parent, the directions its children give their vertices are fitted in the least-squares sense to the exact
+// scattering of 36 of its rays (a barycentric grid over its base): each ray meets the nearest of the parent's
+// children at barycentrics b and reflects or refracts there about the blended BT normals, and Σ b_k d_k should be
+// that direction. One direction per (parent, vertex), so a parent's children stay continuous among themselves; a
+// small ridge term keeps each near its Covering / Eq. 5 direction, which decides where no ray lands. Rays whose
+// verdict on total internal reflection is not their child's, and corners of the other verdict, are left as they are.
+void fit_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
+                    const std::vector<WorldInterface>& interfaces) {
+    std::map<int, std::vector<size_t>> by_parent;
+    for (size_t i = 0; i < candidates.size(); ++i) by_parent[candidates[i].parent].push_back(i);
+    constexpr int kGrid = 8;
+    struct Sample {
+        size_t member;
+        glm::vec3 b;
+        ScatterResult exact;
+    };
+    for (const auto& [parent_index, members] : by_parent) {
+        if (parent_index < 0) continue;
+        // The parent's rays, where they land and how they scatter there.
+        const glsl::BeamInfo& info = tree.beams[size_t(parent_index)].info;
+        std::vector<Sample> samples;
+        std::vector<std::array<int, 2>> votes(members.size(), {0, 0});
+        for (int gi = 0; gi < kGrid; ++gi)
+            for (int gj = 0; gi + gj < kGrid; ++gj) {
+                const glm::vec3 omega((float(gi) + 1.0f / 3.0f) / float(kGrid),
+                                      (float(gj) + 1.0f / 3.0f) / float(kGrid),
+                                      1.0f - (float(gi + gj) + 2.0f / 3.0f) / float(kGrid));
+                const glsl::BeamRay ray = glsl::beam_ray(info, omega);
+                if (glm::dot(ray.dir, ray.dir) < 1e-24f) continue;
+                size_t best = SIZE_MAX;
+                glsl::BeamHit hit{};
+                for (size_t m = 0; m < members.size(); ++m) {
+                    const Candidate& c = candidates[members[m]];
+                    const WorldInterface& wi = interfaces[size_t(c.interface)];
+                    const glsl::BeamHit h =
+                        glsl::beam_intersect(ray, wi.corner(size_t(c.triangle), 0), wi.corner(size_t(c.triangle), 1),
+                                             wi.corner(size_t(c.triangle), 2));
+                    if (h.hit && h.t > 1e-4f && (best == SIZE_MAX || h.t < hit.t)) {
+                        best = m;
+                        hit = h;
+                    }
+                }
+                if (best == SIZE_MAX) continue;
+                const Candidate& c = candidates[members[best]];
+                const WorldInterface& wi = interfaces[size_t(c.interface)];
+                const glm::vec3 b(1.0f - hit.uv.x - hit.uv.y, hit.uv.x, hit.uv.y);
+                glm::vec3 normal(0.0f);
+                for (int k = 0; k < 3; ++k) normal += b[k] * wi.normals[wi.vertex(size_t(c.triangle), k)];
+                if (glm::dot(normal, normal) < 1e-12f) continue;
+                // Every child of the parent on that triangle (a refraction and its Fresnel reflection), by its kind.
+                for (size_t m = 0; m < members.size(); ++m) {
+                    const Candidate& cm = candidates[members[m]];
+                    if (cm.interface != c.interface || cm.triangle != c.triangle) continue;
+                    const ScatterResult exact = scatter_direction(glm::normalize(ray.dir), glm::normalize(normal),
+                                                                  cm.reflection ? SurfaceKind::Mirror : wi.kind, wi.ior,
+                                                                  cm.parent_medium == cm.interface);
+                    samples.push_back({m, b, exact});
+                    votes[m][exact.total_internal_reflection ? 1 : 0] += 1;
+                }
+            }
+        if (samples.empty()) continue;
+        // Each child's verdict on total internal reflection: its landed rays' majority (the corners' own verdicts come
+        // from extrapolated rays where no parent holds them); a child no ray lands on keeps its corners'.
+        std::vector<int> verdict(members.size());
+        for (size_t m = 0; m < members.size(); ++m) {
+            const Candidate& c = candidates[members[m]];
+            verdict[m] = votes[m][0] + votes[m][1] > 0
+                             ? int(votes[m][1] > votes[m][0])
+                             : int(int(c.dirs[0].tir) + int(c.dirs[1].tir) + int(c.dirs[2].tir) >= 2);
+        }
+        // The unknowns: one direction per (interface, vertex, kind, verdict) of the parent's children.
+        std::map<std::array<int, 4>, size_t> unknown;
+        std::vector<std::array<size_t, 3>> slot(members.size());
+        for (size_t m = 0; m < members.size(); ++m) {
+            const Candidate& c = candidates[members[m]];
+            for (int k = 0; k < 3; ++k) {
+                const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
+                slot[m][size_t(k)] =
+                    unknown.emplace(std::array<int, 4>{c.interface, v, int(c.reflection), verdict[m]}, unknown.size())
+                        .first->second;
+            }
+        }
+        const size_t n = unknown.size();
+        std::vector<double> a(n * n, 0.0);
+        std::vector<glm::dvec3> rhs(n, glm::dvec3(0.0)), prior(n, glm::dvec3(0.0));
+        std::vector<int> prior_count(n, 0);
+        // The unknowns are the full vertex vectors (unit × length: the C0 field blends them, NLBT_BEAM_KEEP_LENGTHS),
+        // and a landed ray's target keeps the length the field has there, so a field that is exact already (a planar
+        // mirror's: every ray through the virtual eye) stays as it is.
+        const auto vector_of = [](const VertexDirection& d) { return glm::dvec3(d.unit) * double(d.length); };
+        for (size_t m = 0; m < members.size(); ++m)
+            for (int k = 0; k < 3; ++k) {
+                prior[slot[m][size_t(k)]] += vector_of(candidates[members[m]].dirs[size_t(k)]);
+                prior_count[slot[m][size_t(k)]] += 1;
+            }
+        for (const Sample& smp : samples) {
+            if (int(smp.exact.total_internal_reflection) != verdict[smp.member]) continue;
+            const Candidate& c = candidates[members[smp.member]];
+            glm::dvec3 current(0.0);
+            for (int k = 0; k < 3; ++k) current += double(smp.b[k]) * vector_of(c.dirs[size_t(k)]);
+            const glm::dvec3 target = glm::length(current) * glm::dvec3(smp.exact.direction);
+            for (int k = 0; k < 3; ++k) {
+                const size_t u = slot[smp.member][size_t(k)];
+                rhs[u] += double(smp.b[k]) * target;
+                for (int l = 0; l < 3; ++l)
+                    a[u * n + slot[smp.member][size_t(l)]] += double(smp.b[k]) * double(smp.b[l]);
+            }
+        }
+        constexpr double kRidge = 1e-3;
+        for (size_t u = 0; u < n; ++u) {
+            prior[u] /= double(std::max(prior_count[u], 1));
+            a[u * n + u] += kRidge;  // against barycentric products summed over the landed rays: dimensionless
+            rhs[u] += kRidge * prior[u];
+        }
+        if (!solve_dense(a, rhs, n)) continue;
+        for (size_t m = 0; m < members.size(); ++m) {
+            Candidate& c = candidates[members[m]];
+            for (int k = 0; k < 3; ++k) {
+                const glm::dvec3 d = rhs[slot[m][size_t(k)]];
+                if (!(glm::length(d) > 1e-9) || !std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z))
+                    continue;
+                c.dirs[size_t(k)].unit = glm::normalize(glm::vec3(d));
+                c.dirs[size_t(k)].length = float(glm::length(d));
+                c.dirs[size_t(k)].tir = verdict[m] != 0;
+            }
+            c.medium =
+                child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs, c.reflection);
+        }
+    }
+}
+
 }  // namespace
 
 bool degenerate_triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
@@ -92,7 +275,7 @@ bool degenerate_triangle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
     return !(area2 > 1e-12f * (glm::dot(b - a, b - a) + glm::dot(c - a, c - a)));
 }
 
-std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldInterface>& interfaces,
+std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldInterface>& interfaces, bool fresnel,
                                     BeamTreeStats& stats) {
     std::vector<Candidate> out;
     for (size_t f = 0; f < interfaces.size(); ++f) {
@@ -133,6 +316,8 @@ std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldI
             for (int k = 0; k < 3; ++k) cand.dirs[size_t(k)] = dirs[wi.vertex(t, k)];
             cand.medium = child_medium(wi, int(f), -1, cand.dirs);
             out.push_back(cand);
+            if (fresnel && wi.kind == SurfaceKind::Refractor)
+                out.push_back(fresnel_sibling(cand, wi, {u[0], u[1], u[2]}, false));
         }
     }
     return out;
@@ -140,7 +325,7 @@ std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldI
 
 std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& parents,
                                      const std::vector<WorldInterface>& interfaces,
-                                     const std::vector<int>& interface_of_draw, BeamTreeStats& stats) {
+                                     const std::vector<int>& interface_of_draw, bool fresnel, BeamTreeStats& stats) {
     std::vector<Candidate> out;
     // Per interface vertex, what the current parent gives it (computed once per parent).
     std::vector<std::vector<int>> stamp(interfaces.size());
@@ -220,14 +405,18 @@ std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& pare
                 cand.parent_medium = parent.medium;
                 cand.parent_base = parent_base;
                 out.push_back(cand);
+                if (fresnel && wi.kind == SurfaceKind::Refractor) {
+                    const std::array<glm::vec3, 3> incoming = {u[0], u[1], u[2]};
+                    out.push_back(fresnel_sibling(cand, wi, incoming, inside));
+                }
             }
         }
     }
     return out;
 }
 
-void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces,
-                      DirectionBlend blend) {
+void blend_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
+                      const std::vector<WorldInterface>& interfaces, DirectionBlend blend) {
     // Covering: per (interface, vertex, parent group), the parents whose base holds the vertex's projection give
     // the rays that really pass through it. Where the field folds (rays from two parts of a refractor's near side
     // cross on its far side), several distant parents hold it: a child takes those nearest its own parent (within
@@ -240,10 +429,10 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
         float length = 0.0f;
         bool tir = false;
     };
-    std::map<std::array<int, 3>, std::vector<Cover>> covers;
+    std::map<std::array<int, 4>, std::vector<Cover>> covers;
     const auto vertex_key = [&](const Candidate& c, int k) {
         const int v = int(interfaces[size_t(c.interface)].vertex(size_t(c.triangle), k));
-        return std::array<int, 3>{c.interface, v, c.parent_group};
+        return std::array<int, 4>{c.interface, v, c.parent_group, int(c.reflection)};
     };
     if (blend == DirectionBlend::Covering) {
         for (const Candidate& c : candidates)
@@ -279,7 +468,9 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
                 changed = changed || d.tir != tir;
                 d.tir = tir;
             }
-            if (changed) c.medium = child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs);
+            if (changed)
+                c.medium =
+                    child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs, c.reflection);
         }
     }
     // Eq. 5: d_{Q,k} = Σ_i Σ_{j ∈ group k} τ_ij d_ij over the child beams (BT triangle i, parent j) at Q, for the
@@ -293,10 +484,10 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
     };
     // Per (interface, vertex, parent group, total internal reflection): a reflected and a refracted
     // direction are different rays (the TIR boundary is a real discontinuity), never averaged.
-    std::map<std::array<int, 4>, Sum> sums;
+    std::map<std::array<int, 5>, Sum> sums;
     const auto key = [&](const Candidate& c, int k) {
-        const std::array<int, 3> v = vertex_key(c, k);
-        return std::array<int, 4>{v[0], v[1], v[2], int(c.dirs[size_t(k)].tir)};
+        const std::array<int, 4> v = vertex_key(c, k);
+        return std::array<int, 5>{v[0], v[1], v[2], v[3], int(c.dirs[size_t(k)].tir)};
     };
     const auto covered = [&](const Candidate& c, int k) { return covers.count(vertex_key(c, k)) > 0; };
     for (const Candidate& c : candidates) {
@@ -328,6 +519,7 @@ void blend_directions(std::vector<Candidate>& candidates, const std::vector<Worl
             d.length = weighted ? s.length / s.weight : s.length_plain / float(s.count);
         }
     }
+    if (blend == DirectionBlend::Covering) fit_directions(candidates, tree, interfaces);
 }
 
 int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<WorldInterface>& interfaces,
@@ -340,10 +532,11 @@ int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<Worl
         return a;
     };
     const auto parent_group = [&](const TreeBeam& b) { return b.parent < 0 ? -1 : tree.beams[size_t(b.parent)].group; };
-    std::multimap<std::array<int, 3>, int> at;  // (interface, triangle, parent group) → index in level
+    // (interface, triangle, parent group, Fresnel reflection) → index in level
+    std::multimap<std::array<int, 4>, int> at;
     for (int i = 0; i < level.count; ++i) {
         const TreeBeam& b = tree.beams[size_t(level.first + i)];
-        at.insert({{b.interface, b.bt_triangle, parent_group(b)}, i});
+        at.insert({{b.interface, b.bt_triangle, parent_group(b), int(b.fresnel_reflection)}, i});
     }
     for (int i = 0; i < level.count; ++i) {
         const TreeBeam& b = tree.beams[size_t(level.first + i)];
@@ -351,7 +544,7 @@ int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<Worl
         for (int e = 0; e < 3; ++e) {
             const int n = mesh.neighbors.empty() ? -1 : mesh.neighbors[3 * size_t(b.bt_triangle) + size_t(e)];
             if (n < 0) continue;
-            const auto range = at.equal_range({b.interface, n, parent_group(b)});
+            const auto range = at.equal_range({b.interface, n, parent_group(b), int(b.fresnel_reflection)});
             for (auto it = range.first; it != range.second; ++it) root[size_t(find(it->second))] = find(i);
         }
     }

@@ -153,6 +153,7 @@ Status add_level(BeamTree& tree, std::vector<Candidate>& candidates, int level,
         b.bt_triangle = c.triangle;
         b.region = int(i);
         b.medium = c.medium;
+        b.fresnel_reflection = c.reflection;
         const int index = out.first + int(i);
         if (c.parent >= 0) {
             TreeBeam& p = tree.beams[size_t(c.parent)];
@@ -229,10 +230,10 @@ Result<BeamTree> build_beam_tree(const Scene& scene, const SceneFrame& frame, st
     int next_group = 0;
     for (int level = 1; level <= options.max_depth; ++level) {
         std::vector<Candidate> candidates =
-            level == 1 ? eye_children(eye, world, tree.stats)
-                       : beam_children(tree, tree.levels.back(), world, interface_of_draw, tree.stats);
+            level == 1 ? eye_children(eye, world, options.fresnel, tree.stats)
+                       : beam_children(tree, tree.levels.back(), world, interface_of_draw, options.fresnel, tree.stats);
         if (candidates.empty()) break;
-        if (level > 1) blend_directions(candidates, world, options.blend);
+        if (level > 1) blend_directions(candidates, tree, world, options.blend);
         NLBT_TRY(add_level(tree, candidates, level, world, options));
         next_group = assign_groups(tree, tree.levels.back(), world, next_group);
         const auto c0 = std::chrono::steady_clock::now();

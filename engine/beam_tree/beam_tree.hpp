@@ -37,8 +37,11 @@ Result<std::vector<BeamInterface>> find_beam_interfaces(
 enum class DirectionBlend {
     // The rays that really pass through the vertex: those of the parents whose base holds its projection, averaged
     // by Eq. 5's τ among themselves (total internal reflection decided by them too); the paper's Eq. 5 where no
-    // parent holds it. Measured on a glass sphere's exit beams: mean error 35.7° with Eq5 (extrapolated parents
-    // refract the wrong way or reflect totally), see tests/mirror/multi_bounce_test.cpp.
+    // parent holds it. Then, per parent, its children's vertex directions are fitted (least squares, a ridge towards
+    // those) to the exact scattering of 36 of its rays where they land on its children (beam_children.cpp,
+    // fit_directions): a child's far corners are often reached by no ray at all. Measured on a glass sphere's exit
+    // beams: mean error 4.2° (13.5° without the fit; 35.7° with Eq5, whose extrapolated parents refract the wrong way
+    // or reflect totally), see tests/mirror/multi_bounce_test.cpp.
     Covering,
     // The paper's Eq. 5: every parent of the group weighted by τ, the projected area of the triangle on its base,
     // reflected and refracted directions kept apart.
@@ -55,6 +58,10 @@ struct BeamTreeOptions {
     // then leaves the true field by up to 100° where C0 stays within 10° (tests/mirror/multi_bounce_test.cpp).
     BeamParameterization deep_parameterization = BeamParameterization::C0;
     DirectionBlend blend = DirectionBlend::Covering;
+    // A refractor's BT triangle spawns two children: its refraction, and a Fresnel reflection (TreeBeam::
+    // fresnel_reflection) that the renderer blends with it by Schlick's term. Off: refractors refract only (total
+    // internal reflection aside).
+    bool fresnel = false;
     float bump_delta = 0.0f;  // Bump: the largest perturbation angle δ, radians (the paper caps it at 30°)
     float bump_frequency = 1.0f;
     float bump_phase = 0.0f;
@@ -85,6 +92,9 @@ struct TreeBeam {
     // Refraction into an interface enters it, refraction out of it leaves; reflection keeps the medium
     // (by the majority of the three vertices where total internal reflection splits them).
     int medium = -1;
+    // The reflection off a refractor that BeamTreeOptions::fresnel adds beside its refraction (same parent, same BT
+    // triangle; the medium stays the parent's).
+    bool fresnel_reflection = false;
 };
 
 struct BeamLevel {

@@ -51,21 +51,22 @@ struct Candidate {
     int medium = -1;   // TreeBeam::medium of the child
     int parent_medium = -1;
     glm::vec4 parent_base{0.0f};  // xyz: the centroid of the parent's base, w: its longest side (level ≥ 2)
+    bool reflection = false;      // a refractor's Fresnel reflection (TreeBeam::fresnel_reflection)
 };
 
 // Level 1: the BT triangles seen by the eye.
-std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldInterface>& interfaces,
+std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldInterface>& interfaces, bool fresnel,
                                     BeamTreeStats& stats);
 
 // Level k + 1 from the beams of level k (their culling lists must be filled).
 std::vector<Candidate> beam_children(const BeamTree& tree, const BeamLevel& parents,
                                      const std::vector<WorldInterface>& interfaces,
-                                     const std::vector<int>& interface_of_draw, BeamTreeStats& stats);
+                                     const std::vector<int>& interface_of_draw, bool fresnel, BeamTreeStats& stats);
 
 // Eq. 5 (DirectionBlend): the directions every BT vertex got from the parents of one connected group, blended;
 // the children's media follow their blended vertices' total internal reflection.
-void blend_directions(std::vector<Candidate>& candidates, const std::vector<WorldInterface>& interfaces,
-                      DirectionBlend blend);
+void blend_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
+                      const std::vector<WorldInterface>& interfaces, DirectionBlend blend);
 
 // Connected groups of one level (TreeBeam::group), numbered from first_group.
 int assign_groups(BeamTree& tree, const BeamLevel& level, const std::vector<WorldInterface>& interfaces,

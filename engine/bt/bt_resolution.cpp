@@ -2,8 +2,8 @@
 #include "bt/bt_resolution.hpp"
 
 #include "bt/weld.hpp"
-#include "shared/glsl_cpp.h"
 #include "shared/beam_prepare.glsl"
+#include "shared/glsl_cpp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -105,8 +105,8 @@ BtMeshError measure_bt_error(const Primitive& fine, const BtMesh& bt, const Fine
             const float radius = std::sqrt((float(ring) + 0.5f) / float(kRings));
             for (int azimuth = 0; azimuth < kAzimuths; ++azimuth) {
                 const float phi = 6.2831853f * (float(azimuth) + 0.5f * float(ring & 1)) / float(kAzimuths);
-                const glm::vec3 towards = std::sqrt(1.0f - radius * radius) * nf +
-                                          radius * (std::cos(phi) * t0 + std::sin(phi) * t1);
+                const glm::vec3 towards =
+                    std::sqrt(1.0f - radius * radius) * nf + radius * (std::cos(phi) * t0 + std::sin(phi) * t1);
                 const glm::vec3 d = -towards;  // the incident direction
                 const glm::vec3 exact = glm::reflect(d, nf);
                 glm::vec3 r[3];

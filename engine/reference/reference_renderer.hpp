@@ -53,6 +53,9 @@ struct ReferenceOptions {
     // pass draws before the beam passes exist, for comparing against it.
     bool eye_pass_placeholders = false;
     ExceededShading exceeded = ExceededShading::BaseColor;
+    // Refractors both reflect and refract, weighted by Schlick's Fresnel term (shared/shading.glsl's fresnel_schlick),
+    // each branch traced on to max_depth; off, a refractor is a pure refractor (total internal reflection aside).
+    bool fresnel = false;
     int threads = 0;  // rows are rendered on this many threads; 0: all hardware threads. Output does not depend on it.
 };
 
@@ -122,6 +125,9 @@ public:
     ImageF render(RenderStats* stats = nullptr) const;
 
 private:
+    // trace() from a ray at `depth` bounces, skipping one triangle (the surface the ray leaves).
+    TraceResult trace_from(const Ray& ray, int depth, unsigned skip_geometry, unsigned skip_triangle,
+                           bool record_path) const;
     struct Impl;
     explicit ReferenceTracer(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;

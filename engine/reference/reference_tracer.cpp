@@ -3,8 +3,8 @@
 #include "render/shading_data.hpp"
 
 // The very shading code of the GPU eye pass, compiled as C++ (see shaders/shared/glsl_cpp.h).
-#include "shared/environment.glsl"
 #include "scene/environment_map.hpp"
+#include "shared/environment.glsl"
 #include "shared/glsl_cpp.h"
 #include "shared/shading.glsl"
 
@@ -101,11 +101,23 @@ std::optional<RayHit> ReferenceTracer::intersect(const Ray& ray) const {
 }
 
 TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
+    return trace_from(primary, 0, kNoGeometry, kNoGeometry, record_path);
+}
+
+TraceResult ReferenceTracer::trace_from(const Ray& start, int first_depth, unsigned skip_geometry,
+                                        unsigned skip_triangle, bool record_path) const {
     const Impl& im = *impl_;
     TraceResult result;
-    Ray ray = primary;
-    unsigned skip_geometry = kNoGeometry, skip_triangle = kNoGeometry;
-    for (int depth = 0;; ++depth) {
+    Ray ray = start;
+    // Fresnel: the reflected branches split off along the path, traced on their own and added here; the path
+    // followed further is the refracted one, weighted by what is left.
+    glm::vec3 reflected(0.0f);
+    float throughput = 1.0f;
+    const auto finish = [&](TraceResult& r) -> TraceResult& {
+        r.color = reflected + throughput * r.color;
+        return r;
+    };
+    for (int depth = first_depth;; ++depth) {
         ++result.rays;
         const std::optional<RayHit> hit = im.intersect(ray, skip_geometry, skip_triangle);
         if (!hit) {
@@ -113,7 +125,7 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
                            : im.environment == Environment::Map
                                ? sample_environment_map(im.scene->environment_map, ray.direction)
                                : glm::vec3(im.options.background);
-            return result;
+            return finish(result);
         }
         if (depth == 0) result.hit = true;
         const unsigned geometry = im.geometry_of_draw[size_t(hit->draw)];
@@ -131,11 +143,26 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
                                                                                                   : NLBT_KIND_REFRACTOR)
                                        : glm::vec3(0.0f);
                     if (record_path) result.path.push_back(vertex);
-                    return result;
+                    return finish(result);
                 }
                 fallback = true;
             } else {
                 const Bounce b = specular_bounce(*hit, vertex.incoming, g.material->ior);
+                if (im.options.fresnel && hit->kind == SurfaceKind::Refractor && !b.total_internal_reflection) {
+                    // The reflected share, traced as its own path from here.
+                    const float ior = g.material->ior;
+                    const float f = glsl::fresnel_schlick(-glm::dot(vertex.incoming, hit->shading_normal),
+                                                          hit->front_face ? 1.0f : ior, hit->front_face ? ior : 1.0f);
+                    RayHit as_mirror = *hit;
+                    as_mirror.kind = SurfaceKind::Mirror;
+                    const Bounce m = specular_bounce(as_mirror, vertex.incoming, ior);
+                    const TraceResult branch =
+                        trace_from(Ray{hit->position, m.direction, im.epsilon, std::numeric_limits<float>::infinity()},
+                                   depth + 1, geometry, hit->triangle, false);
+                    result.rays += branch.rays;
+                    reflected += throughput * f * branch.color;
+                    throughput *= 1.0f - f;
+                }
                 vertex.outgoing = b.direction;
                 vertex.total_internal_reflection = b.total_internal_reflection;
                 if (record_path) result.path.push_back(vertex);
@@ -173,7 +200,7 @@ TraceResult ReferenceTracer::trace(const Ray& primary, bool record_path) const {
             }
             result.color = color;
         }
-        return result;
+        return finish(result);
     }
 }
 

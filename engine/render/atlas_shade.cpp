@@ -81,7 +81,9 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
                      {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_CHILD_RANGES, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_CHILD_BEAMS, gpu::BindingType::StorageBuffer},
-                     {NLBT_SLOT_CHILD_ATLAS, gpu::BindingType::SampledTexture}};
+                     {NLBT_SLOT_CHILD_ATLAS, gpu::BindingType::SampledTexture},
+                     {NLBT_SLOT_SHADE_BEAMS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_SHADE_REGIONS, gpu::BindingType::StorageBuffer}};
     desc.push_constant_bytes = sizeof(glm::uvec4);
     desc.cull = gpu::CullMode::None;
     desc.color_formats = {gpu::Format::RGBA32Float};
@@ -199,9 +201,13 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
     cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
     cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
+    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.beams));
+    cmd->bind_buffer(NLBT_SLOT_SHADE_REGIONS, buffer_or_empty(m.regions));
     const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
                           m.child_beams && m.child_atlas && m.cell > 0 && m.columns > 0;
-    const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u);
+    const bool fresnel = children && m.fresnel && m.beams && m.regions && m.beam_count > 0;
+    const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u) |
+                           (fresnel ? NLBT_SHADE_FRESNEL : 0u);
     for (size_t g = 0; g < s.groups.size(); ++g) {
         const int group = s.groups[g];
         cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));

@@ -31,6 +31,9 @@ struct AtlasLevel {
     uint32_t cell = 0, columns = 0;
     // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).
     bool placeholders = false;
+    // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamRenderOptions::fresnel);
+    // needs beams and regions.
+    bool fresnel = false;
 };
 
 // Deferred: one full-atlas draw per base-colour texture of the scene (and one for untextured materials),

@@ -82,7 +82,7 @@ struct BeamRenderer::Impl {
     std::unique_ptr<gpu::GpuTimer> timer;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;               // (mesh, primitive) → mirrors index
-    std::vector<BtMeshInfo> bt_infos;                         // per mirror, as mirrors
+    std::vector<BtMeshInfo> bt_infos;                              // per mirror, as mirrors
     std::map<std::pair<int, int>, LodChain> lods;                  // (mesh, primitive) → its LOD chain (options.lod)
     std::unique_ptr<gpu::Buffer> fine, bt_vertices, bt_triangles;  // static
     std::unique_ptr<gpu::Buffer> mirror_draws, bt_regions, eye_counters;  // per frame
@@ -564,13 +564,14 @@ Status BeamRenderer::Impl::upload_children(const BeamTree& tree, int level) {
             const TreeBeam& child = tree.beams[size_t(c)];
             const glsl::BeamRegion r = beam_region(next.atlas.regions[size_t(child.region)]);
             glsl::ChildBeam cb{};
-            cb.key = glm::uvec4(uint32_t(child.draw), uint32_t(child.bt_triangle), 0u, 0u);
+            cb.key =
+                glm::uvec4(uint32_t(child.draw), uint32_t(child.bt_triangle), child.fresnel_reflection ? 1u : 0u, 0u);
             cb.p12 = r.p12;
             cb.p3 = r.p3;
             list.push_back(cb);
         }
         std::sort(list.begin() + first, list.end(), [](const glsl::ChildBeam& a, const glsl::ChildBeam& b) {
-            return a.key.x != b.key.x ? a.key.x < b.key.x : a.key.y < b.key.y;
+            return a.key.x != b.key.x ? a.key.x < b.key.x : a.key.y != b.key.y ? a.key.y < b.key.y : a.key.z < b.key.z;
         });
         ranges[size_t(parent.region)].range = glm::uvec4(first, uint32_t(list.size()) - first, 0u, 0u);
     }
@@ -616,6 +617,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     // 1. The beam tree (CPU), with the culling of whole objects.
     BeamTreeOptions topt;
     topt.max_depth = s.options.max_depth;
+    topt.fresnel = s.options.fresnel;
     topt.parameterization = s.options.parameterization;
     topt.max_beams_per_level = s.options.max_beams;
     topt.atlas.width = topt.atlas.height = s.options.atlas_size;
@@ -665,9 +667,13 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         region_base[size_t(in.draw)] = uint32_t(regions.size());
         glsl::BeamRegion none{};
         none.p3.w = -1.0f;
-        regions.insert(regions.end(), mp.bt.triangle_count(), none);
+        const bool fresnel = s.options.fresnel && in.kind == SurfaceKind::Refractor;
+        // A Fresnel refractor's reflections' regions follow its refractions'.
+        regions.insert(regions.end(), mp.bt.triangle_count() * (fresnel ? 2 : 1), none);
         glsl::MirrorDrawData& md = mirror_draws[size_t(in.draw)];
         md.info = glm::uvec4(mp.fine_base, mp.bt_triangle_base, region_base[size_t(in.draw)], 1u);
+        md.fresnel = fresnel ? glm::uvec4(uint32_t(mp.bt.triangle_count()), glm::floatBitsToUint(in.ior), 0u, 0u)
+                             : glm::uvec4(0u);
         const glm::mat4 to_object = glm::inverse(d.world);
         for (int r = 0; r < 3; ++r) md.to_object[r] = glm::row(to_object, r);
         comp.composited[size_t(in.draw)] = 1;
@@ -690,7 +696,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
         AtlasLevel m;
-        if (frame.environment != Environment::Black) {  // only the environment's draw reads them
+        // The environment's draw and the Fresnel weights read them.
+        if (frame.environment != Environment::Black || s.options.fresnel) {
             if (s.level_beams.size() < size_t(level)) {
                 s.level_beams.resize(size_t(level));
                 s.level_regions.resize(size_t(level));
@@ -711,6 +718,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
         m.bt_vertices = s.bt_vertices.get();
         m.bt_triangles = s.bt_triangles.get();
         m.placeholders = s.options.placeholders;
+        m.fresnel = s.options.fresnel;
         if (level < depth) {
             NLBT_TRY(s.upload_children(*tree, level));
             m.child_ranges = s.child_ranges[size_t(level - 1)].get();
@@ -728,7 +736,8 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     const BeamLevel& top = tree->levels.at(0);
     for (int k = 0; k < top.count; ++k) {
         const TreeBeam& tb = tree->beams[size_t(top.first + k)];
-        regions[region_base[size_t(tb.draw)] + size_t(tb.bt_triangle)] =
+        const size_t reflections = tb.fresnel_reflection ? size_t(mirror_draws[size_t(tb.draw)].fresnel.x) : 0;
+        regions[region_base[size_t(tb.draw)] + reflections + size_t(tb.bt_triangle)] =
             beam_region(top.atlas.regions[size_t(tb.region)]);
     }
     NLBT_TRY(s.upload(s.bt_regions, regions.data(), regions.size() * sizeof(glsl::BeamRegion), "BT regions"));

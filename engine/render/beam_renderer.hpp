@@ -44,7 +44,7 @@ struct BeamRenderOptions {
     std::optional<int> bt_triangles;
     float bt_error_degrees = 2.0f;
     int bt_max_triangles = 2048;  // the paper's teapot count
-    int atlas_size = 1024;  // texels, square; one atlas per tree level
+    int atlas_size = 1024;        // texels, square; one atlas per tree level
     // More beams than this in one frame is an error (the tree can grow large with the BT count).
     // Levels of the beam tree: 1 is one bounce (a mirror seen in a mirror shows the fallback), 2 shows it.
     int max_depth = 2;
@@ -53,6 +53,9 @@ struct BeamRenderOptions {
     size_t max_beams = 16384;
     // Mirrors beyond the last level show placeholder_color instead of their base colour (debugging).
     bool placeholders = false;
+    // Refractors both reflect and refract, blended per pixel by Schlick's Fresnel term (the Embree reference alike,
+    // ReferenceOptions::fresnel): each refractor BT triangle spawns two beams. Off: pure refractors.
+    bool fresnel = false;
     // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
     // vertex stage runs on one thread and is ~10x slower per pair than a CPU core, drawn as one enclosing
     // triangle a pair (CpuTriangle: 3 vertices instead of 21); else the GPU pre-pass (BeamPass's default).
@@ -85,10 +88,10 @@ Status validate(const BeamRenderOptions& options);
 struct BtMeshInfo {
     int mesh = -1, primitive = -1;
     size_t fine_triangles = 0, bt_triangles = 0;
-    bool chosen = false;            // by the error bound (BeamRenderOptions::bt_triangles unset)
-    bool bound_met = true;          // chosen: the bound was met within bt_max_triangles
-    float error_degrees = 0;        // the reflection error's 95 % quantile (bt/bt_resolution.hpp), any choice
-    float mean_error_degrees = 0;   // its area-weighted mean
+    bool chosen = false;           // by the error bound (BeamRenderOptions::bt_triangles unset)
+    bool bound_met = true;         // chosen: the bound was met within bt_max_triangles
+    float error_degrees = 0;       // the reflection error's 95 % quantile (bt/bt_resolution.hpp), any choice
+    float mean_error_degrees = 0;  // its area-weighted mean
 };
 
 struct BeamFrameStats {

@@ -1,8 +1,8 @@
 // Equirectangular environment images.
 #include "scene/environment_map.hpp"
 
-#include "shared/glsl_cpp.h"
 #include "shared/environment.glsl"
+#include "shared/glsl_cpp.h"
 
 #include <stb/stb_image.h>
 
@@ -18,7 +18,8 @@ Result<ImageF> load_environment_map(const std::string& path) {
         float* data = stbi_loadf(path.c_str(), &w, &h, &comp, 4);
         if (!data) {
             const char* why = stbi_failure_reason();
-            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") + ")");
+            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") +
+                                  ")");
         }
         out = ImageF(w, h);
         std::copy(data, data + size_t(w) * size_t(h) * 4, out.rgba.begin());
@@ -27,7 +28,8 @@ Result<ImageF> load_environment_map(const std::string& path) {
         stbi_uc* data = stbi_load(path.c_str(), &w, &h, &comp, 4);
         if (!data) {
             const char* why = stbi_failure_reason();
-            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") + ")");
+            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") +
+                                  ")");
         }
         out = ImageF(w, h);
         for (size_t i = 0; i < size_t(w) * size_t(h) * 4; ++i)

@@ -85,7 +85,8 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",      "--time",
                                            "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
-    auto parsed = cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders"});
+    auto parsed =
+        cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders", "--fresnel"});
     if (!parsed) return parsed.error();
     const cli::Args& args = *parsed;
     *help = args.has("--help");

@@ -11,6 +11,8 @@
 // composite's own lookup (passes/mirror_lookup.glsl). Beyond the last level, or where no child beam carries the
 // point, the mirror is shaded as a diffuse surface of its base colour (the fallback the reference follows), or
 // with placeholder_color for debugging (NLBT_SHADE_PLACEHOLDER).
+#include "shared/beam_pass.h"
+#include "shared/beam_ray.glsl"
 #include "shared/bindings.h"
 #include "shared/composite_data.h"
 #include "shared/frame_data.h"
@@ -29,19 +31,24 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTrian
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRanges { ChildRange child_ranges[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
+// The level's own beams (NLBT_SHADE_FRESNEL): the ray that reached a refractor, for its Fresnel weight.
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
 #include "shared/atlas_region.glsl"
 #include "passes/mirror_lookup.glsl"
 
 // x: texture group; y: the atlas layout's cell side, z: its columns (texel → region); w: NLBT_SHADE_* flags
 NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;
 
-// where: x the mirror's draw, y the parent's first ChildBeam, z their count. Binary search by (draw, BT triangle).
+// where: x the mirror's draw, y the parent's first ChildBeam, z their count, w the kind (ChildBeam::key.z). Binary
+// search by (draw, BT triangle, kind).
 BeamRegion mirror_region_of(uvec4 where, uint bt) {
     uint lo = where.y, hi = where.y + where.z;
+    const uvec3 want = uvec3(where.x, bt, where.w);
     while (lo < hi) {
         const uint mid = (lo + hi) / 2u;
-        const uvec2 k = children[mid].key.xy;
-        if (k.x < where.x || (k.x == where.x && k.y < bt))
+        const uvec3 k = children[mid].key.xyz;
+        if (k.x < want.x || (k.x == want.x && (k.y < want.y || (k.y == want.y && k.z < want.z))))
             lo = mid + 1u;
         else
             hi = mid;
@@ -49,7 +56,7 @@ BeamRegion mirror_region_of(uvec4 where, uint bt) {
     BeamRegion r;
     r.p12 = vec4(0.0);
     r.p3 = vec4(0.0, 0.0, 0.0, -1.0);
-    if (lo < where.y + where.z && children[lo].key.x == where.x && children[lo].key.y == bt) {
+    if (lo < where.y + where.z && children[lo].key.xyz == want) {
         r.p12 = children[lo].p12;
         r.p3 = vec4(children[lo].p3.xy, 0.0, 0.0);
     }
@@ -57,13 +64,15 @@ BeamRegion mirror_region_of(uvec4 where, uint bt) {
 }
 
 
-// What the mirror draw shows at world point p of its fine triangle, seen from this texel's beam.
-bool mirror_picture(uint draw, uint fine_triangle, vec3 p, out vec3 color) {
+// What the mirror draw shows at world point p of its fine triangle, seen from this texel's beam; n faces the ray,
+// `inside`: the ray travels inside the refractor (it met the back of the surface).
+bool mirror_picture(uint draw, uint fine_triangle, vec3 p, vec3 n, bool inside, out vec3 color) {
     color = vec3(0.0);
     if ((push.group.w & NLBT_SHADE_CHILDREN) == 0u) return false;
     const MirrorDrawData md = mirrors[draw];
     if (md.info.w == 0u) return false;
-    const uvec4 range = child_ranges[atlas_region_of_texel(ivec2(gl_FragCoord.xy), push.group.y, push.group.z)].range;
+    const uint region = atlas_region_of_texel(ivec2(gl_FragCoord.xy), push.group.y, push.group.z);
+    const uvec4 range = child_ranges[region].range;
     if (range.y == 0u) return false;
     const vec3 object = vec3(dot(md.to_object[0], vec4(p, 1.0)), dot(md.to_object[1], vec4(p, 1.0)),
                              dot(md.to_object[2], vec4(p, 1.0)));
@@ -71,6 +80,16 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, out vec3 color) {
     BeamRegion r;
     if (!mirror_locate(md, uvec4(draw, range.x, range.y, 0u), fine_triangle, object, at, r)) return false;
     color = mirror_read_region(child_atlas, at, r);
+    if (md.fresnel.x != 0u && (push.group.w & NLBT_SHADE_FRESNEL) != 0u &&
+        mirror_locate(md, uvec4(draw, range.x, range.y, 1u), fine_triangle, object, at, r)) {
+        // The Fresnel reflection beside the refraction, by Schlick's term at this texel's ray.
+        const BeamRegion own = regions[region];
+        const vec3 w = beam_omega_2d(vec2(gl_FragCoord.xy), own.p12.xy, own.p12.zw, own.p3.xy);
+        const vec3 d = normalize(beam_direction(beams[region], w));
+        const float ior = uintBitsToFloat(md.fresnel.y);
+        const float f = fresnel_schlick(-dot(d, n), inside ? ior : 1.0, inside ? 1.0 : ior);
+        color = mix(color, mirror_read_region(child_atlas, at, r), f);
+    }
     return true;
 }
 
@@ -97,7 +116,7 @@ void main() {
     vec3 color;
     if (kind == NLBT_KIND_UNLIT) {
         color = base.rgb;
-    } else if (specular && mirror_picture(tri.info.y, tri.info.w, p, color)) {
+    } else if (specular && mirror_picture(tri.info.y, tri.info.w, p, n, (t < 0.0) != (tri.info.z != 0u), color)) {
         // the child beam's picture
     } else if (specular && (push.group.w & NLBT_SHADE_PLACEHOLDER) != 0u) {
         color = placeholder_color(kind);

@@ -8,6 +8,7 @@
 #include "shared/frame_data.h"
 #include "shared/shading.glsl"
 
+layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MIRROR_DRAWS)) readonly buffer Mirrors { MirrorDrawData mirrors[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_FINE_CANDIDATES)) readonly buffer Fine { uint fine[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_VERTICES)) readonly buffer BtVertices { vec4 bt_vertices[]; };
@@ -38,5 +39,20 @@ void main() {
         out_color = vec4(placeholder_color(NLBT_KIND_MIRROR), 1.0);
         return;
     }
-    out_color = vec4(mirror_read_region(atlas, at, r), 1.0);
+    vec3 color = mirror_read_region(atlas, at, r);
+    if (md.fresnel.x != 0u) {
+        // A refractor with Fresnel: its reflection's picture beside the refraction's, weighted by Schlick's term at the
+        // eye ray's incidence (the eye is outside every refractor).
+        const uvec4 reflections = uvec4(md.info.x, md.info.y, md.info.z + md.fresnel.x, md.info.w);
+        vec2 at_r;
+        BeamRegion rr;
+        if (mirror_locate(md, reflections, v_triangle, v_object, at_r, rr)) {
+            const vec3 d = normalize(v_world - frame.camera_position.xyz);
+            vec3 n = normalize(v_normal);
+            if (dot(n, d) > 0.0) n = -n;
+            const float f = fresnel_schlick(-dot(d, n), 1.0, uintBitsToFloat(md.fresnel.y));
+            color = mix(color, mirror_read_region(atlas, at_r, rr), f);
+        }
+    }
+    out_color = vec4(color, 1.0);
 }

@@ -57,6 +57,8 @@
 #define NLBT_SLOT_ATLAS_HITS 13      // sampled texture: the hit target (RGBA32Uint)
 // ... and of a level with a child level (with MIRROR_DRAWS, FINE_CANDIDATES, BT_VERTICES, BT_TRIANGLES):
 #define NLBT_SLOT_CHILD_RANGES 12  // storage: ChildRange per beam of the level shaded
+#define NLBT_SLOT_SHADE_BEAMS 1    // storage: BeamInfo per beam of the level shaded (the rays' incidence: Fresnel)
+#define NLBT_SLOT_SHADE_REGIONS 2  // storage: BeamRegion per beam of the level shaded
 #define NLBT_SLOT_CHILD_BEAMS 3    // storage: ChildBeam, per parent sorted by (draw, BT triangle)
 #define NLBT_SLOT_CHILD_ATLAS \
     14  // sampled texture: the child level's shaded atlas (the one sampled use of 14;

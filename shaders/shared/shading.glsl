@@ -49,6 +49,24 @@ NLBT_FN vec3 lambert(vec3 albedo, vec3 n, vec3 l, vec3 incident) {
     return albedo * (1.0f / 3.14159265f) * incident * max(dot(n, l), 0.0f);
 }
 
+// Schlick's approximation of a dielectric interface's reflectance (unpolarised): cos_in = cos of the angle between
+// the reversed incoming ray and the normal on its side, n_in / n_out the indices on the incoming / far side. The
+// cosine on the denser side is used (exact at normal and grazing incidence either way); 1 under total internal
+// reflection. A refractor with Fresnel on (--fresnel) shows F × its reflection + (1 − F) × its refraction.
+NLBT_FN float fresnel_schlick(float cos_in, float n_in, float n_out) {
+    float r0 = (n_in - n_out) / (n_in + n_out);
+    r0 = r0 * r0;
+    float c = clamp(cos_in, 0.0f, 1.0f);
+    if (n_in > n_out) {
+        const float ratio = n_in / n_out;
+        const float sin2 = ratio * ratio * (1.0f - c * c);
+        if (sin2 >= 1.0f) return 1.0f;
+        c = sqrt(1.0f - sin2);
+    }
+    const float m = 1.0f - c;
+    return r0 + (1.0f - r0) * (m * m) * (m * m) * m;
+}
+
 // Until the beam passes fill them, mirrors and refractors in the eye pass get these colours.
 NLBT_FN vec3 placeholder_color(uint kind) {
     if (kind == NLBT_KIND_MIRROR) return vec3(0.85f, 0.25f, 0.85f);

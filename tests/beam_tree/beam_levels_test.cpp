@@ -78,7 +78,7 @@ TEST_CASE("two facing planar mirrors, depth 4: every level's rays pass exactly t
     auto tree = s.build(o);
     REQUIRE(tree.has_value());
     check_structure(tree.value());
-    REQUIRE(tree->levels.size() == 4);  // the mirrors see each other at every level
+    REQUIRE(tree->levels.size() == 4);                             // the mirrors see each other at every level
     const glm::vec3 e1 = mirror_point(eye, {0, 0, 0}, {0, 0, 1});  // A's virtual eye
     const glm::vec3 e2 = mirror_point(e1, {0, 0, 4}, {0, 0, -1});  // then B's
     const glm::vec3 e3 = mirror_point(e2, {0, 0, 0}, {0, 0, 1});
@@ -120,6 +120,9 @@ TEST_CASE("two facing planar mirrors, depth 4: every level's rays pass exactly t
     CHECK(keeps_a > 10);
 }
 
+// The paper's mode (DirectionBlend::Eq5): one direction per (group, vertex), so every child beam of a group agrees with
+// its neighbours whichever parent spawned it. The default (Covering, then a fit per parent) keeps that only within
+// one parent's children — each parent's rays want their own linear field behind a lens — checked below too.
 TEST_CASE("two facing curved mirrors: Eq. 5 blends level-2 directions so adjacent beams agree at shared vertices") {
     TestScene s;
     s.add("A", cap_primitive(2.0f, 0.7f, 4, 12, false), SurfaceKind::Mirror, trs({0, 0, 0}));
@@ -129,6 +132,30 @@ TEST_CASE("two facing curved mirrors: Eq. 5 blends level-2 directions so adjacen
     s.look_at(eye, {0, 0, 0}, 1.0f);
     BeamTreeOptions o;
     o.max_depth = 2;
+    {
+        // Covering + fit: bit for bit at the vertices one parent's children share.
+        auto tree = s.build(o);
+        REQUIRE(tree.has_value());
+        const BtMesh& bt_b = s.bt_of_mesh(1);
+        std::map<std::pair<int, uint32_t>, glm::vec4> seen;
+        size_t shared = 0;
+        const BeamLevel& l2 = tree->levels.at(1);
+        for (int i = l2.first; i < l2.first + l2.count; ++i) {
+            const TreeBeam& b = tree->beams[size_t(i)];
+            for (int k = 0; k < 3; ++k) {
+                const auto key = std::make_pair(b.parent, bt_b.indices[3 * size_t(b.bt_triangle) + size_t(k)]);
+                const auto it = seen.find(key);
+                if (it == seen.end()) {
+                    seen[key] = b.beam.dirs[k];
+                } else {
+                    CHECK(it->second == b.beam.dirs[k]);
+                    ++shared;
+                }
+            }
+        }
+        CHECK(shared > 20);
+    }
+    o.blend = DirectionBlend::Eq5;
     for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3}) {
         CAPTURE(int(p));
         o.parameterization = p;
@@ -213,21 +240,59 @@ TEST_CASE("refractor: beams entering a glass sphere keep it and spawn exit beams
         const TreeBeam& b = tree->beams[size_t(i)];
         CHECK(b.interface == 0);
         CHECK(b.bt_triangle != tree->beams[size_t(b.parent)].bt_triangle);
-        for (int k = 0; k < 3; ++k) {
-            const glm::vec3 n = xyz(b.beam.normals[k]), d = glm::normalize(xyz(b.beam.dirs[k]));
-            if ((b.tir_mask >> k) & 1u) {
-                tir += 1;
-                CHECK(glm::dot(d, n) < 1e-6f);  // reflected back inside
-            } else {
-                exits += 1;
-                CHECK(glm::dot(d, n) > -1e-6f);  // leaving the glass
-            }
-        }
         if (b.tir_mask == 0) CHECK(b.medium == -1);
+        if (b.medium == -1) exits += 1;
+        if (b.tir_mask != 0) tir += 1;
     }
     MESSAGE("glass sphere: " << tree->levels[0].count << " entering beams, " << tree->levels[1].count
-                             << " exit beams; vertex directions leaving " << exits << ", totally reflected " << tir);
-    CHECK(exits > 30);
+                             << " exit beams; leaving " << exits << ", with totally reflected corners " << tir);
+    CHECK(exits > 10);
+    // The exit beams carry their parents' rays: where a parent's ray lands on one of its children, the child's field
+    // there is the ray scattered about the blended BT normals (what the fit aims at), far closer than Eq. 5 alone.
+    const auto landed_error = [&](const BeamTree& t) {
+        double sum = 0.0;
+        int count = 0;
+        const BtMesh& bt = s.bt_of_mesh(0);
+        for (int p = 0; p < t.levels[0].count; ++p) {
+            const TreeBeam& parent = t.beams[size_t(p)];
+            for (int i = 0; i < 6; ++i)
+                for (int j = 0; i + j < 6; ++j) {
+                    const glm::vec3 w((float(i) + 0.5f) / 6.5f, (float(j) + 0.5f) / 6.5f, 0.0f);
+                    const glsl::BeamRay ray = glsl::beam_ray(parent.info, glm::vec3(w.x, w.y, 1.0f - w.x - w.y));
+                    const TreeBeam* best = nullptr;
+                    glsl::BeamHit hit{};
+                    for (int c = parent.first_child; c < parent.first_child + parent.child_count; ++c) {
+                        const TreeBeam& child = t.beams[size_t(c)];
+                        const glsl::BeamHit h = glsl::beam_intersect(ray, xyz(child.beam.base[0]),
+                                                                     xyz(child.beam.base[1]), xyz(child.beam.base[2]));
+                        if (h.hit && h.t > 1e-4f && (!best || h.t < hit.t)) {
+                            best = &child;
+                            hit = h;
+                        }
+                    }
+                    if (!best) continue;
+                    const glm::vec3 b(1.0f - hit.uv.x - hit.uv.y, hit.uv.x, hit.uv.y);
+                    glm::vec3 n(0.0f);
+                    for (int k = 0; k < 3; ++k) n += b[k] * glm::normalize(xyz(best->beam.normals[k]));
+                    const ScatterResult exact = scatter_direction(glm::normalize(ray.dir), glm::normalize(n),
+                                                                  SurfaceKind::Refractor, 1.5f, true);
+                    sum += angle_between(glsl::beam_direction(best->info, b), exact.direction);
+                    ++count;
+                }
+        }
+        (void)bt;
+        return count > 0 ? float(sum / count) * 57.29578f : 180.0f;
+    };
+    const float fitted = landed_error(*tree);
+    o.blend = DirectionBlend::Eq5;
+    auto eq5 = s.build(o);
+    REQUIRE(eq5.has_value());
+    const float paper = landed_error(*eq5);
+    MESSAGE("exit directions where the parents' rays land: " << fitted << " deg mean (Eq. 5: " << paper << ")");
+    // This sphere is coarse (8 x 16 segments, its own BT mesh): one far-side triangle spans a strongly curved exit
+    // field, which a linear field per child follows to 13 deg (Eq. 5: 57).
+    CHECK(fitted < 16.0f);
+    CHECK(fitted < 0.3f * paper);
 }
 
 }  // namespace

@@ -38,9 +38,10 @@ struct Reference {
     std::vector<uint8_t> miss;    // the camera ray hits nothing
 };
 
-Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
+Reference reference_of(const test::TestScene& s, int depth, bool placeholders, bool fresnel = false) {
     reference::ReferenceOptions o = test::options(kWidth, kHeight);
     o.max_depth = depth;
+    o.fresnel = fresnel;
     o.exceeded = placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
     auto tracer = reference::ReferenceTracer::create(s.scene, s.frame, o);
     REQUIRE_MESSAGE(tracer.has_value(), (tracer ? std::string() : tracer.error().message));
@@ -62,11 +63,15 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders) {
 }
 
 // The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics.
-Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels) {
+Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels,
+                    bool fresnel = false, int bt_triangles = 300, int atlas = 1024) {
     BeamRenderOptions o;
     o.parameterization = BeamParameterization::S3;
-    o.bt_triangles = 300;
+    o.bt_triangles = bt_triangles;
+    o.max_beams = 65536;
+    o.atlas_size = atlas;
     o.max_depth = depth;
+    o.fresnel = fresnel;
     auto renderer = BeamRenderer::create(device(), scene.scene, o);
     REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
     auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
@@ -130,11 +135,125 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
                                << " % within 16/255; beams " << levels << ", overdraw " << st.overdraw);
         CHECK(glass_px > 8000u);
         CHECK(st.unmapped_mirror_px == 0u);
-        CHECK(within16 >= 0.60);
+        CHECK(within16 >= 0.83);  // 85.6 % with the fitted exit directions (63.9 % before), target 95 %
         write_pair("glass_sphere_depth" + std::to_string(depth), actual, ref.image);
     }
     test::check_no_messages();
 }
+
+// Fresnel (--fresnel): every refractor BT triangle spawns its refraction and a reflection; the atlas shading and the
+// composite blend them by Schlick's term at each pixel's ray, as the reference splits its paths.
+namespace {
+
+void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within) {
+    const test::TestScene scene = glass_sphere();
+    const Reference ref = reference_of(scene, depth, false, true);
+    BeamFrameStats st;
+    std::string levels;
+    const Image8 actual = render_beams(scene, depth, st, levels, true, bt_triangles, atlas);
+    size_t glass_px = 0;
+    const double within16 = fraction_within(actual, ref.image, ref.mirror, 16, &glass_px);
+    MESSAGE("glass with Fresnel, depth " << depth << ", " << bt_triangles << " BT triangles: " << glass_px
+                                         << " refractor px " << 100.0 * within16 << " % within 16/255; beams " << levels
+                                         << ", " << st.ms.total << " ms");
+    CHECK(glass_px > 8000u);
+    CHECK(st.unmapped_mirror_px == 0u);
+    CHECK(within16 >= within);
+    write_pair("glass_sphere_fresnel_depth" + std::to_string(depth), actual, ref.image);
+    // Not the image without Fresnel: the rim reflects the room.
+    const Reference plain = reference_of(scene, depth, false, false);
+    CHECK(test::fraction_within(ref.image, plain.image, ref.mirror, 16) < 0.99);
+    test::check_no_messages();
+}
+
+}  // namespace
+
+TEST_CASE("a glass sphere with Fresnel: reflection and refraction blended, depth 2, against Embree") {
+    check_fresnel_glass(2, 300, 1024, 0.83);  // 84.3 % measured; target 95 %
+}
+
+// Depth 3 with Fresnel: every refractor BT triangle spawns two beams a level and inside the glass the reflections
+// bounce on — 66,120 third-level beams at 300 BT triangles, 29,008 at 100 — and on lavapipe the frame takes over a
+// minute: skipped by default, run as its own ctest entries labelled slow (ctest -L slow).
+TEST_CASE("a glass sphere with Fresnel: depth 3 against Embree" * doctest::skip()) {
+    check_fresnel_glass(3, 100, 2048, 0.72);  // 75.7 % measured; target 95 %
+}
+
+TEST_CASE("Fresnel beams: a refraction and a reflection per refractor BT triangle, same parent, own media") {
+    const test::TestScene s = glass_sphere();
+    auto mesh = build_bt_mesh(s.scene.meshes[size_t(s.frame.draws[0].mesh)].primitives[0], 120);
+    REQUIRE(mesh.has_value());
+    auto interfaces = find_beam_interfaces(s.scene, s.frame, [&](int, int) { return &*mesh; });
+    REQUIRE(interfaces.has_value());
+    BeamTreeOptions to;
+    to.max_depth = 2;
+    to.atlas.width = to.atlas.height = 1024;
+    to.aspect = float(kWidth) / float(kHeight);
+    auto plain = build_beam_tree(s.scene, s.frame, *interfaces, to);
+    to.fresnel = true;
+    auto fresnel = build_beam_tree(s.scene, s.frame, *interfaces, to);
+    REQUIRE(plain.has_value());
+    REQUIRE(fresnel.has_value());
+    REQUIRE(fresnel->stats.beams_per_level.size() == 2);
+    CHECK(fresnel->stats.beams_per_level[0] == 2 * plain->stats.beams_per_level[0]);
+    CHECK(fresnel->stats.beams_per_level[1] > plain->stats.beams_per_level[1]);
+    const glm::vec3 eye(s.frame.camera.world[3]);
+    size_t pairs = 0;
+    for (const TreeBeam& b : fresnel->beams) {
+        if (!b.fresnel_reflection) continue;
+        // The sibling: the same parent and BT triangle, refracting.
+        const TreeBeam* sibling = nullptr;
+        for (const TreeBeam& o : fresnel->beams)
+            if (&o != &b && o.parent == b.parent && o.draw == b.draw && o.bt_triangle == b.bt_triangle &&
+                !o.fresnel_reflection)
+                sibling = &o;
+        REQUIRE(sibling != nullptr);
+        ++pairs;
+        CHECK(b.medium == (b.parent < 0 ? -1 : fresnel->beams[size_t(b.parent)].medium));
+        if (b.level == 1) {
+            CHECK(sibling->medium == b.interface);  // the refraction enters the glass, the reflection stays outside
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec3 p = glsl::beam_xyz(b.beam.base[k]),
+                                n = glm::normalize(glsl::beam_xyz(b.beam.normals[k]));
+                const glm::vec3 expected = glm::reflect(glm::normalize(p - eye), n);
+                CHECK(glm::dot(glm::normalize(glsl::beam_xyz(b.beam.dirs[k])), expected) > 0.9999f);
+            }
+        }
+    }
+    CHECK(pairs >= size_t(fresnel->stats.beams_per_level[0]) / 2);
+}
+
+namespace {
+
+// Two mirror spheres without walls under the scene's environment, depth 2: the share of the mirror pixels within
+// 16/255 of Embree, of the others (the environment itself, the floor) within 2/255, and how many see the environment.
+struct EnvironmentFigures {
+    Image8 actual, expected;
+    double mirror16 = 0.0, rest2 = 0.0;
+    size_t mirror_px = 0, rest_px = 0, miss_px = 0;
+};
+
+EnvironmentFigures environment_figures(test::TestScene scene, const char* what) {
+    // Without the walls (draws 3..5: the spheres and the floor stay), so that the environment shows behind them too.
+    scene.frame.draws.resize(3);
+    const Reference ref = reference_of(scene, 2, false);
+    BeamFrameStats st;
+    std::string levels;
+    EnvironmentFigures f;
+    f.actual = render_beams(scene, 2, st, levels);
+    f.expected = ref.image;
+    std::vector<uint8_t> rest(ref.mirror.size());
+    for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
+    f.mirror16 = fraction_within(f.actual, ref.image, ref.mirror, 16, &f.mirror_px);
+    f.rest2 = fraction_within(f.actual, ref.image, rest, 2, &f.rest_px);
+    for (size_t i = 0; i < rest.size(); ++i) f.miss_px += ref.miss[i];
+    MESSAGE(what << ": " << f.mirror_px << " mirror px " << 100.0 * f.mirror16 << " % within 16/255; the other "
+                 << f.rest_px << " px (" << f.miss_px << " of them the environment) " << 100.0 * f.rest2
+                 << " % within 2/255");
+    return f;
+}
+
+}  // namespace
 
 // The environment (shared/environment.glsl): camera rays, beam rays of every level and the reference's rays that
 // leave the scene all see the same procedural sky.
@@ -142,25 +261,12 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
     test::TestScene scene = two_spheres();
     scene.scene.environment = Environment::Sky;
     scene.frame.environment = Environment::Sky;
-    // Without the walls (draws 3..5: the spheres and the floor stay), so that the sky shows behind the spheres too.
-    scene.frame.draws.resize(3);
-    const Reference ref = reference_of(scene, 2, false);
-    BeamFrameStats st;
-    std::string levels;
-    const Image8 actual = render_beams(scene, 2, st, levels);
-    std::vector<uint8_t> rest(ref.mirror.size());
-    for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
-    size_t mirror_px = 0, rest_px = 0, sky_px = 0;
-    const double mirror16 = fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
-    const double rest2 = fraction_within(actual, ref.image, rest, 2, &rest_px);
-    for (size_t i = 0; i < rest.size(); ++i) sky_px += ref.miss[i];
-    MESSAGE("sky: " << mirror_px << " mirror px " << 100.0 * mirror16 << " % within 16/255; the other " << rest_px
-                    << " px (" << sky_px << " of them sky) " << 100.0 * rest2 << " % within 2/255");
-    CHECK(sky_px > 2000u);
-    CHECK(mirror_px > 2000u);
-    CHECK(rest2 >= 0.995);
-    CHECK(mirror16 >= 0.93);
-    write_pair("two_spheres_sky", actual, ref.image);
+    const EnvironmentFigures f = environment_figures(scene, "sky");
+    CHECK(f.miss_px > 2000u);
+    CHECK(f.mirror_px > 2000u);
+    CHECK(f.rest2 >= 0.995);
+    CHECK(f.mirror16 >= 0.93);
+    write_pair("two_spheres_sky", f.actual, f.expected);
     test::check_no_messages();
 }
 
@@ -183,25 +289,12 @@ TEST_CASE("under an equirectangular environment map: background and reflections 
     scene.scene.environment = Environment::Map;
     scene.scene.environment_map = map;
     scene.frame.environment = Environment::Map;
-    scene.frame.draws.resize(3);  // no walls: the map shows behind the spheres
-    const Reference ref = reference_of(scene, 2, false);
-    BeamFrameStats st;
-    std::string levels;
-    const Image8 actual = render_beams(scene, 2, st, levels);
-    std::vector<uint8_t> rest(ref.mirror.size());
-    for (size_t i = 0; i < rest.size(); ++i) rest[i] = !ref.mirror[i];
-    size_t mirror_px = 0, rest_px = 0, miss_px = 0;
-    const double mirror16 = fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
-    const double rest2 = fraction_within(actual, ref.image, rest, 2, &rest_px);
-    for (size_t i = 0; i < rest.size(); ++i) miss_px += ref.miss[i];
-    MESSAGE("environment map: " << mirror_px << " mirror px " << 100.0 * mirror16 << " % within 16/255; the other "
-                                << rest_px << " px (" << miss_px << " of them the map) " << 100.0 * rest2
-                                << " % within 2/255");
-    CHECK(miss_px > 2000u);
-    CHECK(mirror_px > 2000u);
-    CHECK(rest2 >= 0.99);
-    CHECK(mirror16 >= 0.9);
-    write_pair("two_spheres_map", actual, ref.image);
+    const EnvironmentFigures f = environment_figures(scene, "environment map");
+    CHECK(f.miss_px > 2000u);
+    CHECK(f.mirror_px > 2000u);
+    CHECK(f.rest2 >= 0.99);
+    CHECK(f.mirror16 >= 0.9);
+    write_pair("two_spheres_map", f.actual, f.expected);
 
     // Environment::Map without an image is an error, not a black sky.
     scene.scene.environment_map = ImageF();
@@ -313,7 +406,7 @@ TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror sp
         CHECK(st.samples > 200u);
         CHECK(st.missing <= st.samples / 100);
         if (deep == BeamParameterization::C0) {
-            CHECK(st.mean <= 2.5);
+            CHECK(st.mean <= 2.0);  // 1.44 deg with the fitted directions (2.03 with Covering alone)
             CHECK(st.beyond10 <= st.samples / 100);
         }
     }
@@ -322,13 +415,14 @@ TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror sp
     CHECK(eq5.samples > 200u);
 }
 
-// Today's figures, pinned: mean 13.5 deg, 2,201 of 4,800 samples beyond 10 deg (Eq. 5 alone: 35.7 deg).
+// Today's figures, pinned: mean 4.2 deg, 462 of 4,800 samples beyond 10 deg, with the directions fitted to the
+// parents' landed rays (Covering alone: 13.5 deg and 2,201; Eq. 5 alone: 35.7 deg).
 TEST_CASE("level-2 beams carry the reference's second-bounce rays: a glass sphere's exit") {
     const DirectionStats covering = second_bounce_directions(glass_sphere(), BeamParameterization::C0);
     CHECK(covering.samples > 2000u);
     CHECK(covering.missing <= covering.samples / 100);
-    CHECK(covering.mean <= 15.0);
-    CHECK(covering.beyond10 <= covering.samples / 2);
+    CHECK(covering.mean <= 5.0);
+    CHECK(covering.beyond10 <= covering.samples / 8);
     const DirectionStats eq5 = second_bounce_directions(glass_sphere(), BeamParameterization::C0, DirectionBlend::Eq5);
     CHECK(covering.mean < eq5.mean);
 }

@@ -158,6 +158,47 @@ TEST_CASE("a glass slab shifts a ray sideways by h sin(theta - theta_t) / cos(th
     }
 }
 
+// Fresnel (ReferenceOptions::fresnel): a slab under a sky of one colour and over a receiver of another; each interface
+// splits the path by Schlick's term, the reflected branch traced on its own. At normal incidence R0 = 0.04: the
+// receiver is seen through both faces (0.96²) plus the paths that bounce inside and leave upwards... (two bounces
+// more, below 1e-3 here), the sky by the top face's reflection (0.04) and, through the bottom face's reflection, by
+// 0.96 · 0.04 · 0.96.
+TEST_CASE("Fresnel: a glass slab reflects R(θ) by Schlick's term and transmits the rest, every branch traced") {
+    const float h = 0.4f, ior = 1.5f;
+    TestScene s;
+    const int glass = s.add_material(refractor(ior));
+    s.add(quad_z(-50, 50, -50, 50, 0, glass));                     // top face, +z
+    s.add(quad({-50, -50, -h}, {0, 100, 0}, {100, 0, 0}, glass));  // bottom face, -z
+    const glm::vec3 receiver{0.2f, 0.6f, 0.9f}, sky{1.0f, 0.5f, 0.1f};
+    s.add(quad_z(-100, 100, -100, 100, -h - 1.0f, s.add_material(unlit(receiver))));
+    s.add(quad({-100, -100, 5}, {0, 200, 0}, {200, 0, 0}, s.add_material(unlit(sky))));  // z = 5, faces -z
+    reference::ReferenceOptions o = options(4, 4);
+    o.max_depth = 3;
+    o.exceeded = reference::ExceededShading::Black;
+    const auto plain = make_tracer(s, o);
+    o.fresnel = true;
+    const auto fresnel = make_tracer(s, o);
+    for (float degrees : {0.0f, 30.0f, 60.0f}) {
+        CAPTURE(degrees);
+        const float theta = degrees * kPi / 180.0f;
+        const Ray ray{{0, 0, 1}, {std::sin(theta), 0.0f, -std::cos(theta)}};
+        CHECK(plain->trace(ray).color == receiver);  // pure refraction
+        const float f_top = glsl::fresnel_schlick(std::cos(theta), 1.0f, ior);
+        const float cos_inside = std::cos(std::asin(std::sin(theta) / ior));
+        const float f_bottom = glsl::fresnel_schlick(cos_inside, ior, 1.0f);
+        CHECK(f_bottom == doctest::Approx(f_top).epsilon(1e-5));  // Schlick on the denser side: the same either way
+        // Depth 3: top (reflect → sky | refract) → bottom (refract → receiver | reflect) → top from inside (refract →
+        // sky | reflect: beyond the depth, black).
+        const glm::vec3 expected =
+            f_top * sky + (1.0f - f_top) * ((1.0f - f_bottom) * receiver + f_bottom * (1.0f - f_top) * sky);
+        const auto r = fresnel->trace(ray);
+        check_vec(r.color, expected, 1e-4f);
+        if (degrees == 0.0f) CHECK(f_top == doctest::Approx(0.04f));
+    }
+    CHECK(glsl::fresnel_schlick(0.0f, 1.0f, ior) == doctest::Approx(1.0f));  // grazing
+    CHECK(glsl::fresnel_schlick(0.5f, ior, 1.0f) == 1.0f);                   // beyond the critical angle: total
+}
+
 TEST_CASE("a right-angle prism reflects totally inside above the critical angle and refracts below it") {
     // Cross-section in x, z: (-1, 0), (1, 0), (1, -2). A ray down the z axis enters the top face square on,
     // meets the hypotenuse at 45 degrees and, when reflected, leaves square through the face x = 1.

@@ -109,8 +109,9 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
     expect_render_refuses("--backend vulkan --environment " + not_image, "cannot read the image");
     const ProgramRun help = run_program(NLBT_EXE, "render --help", "mirror_args.log");
     CHECK(help.exit_code == 0);
-    for (const char* option : {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod",
-                               "--lod-error", "--max-depth", "--placeholders", "--environment", "--bt-error", "--bt-max"})
+    for (const char* option :
+         {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod", "--lod-error",
+          "--max-depth", "--placeholders", "--environment", "--bt-error", "--bt-max", "--fresnel"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 

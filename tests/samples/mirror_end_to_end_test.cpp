@@ -92,14 +92,16 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
     CHECK(render_stats["beam"]["bounding"] == "tight");
 }
 
-TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the same depth, under the sky") {
-    const std::string out = artifact_dir() + "/multi_bounce_" + backend_label();
+namespace {
+
+// Runs a sample program with --compare at 128x96 (small BT meshes and atlas), checks the files it writes and returns
+// its one frame's statistics.
+nlohmann::json sample_compare_frame(const char* exe, const std::string& name, const std::string& beam_options) {
+    const std::string out = artifact_dir() + "/" + name + "_" + backend_label();
     std::filesystem::remove_all(out);
-    const ProgramRun r = run_program(MULTI_BOUNCE_EXE,
-                                     "--backend " + backend_label() +
-                                         " --width 128 --height 96 --time 0.7 --compare --bt-triangles 48 --atlas 512 "
-                                         "--out " +
-                                         out,
+    const ProgramRun r = run_program(exe,
+                                     "--backend " + backend_label() + " --width 128 --height 96 --time 0.7 --compare " +
+                                         beam_options + " --out " + out,
                                      log_name());
     CAPTURE(r.output);
     REQUIRE(r.exit_code == 0);
@@ -111,7 +113,14 @@ TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the 
     const nlohmann::json stats = read_json(b + "_stats.json");
     REQUIRE(stats.is_object());
     REQUIRE(stats["frames"].size() == 1);
-    const auto& frame = stats["frames"][0];
+    return stats["frames"][0];
+}
+
+}  // namespace
+
+TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the same depth, under the sky") {
+    const nlohmann::json frame =
+        sample_compare_frame(MULTI_BOUNCE_EXE, "multi_bounce", "--bt-triangles 48 --atlas 512");
     CAPTURE(frame.dump());
     REQUIRE(frame["beams_per_level"].size() == 2);  // each teapot shows the other: a second level
     CHECK(frame["beams_per_level"][1].get<int>() > 0);
@@ -122,24 +131,7 @@ TEST_CASE("multi_bounce --compare: two teapots at depth 2, the reference to the 
 }
 
 TEST_CASE("refraction --compare: a glass sphere into and out of the glass, the refractor's pixels compared") {
-    const std::string out = artifact_dir() + "/refraction_" + backend_label();
-    std::filesystem::remove_all(out);
-    const ProgramRun r = run_program(REFRACTION_EXE,
-                                     "--backend " + backend_label() +
-                                         " --width 128 --height 96 --time 0.7 --compare --bt-triangles 96 --atlas 512 "
-                                         "--out " +
-                                         out,
-                                     log_name());
-    CAPTURE(r.output);
-    REQUIRE(r.exit_code == 0);
-    const std::string b = out + "/" + backend_label();
-    for (const char* suffix : {".png", "_embree.png", "_compare.png", "_stats.json"}) {
-        const std::string file = b + suffix;
-        CHECK_MESSAGE(std::filesystem::exists(file), file);
-    }
-    const nlohmann::json stats = read_json(b + "_stats.json");
-    REQUIRE(stats["frames"].size() == 1);
-    const auto& frame = stats["frames"][0];
+    const nlohmann::json frame = sample_compare_frame(REFRACTION_EXE, "refraction", "--bt-triangles 96 --atlas 512");
     CAPTURE(frame.dump());
     REQUIRE(frame["beams_per_level"].size() == 2);  // into the sphere, and out of it
     CHECK(frame["beams_per_level"][1].get<int>() > 0);

@@ -1,8 +1,8 @@
 // Equirectangular environment maps (scene/environment_map.hpp): loading and the lookup every CPU renderer uses.
-#include "core/image.hpp"
 #include "scene/environment_map.hpp"
-#include "shared/glsl_cpp.h"
+#include "core/image.hpp"
 #include "shared/environment.glsl"
+#include "shared/glsl_cpp.h"
 
 #include <doctest/doctest.h>
 
