@@ -2,6 +2,7 @@
 #include "beam_tree/beam_tree_impl.hpp"
 
 #include "shared/beam_bounds.glsl"
+#include "shared/beam_prepare.glsl"
 #include "shared/beam_ray.glsl"
 
 #include <algorithm>
@@ -251,6 +252,13 @@ void fit_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
             rhs[u] += kRidge * prior[u];
         }
         if (!solve_dense(a, rhs, n)) continue;
+        // The side of each child's base plane its landed rays leave to: a fitted corner no ray reaches may point to
+        // the other side (the field's extrapolation), and beam_prepare would then flip the whole beam's base plane to
+        // the majority and clamp the true corners onto it. Such corners are clamped onto the landed rays' side here.
+        std::vector<glm::vec3> leave_side(members.size(), glm::vec3(0.0f));
+        for (const Sample& smp : samples)
+            if (int(smp.exact.total_internal_reflection) == verdict[smp.member])
+                leave_side[smp.member] += smp.exact.direction;
         for (size_t m = 0; m < members.size(); ++m) {
             Candidate& c = candidates[members[m]];
             for (int k = 0; k < 3; ++k) {
@@ -260,6 +268,16 @@ void fit_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
                 c.dirs[size_t(k)].unit = glm::normalize(glm::vec3(d));
                 c.dirs[size_t(k)].length = float(glm::length(d));
                 c.dirs[size_t(k)].tir = verdict[m] != 0;
+            }
+            const WorldInterface& wi = interfaces[size_t(c.interface)];
+            glm::vec3 nb = glm::cross(wi.corner(size_t(c.triangle), 1) - wi.corner(size_t(c.triangle), 0),
+                                      wi.corner(size_t(c.triangle), 2) - wi.corner(size_t(c.triangle), 0));
+            if (glm::dot(nb, nb) > 0.0f && glm::dot(leave_side[m], leave_side[m]) > 0.0f) {
+                nb = glm::normalize(nb);
+                if (glm::dot(nb, leave_side[m]) < 0.0f) nb = -nb;
+                for (int k = 0; k < 3; ++k)
+                    c.dirs[size_t(k)].unit =
+                        glsl::beam_clamp_direction(c.dirs[size_t(k)].unit, nb, glsl::beam_clamp_sin(0));
             }
             c.medium =
                 child_medium(interfaces[size_t(c.interface)], c.interface, c.parent_medium, c.dirs, c.reflection);

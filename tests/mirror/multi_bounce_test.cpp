@@ -135,7 +135,7 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
                                << " % within 16/255; beams " << levels << ", overdraw " << st.overdraw);
         CHECK(glass_px > 8000u);
         CHECK(st.unmapped_mirror_px == 0u);
-        CHECK(within16 >= 0.83);  // 85.6 % with the fitted exit directions (63.9 % before), target 95 %
+        CHECK(within16 >= 0.85);  // 87.4 % with the fitted exit directions (63.9 % before), target 95 %
         write_pair("glass_sphere_depth" + std::to_string(depth), actual, ref.image);
     }
     test::check_no_messages();
@@ -169,14 +169,14 @@ void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within) 
 }  // namespace
 
 TEST_CASE("a glass sphere with Fresnel: reflection and refraction blended, depth 2, against Embree") {
-    check_fresnel_glass(2, 300, 1024, 0.83);  // 84.3 % measured; target 95 %
+    check_fresnel_glass(2, 300, 1024, 0.83);  // 84.9 % measured; target 95 %
 }
 
 // Depth 3 with Fresnel: every refractor BT triangle spawns two beams a level and inside the glass the reflections
 // bounce on — 66,120 third-level beams at 300 BT triangles, 29,008 at 100 — and on lavapipe the frame takes over a
 // minute: skipped by default, run as its own ctest entries labelled slow (ctest -L slow).
 TEST_CASE("a glass sphere with Fresnel: depth 3 against Embree" * doctest::skip()) {
-    check_fresnel_glass(3, 100, 2048, 0.72);  // 75.7 % measured; target 95 %
+    check_fresnel_glass(3, 100, 2048, 0.72);  // 75.9 % measured; target 95 %
 }
 
 TEST_CASE("Fresnel beams: a refraction and a reflection per refractor BT triangle, same parent, own media") {
@@ -247,9 +247,9 @@ EnvironmentFigures environment_figures(test::TestScene scene, const char* what) 
     f.mirror16 = fraction_within(f.actual, ref.image, ref.mirror, 16, &f.mirror_px);
     f.rest2 = fraction_within(f.actual, ref.image, rest, 2, &f.rest_px);
     for (size_t i = 0; i < rest.size(); ++i) f.miss_px += ref.miss[i];
-    MESSAGE(what << ": " << f.mirror_px << " mirror px " << 100.0 * f.mirror16 << " % within 16/255; the other "
-                 << f.rest_px << " px (" << f.miss_px << " of them the environment) " << 100.0 * f.rest2
-                 << " % within 2/255");
+    MESSAGE(std::string(what) << ": " << f.mirror_px << " mirror px " << 100.0 * f.mirror16
+                              << " % within 16/255; the other " << f.rest_px << " px (" << f.miss_px
+                              << " of them the environment) " << 100.0 * f.rest2 << " % within 2/255");
     return f;
 }
 
@@ -406,7 +406,7 @@ TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror sp
         CHECK(st.samples > 200u);
         CHECK(st.missing <= st.samples / 100);
         if (deep == BeamParameterization::C0) {
-            CHECK(st.mean <= 2.0);  // 1.44 deg with the fitted directions (2.03 with Covering alone)
+            CHECK(st.mean <= 2.0);  // 1.37 deg with the fitted directions (2.03 with Covering alone)
             CHECK(st.beyond10 <= st.samples / 100);
         }
     }
@@ -415,14 +415,14 @@ TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror sp
     CHECK(eq5.samples > 200u);
 }
 
-// Today's figures, pinned: mean 4.2 deg, 462 of 4,800 samples beyond 10 deg, with the directions fitted to the
+// Today's figures, pinned: mean 3.6 deg, 279 of 4,800 samples beyond 10 deg, with the directions fitted to the
 // parents' landed rays (Covering alone: 13.5 deg and 2,201; Eq. 5 alone: 35.7 deg).
 TEST_CASE("level-2 beams carry the reference's second-bounce rays: a glass sphere's exit") {
     const DirectionStats covering = second_bounce_directions(glass_sphere(), BeamParameterization::C0);
     CHECK(covering.samples > 2000u);
     CHECK(covering.missing <= covering.samples / 100);
-    CHECK(covering.mean <= 5.0);
-    CHECK(covering.beyond10 <= covering.samples / 8);
+    CHECK(covering.mean <= 4.5);
+    CHECK(covering.beyond10 <= covering.samples / 10);
     const DirectionStats eq5 = second_bounce_directions(glass_sphere(), BeamParameterization::C0, DirectionBlend::Eq5);
     CHECK(covering.mean < eq5.mean);
 }
