@@ -21,3 +21,16 @@ function(nlbt_add_test name)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" LABELS "${T_LABELS}")
   endif()
 endfunction()
+
+# nlbt_add_slow_case(NAME TEST PATTERN): the doctest cases of the per-backend test TEST matching PATTERN, skipped by
+# default (doctest::skip), registered again as their own ctest entries NAME.gl / NAME.vulkan labelled slow
+# (ctest -L slow; scripts/test leaves them out).
+function(nlbt_add_slow_case name test pattern)
+  foreach(backend IN ITEMS gl vulkan)
+    if(TEST ${test}.${backend})
+      get_test_property(${test}.${backend} ENVIRONMENT env)
+      add_test(NAME ${name}.${backend} COMMAND ${test} --no-skip "--test-case=${pattern}")
+      set_tests_properties(${name}.${backend} PROPERTIES ENVIRONMENT "${env}" LABELS "slow;${backend}")
+    endif()
+  endforeach()
+endfunction()

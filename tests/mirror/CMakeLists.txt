@@ -11,19 +11,6 @@ if(TARGET nlbt_gl AND TARGET nlbt_vulkan)
   target_include_directories(test_mirror_cross PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 endif()
 # The pair pipeline's case compiles its compute shaders, which takes LLVM-based drivers minutes on a cold Mesa
-# cache: it is skipped by default (doctest::skip) and runs as its own ctest entries labelled slow (ctest -L slow).
-foreach(backend IN ITEMS gl vulkan)
-  if(TEST test_mirror.${backend})
-    get_test_property(test_mirror.${backend} ENVIRONMENT env)
-    add_test(NAME test_mirror_pair.${backend} COMMAND test_mirror --no-skip "--test-case=the pair pipeline*")
-    set_tests_properties(test_mirror_pair.${backend} PROPERTIES ENVIRONMENT "${env}" LABELS "slow;${backend}")
-  endif()
-endforeach()
-# Depth 3 with Fresnel: tens of thousands of third-level beams, over a minute a backend on lavapipe (slow).
-foreach(backend IN ITEMS gl vulkan)
-  if(TEST test_multi_bounce.${backend})
-    get_test_property(test_multi_bounce.${backend} ENVIRONMENT env)
-    add_test(NAME test_fresnel_depth3.${backend} COMMAND test_multi_bounce --no-skip "--test-case=*Fresnel: depth 3*")
-    set_tests_properties(test_fresnel_depth3.${backend} PROPERTIES ENVIRONMENT "${env}" LABELS "slow;${backend}")
-  endif()
-endforeach()
+# cache; depth 3 with Fresnel renders tens of thousands of third-level beams, over a minute a backend on lavapipe.
+nlbt_add_slow_case(test_mirror_pair test_mirror "the pair pipeline*")
+nlbt_add_slow_case(test_fresnel_depth3 test_multi_bounce "*Fresnel: depth 3*")
