@@ -136,13 +136,17 @@ bool solve_dense(std::vector<double>& a, std::vector<glm::dvec3>& b, size_t n) {
 // up to 2.6 base sizes) that ray is arbitrary while the same child's inside carries real rays. Nor is one direction
 // per vertex right for every parent: behind a lens the exit field turns fast across one far-side BT triangle, and the
 // part of it each parent's rays reach wants its own linear field (one shared field per vertex, fitted to all parents'
-// rays, measured 25.6 deg mean error on the glass sphere, against 5.0 per parent and 13.5 with Covering alone). So per
-// parent, the directions its children give their vertices are fitted in the least-squares sense to the exact
-// scattering of 36 of its rays (a barycentric grid over its base): each ray meets the nearest of the parent's
-// children at barycentrics b and reflects or refracts there about the blended BT normals, and Σ b_k d_k should be
-// that direction. One direction per (parent, vertex), so a parent's children stay continuous among themselves; a
-// small ridge term keeps each near its Covering / Eq. 5 direction, which decides where no ray lands. Rays whose
-// verdict on total internal reflection is not their child's, and corners of the other verdict, are left as they are.
+// rays, measured 25.6 deg mean error on the glass sphere, against 3.6 per parent and 13.5 with Covering alone). So per
+// parent, the vectors (unit × length, as the C0 field blends them) its children give their vertices are fitted in
+// the least-squares sense to the exact scattering of 36 of its rays (a barycentric grid over its base): each ray
+// meets the nearest of the parent's children at barycentrics b and reflects or refracts there (by the child's kind)
+// about the blended BT normals, and Σ b_k d_k should be that direction at the length the field has there, so an
+// exact field (a planar mirror's) stays as it is. One vector per (parent, vertex, kind, verdict), so a parent's
+// children stay continuous among themselves; a small ridge term keeps each near its Covering / Eq. 5 vector, which
+// decides where no ray lands. A child's verdict on total internal reflection is its landed rays' majority (its
+// corners' own come from extrapolated rays), and only rays of that verdict count. Last, corners pointing to the far
+// side of the child's base plane from its landed rays are clamped onto their side (else beam_prepare would flip the
+// whole beam to their side and clamp the true corners).
 void fit_directions(std::vector<Candidate>& candidates, const BeamTree& tree,
                     const std::vector<WorldInterface>& interfaces) {
     std::map<int, std::vector<size_t>> by_parent;

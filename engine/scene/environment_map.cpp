@@ -14,23 +14,19 @@ namespace nlbt {
 Result<ImageF> load_environment_map(const std::string& path) {
     int w = 0, h = 0, comp = 0;
     ImageF out;
+    const auto unreadable = [&] {
+        const char* why = stbi_failure_reason();
+        return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") + ")");
+    };
     if (stbi_is_hdr(path.c_str())) {
         float* data = stbi_loadf(path.c_str(), &w, &h, &comp, 4);
-        if (!data) {
-            const char* why = stbi_failure_reason();
-            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") +
-                                  ")");
-        }
+        if (!data) return unreadable();
         out = ImageF(w, h);
         std::copy(data, data + size_t(w) * size_t(h) * 4, out.rgba.begin());
         stbi_image_free(data);
     } else {
         stbi_uc* data = stbi_load(path.c_str(), &w, &h, &comp, 4);
-        if (!data) {
-            const char* why = stbi_failure_reason();
-            return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") +
-                                  ")");
-        }
+        if (!data) return unreadable();
         out = ImageF(w, h);
         for (size_t i = 0; i < size_t(w) * size_t(h) * 4; ++i)
             out.rgba[i] = (i % 4 == 3) ? float(data[i]) / 255.0f : srgb_to_linear(float(data[i]) / 255.0f);

@@ -252,7 +252,6 @@ TEST_CASE("refractor: beams entering a glass sphere keep it and spawn exit beams
     const auto landed_error = [&](const BeamTree& t) {
         double sum = 0.0;
         int count = 0;
-        const BtMesh& bt = s.bt_of_mesh(0);
         for (int p = 0; p < t.levels[0].count; ++p) {
             const TreeBeam& parent = t.beams[size_t(p)];
             for (int i = 0; i < 6; ++i)
@@ -280,7 +279,6 @@ TEST_CASE("refractor: beams entering a glass sphere keep it and spawn exit beams
                     ++count;
                 }
         }
-        (void)bt;
         return count > 0 ? float(sum / count) * 57.29578f : 180.0f;
     };
     const float fitted = landed_error(*tree);
