@@ -37,11 +37,14 @@ TEST_CASE("GL and Vulkan render the same mirror teapot") {
     test::check_no_messages();
 }
 
-// The multiple-bounce scenes (depth 2): mirrors seen in mirrors, a refractor's near and far side.
+// The multiple-bounce scenes (depth 2): mirrors seen in mirrors, a refractor's near and far side, the refractor with
+// Fresnel (two children blended per pixel), mirrors under an environment map.
 TEST_CASE("GL and Vulkan render the same two mirror spheres and glass sphere at depth 2") {
-    const test::TestScene scenes[2] = {test::two_spheres(), test::glass_sphere()};
-    const char* names[2] = {"two_spheres_cross", "glass_sphere_cross"};
-    for (int k = 0; k < 2; ++k) {
+    const test::TestScene scenes[4] = {test::two_spheres(), test::glass_sphere(), test::glass_sphere(),
+                                       test::two_spheres_under_map()};
+    const char* names[4] = {"two_spheres_cross", "glass_sphere_cross", "glass_sphere_fresnel_cross",
+                            "two_spheres_map_cross"};
+    for (int k = 0; k < 4; ++k) {
         CAPTURE(names[k]);
         std::vector<Image8> images;
         for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
@@ -50,6 +53,7 @@ TEST_CASE("GL and Vulkan render the same two mirror spheres and glass sphere at 
             BeamRenderOptions o;
             o.bt_triangles = 300;
             o.max_depth = 2;
+            o.fresnel = k == 2;
             auto r = BeamRenderer::create(**device, scenes[k].scene, o);
             REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
             auto image = (*r)->render(scenes[k].frame, 256, 192);

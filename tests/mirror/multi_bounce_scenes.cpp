@@ -1,6 +1,9 @@
 // The scenes of the multiple-bounce tests (tests/mirror/multi_bounce_test.cpp, mirror_cross_test.cpp).
 #include "multi_bounce_scenes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace nlbt::test {
 namespace {
 
@@ -51,6 +54,26 @@ TestScene glass_sphere() {
     t.add(quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(diffuse({0.3f, 0.5f, 0.9f}))));
     t.frame.camera = look_at({0.3f, 0.6f, 3.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
     finish(t);
+    return t;
+}
+
+TestScene two_spheres_under_map() {
+    TestScene t = two_spheres();
+    ImageF map(128, 64);
+    for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+            const float lon = 6.2831853f * (float(x) + 0.5f) / float(map.width);
+            const float lat = (float(y) + 0.5f) / float(map.height);
+            float* p = map.pixel(x, y);
+            p[0] = 0.5f + 0.4f * std::cos(lon) + 1.5f * std::max(0.0f, 0.3f - lat);
+            p[1] = 0.5f + 0.4f * std::sin(lon);
+            p[2] = 0.2f + 0.6f * lat;
+            p[3] = 1.0f;
+        }
+    t.scene.environment = Environment::Map;
+    t.scene.environment_map = map;
+    t.frame.environment = Environment::Map;
+    t.frame.draws.resize(3);  // no walls (the spheres and the floor stay): the map shows behind the spheres
     return t;
 }
 

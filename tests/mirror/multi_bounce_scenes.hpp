@@ -11,5 +11,8 @@ TestScene two_spheres();
 // A glass sphere (ior 1.5) before a checkered floor and coloured walls: refracted beams enter it at level 1 and leave
 // through its far side at level 2.
 TestScene glass_sphere();
+// The two mirror spheres without walls under an equirectangular environment map (Environment::Map): a smooth
+// 128 x 64 map (bands by latitude, a hue turn by longitude, radiance above 1 near the zenith).
+TestScene two_spheres_under_map();
 
 }  // namespace nlbt::test

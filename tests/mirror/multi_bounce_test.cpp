@@ -273,22 +273,7 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
 // An equirectangular environment map (Environment::Map): the eye pass's background, the beams' rays that leave the
 // scene and the reference all read the same image, bilinearly, u repeating (the seam behind the camera at -z... +z).
 TEST_CASE("under an equirectangular environment map: background and reflections of it match Embree") {
-    test::TestScene scene = two_spheres();
-    // A smooth map (bands by latitude, a hue turn by longitude, brighter than 1 near the zenith: HDR values).
-    ImageF map(128, 64);
-    for (int y = 0; y < map.height; ++y)
-        for (int x = 0; x < map.width; ++x) {
-            const float lon = 6.2831853f * (float(x) + 0.5f) / float(map.width);
-            const float lat = (float(y) + 0.5f) / float(map.height);
-            float* p = map.pixel(x, y);
-            p[0] = 0.5f + 0.4f * std::cos(lon) + 1.5f * std::max(0.0f, 0.3f - lat);
-            p[1] = 0.5f + 0.4f * std::sin(lon);
-            p[2] = 0.2f + 0.6f * lat;
-            p[3] = 1.0f;
-        }
-    scene.scene.environment = Environment::Map;
-    scene.scene.environment_map = map;
-    scene.frame.environment = Environment::Map;
+    test::TestScene scene = test::two_spheres_under_map();
     const EnvironmentFigures f = environment_figures(scene, "environment map");
     CHECK(f.miss_px > 2000u);
     CHECK(f.mirror_px > 2000u);
