@@ -1,5 +1,5 @@
 // `nlbt bench` on a scene with mirrors: every bounding mode (paper, hou, tight) timed in the same run on one
-// device, against the Embree reference, over a scene that may change every frame (issue 4, item 7).
+// device, against the Embree reference, over a scene that may change every frame.
 #pragma once
 
 #include "core/error.hpp"
@@ -30,7 +30,7 @@ struct MirrorBenchRequest {
 // scene whose animations only move nodes returns none.
 using PoseScene = std::function<std::vector<int>(float t)>;
 
-// The JSON object of issue 4 item 7: backend, device, width, height, modes.{paper,hou,tight}.{fps, ms.{tree, cull,
+// The JSON object (docs/PERFORMANCE.md, "bench JSON"): backend, device, width, height, modes.{paper,hou,tight}.{fps, ms.{tree, cull,
 // beams, shade, composite, total}, beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw},
 // embree.ms, ratio_paper_over_hou, ratio_tight_over_hou (ratios of fps). Progress goes to stderr.
 // `scene` must outlive the call; pose() mutates it.

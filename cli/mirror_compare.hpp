@@ -27,7 +27,7 @@ reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
                                                 const BeamRenderOptions& rules);
 
-// The tolerances of issue 4: mirror pixels within 16/255, every pixel within 8/255 (largest RGB channel).
+// The tolerances of the image comparisons: mirror pixels within 16/255, every pixel within 8/255 (largest RGB channel).
 constexpr int kMirrorTolerance = 16;
 constexpr int kImageTolerance = 8;
 

@@ -1,4 +1,4 @@
-# Sample programs, one per effect of the paper (they arrive with the beam issues), and their scenes.
+# Sample programs, one per effect of the paper, and their scenes.
 # nlbt_sample_scenes: the scenes built in code (Fig. 1's mirror teapot, ...), for samples and tests.
 add_library(nlbt_sample_scenes STATIC
   mirror_teapot/creature.cpp

@@ -1,4 +1,4 @@
-// Choosing a BT mesh's resolution from an error bound (issue 9, item 8) instead of one fixed count.
+// Choosing a BT mesh's resolution from an error bound instead of one fixed count.
 #pragma once
 
 #include "bt/bt_mesh.hpp"

@@ -22,7 +22,7 @@ const std::string* find_library_file(const std::string& path);
 std::vector<std::string> library_files();
 
 // The per-target prelude: macros that flatten API differences (NLBT_VULKAN / NLBT_OPENGL,
-// NLBT_VERTEX_INDEX, NLBT_SET_BINDING(slot), NLBT_PUSH_CONSTANTS). See shaders/README.md.
+// NLBT_VERTEX_INDEX, NLBT_SET_BINDING(slot), NLBT_PUSH_CONSTANTS). See docs/ARCHITECTURE.md (shaders/, under "Layers").
 std::string prelude(Target target);
 
 struct Compiled {

@@ -1,5 +1,5 @@
 // GL against Vulkan on the mirror renderer: the same beams, atlas and composite, so at most 0.5 % of the pixels
-// may differ by more than 2/255 (issue 4).
+// may differ by more than 2/255.
 #include "multi_bounce_scenes.hpp"
 #include "test_support.hpp"
 

@@ -108,7 +108,7 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
         CHECK(int(st.beams_per_level.size()) == depth);
         CHECK(within16 >= 0.95);
         // The pixels that bounce twice see a minified room in a strongly curved field: today 86 % (84.5 % at depth
-        // 3) within 16/255 at 300 BT triangles, 89 % at 800 (issue 9's 95 % is not met yet; docs/PERFORMANCE.md).
+        // 3) within 16/255 at 300 BT triangles, 89 % at 800 (the 95 % goal is not met yet; docs/PERFORMANCE.md).
         if (depth >= 2) {
             CHECK(deep_px > 1000u);
             CHECK(deep16 >= 0.82);
@@ -120,7 +120,7 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
 
 // Refraction is approximate today: the exit beams' directions are 13.5 deg off on average (the direction test below),
 // so the refracted picture is recognisable but its shapes wander: 64 % of the refractor's pixels within 16/255 at
-// depth 2 (issue 9 asks 95 %; docs/PERFORMANCE.md).
+// depth 2 (the goal is 95 %; docs/PERFORMANCE.md).
 TEST_CASE("a glass sphere refracts the room through its near and far sides (depth 2) against Embree") {
     const test::TestScene scene = glass_sphere();
     for (int depth : {2}) {

@@ -158,7 +158,7 @@ TEST_CASE("nlbt bench --scene fig8b: the glass sphere, two levels, every mode") 
     }
 }
 
-TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the JSON of issue 4") {
+TEST_CASE("nlbt bench --scene teapot: every bounding mode of one run in the bench JSON") {
     const std::string path = artifact_dir() + "/bench_teapot_" + backend_label() + ".json";
     const std::string cmd = std::string(NLBT_EXE) + " bench --scene teapot --scale small --backend " + backend_label() +
                             " --frames 1 --embree-frames 1 --warmup 0 --width 96 --height 64 --json" + kSmallBeams +
