@@ -51,6 +51,7 @@ if(NLBT_WITH_EMBREE)
   add_subdirectory(engine/reference)
 endif()
 add_subdirectory(backends)
+add_subdirectory(scenes)
 add_subdirectory(cli)
 add_subdirectory(samples)
 

@@ -8,10 +8,10 @@
 #include "progress.hpp"
 #include "render_job.hpp"
 
-#include "mirror_teapot/dynamic_scene.hpp"
-#include "multi_bounce/two_teapots.hpp"
-#include "refraction/glass_sphere.hpp"
 #include "scene/gltf_loader.hpp"
+#include "scenes/dynamic_scene.hpp"
+#include "scenes/glass_sphere.hpp"
+#include "scenes/two_teapots.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -11,8 +11,6 @@ file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/beam_tree/*.cpp)
 add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
 target_include_directories(nlbt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Data that no package provides (the Newell teapot), included as C++ initialisers.
-target_include_directories(nlbt_core PRIVATE ${PROJECT_SOURCE_DIR}/third_party)
 target_link_libraries(nlbt_core
   PUBLIC glm::glm nlbt_shader_headers
   PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB

@@ -1,16 +1,9 @@
-# Sample programs, one per effect of the paper, and their scenes.
-# nlbt_sample_scenes: the scenes built in code (Fig. 1's mirror teapot, ...), for samples and tests.
-add_library(nlbt_sample_scenes STATIC
-  mirror_teapot/creature.cpp
-  mirror_teapot/dynamic_scene.cpp
-  multi_bounce/two_teapots.cpp
-  refraction/glass_sphere.cpp)
-target_include_directories(nlbt_sample_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nlbt_sample_scenes PUBLIC nlbt_core PRIVATE nlbt_warnings)
+# Sample programs, one per effect of the paper (their scenes live in scenes/, nlbt_scenes).
 
 # The frame loop the sample programs share (options, frames, the Embree comparison, files).
 add_library(nlbt_sample_app STATIC common/sample_app.cpp)
-target_link_libraries(nlbt_sample_app PUBLIC nlbt_sample_scenes PRIVATE nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)
+target_include_directories(nlbt_sample_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_sample_app PUBLIC nlbt_scenes PRIVATE nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)
 
 # The Fig. 1 program: the mirror teapot beam traced on a GPU backend, optionally against the Embree reference.
 add_executable(mirror_teapot mirror_teapot/main.cpp)

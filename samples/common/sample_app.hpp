@@ -2,7 +2,7 @@
 // beam renderer on Vulkan or OpenGL, optionally the Embree reference with the same rules, error figures, files.
 #pragma once
 
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 #include "render/beam_renderer.hpp"
 

@@ -2,7 +2,7 @@
 // walking creature and butterflies between them, beam traced to --max-depth levels (default 2) on Vulkan or OpenGL,
 // optionally side by side with the Embree reference traced to the same depth.
 #include "common/sample_app.hpp"
-#include "multi_bounce/two_teapots.hpp"
+#include "scenes/two_teapots.hpp"
 
 #include <algorithm>
 

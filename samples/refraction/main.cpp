@@ -2,7 +2,7 @@
 // creature and butterflies, beam traced to --max-depth levels (default 2: into the glass and out again) on Vulkan
 // or OpenGL, optionally side by side with the Embree reference traced to the same depth.
 #include "common/sample_app.hpp"
-#include "refraction/glass_sphere.hpp"
+#include "scenes/glass_sphere.hpp"
 
 int main(int argc, char** argv) {
     return nlbt::samples::sample_main(

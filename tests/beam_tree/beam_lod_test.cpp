@@ -3,7 +3,7 @@
 #include "tree_fixtures.hpp"
 
 #include "scene/lod.hpp"
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 #include "shared/beam_prepare.glsl"
 
 #include <doctest/doctest.h>
@@ -33,7 +33,8 @@ float point_triangle_distance(glm::vec3 pf, glm::vec3 af, glm::vec3 bf, glm::vec
                      wc = glm::dot(glm::cross(a - q, b - q), n);
         if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) return float(std::abs(glm::dot(p - a, n)) / std::sqrt(n2));
     }
-    return float(std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c), point_segment_distance(p, c, a)}));
+    return float(
+        std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c), point_segment_distance(p, c, a)}));
 }
 
 // The largest distance from a vertex of the full mesh to the level's surface (brute force).
@@ -42,9 +43,9 @@ float vertex_deviation(const Primitive& prim, const LodLevel& level) {
     for (const glm::vec3& p : prim.positions) {
         float best = INFINITY;
         for (size_t t = 0; t < level.indices.size(); t += 3)
-            best = std::min(best, point_triangle_distance(p, prim.positions[level.indices[t]],
-                                                          prim.positions[level.indices[t + 1]],
-                                                          prim.positions[level.indices[t + 2]]));
+            best = std::min(
+                best, point_triangle_distance(p, prim.positions[level.indices[t]], prim.positions[level.indices[t + 1]],
+                                              prim.positions[level.indices[t + 2]]));
         worst = std::max(worst, best);
     }
     return worst;
@@ -113,15 +114,15 @@ TEST_CASE("a mesh that cannot be simplified keeps level 0 alone") {
 TEST_CASE("select_lod: the coarsest level within the texel budget, full detail without a projection") {
     LodChain chain;
     chain.levels = {{{}, 0.0f}, {{}, 0.01f}, {{}, 0.04f}, {{}, 0.2f}};
-    CHECK(select_lod(chain, 1.0f, 0.0f, 1.0f) == 0);          // no usable projection
+    CHECK(select_lod(chain, 1.0f, 0.0f, 1.0f) == 0);  // no usable projection
     CHECK(select_lod(chain, 1.0f, INFINITY, 1.0f) == 0);
     CHECK(select_lod(chain, 1.0f, NAN, 1.0f) == 0);
-    CHECK(select_lod(chain, 1.0f, 1000.0f, 1.0f) == 0);       // 0.01 × 1000 = 10 texels: too coarse
-    CHECK(select_lod(chain, 1.0f, 100.0f, 1.0f) == 1);        // 1 texel
-    CHECK(select_lod(chain, 1.0f, 20.0f, 1.0f) == 2);         // 0.8 texel
+    CHECK(select_lod(chain, 1.0f, 1000.0f, 1.0f) == 0);  // 0.01 × 1000 = 10 texels: too coarse
+    CHECK(select_lod(chain, 1.0f, 100.0f, 1.0f) == 1);   // 1 texel
+    CHECK(select_lod(chain, 1.0f, 20.0f, 1.0f) == 2);    // 0.8 texel
     CHECK(select_lod(chain, 1.0f, 1.0f, 1.0f) == 3);
-    CHECK(select_lod(chain, 4.0f, 20.0f, 1.0f) == 1);         // the draw's scale enlarges the error
-    CHECK(select_lod(chain, 1.0f, 20.0f, 4.0f) == 3);         // a larger budget
+    CHECK(select_lod(chain, 4.0f, 20.0f, 1.0f) == 1);  // the draw's scale enlarges the error
+    CHECK(select_lod(chain, 1.0f, 20.0f, 4.0f) == 3);  // a larger budget
 }
 
 TEST_CASE("max_scale is the largest stretch of the transform") {

@@ -3,7 +3,7 @@
 #include "beam_cases.hpp"
 #include "tree_fixtures.hpp"
 
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 #include <doctest/doctest.h>
 

@@ -3,7 +3,7 @@
 #include "tree_fixtures.hpp"
 
 #include "bt/bt_mesh.hpp"
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 
 #include "shared/beam_prepare.glsl"
 #include "shared/beam_ray.glsl"

@@ -1,9 +1,9 @@
 // The BT mesh: decimation counts and quality, errors, and the fine-surface → BT mapping.
 #include "bt/bt_mesh.hpp"
 #include "bt/fine_mapping.hpp"
-#include "shared/bt_locate.glsl"
 #include "mesh_checks.hpp"
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
+#include "shared/bt_locate.glsl"
 
 #include <doctest/doctest.h>
 
@@ -308,7 +308,8 @@ TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locat
     float worst = 0.0f;
     for (size_t t = 0; t < fine.triangle_count(); t += 2) {
         for (glm::vec3 w : {glm::vec3(1, 1, 1) / 3.0f, glm::vec3(0.7f, 0.2f, 0.1f), glm::vec3(0.05f, 0.05f, 0.9f)}) {
-            const glm::vec3 x = w.x * fine.positions[fine.indices[3 * t]] + w.y * fine.positions[fine.indices[3 * t + 1]] +
+            const glm::vec3 x = w.x * fine.positions[fine.indices[3 * t]] +
+                                w.y * fine.positions[fine.indices[3 * t + 1]] +
                                 w.z * fine.positions[fine.indices[3 * t + 2]];
             const BtLocation cpu = locate_on_bt(*bt, map->candidates_of(t), map->candidate_count(t), x);
             // The fragment stage's loop (eye_mirror.frag) over the same candidates.
@@ -316,8 +317,11 @@ TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locat
             int best_t = -1;
             for (size_t c = 0; c < map->candidate_count(t); ++c) {
                 const uint32_t k = map->candidates_of(t)[c];
-                glsl::BtTriangle tri{bt->corner(k, 0), bt->corner(k, 1), bt->corner(k, 2),
-                                     bt->normals[bt->indices[3 * k]], bt->normals[bt->indices[3 * k + 1]],
+                glsl::BtTriangle tri{bt->corner(k, 0),
+                                     bt->corner(k, 1),
+                                     bt->corner(k, 2),
+                                     bt->normals[bt->indices[3 * k]],
+                                     bt->normals[bt->indices[3 * k + 1]],
                                      bt->normals[bt->indices[3 * k + 2]]};
                 const glm::vec4 l = glsl::bt_project(tri, x);
                 if (best_t < 0 || glsl::bt_better(l, best)) best = l, best_t = int(k);

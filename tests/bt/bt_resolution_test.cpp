@@ -1,6 +1,6 @@
 // BT resolution from a normal-error bound (bt/bt_resolution.hpp): the measure and the count search.
 #include "bt/bt_resolution.hpp"
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 
 #include <doctest/doctest.h>
 

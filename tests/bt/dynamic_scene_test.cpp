@@ -1,5 +1,5 @@
 // The Fig. 1 sample scene: counts at both scales, every frame's deformation, no hidden state.
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 #include "mesh_checks.hpp"
 
 #include <doctest/doctest.h>

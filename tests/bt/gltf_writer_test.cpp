@@ -1,6 +1,6 @@
 // The glTF writer: .gltf with a .bin, embedded .gltf and .glb, read back as JSON and by tinygltf.
 #include "scene/gltf_writer.hpp"
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>

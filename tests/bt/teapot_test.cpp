@@ -1,5 +1,5 @@
 // The Newell teapot tessellation: counts, topology, outward unit normals, the known bounding box.
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 #include "mesh_checks.hpp"
 
 #include <doctest/doctest.h>

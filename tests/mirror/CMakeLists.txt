@@ -1,13 +1,13 @@
 # The mirror renderer end to end, each backend against the Embree reference.
 nlbt_add_test(test_mirror SOURCES mirror_test.cpp ../reference/test_scenes.cpp
-  LIBS nlbt_sample_scenes nlbt_reference PER_BACKEND)
+  LIBS nlbt_scenes nlbt_reference PER_BACKEND)
 target_include_directories(test_mirror PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 nlbt_add_test(test_multi_bounce SOURCES multi_bounce_test.cpp multi_bounce_scenes.cpp ../reference/test_scenes.cpp
   LIBS nlbt_reference PER_BACKEND)
 target_include_directories(test_multi_bounce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 if(TARGET nlbt_gl AND TARGET nlbt_vulkan)
   nlbt_add_test(test_mirror_cross SOURCES mirror_cross_test.cpp multi_bounce_scenes.cpp ../reference/test_scenes.cpp
-    LIBS nlbt_sample_scenes nlbt_reference)
+    LIBS nlbt_scenes nlbt_reference)
   target_include_directories(test_mirror_cross PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 endif()
 # The pair pipeline's case compiles its compute shaders, which takes LLVM-based drivers minutes on a cold Mesa

@@ -3,9 +3,9 @@
 #include "multi_bounce_scenes.hpp"
 #include "test_support.hpp"
 
-#include "mirror_teapot/dynamic_scene.hpp"
 #include "render/beam_renderer.hpp"
 #include "scene/evaluate.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 #include <doctest/doctest.h>
 

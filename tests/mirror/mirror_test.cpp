@@ -3,10 +3,10 @@
 #include "test_scenes.hpp"
 #include "test_support.hpp"
 
-#include "mirror_teapot/dynamic_scene.hpp"
 #include "reference/reference_renderer.hpp"
 #include "render/beam_renderer.hpp"
 #include "scene/evaluate.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 #include <doctest/doctest.h>
 
@@ -139,9 +139,9 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
         std::optional<int> bt_triangles;
         double within;
     };
-    for (const Config& c : {Config{"s3", BeamParameterization::S3, 300, 0.95},
-                            Config{"c0", BeamParameterization::C0, 300, 0.85},
-                            Config{"default", BeamRenderOptions{}.parameterization, std::nullopt, 0.93}}) {
+    for (const Config& c :
+         {Config{"s3", BeamParameterization::S3, 300, 0.95}, Config{"c0", BeamParameterization::C0, 300, 0.85},
+          Config{"default", BeamRenderOptions{}.parameterization, std::nullopt, 0.93}}) {
         const std::string name = c.name;
         CAPTURE(name);
         BeamRenderOptions ro;

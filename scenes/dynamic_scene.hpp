@@ -1,8 +1,8 @@
 // The Fig. 1 scene, fully dynamic: a mirror teapot, a walking creature and butterflies over a floor.
 #pragma once
 
-#include "creature.hpp"
 #include "scene/scene.hpp"
+#include "scenes/creature.hpp"
 
 #include <vector>
 

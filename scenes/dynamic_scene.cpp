@@ -1,7 +1,7 @@
 // The Fig. 1 scene (mirror teapot, walking creature, butterflies) as a function of time.
-#include "dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 

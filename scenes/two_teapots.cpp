@@ -1,5 +1,5 @@
 // Two mirror teapots facing each other in the Fig. 1 scene.
-#include "multi_bounce/two_teapots.hpp"
+#include "scenes/two_teapots.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 

@@ -1,5 +1,5 @@
 // Tessellation of the Newell teapot's Bézier patches (data: third_party/newell_teapot).
-#include "scene/teapot.hpp"
+#include "scenes/teapot.hpp"
 
 #include <cassert>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The walking creature and the butterflies: swept tubes and flapping wing grids, posed per frame.
-#include "creature.hpp"
+#include "scenes/creature.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // walking creature and butterflies between them.
 #pragma once
 
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 namespace nlbt::samples {
 

@@ -1,5 +1,5 @@
 // A glass sphere in the Fig. 1 scene.
-#include "refraction/glass_sphere.hpp"
+#include "scenes/glass_sphere.hpp"
 
 #include <cmath>
 

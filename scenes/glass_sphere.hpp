@@ -2,7 +2,7 @@
 // checkered floor.
 #pragma once
 
-#include "mirror_teapot/dynamic_scene.hpp"
+#include "scenes/dynamic_scene.hpp"
 
 namespace nlbt::samples {
 
