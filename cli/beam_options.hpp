@@ -4,9 +4,9 @@
 
 #include "args.hpp"
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/scene.hpp"
 
 #include <set>
 #include <span>

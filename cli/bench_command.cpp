@@ -8,7 +8,7 @@
 #include "progress.hpp"
 #include "render_job.hpp"
 
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 #include "scenes/dynamic_scene.hpp"
 #include "scenes/glass_sphere.hpp"
 #include "scenes/two_teapots.hpp"

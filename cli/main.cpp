@@ -7,8 +7,8 @@
 #include "bench_command.hpp"
 #include "render_job.hpp"
 
+#include <nlbt/gltf.hpp>
 #include "core/image.hpp"
-#include "scene/gltf_loader.hpp"
 
 #include <nlohmann/json.hpp>
 

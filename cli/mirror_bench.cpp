@@ -9,9 +9,9 @@
 #include "mirror_compare.hpp"
 #include "progress.hpp"
 
+#include <nlbt/scene.hpp>
 #include "backends.hpp"
 #include "reference/reference_renderer.hpp"
-#include "scene/evaluate.hpp"
 
 #include <chrono>
 #include <memory>

@@ -2,10 +2,10 @@
 // device, against the Embree reference, over a scene that may change every frame.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "device/device.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -30,10 +30,10 @@ struct MirrorBenchRequest {
 // scene whose animations only move nodes returns none.
 using PoseScene = std::function<std::vector<int>(float t)>;
 
-// The JSON object (docs/PERFORMANCE.md, "bench JSON"): backend, device, width, height, modes.{paper,hou,tight}.{fps, ms.{tree, cull,
-// beams, shade, composite, total}, beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments, overdraw},
-// embree.ms, ratio_paper_over_hou, ratio_tight_over_hou (ratios of fps). Progress goes to stderr.
-// `scene` must outlive the call; pose() mutates it.
+// The JSON object (docs/PERFORMANCE.md, "bench JSON"): backend, device, width, height, modes.{paper,hou,tight}.{fps,
+// ms.{tree, cull, beams, shade, composite, total}, beams, scene_triangles, pairs_drawn, pairs_before_cull, fragments,
+// overdraw}, embree.ms, ratio_paper_over_hou, ratio_tight_over_hou (ratios of fps). Progress goes to stderr. `scene`
+// must outlive the call; pose() mutates it.
 Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pose, const MirrorBenchRequest& request);
 
 }  // namespace nlbt::cli

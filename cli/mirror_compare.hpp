@@ -2,11 +2,11 @@
 // the GPU renderer's rules (depth, fallback), the mask of mirror pixels, error statistics and the side-by-side picture.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "reference/reference_renderer.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/scene.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -2,11 +2,11 @@
 #include "render_job.hpp"
 #include "core/clock.hpp"
 
+#include <nlbt/scene.hpp>
 #include "backends.hpp"
 #include "beam_options.hpp"
 #include "reference/reference_renderer.hpp"
 #include "render/eye_pass.hpp"
-#include "scene/evaluate.hpp"
 
 #include <chrono>
 

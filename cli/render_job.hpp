@@ -3,11 +3,11 @@
 // other scene through the eye pass alone.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/scene.hpp"
 
 #include <functional>
 #include <memory>

@@ -10,7 +10,9 @@ file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/beam/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/beam_tree/*.cpp)
 add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
-target_include_directories(nlbt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# include/nlbt: the public API; engine/: the private headers, for the library's own targets and tests only.
+target_include_directories(nlbt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(nlbt_core
   PUBLIC glm::glm nlbt_shader_headers
   PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB

@@ -1,7 +1,7 @@
 // Procedurally deforming meshes of the Fig. 1 scene: a walking four-legged creature, butterflies.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 
 #include <functional>
 #include <vector>

@@ -1,7 +1,7 @@
 // The Fig. 1 scene, fully dynamic: a mirror teapot, a walking creature and butterflies over a floor.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 #include "scenes/creature.hpp"
 
 #include <vector>

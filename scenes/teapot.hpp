@@ -1,7 +1,7 @@
 // The Newell (Utah) teapot: its 32 Bézier patches, tessellated into one welded, smooth-shaded mesh.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 
 #include <array>
 

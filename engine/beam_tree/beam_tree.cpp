@@ -224,7 +224,8 @@ Result<BeamTree> build_beam_tree(const Scene& scene, const SceneFrame& frame, st
     EyeBeam eye;
     eye.eye = glm::vec3(frame.camera.world[3]);
     eye.view_projection = frame.camera.projection(options.aspect) * frame.camera.view();
-    eye.far_plane = frame.camera.zfar.has_value();
+    // An application's projection may be infinite or reverse-Z: culling by its far plane is left out (conservative).
+    eye.far_plane = frame.camera.zfar.has_value() && !frame.camera.projection_matrix;
     tree.eye = eye.eye;
     double cull_ms = 0.0;
     int next_group = 0;

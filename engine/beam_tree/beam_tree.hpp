@@ -1,10 +1,10 @@
 // The beam tree (§4.5–4.7): which beams a frame needs, their vertex directions, atlas regions and culled draws.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "bt/atlas.hpp"
 #include "bt/bt_mesh.hpp"
 #include "core/error.hpp"
-#include "scene/scene.hpp"
 
 #include "shared/beam_types.h"
 

@@ -1,8 +1,8 @@
 // The BT mesh (§4.4): the coarse proxy of a reflector/refractor whose triangles are the beams' bases.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
-#include "scene/scene.hpp"
 
 #include <cstdint>
 #include <span>

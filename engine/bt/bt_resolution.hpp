@@ -1,10 +1,10 @@
 // Choosing a BT mesh's resolution from an error bound instead of one fixed count.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "bt/bt_mesh.hpp"
 #include "bt/fine_mapping.hpp"
 #include "core/error.hpp"
-#include "scene/scene.hpp"
 
 namespace nlbt {
 

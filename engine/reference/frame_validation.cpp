@@ -84,15 +84,7 @@ Status validate_frame(const Scene& scene, const SceneFrame& frame, const Referen
                               std::to_string(options.height) + " is not within 1.." + std::to_string(kMaxSize));
     if (options.max_depth < 0 || options.max_depth > 1000)
         return Error::invalid("reference: max_depth " + std::to_string(options.max_depth) + " is not within 0..1000");
-    const CameraView& c = frame.camera;
-    if (!finite(c.world)) return Error::invalid("reference: camera matrix is not finite");
-    if (!(c.yfov > 0.0f && c.yfov < 3.14159f))
-        return Error::invalid("reference: camera yfov " + std::to_string(c.yfov) + " is not within (0, pi)");
-    if (!(c.znear > 0.0f && std::isfinite(c.znear)))
-        return Error::invalid("reference: camera znear " + std::to_string(c.znear) + " is not positive");
-    if (c.zfar && !(*c.zfar > c.znear))
-        return Error::invalid("reference: camera zfar " + std::to_string(*c.zfar) + " is not beyond znear " +
-                              std::to_string(c.znear));
+    if (Status s = validate_camera(frame.camera); !s) return Error::invalid("reference: " + s.error().message);
     // The eye pass has room for NLBT_MAX_LIGHTS; shading more here would make the two disagree silently.
     if (frame.lights.size() > NLBT_MAX_LIGHTS)
         return Error::invalid("reference: " + std::to_string(frame.lights.size()) +

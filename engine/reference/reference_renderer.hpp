@@ -17,9 +17,9 @@
 // Refraction always assumes air outside the refractor: the ior is relative to air on both crossings.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
-#include "scene/scene.hpp"
 #include "shared/scene_data.h"
 
 #include <glm/glm.hpp>

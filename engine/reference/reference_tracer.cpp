@@ -72,6 +72,7 @@ Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& sc
     impl->scene = &scene;
     impl->options = options;
     impl->camera = frame.camera;
+    impl->inverse_projection = glm::inverse(frame.camera.projection(float(options.width) / float(options.height)));
     impl->environment = frame.environment;
     impl->world_lights = frame.lights;
     for (const WorldLight& light : frame.lights) impl->lights.push_back(to_shading_light(light));
@@ -82,17 +83,27 @@ Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& sc
 Ray ReferenceTracer::camera_ray(int x, int y) const {
     const ReferenceOptions& o = impl_->options;
     const CameraView& c = impl_->camera;
+    // The pixel centre in NDC (y = -1 is row 0, the top), back through the very projection the GPU renderers use
+    // (CameraView::projection: the application's matrix or the yfov perspective, jitter included) to the clip
+    // range's two ends in camera space.
     const float ndc_x = 2.0f * (float(x) + 0.5f) / float(o.width) - 1.0f;
-    const float ndc_y = 1.0f - 2.0f * (float(y) + 0.5f) / float(o.height);
-    const float tan_half = std::tan(0.5f * c.yfov);
-    const float aspect = float(o.width) / float(o.height);
-    // Camera-space z = -1, so t along this direction is the view depth: [znear, zfar] is the clip range.
-    const glm::vec3 camera_dir(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0f);
+    const float ndc_y = 2.0f * (float(y) + 0.5f) / float(o.height) - 1.0f;
+    const glm::vec4 a = impl_->inverse_projection * glm::vec4(ndc_x, ndc_y, 0.0f, 1.0f);
+    const glm::vec4 b = impl_->inverse_projection * glm::vec4(ndc_x, ndc_y, 1.0f, 1.0f);
+    // Depth 0 and 1 are the near and far planes (swapped when reverse-Z); w = 0 is a plane at infinity.
+    const auto view_depth = [](const glm::vec4& p) {
+        return std::abs(p.w) < 1e-30f ? std::numeric_limits<float>::infinity() : -p.z / p.w;
+    };
+    const float da = view_depth(a), db = view_depth(b);
+    const glm::vec4& finite_end = std::isfinite(da) ? a : b;
+    // Camera-space z = -1, so t along this direction is the view depth: the clip range is [near, far] in t.
+    const glm::vec3 p = glm::vec3(finite_end) / finite_end.w;
+    const glm::vec3 camera_dir = p / -p.z;
     Ray ray;
     ray.origin = glm::vec3(c.world[3]);
     ray.direction = glm::mat3(c.world) * camera_dir;
-    ray.tnear = c.znear;
-    ray.tfar = c.zfar ? *c.zfar : std::numeric_limits<float>::infinity();
+    ray.tnear = std::min(da, db);
+    ray.tfar = std::max(da, db);
     return ray;
 }
 

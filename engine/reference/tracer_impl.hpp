@@ -41,6 +41,7 @@ struct ReferenceTracer::Impl {
     const Scene* scene = nullptr;
     ReferenceOptions options;
     CameraView camera;
+    glm::mat4 inverse_projection{1.0f};  // of camera.projection at the image's aspect: camera rays unproject through it
     Environment environment = Environment::Black;  // the frame's: what rays that hit nothing see
     std::vector<WorldLight> world_lights;
     std::vector<glsl::ShadingLight> lights;

@@ -1,11 +1,11 @@
 // Atlas shading: the beam pass's hit records → colours, with the shading model the eye pass and Embree use.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "device/device.hpp"
 #include "device/gpu_timer.hpp"
 #include "render/eye_pass.hpp"
-#include "scene/scene.hpp"
 #include "shared/composite_data.h"
 
 #include <memory>

@@ -16,13 +16,13 @@
 // rendered yet: they show the placeholder in the eye pass and the fallback inside beams.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "beam/beam_pass.hpp"
 #include "beam_tree/beam_tree.hpp"
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
 #include "scene/lod.hpp"
-#include "scene/scene.hpp"
 
 #include <cstdint>
 #include <memory>

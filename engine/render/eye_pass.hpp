@@ -1,11 +1,11 @@
 // The eye pass (the paper's eye beam B0): the scene rasterized from its camera on any device.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
 #include "device/device.hpp"
 #include "device/gpu_timer.hpp"
-#include "scene/scene.hpp"
 
 #include <memory>
 #include <vector>

@@ -2,9 +2,9 @@
 // own triangles, then the coarser LOD levels (scene/lod.hpp) that some beam chose, each emitted once a frame.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "beam/beam_pass.hpp"
 #include "scene/lod.hpp"
-#include "scene/scene.hpp"
 #include "shared/composite_data.h"
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // Scene records → the shared shading structs (shaders/shared/scene_data.h), for every renderer.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 #include "shared/frame_data.h"
 #include "shared/scene_data.h"
 

@@ -4,7 +4,7 @@
 // lacks them: a camera on +z looking down -z whose 45-degree field of view (vertical, or horizontal when
 // narrower) fits the bounding sphere of everything drawn, and one white directional light of intensity pi
 // shining from behind the camera's upper-left shoulder, direction (1, -1, -1) in camera space.
-#include "scene/evaluate.hpp"
+#include <nlbt/scene.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -245,6 +245,25 @@ glm::mat4 CameraView::view() const {
 }
 
 glm::mat4 CameraView::projection(float aspect) const {
+    glm::mat4 p = projection_matrix ? *projection_matrix : perspective(aspect);
+    // clip.xy += jitter * clip.w: the picture moves by jitter in NDC whatever the depth.
+    for (int column = 0; column < 4; ++column) {
+        p[column][0] += jitter_ndc.x * p[column][3];
+        p[column][1] += jitter_ndc.y * p[column][3];
+    }
+    return p;
+}
+
+glm::mat4 clip_from_gl(const glm::mat4& gl_projection) {
+    // y' = -y; z' = (z + w) / 2.
+    glm::mat4 c(1.0f);
+    c[1][1] = -1.0f;
+    c[2][2] = 0.5f;
+    c[3][2] = 0.5f;
+    return c * gl_projection;
+}
+
+glm::mat4 CameraView::perspective(float aspect) const {
     const float f = 1.0f / std::tan(0.5f * yfov);
     glm::mat4 p(0.0f);
     p[0][0] = f / aspect;

@@ -1,8 +1,8 @@
 // Internals shared by the glTF loader's files: the load context (messages) and checked accessor reads.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
-#include "scene/scene.hpp"
 
 #include <tiny_gltf.h>
 

@@ -10,7 +10,7 @@
 // had none); point and line primitives, morph targets, skins and weight animations are skipped with a
 // warning; a file without scenes draws every root node; texCoord sets other than 0 are kept in the material
 // but only TEXCOORD_0 is loaded.
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 
 #include "scene/gltf_internal.hpp"
 

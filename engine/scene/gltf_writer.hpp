@@ -1,8 +1,8 @@
 // Writes an engine Scene as glTF 2.0: .gltf (buffers embedded or in a .bin beside it) or .glb.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "core/error.hpp"
-#include "scene/scene.hpp"
 
 #include <string>
 

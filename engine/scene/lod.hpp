@@ -9,7 +9,7 @@
 // stays within a budget in texels: the coarser the beam sees the object, the coarser its geometry.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 
 #include <cstdint>
 #include <vector>
@@ -28,9 +28,9 @@ struct LodChain {
 };
 
 struct LodOptions {
-    float ratio = 0.5f;          // each level aims at this fraction of the previous level's triangles
-    size_t min_triangles = 16;   // no level aims below this many triangles
-    int max_levels = 10;         // level 0 included
+    float ratio = 0.5f;         // each level aims at this fraction of the previous level's triangles
+    size_t min_triangles = 16;  // no level aims below this many triangles
+    int max_levels = 10;        // level 0 included
 };
 
 // Builds the chain of `prim` (its current positions). A level that would not drop at least a tenth of the

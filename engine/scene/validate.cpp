@@ -1,5 +1,6 @@
 // validate_scene: the invariants every renderer may rely on, for loaded scenes and scenes built in code.
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
+#include "core/error.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -254,6 +255,39 @@ private:
 };
 
 }  // namespace
+
+Status validate_camera(const CameraView& c) {
+    if (!finite(c.world)) return Error::invalid("camera: world is not finite");
+    const glm::mat3 r(c.world);
+    const glm::mat3 rtr = glm::transpose(r) * r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (std::abs(rtr[i][j] - (i == j ? 1.0f : 0.0f)) > 1e-3f)
+                return Error::invalid("camera: world is not rigid (a rotation and a translation: scale or shear)");
+    if (!finite(c.jitter_ndc) || std::abs(c.jitter_ndc.x) > 2.0f || std::abs(c.jitter_ndc.y) > 2.0f)
+        return Error::invalid("camera: jitter_ndc is not finite and within [-2, 2]");
+    if (c.projection_matrix) {
+        const glm::mat4& p = *c.projection_matrix;
+        if (!finite(p)) return Error::invalid("camera: projection_matrix is not finite");
+        // Perspective with the eye at the origin: clip w depends on camera z alone, growing away from the eye.
+        if (p[0][3] != 0.0f || p[1][3] != 0.0f || p[3][3] != 0.0f || !(p[2][3] < 0.0f))
+            return Error::invalid(
+                "camera: projection_matrix is not a perspective projection (its last row must be "
+                "(0, 0, -s, 0) with s > 0)");
+        const float det = glm::determinant(p);
+        if (!std::isfinite(det) || std::abs(det) < 1e-30f)
+            return Error::invalid("camera: projection_matrix is not invertible");
+        return ok();
+    }
+    if (!(c.yfov > 0.0f && c.yfov < 3.14159f))
+        return Error::invalid("camera: yfov " + std::to_string(c.yfov) + " is not within (0, pi)");
+    if (!(c.znear > 0.0f && std::isfinite(c.znear)))
+        return Error::invalid("camera: znear " + std::to_string(c.znear) + " is not positive");
+    if (c.zfar && !(*c.zfar > c.znear && std::isfinite(*c.zfar)))
+        return Error::invalid("camera: zfar " + std::to_string(*c.zfar) + " is not beyond znear " +
+                              std::to_string(c.znear));
+    return ok();
+}
 
 Status validate_scene(const Scene& scene) {
     return Validator(scene).run();

@@ -8,10 +8,10 @@
 #include "mirror_compare.hpp"
 #include "progress.hpp"
 
+#include <nlbt/scene.hpp>
 #include "backends.hpp"
 #include "core/image.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/evaluate.hpp"
 #include "scene/gltf_writer.hpp"
 
 #include <nlohmann/json.hpp>

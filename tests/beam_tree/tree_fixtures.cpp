@@ -1,7 +1,7 @@
 // Scenes built in code for the beam-tree tests (see tree_fixtures.hpp).
 #include "tree_fixtures.hpp"
 
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 
 #include <doctest/doctest.h>
 #include <glm/gtc/matrix_transform.hpp>

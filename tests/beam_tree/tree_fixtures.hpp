@@ -1,9 +1,9 @@
 // Scenes built in code for the beam-tree tests: mirrors (planes, spheres, the teapot), objects, a camera.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "beam_tree/beam_tree.hpp"
 #include "bt/bt_mesh.hpp"
-#include "scene/evaluate.hpp"
 
 #include <glm/glm.hpp>
 

@@ -1,7 +1,7 @@
 // Geometry helpers shared by the BT tests: edge topology, ray parity, point-to-mesh distance.
 #pragma once
 
-#include "scene/scene.hpp"
+#include <nlbt/scene.hpp>
 
 #include <cstddef>
 

@@ -3,8 +3,8 @@
 #include "multi_bounce_scenes.hpp"
 #include "test_support.hpp"
 
+#include <nlbt/scene.hpp>
 #include "render/beam_renderer.hpp"
-#include "scene/evaluate.hpp"
 #include "scenes/dynamic_scene.hpp"
 
 #include <doctest/doctest.h>

@@ -3,9 +3,9 @@
 #include "test_scenes.hpp"
 #include "test_support.hpp"
 
+#include <nlbt/scene.hpp>
 #include "reference/reference_renderer.hpp"
 #include "render/beam_renderer.hpp"
-#include "scene/evaluate.hpp"
 #include "scenes/dynamic_scene.hpp"
 
 #include <doctest/doctest.h>

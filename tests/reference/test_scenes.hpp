@@ -1,8 +1,8 @@
 // Scenes built in code for the reference tracer tests: quads, triangles, materials, lights and cameras.
 #pragma once
 
+#include <nlbt/scene.hpp>
 #include "reference/reference_renderer.hpp"
-#include "scene/scene.hpp"
 #include "shared/glsl_cpp.h"
 #include "shared/shading.glsl"  // NLBT_AMBIENT
 

@@ -2,7 +2,7 @@
 #include "render_job.hpp"
 #include "test_support.hpp"
 
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 
 #include <doctest/doctest.h>
 

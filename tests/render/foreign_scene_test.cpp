@@ -3,7 +3,7 @@
 #include "render_job.hpp"
 #include "test_support.hpp"
 
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 
 #include <doctest/doctest.h>
 
@@ -35,9 +35,10 @@ TEST_CASE("foreign glTF models render like the reference") {
     REQUIRE_MESSAGE(std::filesystem::exists(kModels), "Debian package assimp-testmodels is not installed");
     const cli::Renderer gpu =
         test::backend_under_test() == gpu::BackendType::OpenGL ? cli::Renderer::OpenGL : cli::Renderer::Vulkan;
-    for (const std::string file : {"2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTextured-glTF/BoxTextured.gltf",
-                                   "BoxTextured-glTF-Embedded/BoxTextured.gltf", "ClearCoat-glTF/ClearCoatTest.gltf",
-                                   "textureTransform/TextureTransformTest.gltf", "cameras/Cameras.gltf"}) {
+    for (const std::string file :
+         {"2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "BoxTextured-glTF/BoxTextured.gltf",
+          "BoxTextured-glTF-Embedded/BoxTextured.gltf", "ClearCoat-glTF/ClearCoatTest.gltf",
+          "textureTransform/TextureTransformTest.gltf", "cameras/Cameras.gltf"}) {
         CAPTURE(file);
         auto scene = load_gltf(kModels + file);
         REQUIRE_MESSAGE(scene.has_value(), (scene ? std::string() : scene.error().message));

@@ -2,7 +2,7 @@
 #include "render_job.hpp"
 #include "test_support.hpp"
 
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 
 #include <doctest/doctest.h>
 
@@ -35,7 +35,8 @@ cli::Renderer gpu_renderer() {
 }
 
 // Primary visibility of unlit scenes: at least 99 % of the pixels within 8/255 of the reference.
-void check_against_reference(const std::string& file, int w, int h, int tolerance, double max_fraction, float time = 0) {
+void check_against_reference(const std::string& file, int w, int h, int tolerance, double max_fraction,
+                             float time = 0) {
     const Scene scene = load(file);
     const Image8 gpu = render(scene, gpu_renderer(), w, h, time);
     const Image8 ref = render(scene, cli::Renderer::Embree, w, h, time);

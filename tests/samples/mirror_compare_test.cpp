@@ -3,9 +3,9 @@
 
 #include "test_support.hpp"
 
+#include <nlbt/gltf.hpp>
+#include <nlbt/scene.hpp>
 #include "reference/reference_renderer.hpp"
-#include "scene/evaluate.hpp"
-#include "scene/gltf_loader.hpp"
 
 #include <doctest/doctest.h>
 

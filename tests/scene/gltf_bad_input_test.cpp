@@ -1,5 +1,5 @@
 // Bad glTF input: each file under tests/data/bad/ must give a one-line InvalidInput naming file and object.
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>

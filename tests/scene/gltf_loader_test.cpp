@@ -1,6 +1,6 @@
 // Loader tests on the small files of tests/data/gltf/ (written by make_test_files.py): what each feature becomes.
-#include "scene/gltf_loader.hpp"
-#include "scene/evaluate.hpp"
+#include <nlbt/gltf.hpp>
+#include <nlbt/scene.hpp>
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>

@@ -1,6 +1,6 @@
 // Scene graph tests on scenes built in code: world transforms, normal matrices, cameras, lights, validation.
-#include "scene/evaluate.hpp"
-#include "scene/gltf_loader.hpp"
+#include <nlbt/gltf.hpp>
+#include <nlbt/scene.hpp>
 
 #include <doctest/doctest.h>
 

@@ -1,8 +1,8 @@
 // glTF 2.0 (.gltf with external or embedded buffers, .glb) into the engine scene graph.
 #pragma once
 
-#include "core/error.hpp"
-#include "scene/scene.hpp"
+#include <nlbt/result.hpp>
+#include <nlbt/scene.hpp>
 
 #include <string>
 #include <vector>

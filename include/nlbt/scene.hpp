@@ -1,7 +1,7 @@
 // The engine's scene graph: what a glTF file (or a procedural sample) becomes, independent of any API.
 #pragma once
 
-#include "core/image.hpp"
+#include <nlbt/image.hpp>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -191,12 +191,30 @@ struct CameraView {
     float znear = 0.01f;
     std::optional<float> zfar;
     bool is_default = false;  // placed by the engine because the scene has none
+    // The application's projection, camera space to clip space, in nlbt's clip convention (depth in [0, 1], NDC
+    // y = -1 the top row: Vulkan's; clip_from_gl converts an OpenGL-convention matrix). Off-centre, reverse-Z and
+    // infinite projections are fine; it must be a perspective projection with the eye at the camera's origin.
+    // Set, it replaces yfov / znear / zfar for every renderer.
+    std::optional<glm::mat4> projection_matrix;
+    // A sub-pixel offset of the whole picture (temporal anti-aliasing), in NDC units (2 / width is one pixel).
+    glm::vec2 jitter_ndc{0.0f};
 
     glm::mat4 view() const;  // world to camera
     // Clip space with depth in [0, 1] and NDC y pointing down the image: NDC y = -1 is the top row,
-    // so that row 0 of every render target is the top of the picture on both APIs.
+    // so that row 0 of every render target is the top of the picture on both APIs. projection_matrix when set
+    // (aspect unused), else the perspective of yfov / znear / zfar; jitter_ndc applied either way.
     glm::mat4 projection(float aspect) const;
+    glm::mat4 perspective(float aspect) const;  // of yfov / znear / zfar alone
 };
+
+// The checks a camera passes before any renderer uses it (messages name the field): a finite rigid `world`;
+// projection_matrix finite, invertible and perspective (clip w = -camera z, up to scale); else yfov within (0, pi),
+// znear > 0 and zfar beyond it; jitter_ndc finite and within one picture (|x|, |y| <= 2).
+Status validate_camera(const CameraView& camera);
+
+// An OpenGL-convention projection (NDC y = +1 at the top, depth in [-1, 1]; glm::perspective's default) in nlbt's
+// clip convention, for CameraView::projection_matrix.
+glm::mat4 clip_from_gl(const glm::mat4& gl_projection);
 
 struct WorldLight {
     LightType type = LightType::Point;
@@ -218,5 +236,21 @@ struct SceneFrame {
     Aabb bounds;                                   // of all draws
     Environment environment = Environment::Black;  // the scene's
 };
+
+// ---- Evaluation: the scene at time t (animation sampling, world transforms, the camera, the lights). ----
+
+struct EvaluateOptions {
+    float time = 0.0f;    // seconds; animations are sampled here (clamped to each channel's key range)
+    float aspect = 1.0f;  // of the output, used to frame a default camera
+};
+
+// Samples one animation channel at time t (linear / step / cubic spline; rotations by slerp).
+glm::vec4 sample_channel(const AnimationChannel& channel, float t);
+
+// The scene must have passed validate_scene. The first camera found in depth-first order of the
+// default scene's roots is used; without one a default camera frames the scene's bounds
+// (SceneFrame::camera.is_default). Without lights a default directional light is placed
+// (SceneFrame::default_lights).
+SceneFrame evaluate_scene(const Scene& scene, const EvaluateOptions& options);
 
 }  // namespace nlbt
