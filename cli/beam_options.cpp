@@ -40,23 +40,23 @@ const char* const kBeamOptionsHelp =
     "                     as the paper's timings)\n"
     "  --lod-error PX     with --lod on: the largest geometric error of a chosen level, in atlas texels (default 1)\n";
 
-Result<BeamParameterization> parse_parameterization(const std::string& name) {
-    if (name == "c0" || name == "C0") return BeamParameterization::C0;
-    if (name == "s3" || name == "S3") return BeamParameterization::S3;
+Result<Parameterization> parse_parameterization(const std::string& name) {
+    if (name == "c0" || name == "C0") return Parameterization::C0;
+    if (name == "s3" || name == "S3") return Parameterization::S3;
     return Error::invalid("--param " + name + ": unknown parameterization (expected c0 or s3)");
 }
 
-const char* parameterization_name(BeamParameterization p) {
+const char* parameterization_name(Parameterization p) {
     switch (p) {
-        case BeamParameterization::C0: return "c0";
-        case BeamParameterization::S3: return "s3";
-        case BeamParameterization::Bump: return "bump";
+        case Parameterization::C0: return "c0";
+        case Parameterization::S3: return "s3";
+        case Parameterization::Bump: return "bump";
     }
     return "unknown";
 }
 
-Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults) {
-    BeamRenderOptions o = defaults;
+Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defaults) {
+    BeamOptions o = defaults;
     if (auto p = args.get("--param")) {
         auto param = parse_parameterization(*p);
         if (!param) return param.error();
@@ -65,7 +65,7 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     if (auto b = args.get("--bounding")) {
         auto mode = parse_bound_mode(*b);
         if (!mode) return Error::invalid("--bounding " + *b + ": " + mode.error().message);
-        o.bounding = *mode;
+        o.bounding = Bounds(*mode);
     }
     // Wide ranges here; validate() owns the real limits and says why a value cannot work.
     if (args.get("--bt-triangles") == std::optional<std::string>("auto")) {
@@ -94,9 +94,9 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     o.max_beams = size_t(*max_beams);
     if (auto r = args.get("--raster")) {
         if (*r == "hardware") {
-            o.raster = BeamRenderOptions::Raster::Hardware;
+            o.raster = BeamOptions::Raster::Hardware;
         } else if (*r == "pair") {
-            o.raster = BeamRenderOptions::Raster::PairPipeline;
+            o.raster = BeamOptions::Raster::PairPipeline;
         } else {
             return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
         }
@@ -109,7 +109,7 @@ Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderO
     if (!lod_error) return lod_error.error();
     o.lod_error_px = float(*lod_error);
     if (args.get("--lod-error") && !o.lod) return Error::invalid("--lod-error: only with --lod on");
-    if (auto st = validate(o); !st) return st.error();
+    if (auto st = validate(o); !st) return with_flag_names(st.error());
     return o;
 }
 
@@ -132,15 +132,41 @@ Result<EnvironmentChoice> parse_environment(const Args& args, Environment fallba
         if (!std::filesystem::is_regular_file(*e, ec))
             return Error::invalid("--environment " + *e + ": no such file (expected black, sky or an image file)");
         auto map = load_environment_map(*e);
-        if (!map) return map.error();
+        if (!map) return Error::invalid("--environment " + map.error().message);
         choice.kind = Environment::Map;
         choice.map = std::move(map).value();
     }
     return choice;
 }
 
+Error with_flag_names(Error error) {
+    // BeamOptions' fields as the library's messages name them, and the options that set them here.
+    static const std::pair<const char*, const char*> kFlags[] = {
+        {"bt_triangles", "--bt-triangles"}, {"bt_error_degrees", "--bt-error"}, {"bt_max_triangles", "--bt-max"},
+        {"atlas_size", "--atlas"},          {"max_beams", "--max-beams"},       {"max_depth", "--max-depth"},
+        {"bounding", "--bounding"},         {"lod_error_px", "--lod-error"},    {"parameterization", "--param"},
+    };
+    std::string& m = error.message;
+    for (const auto& [field, flag] : kFlags) {
+        const std::string f = field;
+        // The field opens the message or one of its clauses ("...: max_beams 10: ...").
+        for (size_t at = 0; (at = m.find(f, at)) != std::string::npos;) {
+            const bool starts = at == 0 || (at >= 2 && m.compare(at - 2, 2, ": ") == 0);
+            const size_t end = at + f.size();
+            const bool ends = end == m.size() || m[end] == ' ' || m[end] == ':';
+            if (starts && ends) {
+                m.replace(at, f.size(), flag);
+                at += std::string(flag).size();
+            } else {
+                at = end;
+            }
+        }
+    }
+    return error;
+}
+
 std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMeshInfo> meshes,
-                                       const BeamRenderOptions& options) {
+                                       const BeamOptions& options) {
     std::vector<std::string> notes;
     const auto degrees = [](float d) {
         char text[32];

@@ -21,12 +21,16 @@ const std::set<std::string>& beam_option_names();
 // Help lines for those options, indented like the commands' other options.
 extern const char* const kBeamOptionsHelp;
 
-Result<BeamParameterization> parse_parameterization(const std::string& name);  // c0 | s3
-const char* parameterization_name(BeamParameterization p);
+Result<Parameterization> parse_parameterization(const std::string& name);  // c0 | s3
+const char* parameterization_name(Parameterization p);
 
-// `defaults` overridden by the options given, then checked with validate(BeamRenderOptions): every bad value
+// `defaults` overridden by the options given, then checked with validate(BeamOptions): every bad value
 // is an InvalidInput error naming the option.
-Result<BeamRenderOptions> parse_beam_options(const Args& args, const BeamRenderOptions& defaults = {});
+Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defaults = {});
+
+// The library names BeamOptions' fields in its messages ("max_beams 10: ..."); this names the options that set them
+// ("--max-beams 10: ..."), wherever a field opens the message or one of its clauses.
+Error with_flag_names(Error error);
 
 // --environment black|sky|FILE (shared/environment.glsl): what rays that leave the scene see; `fallback` when absent.
 // FILE: an equirectangular image (scene/environment_map.hpp). Errors (InvalidInput, the option named): a name that is
@@ -45,7 +49,7 @@ extern const char* const kEnvironmentHelp;
 // One line per BT mesh chosen by the error bound that could not meet it (capped by --bt-max), saying the error
 // reached and the options to change; none when every bound was met or the counts were given.
 std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMeshInfo> meshes,
-                                       const BeamRenderOptions& options);
+                                       const BeamOptions& options);
 
 // Whether some primitive of the scene has a perfect-mirror or refractor material (the scenes BeamRenderer is for).
 bool scene_has_mirrors(const Scene& scene);
@@ -55,7 +59,7 @@ bool scene_has_mirrors(const Scene& scene);
 struct TeapotPreset {
     bool paper = false;
     int width = 320, height = 240;
-    BeamRenderOptions beam;
+    BeamOptions beam;
 };
 Result<TeapotPreset> teapot_preset(const std::string& scale);  // small | paper
 

@@ -3,7 +3,7 @@
 
 namespace nlbt::cli {
 
-nlohmann::json bt_triangles_json(const BeamRenderOptions& o) {
+nlohmann::json bt_triangles_json(const BeamOptions& o) {
     return o.bt_triangles ? nlohmann::json(*o.bt_triangles) : nlohmann::json("auto");
 }
 

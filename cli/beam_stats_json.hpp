@@ -9,7 +9,7 @@
 namespace nlbt::cli {
 
 nlohmann::json beam_stats_json(const BeamFrameStats& s);
-// BeamRenderOptions::bt_triangles: the count, or "auto" (chosen by the error bound).
-nlohmann::json bt_triangles_json(const BeamRenderOptions& o);
+// BeamOptions::bt_triangles: the count, or "auto" (chosen by the error bound).
+nlohmann::json bt_triangles_json(const BeamOptions& o);
 
 }  // namespace nlbt::cli

@@ -143,7 +143,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
         preset->beam.max_beams = std::max<size_t>(preset->beam.max_beams, 16384);
         preset->beam.atlas_size = std::max(preset->beam.atlas_size, 2048);
     }
-    auto beam = parse_beam_options(args, teapot ? preset->beam : BeamRenderOptions{});
+    auto beam = parse_beam_options(args, teapot ? preset->beam : BeamOptions{});
     if (!beam) return fail(beam.error());
     auto environment = parse_environment(args, Environment::Black);
     if (!environment) return fail(environment.error());

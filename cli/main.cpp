@@ -28,7 +28,8 @@ constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitInput = 2;
 
-int fail(const Error& e) {
+int fail(const Error& error) {
+    const Error e = cli::with_flag_names(error);
     std::cerr << "nlbt: error: " << e.message << "\n";
     return e.kind == ErrorKind::InvalidInput ? kExitInput : kExitRuntime;
 }
@@ -154,7 +155,7 @@ int cmd_render(const std::vector<std::string>& argv) {
             const BeamFrameStats& b = result->beam_stats;
             j["beam"] = cli::beam_stats_json(b);
             j["beam"]["param"] = cli::parameterization_name(beam->parameterization);
-            j["beam"]["bounding"] = cli::bound_mode_name(beam->bounding);
+            j["beam"]["bounding"] = cli::bound_mode_name(unsigned(beam->bounding));
             j["beam"]["bt_triangles"] = cli::bt_triangles_json(*beam);
             j["beam"]["atlas"] = beam->atlas_size;
             j["beam"]["max_depth"] = beam->max_depth;

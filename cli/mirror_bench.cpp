@@ -89,8 +89,8 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
 
     ModeTotals modes[std::size(kModes)];
     for (size_t m = 0; m < std::size(kModes); ++m) {
-        BeamRenderOptions options = request.beam;
-        options.bounding = kModes[m];
+        BeamOptions options = request.beam;
+        options.bounding = Bounds(kModes[m]);
         auto renderer = BeamRenderer::create(**device, scene, options);
         if (!renderer) return renderer.error();
         modes[m].renderer = std::move(renderer).value();
@@ -140,7 +140,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["frames"] = request.frames;
     j["warmup"] = warmup;
     j["param"] = parameterization_name(request.beam.parameterization);
-    j["raster"] = request.beam.raster == BeamRenderOptions::Raster::PairPipeline ? "pair" : "hardware";
+    j["raster"] = request.beam.raster == BeamOptions::Raster::PairPipeline ? "pair" : "hardware";
     j["lod"] = request.beam.lod;
     j["bt_triangles"] = bt_triangles_json(request.beam);
     j["atlas"] = request.beam.atlas_size;

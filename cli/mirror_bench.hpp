@@ -22,7 +22,7 @@ struct MirrorBenchRequest {
     int frames = 30;         // timed frames per mode, the scene advancing 1/30 s per frame
     int embree_frames = 3;   // of those, how many the reference traces too (it is slow at the paper's scale)
     int warmup = 1;          // untimed frames first (pipelines, first uploads)
-    BeamRenderOptions beam;  // parameterization, BT triangles, atlas; bounding is set per mode
+    BeamOptions beam;        // parameterization, BT triangles, atlas; bounding is set per mode
     std::string scene_name;  // for the JSON
 };
 

@@ -18,7 +18,7 @@ int largest_channel_diff(const uint8_t* a, const uint8_t* b) {
 
 }  // namespace
 
-reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules, int width, int height) {
+reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int width, int height) {
     reference::ReferenceOptions options;
     options.width = width;
     options.height = height;
@@ -30,7 +30,7 @@ reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules
 }
 
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
-                                                const BeamRenderOptions& rules) {
+                                                const BeamOptions& rules) {
     const reference::ReferenceOptions options = reference_options_for(rules, width, height);
     auto tracer = reference::ReferenceTracer::create(scene, frame, options);
     if (!tracer) return tracer.error();

@@ -21,11 +21,11 @@ struct MirrorReference {
 
 // The reference's options that follow a beam renderer's rules: its depth, and what a path beyond it shows (the
 // fallback, or the placeholder with `placeholders`).
-reference::ReferenceOptions reference_options_for(const BeamRenderOptions& rules, int width, int height);
+reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int width, int height);
 
 // The reference of `frame` traced by the rules of a GPU renderer with `rules`.
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
-                                                const BeamRenderOptions& rules);
+                                                const BeamOptions& rules);
 
 // The tolerances of the image comparisons: mirror pixels within 16/255, every pixel within 8/255 (largest RGB channel).
 constexpr int kMirrorTolerance = 16;

@@ -27,7 +27,7 @@ struct RenderRequest {
     float time = 0.0f;
     int max_depth = 2;        // Embree: mirror / refraction recursion (the GPU's is beam.max_depth)
     bool validation = false;  // Vulkan validation layer / GL debug output
-    BeamRenderOptions beam;   // GPU renderers, scenes with mirrors
+    BeamOptions beam;         // GPU renderers, scenes with mirrors
     gpu::MessageCallback on_message;
 };
 

@@ -14,6 +14,8 @@
 #include "shared/beam_pass.h"
 #include "shared/beam_types.h"
 
+#include <nlbt/options.hpp>
+
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -21,17 +23,6 @@
 
 namespace nlbt {
 
-// Where the vertex stage gets each pair's bounding polygon.
-enum class BoundSource {
-    PerVertex,   // each of a pair's 21 fan vertices calls beam_bound: one pass, no buffer
-    GpuPrepass,  // a vertex-only pass calls it once per pair and stores the polygon; the fan only reads it
-    Cpu,         // the CPU calls the same shared code (glsl::beam_bound) and uploads the polygons
-    // The CPU computes the polygons as Cpu does, then uploads for each pair one triangle in atlas pixels that
-    // holds its polygon grown by the margin: 3 vertices instead of 21 and a simple vertex shader, for about twice
-    // the fragments. For software rasterizers, whose vertex stage runs on one thread (docs/PERFORMANCE.md).
-    // bounding_px is counted on the CPU from the triangles (triangle_pixel_count), not by the fragment stage.
-    CpuTriangle,
-};
 const char* bound_source_name(BoundSource source);
 const char* bound_mode_name(unsigned mode);  // "paper", "hou", "full", "tight"
 
@@ -63,7 +54,7 @@ struct BeamBatch {
     // xyz world positions, 3 per scene triangle. The first corner's w says which sides rays may hit:
     // ≥ 0 both, -1 only the side its counter-clockwise winding faces, -2 only the other.
     std::vector<glm::vec4> triangles;
-    std::vector<uint32_t> triangle_ids;     // per scene triangle; the hit target stores id + 1 (< 2^32 - 1)
+    std::vector<uint32_t> triangle_ids;  // per scene triangle; the hit target stores id + 1 (< 2^32 - 1)
 };
 
 // Checks a batch's sizes, draws, ids and values (messages name the draw or triangle).
@@ -71,8 +62,8 @@ Status validate(const BeamBatch& batch);
 
 // The atlas one render writes: hits (RGBA32Uint: id + 1 or 0, then t, u, v as float bits; t is negated
 // where the ray meets the triangle's back, the side its counter-clockwise winding faces away from; u, v
-// are the barycentrics of the hit in the scene triangle, of its second and third corner), depth (D32Float, t · 2^-64) and an optional RGBA32Float
-// colour (for now the triangle id as a colour, shaded by the barycentrics).
+// are the barycentrics of the hit in the scene triangle, of its second and third corner), depth (D32Float, t · 2^-64)
+// and an optional RGBA32Float colour (for now the triangle id as a colour, shaded by the barycentrics).
 struct BeamTargets {
     static Result<BeamTargets> create(gpu::Device& device, uint32_t width, uint32_t height, bool color);
     uint32_t width() const { return hits ? hits->desc().width : 0; }

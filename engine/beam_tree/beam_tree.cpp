@@ -36,7 +36,7 @@ Status check_options(const BeamTreeOptions& o) {
     if (o.max_beams_per_level < 1) return Error::invalid("build_beam_tree: max_beams_per_level must be at least 1");
     if (!(o.aspect > 0.0f) || !std::isfinite(o.aspect))
         return Error::invalid("build_beam_tree: aspect must be positive, got " + std::to_string(o.aspect));
-    if (o.parameterization == BeamParameterization::Bump &&
+    if (o.parameterization == Parameterization::Bump &&
         (!(o.bump_delta >= 0.0f) || o.bump_delta > kMaxBumpDelta || !std::isfinite(o.bump_frequency) ||
          !std::isfinite(o.bump_phase)))
         return Error::invalid("build_beam_tree: bump_delta must be 0..30 degrees (0..0.5236 rad), got " +
@@ -126,10 +126,10 @@ Status add_level(BeamTree& tree, std::vector<Candidate>& candidates, int level,
     out.first = int(tree.beams.size());
     out.count = int(candidates.size());
     out.atlas = std::move(atlas.value());
-    const BeamParameterization param = level == 1 ? options.parameterization : options.deep_parameterization;
-    const unsigned kind = param == BeamParameterization::S3     ? NLBT_BEAM_S3
-                          : param == BeamParameterization::Bump ? NLBT_BEAM_BUMP
-                                                                : NLBT_BEAM_C0;
+    const Parameterization param = level == 1 ? options.parameterization : options.deep_parameterization;
+    const unsigned kind = param == Parameterization::S3     ? NLBT_BEAM_S3
+                          : param == Parameterization::Bump ? NLBT_BEAM_BUMP
+                                                            : NLBT_BEAM_C0;
     for (size_t i = 0; i < candidates.size(); ++i) {
         const Candidate& c = candidates[i];
         const WorldInterface& wi = interfaces[size_t(c.interface)];

@@ -8,14 +8,14 @@
 
 #include "shared/beam_types.h"
 
+#include <nlbt/options.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <vector>
 
 namespace nlbt {
-
-enum class BeamParameterization { C0, S3, Bump };
 
 // A reflector or refractor of the frame: one draw and its BT mesh, in that draw's object space (the
 // tree moves it to world space with the draw's world and normal matrices every frame, so a static BT
@@ -52,11 +52,11 @@ struct BeamTreeOptions {
     // Tree levels below the eye beam: 1 is one bounce. Every level is built the same way (levels ≥ 2
     // project onto nonlinear parents and blend directions by Eq. 5).
     int max_depth = 1;
-    BeamParameterization parameterization = BeamParameterization::C0;  // of level 1
+    Parameterization parameterization = Parameterization::C0;  // of level 1
     // Of levels ≥ 2. C0 by default: S3's PN control directions (App. B.1) suit the nearly parallel rays a reflector
     // sends from the eye, but a level-2 beam's vertex directions can differ by tens of degrees, and S3's interior
     // then leaves the true field by up to 100° where C0 stays within 10° (tests/mirror/multi_bounce_test.cpp).
-    BeamParameterization deep_parameterization = BeamParameterization::C0;
+    Parameterization deep_parameterization = Parameterization::C0;
     DirectionBlend blend = DirectionBlend::Covering;
     // A refractor's BT triangle spawns two children: its refraction, and a Fresnel reflection (TreeBeam::
     // fresnel_reflection) that the renderer blends with it by Schlick's term. Off: refractors refract only (total

@@ -31,7 +31,7 @@ struct AtlasLevel {
     uint32_t cell = 0, columns = 0;
     // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).
     bool placeholders = false;
-    // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamRenderOptions::fresnel);
+    // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamOptions::fresnel);
     // needs beams and regions.
     bool fresnel = false;
 };

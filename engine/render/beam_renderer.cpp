@@ -37,34 +37,40 @@ struct MirrorPrimitive {
 
 }  // namespace
 
-Status validate(const BeamRenderOptions& o) {
+// The public enum is the shaders' mode code.
+static_assert(unsigned(Bounds::Paper) == NLBT_BOUND_PAPER && unsigned(Bounds::Hou) == NLBT_BOUND_HOU &&
+              unsigned(Bounds::Full) == NLBT_BOUND_FULL && unsigned(Bounds::Tight) == NLBT_BOUND_TIGHT);
+
+Status validate(const BeamOptions& o) {
     if (o.bt_triangles && *o.bt_triangles < 1)
-        return Error::invalid("--bt-triangles " + std::to_string(*o.bt_triangles) +
+        return Error::invalid("bt_triangles " + std::to_string(*o.bt_triangles) +
                               ": a mirror needs at least 1 BT triangle");
     if (!(o.bt_error_degrees > 0.0f) || !(o.bt_error_degrees < 90.0f))
-        return Error::invalid("--bt-error " + std::to_string(o.bt_error_degrees) +
+        return Error::invalid("bt_error_degrees " + std::to_string(o.bt_error_degrees) +
                               ": the BT meshes' reflection error bound must be within (0, 90) degrees");
     if (o.bt_max_triangles < 1)
-        return Error::invalid("--bt-max " + std::to_string(o.bt_max_triangles) +
+        return Error::invalid("bt_max_triangles " + std::to_string(o.bt_max_triangles) +
                               ": at least 1 BT triangle per mirror must be allowed");
     if (o.atlas_size < 16 || o.atlas_size > 16384)
-        return Error::invalid("--atlas " + std::to_string(o.atlas_size) + ": the atlas side must be within 16..16384");
-    if (o.max_beams < 1) return Error::invalid("--max-beams 0: at least one beam must be allowed");
-    if (o.max_depth < 1 || o.max_depth > BeamRenderOptions::kMaxDepth)
-        return Error::invalid("--max-depth " + std::to_string(o.max_depth) +
-                              ": the beam tree's depth must be within 1.." +
-                              std::to_string(BeamRenderOptions::kMaxDepth));
-    if (o.bounding > NLBT_BOUND_TIGHT)
-        return Error::invalid("--bounding: unknown bounding mode " + std::to_string(o.bounding));
+        return Error::invalid("atlas_size " + std::to_string(o.atlas_size) +
+                              ": the atlas side must be within 16..16384");
+    if (o.max_beams < 1) return Error::invalid("max_beams 0: at least one beam must be allowed");
+    if (o.max_depth < 1 || o.max_depth > BeamOptions::kMaxDepth)
+        return Error::invalid("max_depth " + std::to_string(o.max_depth) +
+                              ": the beam tree's depth must be within 1.." + std::to_string(BeamOptions::kMaxDepth));
+    if (unsigned(o.bounding) > NLBT_BOUND_TIGHT)
+        return Error::invalid("bounding: unknown bounding mode " + std::to_string(unsigned(o.bounding)));
     if (!(o.lod_error_px > 0.0f) || !std::isfinite(o.lod_error_px))
-        return Error::invalid("--lod-error " + std::to_string(o.lod_error_px) +
+        return Error::invalid("lod_error_px " + std::to_string(o.lod_error_px) +
                               ": the LOD error budget must be a positive number of texels");
-    if (o.parameterization == BeamParameterization::Bump)
-        return Error::invalid("--param: bump-mapped beams are not part of the mirror renderer yet (use c0 or s3)");
+    if (o.parameterization == Parameterization::Bump)
+        return Error::invalid(
+            "parameterization: bump-mapped beams are not part of the mirror renderer yet (use C0 "
+            "or S3)");
     return ok();
 }
 
-BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::Device& device) {
+BoundSource resolved_bound_source(const BeamOptions& options, const gpu::Device& device) {
     if (options.bound_source) return *options.bound_source;
     return device.info().features.software ? BoundSource::CpuTriangle : BoundSource::GpuPrepass;
 }
@@ -72,7 +78,7 @@ BoundSource resolved_bound_source(const BeamRenderOptions& options, const gpu::D
 struct BeamRenderer::Impl {
     gpu::Device* device = nullptr;
     const Scene* scene = nullptr;
-    BeamRenderOptions options;
+    BeamOptions options;
     std::unique_ptr<EyePass> eye;
     std::unique_ptr<BeamPass> beams;
     std::unique_ptr<PairPipeline> pairs;
@@ -412,7 +418,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
 BeamRenderer::BeamRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 BeamRenderer::~BeamRenderer() = default;
 
-const BeamRenderOptions& BeamRenderer::options() const {
+const BeamOptions& BeamRenderer::options() const {
     return impl_->options;
 }
 
@@ -421,11 +427,11 @@ std::span<const BtMeshInfo> BeamRenderer::bt_meshes() const {
 }
 
 Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, const Scene& scene,
-                                                           const BeamRenderOptions& options) {
+                                                           const BeamOptions& options) {
     NLBT_TRY(validate(options));
     const uint32_t max_size = device.info().max_texture_size;
     if (max_size && uint32_t(options.atlas_size) > max_size)
-        return Error::invalid("--atlas " + std::to_string(options.atlas_size) + ": this device's textures end at " +
+        return Error::invalid("atlas_size " + std::to_string(options.atlas_size) + ": this device's textures end at " +
                               std::to_string(max_size));
     auto im = std::make_unique<Impl>();
     im->device = &device;
@@ -441,7 +447,7 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
             for (size_t p = 0; p < scene.meshes[m].primitives.size(); ++p)
                 im->lods[{int(m), int(p)}] = build_lod_chain(scene.meshes[m].primitives[p]);
     if (!im->mirrors.empty()) {
-        const bool pair_pipeline = options.raster == BeamRenderOptions::Raster::PairPipeline;
+        const bool pair_pipeline = options.raster == BeamOptions::Raster::PairPipeline;
         if (pair_pipeline) {
             auto pp = PairPipeline::create(device);
             if (!pp) return pp.error();
@@ -519,7 +525,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
     if (pairs) {
         PairDraw draw;
         draw.timer = beams_timer;
-        draw.mode = options.bounding;
+        draw.mode = unsigned(options.bounding);
         draw.quick = options.quick_bound;
         auto rendered = pairs->render(batch, fine.get(), draw, targets);
         if (!rendered) return rendered.error();
@@ -533,7 +539,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         st.pairs_drawn += drawn;
         NLBT_TRY(beams->upload(batch));
         BeamDraw draw;
-        draw.mode = options.bounding;
+        draw.mode = unsigned(options.bounding);
         draw.source = resolved_bound_source(options, *device);
         draw.read_polygons = false;
         draw.quick = options.quick_bound;
@@ -626,9 +632,9 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     if (!tree) {
         std::string msg = tree.error().message;
         if (msg.find("budget") != std::string::npos)
-            msg = "--max-beams " + std::to_string(s.options.max_beams) + ": " + msg;
+            msg = "max_beams " + std::to_string(s.options.max_beams) + ": " + msg;
         else if (msg.find("atlas") != std::string::npos)
-            msg = "--atlas " + std::to_string(s.options.atlas_size) + ": " + msg;
+            msg = "atlas_size " + std::to_string(s.options.atlas_size) + ": " + msg;
         return Error{tree.error().kind, msg};
     }
     st.ms.tree = tree->stats.build_ms;

@@ -173,7 +173,7 @@ Status EyePass::Impl::upload_materials() {
         return Error::invalid("Scene::environment_map: " + std::to_string(map.rgba.size()) + " floats for a " +
                               std::to_string(map.width) + "x" + std::to_string(map.height) + " RGBA image");
     if (scene->environment == Environment::Map && !has_map)
-        return Error::invalid("Scene::environment is Map but Scene::environment_map is empty (--environment FILE)");
+        return Error::invalid("Scene::environment is Map but Scene::environment_map is empty");
     const uint32_t ew = has_map ? uint32_t(map.width) : 1u, eh = has_map ? uint32_t(map.height) : 1u;
     std::vector<uint16_t> halves(size_t(ew) * eh * 4, 0);
     if (has_map)

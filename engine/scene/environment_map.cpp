@@ -16,7 +16,7 @@ Result<ImageF> load_environment_map(const std::string& path) {
     ImageF out;
     const auto unreadable = [&] {
         const char* why = stbi_failure_reason();
-        return Error::invalid("--environment " + path + ": cannot read the image (" + (why ? why : "unknown") + ")");
+        return Error::invalid("environment map " + path + ": cannot read the image (" + (why ? why : "unknown") + ")");
     };
     if (stbi_is_hdr(path.c_str())) {
         float* data = stbi_loadf(path.c_str(), &w, &h, &comp, 4);
@@ -33,7 +33,7 @@ Result<ImageF> load_environment_map(const std::string& path) {
         stbi_image_free(data);
     }
     if (w < 2 || h < 1)
-        return Error::invalid("--environment " + path + ": a " + std::to_string(w) + "x" + std::to_string(h) +
+        return Error::invalid("environment map " + path + ": a " + std::to_string(w) + "x" + std::to_string(h) +
                               " image cannot be a latitude-longitude map (at least 2x1 pixels)");
     for (size_t i = 0; i < out.rgba.size(); ++i) {
         if (i % 4 == 3) {
@@ -41,7 +41,7 @@ Result<ImageF> load_environment_map(const std::string& path) {
             continue;
         }
         if (!std::isfinite(out.rgba[i]) || out.rgba[i] < 0.0f)
-            return Error::invalid("--environment " + path + ": pixel " + std::to_string(i / 4 % size_t(w)) + "," +
+            return Error::invalid("environment map " + path + ": pixel " + std::to_string(i / 4 % size_t(w)) + "," +
                                   std::to_string(i / 4 / size_t(w)) + " is not a finite, non-negative radiance");
     }
     return out;

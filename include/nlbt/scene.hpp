@@ -147,7 +147,7 @@ struct Animation {
     std::vector<AnimationChannel> channels;
 };
 
-// What rays that leave the scene see (shared/environment.glsl, every renderer alike).
+// What rays that leave the scene see (the same in every renderer and the reference).
 enum class Environment {
     Black,  // opaque black: a glTF scene's default
     Sky,    // the procedural sky (environment_radiance)

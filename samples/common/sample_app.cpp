@@ -28,7 +28,7 @@ namespace {
 // The program being run (one per process).
 const char* g_name = "sample";
 std::function<MirrorTeapotScene(const TeapotSceneOptions&)> g_build;
-std::function<void(BeamRenderOptions&)> g_beam_defaults;
+std::function<void(BeamOptions&)> g_beam_defaults;
 
 std::string usage(const SampleProgram& p) {
     return std::string("usage: ") + p.name +
@@ -62,7 +62,8 @@ std::string usage(const SampleProgram& p) {
            "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
 }
 
-int fail(const Error& e) {
+int fail(const Error& error) {
+    const Error e = cli::with_flag_names(error);
     std::cerr << g_name << ": error: " << e.message << "\n";
     return e.kind == ErrorKind::InvalidInput ? 2 : 1;
 }
@@ -77,7 +78,7 @@ struct SampleOptions {
     bool compare = false, validation = false;
     std::string out;  // default: out/NAME
     std::string gltf;
-    BeamRenderOptions beam;
+    BeamOptions beam;
 };
 
 // Every argument checked before anything is built, so a typo costs nothing.
@@ -180,7 +181,7 @@ int run(const SampleOptions& o) {
     report["width"] = o.width;
     report["height"] = o.height;
     report["param"] = cli::parameterization_name(o.beam.parameterization);
-    report["bounding"] = cli::bound_mode_name(o.beam.bounding);
+    report["bounding"] = cli::bound_mode_name(unsigned(o.beam.bounding));
     report["bt_triangles"] = cli::bt_triangles_json(o.beam);
     report["atlas"] = o.beam.atlas_size;
     report["frames"] = nlohmann::json::array();

@@ -16,7 +16,7 @@ struct SampleProgram {
     // Builds the scene posed at t = 0; update_mirror_teapot_scene poses it later.
     std::function<MirrorTeapotScene(const TeapotSceneOptions&)> build;
     // Adjusts the scale's beam-renderer defaults (before the command line's options apply); may be empty.
-    std::function<void(BeamRenderOptions&)> beam_defaults;
+    std::function<void(BeamOptions&)> beam_defaults;
 };
 
 // Parses argv (the usage text with --help), runs the frames, returns the exit code: 0 success, 1 runtime failure,

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
          // count (about 5,300 at 256 BT triangles per teapot, 33,000 at the error bound's full 992), so the BT meshes
          // are capped below what the bound asks (the stats say by how much) and the atlas is larger than one mirror
          // needs.
-         [](nlbt::BeamRenderOptions& b) {
+         [](nlbt::BeamOptions& b) {
              b.bt_max_triangles = std::min(b.bt_max_triangles, 384);
              b.max_beams = std::max<size_t>(b.max_beams, 16384);
              b.atlas_size = std::max(b.atlas_size, 2048);

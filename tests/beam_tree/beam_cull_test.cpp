@@ -64,7 +64,7 @@ TEST_CASE("culling is conservative: every draw a sampled ray of a beam hits is i
         for (const DrawItem& d : frame.draws) tris.push_back(world_triangles(s.scene(), d));
 
         BeamTreeOptions o;
-        o.parameterization = BeamParameterization(scene_index % 3);
+        o.parameterization = Parameterization(scene_index % 3);
         o.bump_delta = 0.2f;
         o.bump_frequency = 2.0f;
         auto tree = build_beam_tree(s.scene(), frame, s.interfaces(frame), o);

@@ -156,7 +156,7 @@ TEST_CASE("two facing curved mirrors: Eq. 5 blends level-2 directions so adjacen
         CHECK(shared > 20);
     }
     o.blend = DirectionBlend::Eq5;
-    for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3}) {
+    for (Parameterization p : {Parameterization::C0, Parameterization::S3}) {
         CAPTURE(int(p));
         o.parameterization = p;
         auto tree = s.build(o);

@@ -57,7 +57,7 @@ TEST_CASE("mirror teapot: beams per level and build / cull times at small and pa
           Case{samples::SceneScale::Paper, "paper", 2000}}) {
         CAPTURE(c.name);
         TeapotRun run = teapot_run(c.scale, c.bt);
-        for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3}) {
+        for (Parameterization p : {Parameterization::C0, Parameterization::S3}) {
             BeamTreeOptions o;
             o.aspect = 1280.0f / 1024.0f;
             o.parameterization = p;
@@ -82,8 +82,8 @@ TEST_CASE("mirror teapot: beams per level and build / cull times at small and pa
                 "(%zu back-facing, %zu off-screen), build %.2f ms, cull %.2f ms (median of 5 frames); culled "
                 "(beam, draw) pairs %zu of %zu (%.1f%%), (beam, triangle) pairs %zu of %zu (%.1f%%)\n",
                 c.name, run.scene.triangle_count(), run.scene.scene.nodes.size(), run.bt.triangle_count(),
-                p == BeamParameterization::C0 ? "C0" : "S3", beams, st.back_facing, st.outside_parent, build[2],
-                cull[2], st.draw_pairs - st.draw_pairs_kept, st.draw_pairs,
+                p == Parameterization::C0 ? "C0" : "S3", beams, st.back_facing, st.outside_parent, build[2], cull[2],
+                st.draw_pairs - st.draw_pairs_kept, st.draw_pairs,
                 100.0 * double(st.draw_pairs - st.draw_pairs_kept) / double(st.draw_pairs),
                 st.triangle_pairs - st.triangle_pairs_kept, st.triangle_pairs,
                 100.0 * double(st.triangle_pairs - st.triangle_pairs_kept) / double(st.triangle_pairs));
@@ -142,7 +142,7 @@ TEST_CASE("mirror teapot: level 2 holds the teapot's own concave parts; a convex
 TEST_CASE("mirror teapot: the bounds of the beam math stay conservative on the tree's beams (kept direction lengths)") {
     TeapotRun run = teapot_run(samples::SceneScale::Small, 500);
     std::mt19937 rng(11);
-    for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3}) {
+    for (Parameterization p : {Parameterization::C0, Parameterization::S3}) {
         CAPTURE(int(p));
         BeamTreeOptions o;
         o.parameterization = p;

@@ -59,7 +59,7 @@ PlanarSetup planar_mirror() {
 
 TEST_CASE("planar mirror: every ray of every child beam is the mirror image of an eye ray, through the virtual eye") {
     PlanarSetup s = planar_mirror();
-    for (BeamParameterization param : {BeamParameterization::C0, BeamParameterization::S3}) {
+    for (Parameterization param : {Parameterization::C0, Parameterization::S3}) {
         CAPTURE(int(param));
         BeamTreeOptions o;
         o.parameterization = param;
@@ -232,7 +232,7 @@ TEST_CASE("curved mirror: the teapot's BT mesh, every parameterization") {
     const SceneFrame frame = scene.frame(1.5f);
     const WorldBt w = world_bt(scene, frame.draws[0], bt.value());
     size_t count = 0;
-    for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3, BeamParameterization::Bump}) {
+    for (Parameterization p : {Parameterization::C0, Parameterization::S3, Parameterization::Bump}) {
         BeamTreeOptions o;
         o.parameterization = p;
         o.bump_delta = 0.1f;
@@ -292,14 +292,14 @@ TEST_CASE("project_onto_beam recovers ω and t on C0 (also outside the base), S3
     CurvedSetup s = sphere_mirror();
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    for (BeamParameterization p : {BeamParameterization::C0, BeamParameterization::S3, BeamParameterization::Bump}) {
+    for (Parameterization p : {Parameterization::C0, Parameterization::S3, Parameterization::Bump}) {
         CAPTURE(int(p));
         BeamTreeOptions o;
         o.parameterization = p;
         o.bump_delta = 0.05f;
         auto tree = s.scene.build(o);
         REQUIRE(tree.has_value());
-        const float reach = p == BeamParameterization::C0 ? 0.2f : 0.0f;
+        const float reach = p == Parameterization::C0 ? 0.2f : 0.0f;
         float worst = 0.0f, worst_residual = 0.0f;
         int checked = 0, exact = 0;
         for (size_t i = 0; i < tree->beams.size(); i += 3) {
@@ -318,7 +318,7 @@ TEST_CASE("project_onto_beam recovers ω and t on C0 (also outside the base), S3
                 exact += 1;
                 const glsl::BeamRay found = glsl::beam_ray(info, pr.omega);
                 worst_residual = std::max(worst_residual, glm::distance(found.origin + pr.t * found.dir, q) / size);
-                if (p == BeamParameterization::Bump) continue;
+                if (p == Parameterization::Bump) continue;
                 worst = std::max(worst, glm::length(pr.omega - w));
                 CHECK(pr.t == doctest::Approx(t).epsilon(1e-3));
             }
@@ -327,7 +327,7 @@ TEST_CASE("project_onto_beam recovers ω and t on C0 (also outside the base), S3
                                << ", worst residual / base size " << worst_residual);
         CHECK(worst < 1e-4f);
         CHECK(worst_residual < 1e-3f);
-        CHECK(exact >= (p == BeamParameterization::Bump ? checked * 8 / 10 : checked));
+        CHECK(exact >= (p == Parameterization::Bump ? checked * 8 / 10 : checked));
     }
 }
 
@@ -388,7 +388,7 @@ TEST_CASE("errors: budget, atlas size, missing or malformed BT meshes, bad optio
     o.max_depth = -1;
     CHECK_FALSE(build_beam_tree(s.scene.scene(), frame, in, o).has_value());
     o = {};
-    o.parameterization = BeamParameterization::Bump;
+    o.parameterization = Parameterization::Bump;
     o.bump_delta = 0.7f;  // 40°
     auto bump = build_beam_tree(s.scene.scene(), frame, in, o);
     REQUIRE_FALSE(bump.has_value());

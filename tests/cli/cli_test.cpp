@@ -31,10 +31,13 @@ Run run_nlbt(const std::string& args) {
     return r;
 }
 
-std::string data(const std::string& relative) { return nlbt::test::source_path("tests/data/" + relative); }
+std::string data(const std::string& relative) {
+    return nlbt::test::source_path("tests/data/" + relative);
+}
 
 // Renders `scene` with `extra` arguments and expects a clean bad-input failure that mentions `fragment`.
-void expect_bad_input(const std::string& scene, const std::string& fragment, const std::string& extra = "--backend embree") {
+void expect_bad_input(const std::string& scene, const std::string& fragment,
+                      const std::string& extra = "--backend embree") {
     const std::string out = nlbt::test::artifact_dir() + "/should_not_exist.png";
     std::filesystem::remove(out);
     const std::string size = extra.find("--width") == std::string::npos ? " --width 32 --height 32" : " --height 32";
@@ -87,6 +90,10 @@ TEST_CASE("bad arguments: exit code 2 and a message") {
     expect_bad_input(scene, "--time", "--backend embree --time nan");
     expect_bad_input(scene, "unknown option --frobnicate", "--backend embree --frobnicate 1");
     expect_bad_input(scene, "--backend is given twice", "--backend embree --backend gl");
+    // The library's messages name BeamOptions' fields; the tool names its options instead.
+    expect_bad_input(scene, "--atlas 8: ", "--backend embree --atlas 8");
+    expect_bad_input(data("gltf/mirror_plane.gltf"),
+                     "--max-beams 1: ", "--backend vulkan --max-beams 1 --bt-triangles 4");
     const Run no_out = run_nlbt("render " + scene + " --backend embree");
     CHECK(no_out.exit_code == 2);
     CHECK(no_out.output.find("--out") != std::string::npos);
@@ -137,18 +144,12 @@ TEST_CASE("bench prints one JSON object with per-frame timings") {
 
 TEST_CASE("beam-case: bad case files are refused with the JSON path") {
     const std::pair<const char*, const char*> cases[] = {
-        {"bad_malformed.json", "not valid JSON"},
-        {"bad_no_beam.json", "beam"},
-        {"bad_degenerate_base.json", "beam.base"},
-        {"bad_zero_direction.json", "beam.dirs[1]"},
-        {"bad_s3_without_normals.json", "beam.normals"},
-        {"bad_bump_without_delta.json", "delta_deg"},
-        {"bad_delta_too_large.json", "delta_deg"},
-        {"bad_unknown_mode.json", "modes[1]"},
-        {"bad_triangle_shape.json", "triangles[1][1]"},
-        {"bad_resolution.json", "resolution"},
-        {"bad_direction_type.json", "beam.dirs[0]"},
-        {"bad_unknown_key.json", "reslution"},
+        {"bad_malformed.json", "not valid JSON"},        {"bad_no_beam.json", "beam"},
+        {"bad_degenerate_base.json", "beam.base"},       {"bad_zero_direction.json", "beam.dirs[1]"},
+        {"bad_s3_without_normals.json", "beam.normals"}, {"bad_bump_without_delta.json", "delta_deg"},
+        {"bad_delta_too_large.json", "delta_deg"},       {"bad_unknown_mode.json", "modes[1]"},
+        {"bad_triangle_shape.json", "triangles[1][1]"},  {"bad_resolution.json", "resolution"},
+        {"bad_direction_type.json", "beam.dirs[0]"},     {"bad_unknown_key.json", "reslution"},
         {"does_not_exist.json", "does_not_exist.json"},
     };
     for (const auto& [file, fragment] : cases) {
@@ -166,7 +167,8 @@ TEST_CASE("beam-case: bad case files are refused with the JSON path") {
 TEST_CASE("beam-case: paper and tight give exactly full's image on both backends") {
     for (const char* backend : {"vulkan", "gl"}) {
         for (const char* file : {"c0_diverging.json", "s3_curved.json", "bump_20deg.json"}) {
-            const Run r = run_nlbt("beam-case " + data(std::string("beam/") + file) + " --backend " + backend + " --json");
+            const Run r =
+                run_nlbt("beam-case " + data(std::string("beam/") + file) + " --backend " + backend + " --json");
             CAPTURE(std::string(backend));
             CAPTURE(std::string(file));
             CAPTURE(r.output);

@@ -22,8 +22,8 @@ TEST_CASE("GL and Vulkan render the same mirror teapot") {
     for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
         auto device = gpu::create_device(type, test::test_device_options());
         REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
-        for (const BeamParameterization p : {BeamParameterization::S3}) {
-            BeamRenderOptions o;
+        for (const Parameterization p : {Parameterization::S3}) {
+            BeamOptions o;
             o.parameterization = p;
             o.bt_triangles = 200;
             auto r = BeamRenderer::create(**device, scene.scene, o);
@@ -50,7 +50,7 @@ TEST_CASE("GL and Vulkan render the same two mirror spheres and glass sphere at 
         for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
             auto device = gpu::create_device(type, test::test_device_options());
             REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
-            BeamRenderOptions o;
+            BeamOptions o;
             o.bt_triangles = 300;
             o.max_depth = 2;
             o.fresnel = k == 2;

@@ -58,7 +58,7 @@ Reference reference_at(const SceneFrame& frame) {
     reference::ReferenceOptions o;
     o.width = kWidth;
     o.height = kHeight;
-    o.max_depth = BeamRenderOptions{}.max_depth;
+    o.max_depth = BeamOptions{}.max_depth;
     o.exceeded = reference::ExceededShading::BaseColor;
     auto tracer = reference::ReferenceTracer::create(shared().scene.scene, frame, o);
     REQUIRE_MESSAGE(tracer.has_value(), (tracer ? std::string() : tracer.error().message));
@@ -82,10 +82,10 @@ Image8 render(BeamRenderer& r, const SceneFrame& frame, BeamFrameStats* st = nul
     return encode_srgb(*image);
 }
 
-std::unique_ptr<BeamRenderer> make(BeamParameterization p, unsigned bounding = NLBT_BOUND_TIGHT) {
-    BeamRenderOptions o;
+std::unique_ptr<BeamRenderer> make(Parameterization p, unsigned bounding = NLBT_BOUND_TIGHT) {
+    BeamOptions o;
     o.parameterization = p;
-    o.bounding = bounding;
+    o.bounding = Bounds(bounding);
     o.bt_triangles = 200;
     o.atlas_size = 1024;
     auto r = BeamRenderer::create(*shared().device, shared().scene.scene, o);
@@ -121,7 +121,7 @@ test::TestScene sphere_room() {
 TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 95 % of the mirror, 93 % at defaults") {
     test::TestScene room = sphere_room();
     reference::ReferenceOptions o = test::options(kWidth, kHeight);
-    o.max_depth = BeamRenderOptions{}.max_depth;
+    o.max_depth = BeamOptions{}.max_depth;
     o.exceeded = reference::ExceededShading::BaseColor;
     auto tracer = reference::ReferenceTracer::create(room.scene, room.frame, o);
     REQUIRE(tracer.has_value());
@@ -135,16 +135,16 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
     // 300 BT triangles, and the defaults (the BT count chosen by the error bound): as a new user renders it.
     struct Config {
         const char* name;
-        BeamParameterization param;
+        Parameterization param;
         std::optional<int> bt_triangles;
         double within;
     };
     for (const Config& c :
-         {Config{"s3", BeamParameterization::S3, 300, 0.95}, Config{"c0", BeamParameterization::C0, 300, 0.85},
-          Config{"default", BeamRenderOptions{}.parameterization, std::nullopt, 0.93}}) {
+         {Config{"s3", Parameterization::S3, 300, 0.95}, Config{"c0", Parameterization::C0, 300, 0.85},
+          Config{"default", BeamOptions{}.parameterization, std::nullopt, 0.93}}) {
         const std::string name = c.name;
         CAPTURE(name);
-        BeamRenderOptions ro;
+        BeamOptions ro;
         ro.parameterization = c.param;
         ro.bt_triangles = c.bt_triangles;
         auto renderer = BeamRenderer::create(*shared().device, room.scene, ro);
@@ -167,7 +167,7 @@ TEST_CASE("a smooth mirror sphere against Embree: S3 within 16/255 on at least 9
             MESSAGE("default BT mesh: " << st.bt_meshes[0].bt_triangles << " of " << st.bt_meshes[0].fine_triangles
                                         << " triangles, reflection error q95 " << st.bt_meshes[0].error_degrees);
             CHECK(st.bt_meshes[0].bound_met);
-            CHECK(st.bt_meshes[0].error_degrees <= BeamRenderOptions{}.bt_error_degrees);
+            CHECK(st.bt_meshes[0].error_degrees <= BeamOptions{}.bt_error_degrees);
         }
         const std::string base = "mirror_sphere_" + name + "." + test::backend_label();
         CHECK(write_png(test::artifact_dir() + "/" + base + ".png", actual).has_value());
@@ -183,8 +183,8 @@ TEST_CASE("the mirror teapot against Embree") {
     const SceneFrame frame = frame_at(0.7f);
     const Reference ref = reference_at(frame);
     const Image8 expected = encode_srgb(ref.image);
-    for (BeamParameterization p : {BeamParameterization::S3, BeamParameterization::C0}) {
-        const std::string name = p == BeamParameterization::S3 ? "s3" : "c0";
+    for (Parameterization p : {Parameterization::S3, Parameterization::C0}) {
+        const std::string name = p == Parameterization::S3 ? "s3" : "c0";
         CAPTURE(name);
         auto renderer = make(p);
         REQUIRE(renderer->update_meshes(dynamic_meshes()).has_value());
@@ -226,8 +226,8 @@ TEST_CASE("geometry LOD draws fewer pairs and stays within its error budget of f
     BeamFrameStats stats[3];
     const float budgets[3] = {0.0f, 1.0f, 4.0f};  // 0: LOD off
     for (int k = 0; k < 3; ++k) {
-        BeamRenderOptions o;
-        o.parameterization = BeamParameterization::C0;
+        BeamOptions o;
+        o.parameterization = Parameterization::C0;
         o.bt_triangles = 200;
         o.atlas_size = 1024;
         o.lod = budgets[k] > 0.0f;
@@ -264,7 +264,7 @@ TEST_CASE("geometry LOD draws fewer pairs and stays within its error budget of f
 }
 
 TEST_CASE("a moving object changes the mirror's image no more than it changes the reference's") {
-    auto renderer = make(BeamParameterization::S3);
+    auto renderer = make(Parameterization::S3);
     const float t0 = 1.0f, t1 = 1.04f;
     std::vector<Image8> gpu, ref;
     std::vector<uint8_t> mirror;
@@ -291,12 +291,12 @@ TEST_CASE("a moving object changes the mirror's image no more than it changes th
 TEST_CASE("parameters that cannot work are errors that name the option") {
     auto message = [](const auto& r) { return r.has_value() ? std::string("(no error)") : r.error().message; };
     const Scene& scene = shared().scene.scene;
-    BeamRenderOptions o;
+    BeamOptions o;
     o.bt_triangles = 0;
-    CHECK(message(BeamRenderer::create(*shared().device, scene, o)).find("--bt-triangles 0") != std::string::npos);
+    CHECK(message(BeamRenderer::create(*shared().device, scene, o)).find("bt_triangles 0") != std::string::npos);
     o = {};
     o.atlas_size = 8;
-    CHECK(message(BeamRenderer::create(*shared().device, scene, o)).find("--atlas 8") != std::string::npos);
+    CHECK(message(BeamRenderer::create(*shared().device, scene, o)).find("atlas_size 8") != std::string::npos);
     const SceneFrame frame = frame_at(0.0f);
     o = {};
     o.bt_triangles = 200;
@@ -304,7 +304,7 @@ TEST_CASE("parameters that cannot work are errors that name the option") {
     auto small = BeamRenderer::create(*shared().device, scene, o);
     REQUIRE(small.has_value());
     const std::string atlas = message((*small)->render(frame, 64, 48));
-    CHECK(atlas.find("--atlas 64") != std::string::npos);
+    CHECK(atlas.find("atlas_size 64") != std::string::npos);
     MESSAGE(atlas);
     o.atlas_size = 1024;
     o.max_beams = 10;
@@ -325,10 +325,10 @@ TEST_CASE("parameters that cannot work are errors that name the option") {
 TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bounds miss nothing against full" *
           doctest::skip()) {
     test::TestScene room = sphere_room();
-    auto render_with = [&](BeamRenderOptions::Raster raster, unsigned bounding, BeamFrameStats& st) {
-        BeamRenderOptions ro;
-        ro.parameterization = BeamParameterization::C0;
-        ro.bounding = bounding;
+    auto render_with = [&](BeamOptions::Raster raster, unsigned bounding, BeamFrameStats& st) {
+        BeamOptions ro;
+        ro.parameterization = Parameterization::C0;
+        ro.bounding = Bounds(bounding);
         ro.bt_triangles = 100;
         ro.atlas_size = 512;
         ro.raster = raster;
@@ -339,9 +339,9 @@ TEST_CASE("the pair pipeline renders the hardware path's image, and its tight bo
         return encode_srgb(*image);
     };
     BeamFrameStats hw, tight, full;
-    const Image8 hardware = render_with(BeamRenderOptions::Raster::Hardware, NLBT_BOUND_TIGHT, hw);
-    const Image8 pair_tight = render_with(BeamRenderOptions::Raster::PairPipeline, NLBT_BOUND_TIGHT, tight);
-    const Image8 pair_full = render_with(BeamRenderOptions::Raster::PairPipeline, NLBT_BOUND_FULL, full);
+    const Image8 hardware = render_with(BeamOptions::Raster::Hardware, NLBT_BOUND_TIGHT, hw);
+    const Image8 pair_tight = render_with(BeamOptions::Raster::PairPipeline, NLBT_BOUND_TIGHT, tight);
+    const Image8 pair_full = render_with(BeamOptions::Raster::PairPipeline, NLBT_BOUND_FULL, full);
     CHECK(tight.pair_pipeline);
     CHECK_FALSE(hw.pair_pipeline);
     std::vector<uint8_t> all(size_t(kWidth) * kHeight, 1);

@@ -65,8 +65,8 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders, b
 // The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics.
 Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels,
                     bool fresnel = false, int bt_triangles = 300, int atlas = 1024) {
-    BeamRenderOptions o;
-    o.parameterization = BeamParameterization::S3;
+    BeamOptions o;
+    o.parameterization = Parameterization::S3;
     o.bt_triangles = bt_triangles;
     o.max_beams = 65536;
     o.atlas_size = atlas;
@@ -283,7 +283,7 @@ TEST_CASE("under an equirectangular environment map: background and reflections 
 
     // Environment::Map without an image is an error, not a black sky.
     scene.scene.environment_map = ImageF();
-    BeamRenderOptions o;
+    BeamOptions o;
     o.bt_triangles = 64;
     auto bad = BeamRenderer::create(device(), scene.scene, o);
     REQUIRE(!bad);
@@ -301,7 +301,7 @@ struct DirectionStats {
     double mean = 0.0, worst = 0.0, first_mean = 0.0;
 };
 
-DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameterization deep,
+DirectionStats second_bounce_directions(const test::TestScene& s, Parameterization deep,
                                         DirectionBlend blend = DirectionBlend::Covering) {
     std::map<int, BtMesh> bt;  // per interface draw
     for (size_t d = 0; d < s.frame.draws.size(); ++d) {
@@ -335,7 +335,7 @@ DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameteri
     };
     BeamTreeOptions to;
     to.max_depth = 2;
-    to.parameterization = BeamParameterization::S3;
+    to.parameterization = Parameterization::S3;
     to.deep_parameterization = deep;
     to.blend = blend;
     to.atlas.width = to.atlas.height = 1024;
@@ -374,7 +374,7 @@ DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameteri
         }
     st.mean = st.samples > st.missing ? sum / double(st.samples - st.missing) : 0.0;
     st.first_mean = first_sum / double(std::max<size_t>(st.samples, 1));
-    MESSAGE("levels >= 2 " << (deep == BeamParameterization::C0 ? "C0" : "S3")
+    MESSAGE("levels >= 2 " << (deep == Parameterization::C0 ? "C0" : "S3")
                            << std::string(blend == DirectionBlend::Covering ? ", covering" : ", Eq. 5") << ": "
                            << st.samples << " second-bounce samples, " << st.missing
                            << " without their child beam; direction error "
@@ -386,28 +386,28 @@ DirectionStats second_bounce_directions(const test::TestScene& s, BeamParameteri
 
 // Levels ≥ 2 are C0 by default; S3 there is reported beside (BeamTreeOptions::deep_parameterization).
 TEST_CASE("level-2 beams carry the reference's second-bounce rays: two mirror spheres") {
-    for (BeamParameterization deep : {BeamParameterization::C0, BeamParameterization::S3}) {
+    for (Parameterization deep : {Parameterization::C0, Parameterization::S3}) {
         const DirectionStats st = second_bounce_directions(two_spheres(), deep);
         CHECK(st.samples > 200u);
         CHECK(st.missing <= st.samples / 100);
-        if (deep == BeamParameterization::C0) {
+        if (deep == Parameterization::C0) {
             CHECK(st.mean <= 2.0);  // 1.37 deg with the fitted directions (2.03 with Covering alone)
             CHECK(st.beyond10 <= st.samples / 100);
         }
     }
     // The paper's Eq. 5 beside: about the same mean, more outliers.
-    const DirectionStats eq5 = second_bounce_directions(two_spheres(), BeamParameterization::C0, DirectionBlend::Eq5);
+    const DirectionStats eq5 = second_bounce_directions(two_spheres(), Parameterization::C0, DirectionBlend::Eq5);
     CHECK(eq5.samples > 200u);
 }
 
 // Today's figures, pinned: mean 3.6 deg, 279 of 4,800 samples beyond 10 deg, with the directions fitted to the
 // parents' landed rays (Covering alone: 13.5 deg and 2,201; Eq. 5 alone: 35.7 deg).
 TEST_CASE("level-2 beams carry the reference's second-bounce rays: a glass sphere's exit") {
-    const DirectionStats covering = second_bounce_directions(glass_sphere(), BeamParameterization::C0);
+    const DirectionStats covering = second_bounce_directions(glass_sphere(), Parameterization::C0);
     CHECK(covering.samples > 2000u);
     CHECK(covering.missing <= covering.samples / 100);
     CHECK(covering.mean <= 4.5);
     CHECK(covering.beyond10 <= covering.samples / 10);
-    const DirectionStats eq5 = second_bounce_directions(glass_sphere(), BeamParameterization::C0, DirectionBlend::Eq5);
+    const DirectionStats eq5 = second_bounce_directions(glass_sphere(), Parameterization::C0, DirectionBlend::Eq5);
     CHECK(covering.mean < eq5.mean);
 }

@@ -62,7 +62,7 @@ TEST_CASE("the mirror mask is where the reference's camera rays hit a mirror fir
     EvaluateOptions eval;
     eval.aspect = 64.0f / 48.0f;
     const SceneFrame frame = evaluate_scene(*scene, eval);
-    auto ref = cli::render_mirror_reference(*scene, frame, 64, 48, BeamRenderOptions{});
+    auto ref = cli::render_mirror_reference(*scene, frame, 64, 48, BeamOptions{});
     REQUIRE(ref.has_value());
     // The eye pass's view of the same frame: mirrors in the placeholder colour, everything else as the reference.
     reference::ReferenceOptions eye;

@@ -1,0 +1,59 @@
+// What a frame of the beam renderer did: beams, pairs, fragments, overdraw, and where the time went.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace nlbt {
+
+// The BT mesh of one mirror/refractor primitive, as BeamRenderer::create built it.
+struct BtMeshInfo {
+    int mesh = -1, primitive = -1;
+    size_t fine_triangles = 0, bt_triangles = 0;
+    bool chosen = false;           // by the error bound (BeamRenderOptions::bt_triangles unset)
+    bool bound_met = true;         // chosen: the bound was met within bt_max_triangles
+    float error_degrees = 0;       // the reflection error's 95 % quantile , any choice
+    float mean_error_degrees = 0;  // its area-weighted mean
+};
+
+struct BeamFrameStats {
+    std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (static: BeamRenderer::bt_meshes)
+    size_t beams = 0;                           // beams rendered, all levels
+    std::vector<int> beams_per_level;           // [k]: level k + 1
+    std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
+    std::vector<size_t> pairs_per_level;        // [k]: level k + 1's share of pairs_drawn
+    uint64_t atlas_bytes = 0;            // GPU memory of the atlases (hits, depth, two shaded atlases), any depth
+    size_t scene_triangles = 0;          // triangles of the frame's draws
+    size_t pairs_drawn = 0;              // (beam, scene triangle) pairs sent to the beam pass after all culling
+    size_t pairs_before_cull = 0;        // (beam, scene triangle) pairs without culling
+    size_t pairs_after_object_cull = 0;  // after the tree's per-object culling, before the per-triangle one
+    size_t pairs_cluster_empty = 0;      // of those, in clusters of 32 triangles that no ray of the beam reaches
+    uint64_t fragments = 0;              // beam-pass fragments rasterized (bounding_px summed over beams)
+    uint64_t covered_px = 0;             // atlas texels holding a hit
+    bool pair_pipeline = false;          // the beams went through the pair pipeline (else BeamPass)
+    size_t pairs_quick = 0;              // pairs rasterized from the quick bound (pair pipeline, CPU bound sources)
+    size_t pairs_quick_empty = 0;        // CPU bound sources: pairs the quick bound showed no ray can hit
+    size_t pairs_large = 0;              // pair pipeline: pairs bounded by a polygon cut into tiles
+    int pair_resubmits = 0;              // pair pipeline: renders repeated because a list outgrew its buffer
+    bool lod = false;                    // geometry LOD was on (BeamRenderOptions::lod)
+    size_t lod_object_pairs = 0;         // (beam, object) pairs drawn at a coarser LOD level than the full mesh
+    size_t lod_pairs_saved = 0;          // (beam, triangle) pairs those levels left out
+    double overdraw = 0.0;               // fragments / covered_px (0 when nothing is covered)
+    size_t unmapped_mirror_px = 0;       // mirror pixels of the image whose BT triangle had no beam (should be 0)
+    // Wall time of each stage on the CPU. The beam pass and the shading submit without waiting for the GPU (the
+    // frame waits once, for the image), so what the GPU does for them shows in gpu_ms, and in the wall time of the
+    // stage that waits: the composite.
+    struct {
+        double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
+        double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)
+    } ms;
+    // GPU execution time of the stages' submissions (timestamps; gpu_timed false where the device has none).
+    // A stage's wall time (ms) minus this is what the CPU adds: recording, uploads, bounds, waiting.
+    bool gpu_timed = false;
+    struct {
+        double beams = 0, shade = 0, composite = 0;
+    } gpu_ms;
+};
+
+}  // namespace nlbt
