@@ -2,7 +2,7 @@
 add_library(nlbt_app STATIC render_job.cpp args.cpp beam_case_file.cpp plot.cpp beam_commands.cpp beam_options.cpp
   bench_command.cpp mirror_bench.cpp mirror_compare.cpp progress.cpp beam_stats_json.cpp)
 target_include_directories(nlbt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nlbt_app PUBLIC nlbt_backends nlbt_reference nlohmann_json::nlohmann_json
+target_link_libraries(nlbt_app PUBLIC nlbt_api nlbt_backends nlbt_reference nlohmann_json::nlohmann_json
   PRIVATE nlbt_warnings nlbt_scenes)
 
 add_executable(nlbt main.cpp)

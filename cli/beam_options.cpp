@@ -185,15 +185,6 @@ std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMes
     return notes;
 }
 
-bool scene_has_mirrors(const Scene& scene) {
-    for (const Mesh& mesh : scene.meshes)
-        for (const Primitive& p : mesh.primitives)
-            if (const SurfaceKind k = scene.material(p.material).kind();
-                k == SurfaceKind::Mirror || k == SurfaceKind::Refractor)
-                return true;
-    return false;
-}
-
 Result<TeapotPreset> teapot_preset(const std::string& scale) {
     TeapotPreset preset;
     if (scale == "small") return preset;

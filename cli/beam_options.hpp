@@ -52,7 +52,6 @@ std::vector<std::string> bt_mesh_notes(const Scene& scene, std::span<const BtMes
                                        const BeamOptions& options);
 
 // Whether some primitive of the scene has a perfect-mirror or refractor material (the scenes BeamRenderer is for).
-bool scene_has_mirrors(const Scene& scene);
 
 // The mirror-teapot scene's sizes and renderer defaults per scale: "small" for tests, "paper" for the
 // paper's Fig. 1 (about 78K triangles, about 940 beams, a 2048² atlas, 1280×1024).

@@ -1,12 +1,11 @@
-// Renders a scene with the GPU eye pass on a chosen backend, or with the Embree reference.
+// Renders a scene through the public API (nlbt/renderer.hpp) on a chosen backend, or with the Embree reference.
 #include "render_job.hpp"
 #include "core/clock.hpp"
 
 #include <nlbt/scene.hpp>
-#include "backends.hpp"
-#include "beam_options.hpp"
 #include "reference/reference_renderer.hpp"
-#include "render/eye_pass.hpp"
+
+#include <nlbt/renderer.hpp>
 
 #include <chrono>
 
@@ -33,9 +32,9 @@ struct RenderSession::Impl {
     RenderRequest request;
     std::string device_name;
     double setup_ms = 0.0;
-    std::unique_ptr<gpu::Device> device;  // GPU renderers
-    std::unique_ptr<EyePass> pass;        // destroyed before the device (declared after it)
-    std::unique_ptr<BeamRenderer> beams;  // instead of pass when the scene has mirrors
+    // GPU renderers: the library's public front door, as an application uses it.
+    std::unique_ptr<Context> context;
+    std::unique_ptr<SceneRenderer> renderer;  // destroyed before the context (declared after it)
 };
 
 RenderSession::RenderSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -55,23 +54,17 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const Scene& scene,
     if (request.renderer == Renderer::Embree) {
         impl->device_name = "Embree 3 (CPU)";
     } else {
-        gpu::DeviceOptions device_options;
-        device_options.validation = request.validation;
-        device_options.on_message = request.on_message;
-        const auto type = request.renderer == Renderer::Vulkan ? gpu::BackendType::Vulkan : gpu::BackendType::OpenGL;
-        auto device = gpu::create_device(type, device_options);
-        if (!device) return device.error();
-        impl->device = std::move(device).value();
-        impl->device_name = impl->device->info().device_name + " (" + impl->device->info().api_version + ")";
-        if (scene_has_mirrors(scene)) {
-            auto beams = BeamRenderer::create(*impl->device, scene, request.beam);
-            if (!beams) return beams.error();
-            impl->beams = std::move(beams).value();
-        } else {
-            auto pass = EyePass::create(*impl->device, scene);
-            if (!pass) return pass.error();
-            impl->pass = std::move(pass).value();
-        }
+        ContextDesc desc;
+        desc.backend = request.renderer == Renderer::Vulkan ? Backend::Vulkan : Backend::OpenGL;
+        desc.validation = request.validation;
+        desc.on_message = request.on_message;
+        auto context = Context::create(desc);
+        if (!context) return context.error();
+        impl->context = std::move(context).value();
+        impl->device_name = impl->context->device_name();
+        auto renderer = impl->context->create_renderer(scene, request.beam);
+        if (!renderer) return renderer.error();
+        impl->renderer = std::move(renderer).value();
     }
     impl->setup_ms = ms_since(t0);
     return std::unique_ptr<RenderSession>(new RenderSession(std::move(impl)));
@@ -83,6 +76,24 @@ Result<RenderResult> RenderSession::render(float time) {
     RenderResult out;
     out.device = impl_->device_name;
     out.setup_ms = impl_->setup_ms;
+    if (impl_->renderer) {
+        FrameDesc desc;
+        desc.width = request.width;
+        desc.height = request.height;
+        desc.time = time;
+        auto frame = impl_->renderer->render(desc);
+        if (!frame) return frame.error();
+        out.image = std::move(frame->image);
+        out.draws = frame->draws;
+        out.triangles = frame->triangles;
+        out.default_camera = frame->default_camera;
+        out.default_lights = frame->default_lights;
+        out.render_ms = frame->render_ms - frame->readback_ms;
+        out.readback_ms = frame->readback_ms;
+        out.beam_rendered = frame->beam_traced;
+        out.beam_stats = std::move(frame->stats);
+        return out;
+    }
     EvaluateOptions eval;
     eval.time = time;
     eval.aspect = float(request.width) / float(request.height);
@@ -97,35 +108,17 @@ Result<RenderResult> RenderSession::render(float time) {
     }
     // Only worth telling when some surface is lit by it.
     out.default_lights = frame.default_lights && any_lit;
-
     const auto t0 = Clock::now();
-    if (impl_->beams) {
-        auto image = impl_->beams->render(frame, request.width, request.height, &out.beam_stats);
-        if (!image) return image.error();
-        out.beam_rendered = true;
-        out.render_ms = ms_since(t0);
-        out.image = std::move(image).value();
-        return out;
-    }
-    if (!impl_->pass) {
-        reference::ReferenceOptions options;
-        options.width = request.width;
-        options.height = request.height;
-        options.max_depth = request.max_depth;
-        options.exceeded =
-            request.beam.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
-        options.fresnel = request.beam.fresnel;
-        auto image = reference::render_reference(scene, frame, options);
-        if (!image) return image.error();
-        out.render_ms = ms_since(t0);
-        out.image = std::move(image).value();
-        return out;
-    }
-    EyePassStats stats;
-    auto image = impl_->pass->render(frame, request.width, request.height, &stats);
+    reference::ReferenceOptions options;
+    options.width = request.width;
+    options.height = request.height;
+    options.max_depth = request.max_depth;
+    options.exceeded =
+        request.beam.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
+    options.fresnel = request.beam.fresnel;
+    auto image = reference::render_reference(scene, frame, options);
     if (!image) return image.error();
-    out.render_ms = stats.upload_ms + stats.render_ms;
-    out.readback_ms = stats.readback_ms;
+    out.render_ms = ms_since(t0);
     out.image = std::move(image).value();
     return out;
 }

@@ -11,7 +11,9 @@ file(GLOB NLBT_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/beam_tree/*.cpp)
 add_library(nlbt_core STATIC ${NLBT_CORE_SOURCES})
 # include/nlbt: the public API; engine/: the private headers, for the library's own targets and tests only.
-target_include_directories(nlbt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+configure_file(${PROJECT_SOURCE_DIR}/include/nlbt/version.hpp.in ${PROJECT_BINARY_DIR}/include/nlbt/version.hpp @ONLY)
+target_include_directories(nlbt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(nlbt_core
   PUBLIC glm::glm nlbt_shader_headers

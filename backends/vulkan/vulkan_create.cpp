@@ -344,7 +344,7 @@ EnabledFeatures read_chain(const VkPhysicalDeviceFeatures2* chain) {
 
 }  // namespace
 
-Result<std::unique_ptr<Device>> create_vulkan_device_over(const VulkanExternalObjects& objects,
+Result<std::unique_ptr<Device>> create_vulkan_device_over(const VulkanObjects& objects,
                                                           const VulkanDeviceOptions& options) {
     const std::string where = "create_vulkan_device_over: ";
     if (!objects.instance || !objects.physical_device || !objects.device || !objects.queue)

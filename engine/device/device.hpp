@@ -26,7 +26,7 @@ const char* backend_name(BackendType type);
 
 enum class Format {
     RGBA8Unorm,
-    RGBA8Srgb,     // sampled: decoded to linear before filtering
+    RGBA8Srgb,  // sampled: decoded to linear before filtering
     RGBA16Float,
     RGBA32Float,
     R32Uint,
@@ -39,8 +39,8 @@ bool is_depth_format(Format format);
 enum BufferUsage : uint32_t {
     BufferUsageStorage = 1u << 0,  // read (and written) by shaders, including the vertex stage (vertex pulling)
     BufferUsageUniform = 1u << 1,
-    BufferUsageIndex = 1u << 2,    // 32-bit indices
-    BufferUsageIndirect = 1u << 3, // arguments of dispatch_indirect and draw_indirect, and draw counts
+    BufferUsageIndex = 1u << 2,     // 32-bit indices
+    BufferUsageIndirect = 1u << 3,  // arguments of dispatch_indirect and draw_indirect, and draw counts
 };
 
 // What dispatch_indirect reads at its offset (the layout of VkDispatchIndirectCommand and GL's).
@@ -227,8 +227,8 @@ public:
 struct ColorAttachment {
     Texture* texture = nullptr;
     LoadOp load = LoadOp::Load;
-    float clear_color[4] = {0, 0, 0, 0};   // float and unorm formats
-    uint32_t clear_uint[4] = {0, 0, 0, 0}; // uint formats
+    float clear_color[4] = {0, 0, 0, 0};    // float and unorm formats
+    uint32_t clear_uint[4] = {0, 0, 0, 0};  // uint formats
 };
 
 struct RenderPassDesc {
@@ -292,9 +292,9 @@ public:
     virtual void fill_buffer(Buffer& buffer, uint64_t offset, uint64_t bytes, uint32_t value) = 0;
 };
 
-enum class MessageSeverity { Info, Warning, Error };
-// Receives driver and validation-layer messages. Tests count them: the suite expects none.
-using MessageCallback = std::function<void(MessageSeverity, const std::string&)>;
+// The public message types (nlbt/result.hpp), for the backends.
+using nlbt::MessageCallback;
+using nlbt::MessageSeverity;
 
 // What a device can do beyond the interface's baseline, asked once at creation (instead of probing or
 // matching device names).
@@ -302,21 +302,21 @@ struct DeviceFeatures {
     bool compute = false;                // compute pipelines, dispatch, dispatch_indirect, fill_buffer
     bool vertex_storage_writes = false;  // vertex shaders may write storage buffers (and use atomics)
     bool fragment_storage_writes = false;
-    bool int64_atomics = false;          // 64-bit atomics on storage buffers
-    bool multi_draw_indirect = false;    // draw_indirect with max_draws > 1
-    bool draw_indirect_count = false;    // draw_indirect with a GPU-written draw count
-    bool timestamps = false;             // QueryType::Timestamp and write_timestamp
+    bool int64_atomics = false;        // 64-bit atomics on storage buffers
+    bool multi_draw_indirect = false;  // draw_indirect with max_draws > 1
+    bool draw_indirect_count = false;  // draw_indirect with a GPU-written draw count
+    bool timestamps = false;           // QueryType::Timestamp and write_timestamp
     // The device is a CPU (a software rasterizer such as llvmpipe or lavapipe): its vertex stage is slow
     // and single-threaded, compute and fragments use every core.
     bool software = false;
-    uint32_t max_compute_groups_x = 0;   // largest dispatch in x
+    uint32_t max_compute_groups_x = 0;  // largest dispatch in x
 };
 
 struct DeviceInfo {
     BackendType backend = BackendType::Vulkan;
-    std::string device_name;   // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
-    std::string api_version;   // e.g. "Vulkan 1.3.230" or "OpenGL 4.5 (Core Profile) Mesa 22.3.6"
-    bool spirv_shaders = true; // GL: false when the driver's own GLSL compiler is used
+    std::string device_name;    // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string api_version;    // e.g. "Vulkan 1.3.230" or "OpenGL 4.5 (Core Profile) Mesa 22.3.6"
+    bool spirv_shaders = true;  // GL: false when the driver's own GLSL compiler is used
     uint32_t max_texture_size = 0;
     bool owns_context = true;  // false when created over an application's own GPU objects
     DeviceFeatures features;

@@ -152,6 +152,9 @@ SceneFrame evaluate_scene(const Scene& scene, const EvaluateOptions& options) {
         }
     }
 
+    std::vector<const glm::mat4*> override_local(n, nullptr);
+    for (const NodeTransform& t : options.node_transforms) override_local[size_t(t.node)] = &t.local;
+
     SceneFrame frame;
     frame.node_world.assign(n, glm::mat4(1.0f));
     // Parents before children: a depth-first walk from every parentless node (the graph is a forest).
@@ -162,7 +165,9 @@ SceneFrame evaluate_scene(const Scene& scene, const EvaluateOptions& options) {
         const size_t i = size_t(stack.back());
         stack.pop_back();
         const Node& node = scene.nodes[i];
-        const glm::mat4 local = node.matrix ? *node.matrix : local_matrix(translation[i], rotation[i], scale[i]);
+        const glm::mat4 local = override_local[i] ? *override_local[i]
+                                : node.matrix     ? *node.matrix
+                                                  : local_matrix(translation[i], rotation[i], scale[i]);
         frame.node_world[i] = node.parent == -1 ? local : frame.node_world[size_t(node.parent)] * local;
         for (int c : node.children) stack.push_back(c);
     }
@@ -278,6 +283,15 @@ glm::mat4 CameraView::perspective(float aspect) const {
         p[3][2] = -znear;
     }
     return p;
+}
+
+bool scene_has_mirrors(const Scene& scene) {
+    for (const Mesh& mesh : scene.meshes)
+        for (const Primitive& p : mesh.primitives)
+            if (const SurfaceKind k = scene.material(p.material).kind();
+                k == SurfaceKind::Mirror || k == SurfaceKind::Refractor)
+                return true;
+    return false;
 }
 
 }  // namespace nlbt

@@ -256,6 +256,21 @@ private:
 
 }  // namespace
 
+Status validate_transforms(const Scene& scene, std::span<const NodeTransform> transforms) {
+    std::vector<uint8_t> seen(scene.nodes.size(), 0);
+    for (size_t i = 0; i < transforms.size(); ++i) {
+        const NodeTransform& t = transforms[i];
+        const std::string where = "node_transforms[" + std::to_string(i) + "]";
+        if (t.node < 0 || size_t(t.node) >= scene.nodes.size())
+            return Error::invalid(where + ": node " + std::to_string(t.node) + " is not within 0.." +
+                                  std::to_string(int(scene.nodes.size()) - 1));
+        if (seen[size_t(t.node)]++)
+            return Error::invalid(where + ": node " + std::to_string(t.node) + " is given twice");
+        if (!finite(t.local)) return Error::invalid(where + ": the matrix is not finite");
+    }
+    return ok();
+}
+
 Status validate_camera(const CameraView& c) {
     if (!finite(c.world)) return Error::invalid("camera: world is not finite");
     const glm::mat3 r(c.world);

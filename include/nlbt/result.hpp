@@ -2,6 +2,7 @@
 // where, never as a crash or a partial result.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -44,6 +45,11 @@ public:
 private:
     std::variant<T, Error> state_;
 };
+
+// Driver and validation-layer messages (and the library's notes), handed to the application as they come, on the
+// thread that made the call that caused them. The tests count them: their suite expects none.
+enum class MessageSeverity { Info, Warning, Error };
+using MessageCallback = std::function<void(MessageSeverity, const std::string&)>;
 
 // Result<void>: success or an Error.
 struct Ok {};

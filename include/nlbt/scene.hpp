@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -173,6 +174,9 @@ struct Scene {
     const Material& material(int index) const;
 };
 
+// Whether some primitive is a mirror or a refractor (then the scene is beam traced).
+bool scene_has_mirrors(const Scene& scene);
+
 // ---- The scene evaluated at one time t: flat world-space lists every renderer consumes. ----
 
 struct DrawItem {
@@ -239,10 +243,21 @@ struct SceneFrame {
 
 // ---- Evaluation: the scene at time t (animation sampling, world transforms, the camera, the lights). ----
 
+// The application's transform of one node for one frame: it replaces the node's local transform (TRS, matrix or
+// animation), so the node's children move with it.
+struct NodeTransform {
+    int node = -1;  // index into Scene::nodes
+    glm::mat4 local{1.0f};
+};
+
 struct EvaluateOptions {
     float time = 0.0f;    // seconds; animations are sampled here (clamped to each channel's key range)
     float aspect = 1.0f;  // of the output, used to frame a default camera
+    std::span<const NodeTransform> node_transforms;  // read during the call only; checked by validate_transforms
 };
+
+// Node indices in range, each node at most once, finite matrices (messages name the entry).
+Status validate_transforms(const Scene& scene, std::span<const NodeTransform> transforms);
 
 // Samples one animation channel at time t (linear / step / cubic spline; rotations by slerp).
 glm::vec4 sample_channel(const AnimationChannel& channel, float t);

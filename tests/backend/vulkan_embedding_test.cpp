@@ -127,8 +127,8 @@ struct App {
         vkGetDeviceQueue(device, family, 0, &queue);
     }
 
-    gpu::VulkanExternalObjects objects() const {
-        gpu::VulkanExternalObjects o;
+    VulkanObjects objects() const {
+        VulkanObjects o;
         o.instance = instance;
         o.physical_device = physical;
         o.device = device;

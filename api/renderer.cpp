@@ -1,0 +1,228 @@
+// The public Context and SceneRenderer: a device from the backend factory, and per scene the beam renderer (mirrors
+// or refractors) or the eye pass alone; frames evaluated from the application's FrameDesc and checked at this edge.
+#include <nlbt/gltf.hpp>
+#include <nlbt/renderer.hpp>
+
+#include "backends.hpp"
+#include "core/clock.hpp"
+#include "render/beam_renderer.hpp"
+#include "render/eye_pass.hpp"
+#include "shared/scene_data.h"
+
+#ifdef NLBT_HAVE_VULKAN
+#include "vulkan/vulkan_device.hpp"
+#endif
+#ifdef NLBT_HAVE_GL
+#include "gl/gl_device.hpp"
+#endif
+
+#include <cmath>
+
+namespace nlbt {
+
+const char* backend_name(Backend backend) {
+    return backend == Backend::Vulkan ? "vulkan" : "gl";
+}
+
+struct Context::Impl {
+    Backend backend = Backend::Vulkan;
+    std::unique_ptr<gpu::Device> device;
+    std::string device_name;
+};
+
+struct SceneRenderer::Impl {
+    Context::Impl* context = nullptr;
+    const Scene* scene = nullptr;
+    BeamOptions options;
+    // One of the two: the beam renderer when the scene has mirrors or refractors, else the eye pass.
+    std::unique_ptr<BeamRenderer> beams;
+    std::unique_ptr<EyePass> eye;
+    size_t max_size = 0;
+};
+
+namespace {
+
+Result<std::unique_ptr<gpu::Device>> create_device(const ContextDesc& desc) {
+    if (desc.backend == Backend::Vulkan) {
+#ifdef NLBT_HAVE_VULKAN
+        gpu::VulkanDeviceOptions o;
+        o.validation = desc.validation;
+        o.on_message = desc.on_message;
+        if (desc.vulkan) return gpu::create_vulkan_device_over(*desc.vulkan, o);
+        return gpu::create_vulkan_device(o);
+#else
+        return Error::runtime("ContextDesc::backend Vulkan: this nlbt was built without it (NLBT_WITH_VULKAN=OFF)");
+#endif
+    }
+    if (desc.vulkan) return Error::invalid("ContextDesc::vulkan is set but ContextDesc::backend is OpenGL");
+#ifdef NLBT_HAVE_GL
+    gpu::GlDeviceOptions o;
+    o.debug_output = desc.validation;
+    o.on_message = desc.on_message;
+    if (desc.gl_use_current_context) return gpu::create_gl_device_over_current_context(o);
+    return gpu::create_gl_device(o);
+#else
+    return Error::runtime("ContextDesc::backend OpenGL: this nlbt was built without it (NLBT_WITH_GL=OFF)");
+#endif
+}
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+Status validate_lights(const std::vector<WorldLight>& lights) {
+    if (lights.size() > NLBT_MAX_LIGHTS)
+        return Error::invalid("FrameDesc::lights: " + std::to_string(lights.size()) + " lights, at most " +
+                              std::to_string(NLBT_MAX_LIGHTS));
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const WorldLight& l = lights[i];
+        const std::string where = "FrameDesc::lights[" + std::to_string(i) + "]";
+        if (!finite(l.position) || !finite(l.direction) || !finite(l.color) || !std::isfinite(l.intensity) ||
+            !std::isfinite(l.range) || !std::isfinite(l.inner_cone_cos) || !std::isfinite(l.outer_cone_cos))
+            return Error::invalid(where + ": a value is not finite");
+        if (l.type != LightType::Point && std::abs(glm::length(l.direction) - 1.0f) > 1e-3f)
+            return Error::invalid(where + ": direction is not a unit vector");
+        if (l.intensity < 0.0f || l.range < 0.0f) return Error::invalid(where + ": intensity or range is negative");
+    }
+    return ok();
+}
+
+// The frame the renderers draw: the scene evaluated at desc.time with the application's transforms, camera and
+// lights. Every error names the FrameDesc field.
+Result<SceneFrame> make_frame(const Scene& scene, const FrameDesc& desc, size_t max_size) {
+    if (desc.width < 1 || desc.height < 1 || size_t(desc.width) > max_size || size_t(desc.height) > max_size)
+        return Error::invalid("FrameDesc::width/height " + std::to_string(desc.width) + "x" +
+                              std::to_string(desc.height) + ": not within 1.." + std::to_string(max_size) +
+                              " on this device");
+    if (!std::isfinite(desc.time)) return Error::invalid("FrameDesc::time is not finite");
+    if (Status s = validate_transforms(scene, desc.node_transforms); !s)
+        return Error::invalid("FrameDesc::" + s.error().message);
+    if (!std::isfinite(desc.jitter_px.x) || !std::isfinite(desc.jitter_px.y) || std::abs(desc.jitter_px.x) > 1.0f ||
+        std::abs(desc.jitter_px.y) > 1.0f)
+        return Error::invalid("FrameDesc::jitter_px is not within [-1, 1] pixels");
+    if (desc.lights) NLBT_TRY(validate_lights(*desc.lights));
+
+    EvaluateOptions eval;
+    eval.time = desc.time;
+    eval.aspect = float(desc.width) / float(desc.height);
+    eval.node_transforms = desc.node_transforms;
+    SceneFrame frame = evaluate_scene(scene, eval);
+    if (desc.view) {
+        frame.camera.world = glm::inverse(*desc.view);
+        frame.camera.is_default = false;
+    }
+    if (desc.projection) frame.camera.projection_matrix = *desc.projection;
+    frame.camera.jitter_ndc = 2.0f * desc.jitter_px / glm::vec2(float(desc.width), float(desc.height));
+    if (Status s = validate_camera(frame.camera); !s) {
+        // The camera's fields come from FrameDesc::view / projection when given.
+        std::string m = s.error().message;
+        if (desc.view) m = "FrameDesc::view: " + m;
+        if (desc.projection) m = "FrameDesc::projection: " + m;
+        return Error::invalid(m);
+    }
+    if (desc.lights) {
+        frame.lights = *desc.lights;
+        frame.default_lights = false;
+    }
+    return frame;
+}
+
+}  // namespace
+
+Context::Context(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Context::~Context() = default;
+
+Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
+    auto device = create_device(desc);
+    if (!device) return device.error();
+    auto impl = std::make_unique<Impl>();
+    impl->backend = desc.backend;
+    impl->device = std::move(device).value();
+    impl->device_name = impl->device->info().device_name + " (" + impl->device->info().api_version + ")";
+    return std::unique_ptr<Context>(new Context(std::move(impl)));
+}
+
+Backend Context::backend() const {
+    return impl_->backend;
+}
+
+const std::string& Context::device_name() const {
+    return impl_->device_name;
+}
+
+Result<std::unique_ptr<SceneRenderer>> Context::create_renderer(const Scene& scene, const BeamOptions& options) {
+    NLBT_TRY(validate_scene(scene));
+    NLBT_TRY(validate(options));
+    auto impl = std::make_unique<SceneRenderer::Impl>();
+    impl->context = impl_.get();
+    impl->scene = &scene;
+    impl->options = options;
+    impl->max_size = impl_->device->info().max_texture_size;
+    if (scene_has_mirrors(scene)) {
+        auto beams = BeamRenderer::create(*impl_->device, scene, options);
+        if (!beams) return beams.error();
+        impl->beams = std::move(beams).value();
+    } else {
+        auto eye = EyePass::create(*impl_->device, scene);
+        if (!eye) return eye.error();
+        impl->eye = std::move(eye).value();
+    }
+    return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
+}
+
+SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SceneRenderer::~SceneRenderer() = default;
+
+Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
+    const auto t0 = Clock::now();
+    const Scene& scene = *impl_->scene;
+    auto frame = make_frame(scene, desc, impl_->max_size);
+    if (!frame) return frame.error();
+    FrameResult out;
+    out.default_camera = frame->camera.is_default;
+    out.draws = frame->draws.size();
+    bool any_lit = false;
+    for (const DrawItem& d : frame->draws) {
+        const Primitive& p = scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        out.triangles += p.triangle_count();
+        any_lit = any_lit || scene.material(p.material).kind() == SurfaceKind::Diffuse;
+    }
+    // Only worth telling when some surface is lit by it.
+    out.default_lights = frame->default_lights && any_lit;
+    if (impl_->beams) {
+        auto image = impl_->beams->render(*frame, desc.width, desc.height, &out.stats);
+        if (!image) return image.error();
+        out.image = std::move(image).value();
+        out.beam_traced = true;
+    } else {
+        EyePassStats eye;
+        auto image = impl_->eye->render(*frame, desc.width, desc.height, &eye);
+        if (!image) return image.error();
+        out.image = std::move(image).value();
+        out.readback_ms = eye.readback_ms;
+    }
+    out.render_ms = ms_since(t0);
+    return out;
+}
+
+Status SceneRenderer::update_meshes(std::span<const int> meshes) {
+    const Scene& scene = *impl_->scene;
+    for (size_t i = 0; i < meshes.size(); ++i)
+        if (meshes[i] < 0 || size_t(meshes[i]) >= scene.meshes.size())
+            return Error::invalid("update_meshes: meshes[" + std::to_string(i) + "] = " + std::to_string(meshes[i]) +
+                                  " is not a mesh of the scene");
+    if (impl_->beams) return impl_->beams->update_meshes(meshes);
+    for (int m : meshes) NLBT_TRY(impl_->eye->update_mesh(m));
+    return ok();
+}
+
+std::span<const BtMeshInfo> SceneRenderer::bt_meshes() const {
+    if (impl_->beams) return impl_->beams->bt_meshes();
+    return {};
+}
+
+const BeamOptions& SceneRenderer::options() const {
+    return impl_->options;
+}
+
+}  // namespace nlbt

@@ -1,0 +1,131 @@
+// The library's front door: a Context (one GPU device, Vulkan or OpenGL) and a SceneRenderer per scene, which
+// renders frames of that scene with the application's camera and transforms — mirrors and refractors beam traced
+// (the paper's method), everything else rasterized once from the eye.
+//
+// Lifetimes: a Context outlives its SceneRenderers; the Scene given to create_renderer outlives its renderer and
+// keeps its meshes' vertex and index counts (vertex data may change: update_meshes). Threads: a Context and its
+// renderers are used from one thread at a time; on OpenGL that thread has the context current (nlbt's own, made
+// current by Context::create, or the application's). Nothing is shared between Contexts.
+//
+// What a frame costs today: render() records and submits the frame on the Context's queue and waits for it, then
+// hands back the picture as a CPU image (linear RGBA, row 0 at the top). Recording into the application's own
+// command buffer and render targets, without a CPU wait, is not built yet (docs/EMBEDDING.md says what is).
+#pragma once
+
+#include <nlbt/image.hpp>
+#include <nlbt/options.hpp>
+#include <nlbt/result.hpp>
+#include <nlbt/scene.hpp>
+#include <nlbt/stats.hpp>
+
+#include <glm/glm.hpp>
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace nlbt {
+
+enum class Backend { Vulkan, OpenGL };
+const char* backend_name(Backend backend);  // "vulkan", "gl"
+
+struct VulkanObjects;  // nlbt/vulkan.hpp
+
+struct ContextDesc {
+    Backend backend = Backend::Vulkan;
+    // Vulkan: the validation layer (nlbt's own instance enables it; over the application's objects the application
+    // does, see VulkanObjects). OpenGL: KHR_debug output. Either way the messages go to on_message.
+    bool validation = false;
+    MessageCallback on_message;
+    // Vulkan over the application's instance, device and queue; nullptr: nlbt creates and owns its own (headless).
+    const VulkanObjects* vulkan = nullptr;
+    // OpenGL over the context current on the calling thread (4.5 core, EGL or GLX); false: nlbt creates a headless
+    // EGL context of its own and makes it current. Over the application's context nlbt restores the GL state it
+    // touches (clip control, framebuffer, program and vertex-array bindings) when a call returns.
+    bool gl_use_current_context = false;
+};
+
+// What one frame is: when, from where, and what the application moved.
+struct FrameDesc {
+    int width = 0, height = 0;  // the picture, in pixels
+    float time = 0.0f;          // the scene's animations are sampled here (seconds)
+    // The application's camera: world to camera space (rigid) and camera to clip space in nlbt's convention (depth in
+    // [0, 1], NDC y = -1 at the top row: Vulkan's; clip_from_gl converts an OpenGL one). Unset: the scene's camera
+    // (or a default one framing the scene).
+    std::optional<glm::mat4> view;
+    std::optional<glm::mat4> projection;
+    glm::vec2 jitter_px{0.0f};  // sub-pixel offset of the picture (temporal anti-aliasing), within [-1, 1] pixels
+    // Per-frame transforms of scene nodes (the application's objects), replacing their local transforms.
+    std::span<const NodeTransform> node_transforms;
+    // Lights of this frame in world space; unset: the scene's (or a default light when it has none).
+    std::optional<std::vector<WorldLight>> lights;
+};
+
+struct FrameResult {
+    ImageF image;              // linear RGBA, row 0 at the top
+    bool beam_traced = false;  // the scene has mirrors or refractors: stats holds the beam renderer's figures
+    BeamFrameStats stats;
+    size_t draws = 0, triangles = 0;  // what the frame drew from the eye
+    bool default_camera = false, default_lights = false;
+    double render_ms = 0.0;  // wall time of render()
+    // Of render_ms, reading the picture back to the CPU: frames of the eye pass alone (beam-traced frames count it
+    // in stats.ms.composite).
+    double readback_ms = 0.0;
+};
+
+class SceneRenderer;
+
+class Context {
+public:
+    // Errors: no driver, a missing extension or feature (named), an application device that lacks what nlbt needs.
+    static Result<std::unique_ptr<Context>> create(const ContextDesc& desc);
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    Backend backend() const;
+    const std::string& device_name() const;  // the GPU and API version that render
+
+    // Uploads the scene (geometry, materials, textures) and builds the BT meshes of its mirrors and refractors.
+    // The scene is validated here (validate_scene; load_gltf's scenes already are) and must outlive the renderer.
+    // Errors: a bad scene or options (messages name the field), mirror meshes that cannot be simplified, devices.
+    Result<std::unique_ptr<SceneRenderer>> create_renderer(const Scene& scene, const BeamOptions& options = {});
+
+    struct Impl;
+
+private:
+    explicit Context(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+class SceneRenderer {
+public:
+    ~SceneRenderer();
+    SceneRenderer(const SceneRenderer&) = delete;
+    SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+    // Renders one frame. Errors (InvalidInput, naming the field): a size the device cannot render, a bad camera or
+    // transform, more beams than BeamOptions::max_beams, an atlas too small for the beams (with the size that fits).
+    // No partial picture: an error leaves nothing.
+    Result<FrameResult> render(const FrameDesc& frame);
+
+    // The vertex data (positions, normals) of these meshes changed in the Scene since the last call (deforming
+    // objects): re-uploads them. Meshes keep their vertex and index counts. A deforming mirror keeps the BT mesh it
+    // was created with (its fine surface, which the picture shows, follows).
+    Status update_meshes(std::span<const int> meshes);
+
+    // The BT mesh chosen for each mirror/refractor primitive (empty for a scene without any).
+    std::span<const BtMeshInfo> bt_meshes() const;
+    const BeamOptions& options() const;
+
+    struct Impl;
+
+private:
+    friend class Context;
+    explicit SceneRenderer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nlbt
