@@ -196,9 +196,9 @@ struct CameraView {
     std::optional<float> zfar;
     bool is_default = false;  // placed by the engine because the scene has none
     // The application's projection, camera space to clip space, in nlbt's clip convention (depth in [0, 1], NDC
-    // y = -1 the top row: Vulkan's; clip_from_gl converts an OpenGL-convention matrix). Off-centre, reverse-Z and
-    // infinite projections are fine; it must be a perspective projection with the eye at the camera's origin.
-    // Set, it replaces yfov / znear / zfar for every renderer.
+    // y = -1 the top row: Vulkan's; clip_from_gl converts an OpenGL-convention matrix). Off-centre and infinite
+    // projections are fine, reverse-Z ones not yet; it must be a perspective projection with the eye at the camera's
+    // origin. Set, it replaces yfov / znear / zfar for every renderer.
     std::optional<glm::mat4> projection_matrix;
     // A sub-pixel offset of the whole picture (temporal anti-aliasing), in NDC units (2 / width is one pixel).
     glm::vec2 jitter_ndc{0.0f};
@@ -212,8 +212,8 @@ struct CameraView {
 };
 
 // The checks a camera passes before any renderer uses it (messages name the field): a finite rigid `world`;
-// projection_matrix finite, invertible and perspective (clip w = -camera z, up to scale); else yfov within (0, pi),
-// znear > 0 and zfar beyond it; jitter_ndc finite and within one picture (|x|, |y| <= 2).
+// projection_matrix finite, invertible, perspective (clip w = -camera z, up to scale) and not reverse-Z; else yfov
+// within (0, pi), znear > 0 and zfar beyond it; jitter_ndc finite and within one picture (|x|, |y| <= 2).
 Status validate_camera(const CameraView& camera);
 
 // An OpenGL-convention projection (NDC y = +1 at the top, depth in [-1, 1]; glm::perspective's default) in nlbt's
