@@ -2,7 +2,7 @@
 # backend that was built. The one target an application links.
 add_library(nlbt_api STATIC renderer.cpp)
 set_target_properties(nlbt_api PROPERTIES EXPORT_NAME nlbt OUTPUT_NAME nlbt)
-target_link_libraries(nlbt_api PUBLIC nlbt_core nlbt_backends PRIVATE nlbt_warnings nlbt_shader_headers)
+target_link_libraries(nlbt_api PUBLIC nlbt_core nlbt_backends PRIVATE nlbt_warnings $<BUILD_INTERFACE:nlbt_shader_headers>)
 if(TARGET nlbt_vulkan)
   target_compile_definitions(nlbt_api PRIVATE NLBT_HAVE_VULKAN=1)
 endif()

@@ -1,6 +1,6 @@
 # nlbt_backends: the factory over whichever backends are built.
 add_library(nlbt_backends STATIC backends.cpp)
-target_include_directories(nlbt_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(nlbt_backends PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(nlbt_backends PUBLIC nlbt_core PRIVATE nlbt_warnings)
 if(TARGET nlbt_vulkan)
   target_link_libraries(nlbt_backends PUBLIC nlbt_vulkan)

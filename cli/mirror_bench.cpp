@@ -11,7 +11,6 @@
 
 #include <nlbt/scene.hpp>
 #include "backends.hpp"
-#include "reference/reference_renderer.hpp"
 
 #include <chrono>
 #include <memory>
@@ -120,13 +119,10 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
         }
         if (timed && k - warmup < embree_frames) {
             // The reference rebuilds its BVH every frame, as a dynamic scene needs: that is part of its time.
-            const auto t0 = Clock::now();
             // The GPU renderer's depth and fallback (the modes differ in bounding only).
-            const reference::ReferenceOptions options =
-                reference_options_for(modes[0].renderer->options(), request.width, request.height);
-            auto ref = reference::render_reference(scene, frame, options);
-            if (!ref) return ref.error();
-            embree_ms += ms_since(t0);
+            auto ms = time_reference_frame(scene, frame, request.width, request.height, modes[0].renderer->options());
+            if (!ms) return ms.error();
+            embree_ms += *ms;
         }
         progress.step(k + 1);
     }

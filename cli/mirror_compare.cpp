@@ -1,7 +1,11 @@
 // The Fig. 1 comparison: reference with the mirror mask, error statistics, error map and side-by-side strip.
 #include "mirror_compare.hpp"
 
+#include "core/clock.hpp"
+
+#ifdef NLBT_HAVE_EMBREE
 #include "reference/reference_renderer.hpp"
+#endif
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,6 +22,13 @@ int largest_channel_diff(const uint8_t* a, const uint8_t* b) {
 
 }  // namespace
 
+Error no_reference_error(const std::string& what) {
+    return Error::runtime(what + " needs the Embree reference, and this nlbt was built without it (NLBT_WITH_EMBREE=OFF)");
+}
+
+#ifdef NLBT_HAVE_EMBREE
+namespace {
+
 reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int width, int height) {
     reference::ReferenceOptions options;
     options.width = width;
@@ -27,6 +38,16 @@ reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int 
         rules.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
     options.fresnel = rules.fresnel;
     return options;
+}
+
+}  // namespace
+
+Result<double> time_reference_frame(const Scene& scene, const SceneFrame& frame, int width, int height,
+                                    const BeamOptions& rules) {
+    const auto t0 = Clock::now();
+    auto ref = reference::render_reference(scene, frame, reference_options_for(rules, width, height));
+    if (!ref) return ref.error();
+    return ms_since(t0);
 }
 
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
@@ -48,6 +69,15 @@ Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneF
         }
     return out;
 }
+#else
+Result<MirrorReference> render_mirror_reference(const Scene&, const SceneFrame&, int, int, const BeamOptions&) {
+    return no_reference_error("the comparison with the reference");
+}
+
+Result<double> time_reference_frame(const Scene&, const SceneFrame&, int, int, const BeamOptions&) {
+    return no_reference_error("the reference's timing");
+}
+#endif
 
 MirrorErrorStats mirror_error_stats(const Image8& gpu, const Image8& reference,
                                     const std::vector<uint8_t>& mirror_mask) {

@@ -5,7 +5,6 @@
 #include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
-#include "reference/reference_renderer.hpp"
 #include "render/beam_renderer.hpp"
 
 #include <cstdint>
@@ -19,13 +18,16 @@ struct MirrorReference {
     double ms = 0.0;                   // tracing the image (BVH build and mask excluded)
 };
 
-// The reference's options that follow a beam renderer's rules: its depth, and what a path beyond it shows (the
-// fallback, or the placeholder with `placeholders`).
-reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int width, int height);
-
-// The reference of `frame` traced by the rules of a GPU renderer with `rules`.
+// The reference of `frame` traced by the rules of a GPU renderer with `rules`: its depth, and what a path beyond it
+// shows (the fallback, or the placeholder with `placeholders`). A Runtime error when nlbt was built without Embree.
 Result<MirrorReference> render_mirror_reference(const Scene& scene, const SceneFrame& frame, int width, int height,
                                                 const BeamOptions& rules);
+// The reference image alone, by the same rules, and the wall time it took (BVH build included: a dynamic scene
+// rebuilds it every frame).
+Result<double> time_reference_frame(const Scene& scene, const SceneFrame& frame, int width, int height,
+                                    const BeamOptions& rules);
+// The error of the tool and samples where they need the reference and it was not built.
+Error no_reference_error(const std::string& what);
 
 // The tolerances of the image comparisons: mirror pixels within 16/255, every pixel within 8/255 (largest RGB channel).
 constexpr int kMirrorTolerance = 16;

@@ -3,7 +3,11 @@
 #include "core/clock.hpp"
 
 #include <nlbt/scene.hpp>
+#ifdef NLBT_HAVE_EMBREE
 #include "reference/reference_renderer.hpp"
+#else
+#include "mirror_compare.hpp"
+#endif
 
 #include <nlbt/renderer.hpp>
 
@@ -52,6 +56,9 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const Scene& scene,
     impl->request = request;
     const auto t0 = Clock::now();
     if (request.renderer == Renderer::Embree) {
+#ifndef NLBT_HAVE_EMBREE
+        return no_reference_error("--backend embree");
+#endif
         impl->device_name = "Embree 3 (CPU)";
     } else {
         ContextDesc desc;
@@ -108,6 +115,7 @@ Result<RenderResult> RenderSession::render(float time) {
     }
     // Only worth telling when some surface is lit by it.
     out.default_lights = frame.default_lights && any_lit;
+#ifdef NLBT_HAVE_EMBREE
     const auto t0 = Clock::now();
     reference::ReferenceOptions options;
     options.width = request.width;
@@ -121,6 +129,9 @@ Result<RenderResult> RenderSession::render(float time) {
     out.render_ms = ms_since(t0);
     out.image = std::move(image).value();
     return out;
+#else
+    return no_reference_error("--backend embree");
+#endif
 }
 
 Result<RenderResult> render_scene(const Scene& scene, const RenderRequest& request) {

@@ -16,7 +16,7 @@ target_include_directories(nlbt_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_D
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(nlbt_core
-  PUBLIC glm::glm nlbt_shader_headers
+  PUBLIC glm::glm $<BUILD_INTERFACE:nlbt_shader_headers>
   PRIVATE nlbt_warnings nlbt_shader_library TinyGLTF::TinyGLTF PkgConfig::STB
           glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
           OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)

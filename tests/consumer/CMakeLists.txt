@@ -1,0 +1,8 @@
+# The installed package as an application outside the tree meets it: `cmake --install` into a fresh prefix, then
+# tests/consumer/project configured against that prefix alone, built and run (its own Vulkan device and GL context).
+add_test(NAME test_consumer COMMAND ${CMAKE_COMMAND}
+  -DNLBT_BUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+  -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project "-DGENERATOR=${CMAKE_GENERATOR}"
+  -DARTIFACTS=${PROJECT_BINARY_DIR}/test-artifacts
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(test_consumer PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless" LABELS package)
