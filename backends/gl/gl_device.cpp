@@ -4,6 +4,7 @@
 #include "gl/gl_command_list.hpp"
 #include "gl/gl_context.hpp"
 #include "gl/gl_objects.hpp"
+#include "gl/gl_state.hpp"
 
 #include <cassert>
 #include <deque>
@@ -174,7 +175,8 @@ public:
         GLenum target = GL_SAMPLES_PASSED;
         if (desc.type == QueryType::Timestamp) {
             if (!info_.features.timestamps)
-                return Error::runtime("OpenGL: " + info_.device_name + " has no timestamp queries (GL_QUERY_COUNTER_BITS 0)");
+                return Error::runtime("OpenGL: " + info_.device_name +
+                                      " has no timestamp queries (GL_QUERY_COUNTER_BITS 0)");
             target = GL_TIMESTAMP;
         }
         if (desc.type == QueryType::FragmentInvocations) {
@@ -202,6 +204,7 @@ public:
         shared_->ensure_current();
         const auto& t = static_cast<GlTexture&>(texture);
         const GlFormat f = gl_format(t.desc().format);
+        const GlStateGuard guard(resources_.borrowed_context);
         set_pixel_store(GL_PIXEL_UNPACK_BUFFER, GL_UNPACK_ALIGNMENT, GL_UNPACK_ROW_LENGTH, GL_UNPACK_SKIP_ROWS,
                         GL_UNPACK_SKIP_PIXELS);
         glTextureSubImage2D(t.id(), 0, 0, 0, GLsizei(t.desc().width), GLsizei(t.desc().height), f.format, f.type, data);
@@ -253,6 +256,7 @@ public:
         assert(rect.x >= 0 && rect.y >= 0 && rect.x + rect.width <= t.desc().width &&
                rect.y + rect.height <= t.desc().height);
         const GlFormat f = gl_format(t.desc().format);
+        const GlStateGuard guard(resources_.borrowed_context);
         set_pixel_store(GL_PIXEL_PACK_BUFFER, GL_PACK_ALIGNMENT, GL_PACK_ROW_LENGTH, GL_PACK_SKIP_ROWS,
                         GL_PACK_SKIP_PIXELS);
         const uint64_t bytes = uint64_t(rect.width) * rect.height * format_bytes_per_pixel(t.desc().format);
@@ -272,6 +276,9 @@ public:
         shared_->ensure_current();
         assert(first + count <= pool.desc().count);
         const auto& p = static_cast<const GlQueryPool&>(pool);
+        // Results go to client memory only while no query buffer is bound (an application's may be).
+        const GlStateGuard guard(resources_.borrowed_context);
+        glBindBuffer(GL_QUERY_BUFFER, 0);
         for (uint32_t i = 0; i < count; ++i) {
             GLuint64 value = 0;
             glGetQueryObjectui64v(p.id(first + i), GL_QUERY_RESULT, &value);

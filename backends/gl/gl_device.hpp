@@ -11,16 +11,15 @@ namespace nlbt::gpu {
 struct GlDeviceOptions {
     bool debug_output = false;  // KHR_debug messages of severity medium and high go to on_message
     MessageCallback on_message;
-    bool use_spirv = true;      // GL_ARB_gl_spirv when the driver has it; false: the driver's GLSL compiler
+    bool use_spirv = true;  // GL_ARB_gl_spirv when the driver has it; false: the driver's GLSL compiler
 };
 
 // Creates an EGL display (surfaceless), a 4.5 core context, and makes it current on this thread.
 // The device must then be used from this thread only. Fails with a message naming what is missing.
 Result<std::unique_ptr<Device>> create_gl_device(const GlDeviceOptions& options);
 
-// Uses the context current on the calling thread; creates no context and destroys none. nlbt changes
-// GL state (bound program, buffers, textures, framebuffer, viewport, clip control); the application
-// sets its own state again after calling nlbt.
+// Uses the context current on the calling thread; creates no context and destroys none. Every piece of GL state
+// that nlbt's submissions and transfers set is put back when they return (gl_state.hpp).
 Result<std::unique_ptr<Device>> create_gl_device_over_current_context(const GlDeviceOptions& options);
 
 }  // namespace nlbt::gpu

@@ -1,5 +1,6 @@
 // Replay of a recorded GL command list: redundant-state filtering, lazy bindings, barriers.
 #include "gl/gl_command_list.hpp"
+#include "gl/gl_state.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -41,26 +42,11 @@ public:
         : list_(list), shared_(shared), res_(resources) {}
 
     void run() {
+        // In an application's context everything the replay sets is put back when it ends.
+        const GlStateGuard guard(res_.borrowed_context);
         upload_push_constants();
-        GLint origin = GL_LOWER_LEFT, depth_mode = GL_NEGATIVE_ONE_TO_ONE;
-        glGetIntegerv(GL_CLIP_ORIGIN, &origin);
-        glGetIntegerv(GL_CLIP_DEPTH_MODE, &depth_mode);
-        GLint draw_fbo = 0, read_fbo = 0, vao = 0, program = 0;
-        if (res_.borrowed_context) {
-            glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fbo);
-            glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
-            glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
-            glGetIntegerv(GL_CURRENT_PROGRAM, &program);
-        }
         set_fixed_state();
         for (const Op& op : list_.ops()) std::visit(*this, op);
-        glClipControl(GLenum(origin), GLenum(depth_mode));
-        if (res_.borrowed_context) {
-            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(draw_fbo));
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(read_fbo));
-            glBindVertexArray(GLuint(vao));
-            glUseProgram(GLuint(program));
-        }
     }
 
     void operator()(const op::BeginPass& o) {
@@ -154,7 +140,7 @@ public:
         if (skipping() || !prepare_draw()) return;
         if (o.indexed && (applied_element_buffer_ == kUnknown || applied_element_buffer_ == 0 || index_offset_ != 0)) {
             shared_.report(MessageSeverity::Error,
-                        "nlbt OpenGL: an indexed draw_indirect needs an index buffer bound at offset 0; skipped");
+                           "nlbt OpenGL: an indexed draw_indirect needs an index buffer bound at offset 0; skipped");
             return;
         }
         // Arguments and counts written by shaders must be visible to the command stream.

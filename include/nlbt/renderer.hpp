@@ -42,8 +42,9 @@ struct ContextDesc {
     // Vulkan over the application's instance, device and queue; nullptr: nlbt creates and owns its own (headless).
     const VulkanObjects* vulkan = nullptr;
     // OpenGL over the context current on the calling thread (4.5 core, EGL or GLX); false: nlbt creates a headless
-    // EGL context of its own and makes it current. Over the application's context nlbt restores the GL state it
-    // touches (clip control, framebuffer, program and vertex-array bindings) when a call returns.
+    // EGL context of its own and makes it current. Over the application's context every piece of GL state nlbt sets
+    // (capabilities, clip control, depth, colour masks, viewport, scissor, pixel store, framebuffer, program, vertex
+    // array, buffer, texture and sampler bindings) is the application's again when a call returns.
     bool gl_use_current_context = false;
 };
 

@@ -1,6 +1,7 @@
 // The public API as an application uses it (nlbt/nlbt.hpp only, on the backend under test): a scene built in code
 // with nodes, frames described by the application's camera, projection, jitter and transforms, each against the
 // Embree reference of the same frame; and the errors an application can cause, naming the field.
+#include "app_scene.hpp"
 #include "test_scenes.hpp"
 #include "test_support.hpp"
 
@@ -16,63 +17,6 @@ namespace {
 
 constexpr int kWidth = 160, kHeight = 120;
 
-// A textured floor, a red box-like quad pair and a mirror sphere, each on its own node, under a camera node.
-struct AppScene {
-    Scene scene;
-    int sphere_node = -1, red_node = -1;
-};
-
-int add_node(Scene& scene, int mesh, const glm::vec3& translation) {
-    Node node;
-    node.mesh = mesh;
-    node.translation = translation;
-    scene.nodes.push_back(node);
-    scene.roots.push_back(int(scene.nodes.size()) - 1);
-    return int(scene.nodes.size()) - 1;
-}
-
-int add_mesh(Scene& scene, Primitive p) {
-    Mesh mesh;
-    mesh.primitives.push_back(std::move(p));
-    scene.meshes.push_back(std::move(mesh));
-    return int(scene.meshes.size()) - 1;
-}
-
-int add_material(Scene& scene, const Material& m) {
-    scene.materials.push_back(m);
-    return int(scene.materials.size()) - 1;
-}
-
-AppScene app_scene() {
-    AppScene a;
-    Scene& s = a.scene;
-    s.environment = Environment::Sky;
-    Material floor = test::diffuse(glm::vec3(1.0f), true);
-    floor.base_color_texture = test::add_checker_texture(s, 8, {230, 230, 230}, {40, 60, 160});
-    const int floor_m = add_material(s, floor);
-    const int red_m = add_material(s, test::diffuse(glm::vec3(0.9f, 0.15f, 0.1f), true));
-    const int mirror_m = add_material(s, test::mirror());
-    add_node(s, add_mesh(s, test::quad(glm::vec3(-4, 0, 4), glm::vec3(8, 0, 0), glm::vec3(0, 0, -8), floor_m)), {});
-    a.red_node = add_node(
-        s, add_mesh(s, test::quad(glm::vec3(-0.6f, 0, 0), glm::vec3(1.2f, 0, 0), glm::vec3(0, 1.5f, 0), red_m)),
-        glm::vec3(-1.6f, 0.0f, -1.0f));
-    a.sphere_node =
-        add_node(s, add_mesh(s, test::sphere(glm::vec3(0), 0.8f, 24, 12, mirror_m)), glm::vec3(0.6f, 0.8f, 0.0f));
-    for (Mesh& m : s.meshes)
-        for (Primitive& p : m.primitives)
-            for (const glm::vec3& v : p.positions) p.bounds.extend(v);
-    Light sun;
-    sun.type = LightType::Directional;
-    sun.intensity = 2.5f;
-    s.lights.push_back(sun);
-    Node light;
-    light.light = 0;
-    light.rotation = glm::quat(glm::vec3(-0.9f, 0.4f, 0.0f));
-    s.nodes.push_back(light);
-    s.roots.push_back(int(s.nodes.size()) - 1);
-    return a;
-}
-
 ContextDesc context_desc() {
     ContextDesc desc;
     desc.backend = test::backend_under_test() == gpu::BackendType::OpenGL ? Backend::OpenGL : Backend::Vulkan;
@@ -83,7 +27,7 @@ ContextDesc context_desc() {
 }
 
 struct Shared {
-    AppScene app = app_scene();
+    test::AppScene app = test::app_scene();
     std::unique_ptr<Context> context;
     std::unique_ptr<SceneRenderer> renderer;
     Shared() {
