@@ -6,3 +6,9 @@ add_test(NAME test_consumer COMMAND ${CMAKE_COMMAND}
   -DARTIFACTS=${PROJECT_BINARY_DIR}/test-artifacts
   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(test_consumer PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless" LABELS package)
+# nlbt inside an engine's build (add_subdirectory): the library and the tool without Embree build, link and run.
+add_test(NAME test_subdirectory COMMAND ${CMAKE_COMMAND}
+  -DNLBT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subdirectory
+  -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subdirectory "-DGENERATOR=${CMAKE_GENERATOR}"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_subdirectory.cmake)
+set_tests_properties(test_subdirectory PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless" LABELS package)
