@@ -602,8 +602,17 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     if (width <= 0 || height <= 0)
         return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
                               " is not a picture");
-    for (const DrawItem& d : frame.draws)
-        st.scene_triangles += s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].indices.size() / 3;
+    for (size_t i = 0; i < frame.draws.size(); ++i) {
+        const DrawItem& d = frame.draws[i];
+        const Primitive& p = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        // The beam tree culls whole objects by these bounds: an empty one would drop the object from every
+        // reflection without a word (evaluate_scene, and so the public API, always fills them).
+        if (d.world_bounds.empty() && p.triangle_count() > 0)
+            return Error::invalid("SceneFrame::draws[" + std::to_string(i) + "].world_bounds is empty (mesh " +
+                                  std::to_string(d.mesh) + ", primitive " + std::to_string(d.primitive) +
+                                  "): evaluate_scene fills it");
+        st.scene_triangles += p.triangle_count();
+    }
 
     auto interfaces = find_beam_interfaces(*s.scene, frame, [&](int mesh, int primitive) -> const BtMesh* {
         const auto it = s.mirror_of.find({mesh, primitive});

@@ -251,6 +251,10 @@ glm::mat4 CameraView::view() const {
 
 glm::mat4 CameraView::projection(float aspect) const {
     glm::mat4 p = projection_matrix ? *projection_matrix : perspective(aspect);
+    // A reverse-Z projection (depth 1 at the near plane: clip z's constant term positive) drawn into nlbt's own depth
+    // targets as forward Z, z' = w - z: the same picture, and every pass keeps its depth tests.
+    if (p[3][2] > 0.0f)
+        for (int column = 0; column < 4; ++column) p[column][2] = p[column][3] - p[column][2];
     // clip.xy += jitter * clip.w: the picture moves by jitter in NDC whatever the depth.
     for (int column = 0; column < 4; ++column) {
         p[column][0] += jitter_ndc.x * p[column][3];

@@ -289,12 +289,9 @@ Status validate_camera(const CameraView& c) {
             return Error::invalid(
                 "camera: projection_matrix is not a perspective projection (its last row must be "
                 "(0, 0, -s, 0) with s > 0)");
-        // Depth grows away from the eye (clip z's constant term negative); reverse-Z would need the eye pass's
-        // depth test the other way round.
-        if (!(p[3][2] < 0.0f))
-            return Error::invalid(
-                "camera: projection_matrix is reverse-Z or has no depth range (depth must grow "
-                "from 0 at the near plane; reverse-Z is not supported yet)");
+        // Depth changes with the distance (clip z's constant term is not 0): forward or reverse Z.
+        if (p[3][2] == 0.0f)
+            return Error::invalid("camera: projection_matrix has no depth range (clip z must not be a multiple of w)");
         const float det = glm::determinant(p);
         if (!std::isfinite(det) || std::abs(det) < 1e-30f)
             return Error::invalid("camera: projection_matrix is not invertible");

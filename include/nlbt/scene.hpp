@@ -196,9 +196,9 @@ struct CameraView {
     std::optional<float> zfar;
     bool is_default = false;  // placed by the engine because the scene has none
     // The application's projection, camera space to clip space, in nlbt's clip convention (depth in [0, 1], NDC
-    // y = -1 the top row: Vulkan's; clip_from_gl converts an OpenGL-convention matrix). Off-centre and infinite
-    // projections are fine, reverse-Z ones not yet; it must be a perspective projection with the eye at the camera's
-    // origin. Set, it replaces yfov / znear / zfar for every renderer.
+    // y = -1 the top row: Vulkan's; clip_from_gl converts an OpenGL-convention matrix). Off-centre, infinite and
+    // reverse-Z projections are fine; it must be a perspective projection with the eye at the camera's origin. Set, it
+    // replaces yfov / znear / zfar for every renderer.
     std::optional<glm::mat4> projection_matrix;
     // A sub-pixel offset of the whole picture (temporal anti-aliasing), in NDC units (2 / width is one pixel).
     glm::vec2 jitter_ndc{0.0f};
@@ -206,13 +206,15 @@ struct CameraView {
     glm::mat4 view() const;  // world to camera
     // Clip space with depth in [0, 1] and NDC y pointing down the image: NDC y = -1 is the top row,
     // so that row 0 of every render target is the top of the picture on both APIs. projection_matrix when set
-    // (aspect unused), else the perspective of yfov / znear / zfar; jitter_ndc applied either way.
+    // (aspect unused), else the perspective of yfov / znear / zfar; jitter_ndc applied either way. Depth is forward
+    // (0 at the near plane): a reverse-Z projection_matrix comes back as its forward twin (z' = w - z), whose
+    // picture is the same.
     glm::mat4 projection(float aspect) const;
     glm::mat4 perspective(float aspect) const;  // of yfov / znear / zfar alone
 };
 
 // The checks a camera passes before any renderer uses it (messages name the field): a finite rigid `world`;
-// projection_matrix finite, invertible, perspective (clip w = -camera z, up to scale) and not reverse-Z; else yfov
+// projection_matrix finite, invertible, perspective (clip w = -camera z, up to scale) with a depth range; else yfov
 // within (0, pi), znear > 0 and zfar beyond it; jitter_ndc finite and within one picture (|x|, |y| <= 2).
 Status validate_camera(const CameraView& camera);
 

@@ -11,6 +11,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 using namespace nlbt;
 
 namespace {
@@ -118,18 +120,32 @@ TEST_CASE("a mirror scene built in code renders through Context and SceneRendere
     test::check_no_messages();
 }
 
-TEST_CASE("the application's projection: off-centre, infinite, and jittered, each like the reference") {
+TEST_CASE("the application's projection: off-centre, infinite, reverse-Z and jittered, each like the reference") {
     FrameDesc desc = app_frame();
     // Off-centre: the picture's window shifted right and up (a tiled or stereo view).
     glm::mat4 off = *desc.projection;
-    off[2][0] = 0.3f;
-    off[2][1] = -0.2f;
+    off[2][0] = 0.31f;  // not a whole number of pixels
+    off[2][1] = -0.17f;
     desc.projection = off;
     expect_like_reference("off_centre", desc);
     // An infinite far plane (OpenGL's limit of glm::perspective as far goes to infinity): the scene lies well within
     // the finite one's far plane, so the picture stays.
     desc.projection = clip_from_gl(glm::infinitePerspective(0.9f, float(kWidth) / float(kHeight), 0.1f));
     expect_like_reference("infinite", desc, false);
+    // Reverse Z (depth 1 at the near plane), finite and infinite: the same picture as forward Z.
+    const float f = 1.0f / std::tan(0.45f), aspect = float(kWidth) / float(kHeight), n = 0.1f, far = 50.0f;
+    glm::mat4 reverse(0.0f);
+    reverse[0][0] = f / aspect;
+    reverse[1][1] = -f;
+    reverse[2][3] = -1.0f;
+    reverse[2][2] = n / (far - n);
+    reverse[3][2] = n * far / (far - n);
+    desc.projection = reverse;
+    expect_like_reference("reverse_z", desc, false);
+    reverse[2][2] = 0.0f;
+    reverse[3][2] = n;
+    desc.projection = reverse;
+    expect_like_reference("reverse_z_infinite", desc, false);
     // Jitter moves the picture by that many pixels: half a pixel here, against the reference's same rays.
     desc = app_frame();
     desc.jitter_px = glm::vec2(0.5f, -0.5f);
