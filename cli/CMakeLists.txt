@@ -13,3 +13,7 @@ endif()
 
 add_executable(nlbt main.cpp)
 target_link_libraries(nlbt PRIVATE nlbt_app nlohmann_json::nlohmann_json nlbt_warnings)
+if(TARGET nlbt_viewer)
+  target_link_libraries(nlbt PRIVATE nlbt_viewer)
+  target_compile_definitions(nlbt PRIVATE NLBT_HAVE_VIEWER=1)
+endif()

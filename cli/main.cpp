@@ -5,6 +5,9 @@
 #include "beam_options.hpp"
 #include "beam_stats_json.hpp"
 #include "bench_command.hpp"
+#ifdef NLBT_HAVE_VIEWER
+#include "viewer.hpp"
+#endif
 #include "render_job.hpp"
 
 #include <nlbt/gltf.hpp>
@@ -35,12 +38,14 @@ int fail(const Error& error) {
 }
 
 const char* kMainHelp =
-    "nlbt — real-time nonlinear beam tracing (Liu et al.): render glTF 2.0 scenes on OpenGL, Vulkan or Embree.\n"
+    "nlbt — nonlinear beam tracing on a GPU (Liu, Wei, Yang, Ma, Xu, Guo, Wu 2011): render glTF 2.0 scenes on OpenGL, "
+    "Vulkan or Embree.\n"
     "\n"
     "usage: nlbt COMMAND [ARGS]\n"
     "\n"
     "commands:\n"
     "  render   render a glTF scene to a PNG\n"
+    "  view     look at a glTF or built-in scene in a window, beam traced every frame\n"
     "  compare  compare two PNG images (PSNR, largest difference, fraction of differing pixels)\n"
     "  bench    time frames of a glTF scene or of the mirror teapot (every bounding mode); prints JSON\n"
     "  beam-case   render one beam case per bounding mode: coverage, overdraw, missed pixels (JSON)\n"
@@ -217,9 +222,15 @@ int main(int argc, char** argv) {
         if (command == "bench") return cli::cmd_bench(args);
         if (command == "beam-case") return cli::cmd_beam_case(args);
         if (command == "overdraw") return cli::cmd_overdraw(args);
+#ifdef NLBT_HAVE_VIEWER
+        if (command == "view") return viewer::cmd_view(args);
+#else
+        if (command == "view")
+            return fail(Error::runtime("view: this nlbt was built without the viewer (NLBT_WITH_VIEWER=OFF)"));
+#endif
     } catch (const std::bad_alloc&) {
         return fail(Error::runtime("out of memory"));
     }
     return fail(Error::invalid("unknown command '" + command +
-                               "' (expected render, compare, bench, beam-case or overdraw; see --help)"));
+                               "' (expected render, view, compare, bench, beam-case or overdraw; see --help)"));
 }

@@ -11,6 +11,7 @@ NLBT_PACKAGES=(
   glslang-dev glslang-tools spirv-tools
   libglm-dev libopenmesh-dev libembree-dev libtbb-dev libmeshoptimizer-dev
   doctest-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
+  libglfw3-dev libimgui-dev xvfb   # `nlbt view`, and its test under a virtual X server
   assimp-testmodels   # glTF files written by others, for the foreign-scene tests
 )
 

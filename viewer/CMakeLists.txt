@@ -1,0 +1,4 @@
+# nlbt_viewer: `nlbt view`, a GLFW window with a Dear ImGui overlay (both from Debian: libglfw3-dev, libimgui-dev).
+add_library(nlbt_viewer STATIC viewer.cpp)
+target_include_directories(nlbt_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nlbt_viewer PRIVATE nlbt_app nlbt_scenes nlbt_warnings glfw PkgConfig::IMGUI PkgConfig::EPOXY)
