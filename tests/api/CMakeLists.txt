@@ -6,5 +6,5 @@ target_include_directories(test_api PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../refer
 if(TARGET nlbt_gl)
   nlbt_add_test(test_gl_state SOURCES gl_state_test.cpp app_scene.cpp ../reference/test_scenes.cpp
     LIBS nlbt_api nlbt_reference PkgConfig::EGL PkgConfig::EPOXY LABELS gl)
-  target_include_directories(test_gl_state PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
+  target_include_directories(test_gl_state PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference ${CMAKE_CURRENT_SOURCE_DIR}/../backend)
 endif()

@@ -1,6 +1,7 @@
 // GL state after nlbt: an application sets unusual values for every piece of state nlbt's GL backend touches, renders
 // a beam-traced frame through the public API in its own context, and reads every value back unchanged.
 #include "app_scene.hpp"
+#include "gl_app_context.hpp"
 #include "test_support.hpp"
 
 #include <nlbt/nlbt.hpp>
@@ -16,33 +17,9 @@
 #include <vector>
 
 using namespace nlbt;
+using nlbt::test::gl::AppContext;
 
 namespace {
-
-struct AppContext {
-    EGLDisplay display = EGL_NO_DISPLAY;
-    EGLContext context = EGL_NO_CONTEXT;
-    AppContext() {
-        auto get_platform_display =
-            reinterpret_cast<PFNEGLGETPLATFORMDISPLAYPROC>(eglGetProcAddress("eglGetPlatformDisplay"));
-        const bool found = get_platform_display != nullptr;
-        REQUIRE_MESSAGE(found, "no eglGetPlatformDisplay");
-        display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-        REQUIRE(eglInitialize(display, nullptr, nullptr));
-        REQUIRE(eglBindAPI(EGL_OPENGL_API));
-        const EGLint attribs[] = {
-            EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-        context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
-        REQUIRE(context != EGL_NO_CONTEXT);
-        REQUIRE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context));
-    }
-    ~AppContext() {
-        eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        eglDestroyContext(display, context);
-        eglTerminate(display);
-    }
-};
 
 GLuint compile_program() {
     const char* vs = "#version 450\nvoid main() { gl_Position = vec4(0.0); }\n";

@@ -1,12 +1,7 @@
 # Run by ctest (test_consumer): install nlbt, configure, build and run the consumer project against the install.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR} ${ARTIFACTS})
-function(run)
-  execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "consumer: failed (${rc}): ${ARGV}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_common.cmake)
 run(${CMAKE_COMMAND} --install ${NLBT_BUILD_DIR} --prefix ${WORK_DIR}/prefix)
 # Only the install prefix: nothing of nlbt's source or build tree is on any path.
 run(${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/build -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release

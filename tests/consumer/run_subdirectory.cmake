@@ -1,11 +1,6 @@
 # Run by ctest (test_subdirectory): build nlbt inside an engine's project, run the engine's application and the tool.
 file(REMOVE_RECURSE ${WORK_DIR})
-function(run)
-  execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "subdirectory: failed (${rc}): ${ARGV}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_common.cmake)
 run(${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR} -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
     -DNLBT_SOURCE_DIR=${NLBT_SOURCE_DIR})
 run(${CMAKE_COMMAND} --build ${WORK_DIR} --target consumer nlbt)

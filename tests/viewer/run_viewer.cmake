@@ -1,12 +1,6 @@
 # Run by ctest (test_viewer.*): a screenshot of `nlbt view` against `nlbt render` of the same view, within 2/255.
 file(MAKE_DIRECTORY ${OUT})
-function(run)
-  execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "viewer: failed (${rc}): ${ARGV}\n${out}${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../consumer/run_common.cmake)
 set(size --width 160 --height 120)
 # A mirror scene: beam traced in the window, with the scene's own camera and no overlay.
 run(${XVFB_RUN} -a -s "-screen 0 320x240x24" ${NLBT} view ${SCENE} --backend ${BACKEND} ${size} --bt-triangles 8
