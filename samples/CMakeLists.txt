@@ -16,3 +16,9 @@ target_link_libraries(multi_bounce PRIVATE nlbt_sample_app nlbt_warnings)
 # The Fig. 8b program: a glass sphere refracting the dynamic scene, into the glass and out again.
 add_executable(refraction refraction/main.cpp)
 target_link_libraries(refraction PRIVATE nlbt_sample_app nlbt_warnings)
+
+# The embedding sample: a minimal GL "engine" that draws its own scene and calls nlbt (public API only) for its mirror.
+if(TARGET nlbt_gl)
+  add_executable(embed_gl embed_gl/main.cpp)
+  target_link_libraries(embed_gl PRIVATE nlbt::nlbt PkgConfig::EPOXY PkgConfig::EGL nlbt_warnings)
+endif()

@@ -16,3 +16,11 @@ target_compile_definitions(test_mirror_end_to_end PRIVATE NLBT_EXE="$<TARGET_FIL
                                                           MULTI_BOUNCE_EXE="$<TARGET_FILE:multi_bounce>"
                                                           REFRACTION_EXE="$<TARGET_FILE:refraction>")
 add_dependencies(test_mirror_end_to_end nlbt mirror_teapot multi_bounce refraction)
+
+# test_embed_gl: the embedding sample's engine draws its scene and shows nlbt's picture on its mirror; it checks
+# itself (the mirror's pixels are nlbt's) and fails otherwise.
+if(TARGET embed_gl)
+  add_test(NAME test_embed_gl COMMAND embed_gl --frames 2 --width 160 --height 120
+           --out ${PROJECT_BINARY_DIR}/test-artifacts)
+  set_tests_properties(test_embed_gl PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless" LABELS gl)
+endif()
