@@ -175,6 +175,7 @@ SceneRenderer::~SceneRenderer() = default;
 
 Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
     const auto t0 = Clock::now();
+    const uint64_t waits0 = impl_->context->device->cpu_waits();
     const Scene& scene = *impl_->scene;
     auto frame = make_frame(scene, desc, impl_->max_size);
     if (!frame) return frame.error();
@@ -202,6 +203,7 @@ Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
         out.readback_ms = eye.readback_ms;
     }
     out.render_ms = ms_since(t0);
+    out.cpu_waits = impl_->context->device->cpu_waits() - waits0;
     return out;
 }
 

@@ -103,6 +103,7 @@ public:
     }
 
     const DeviceInfo& info() const override { return info_; }
+    uint64_t cpu_waits() const override { return cpu_waits_; }
 
     Result<std::unique_ptr<Buffer>> create_buffer(const BufferDesc& desc) override {
         shared_->ensure_current();
@@ -232,6 +233,9 @@ public:
         shared_->ensure_current();
         while (!pending_.empty() && pending_.front().fence <= fence) {
             const GLsync sync = pending_.front().sync;
+            GLint status = GL_UNSIGNALED;
+            glGetSynciv(sync, GL_SYNC_STATUS, 1, nullptr, &status);
+            if (status != GL_SIGNALED) ++cpu_waits_;
             // Fences signal in submission order: waiting for the newest one covered would suffice,
             // but each is waited for (cheaply, once signalled) so that all get deleted.
             while (true) {
@@ -245,6 +249,7 @@ public:
 
     void wait_idle() override {
         shared_->ensure_current();
+        ++cpu_waits_;
         glFinish();
         for (auto& p : pending_) glDeleteSync(p.sync);
         pending_.clear();
@@ -257,6 +262,7 @@ public:
                rect.y + rect.height <= t.desc().height);
         const GlFormat f = gl_format(t.desc().format);
         const GlStateGuard guard(resources_.borrowed_context);
+        ++cpu_waits_;
         set_pixel_store(GL_PIXEL_PACK_BUFFER, GL_PACK_ALIGNMENT, GL_PACK_ROW_LENGTH, GL_PACK_SKIP_ROWS,
                         GL_PACK_SKIP_PIXELS);
         const uint64_t bytes = uint64_t(rect.width) * rect.height * format_bytes_per_pixel(t.desc().format);
@@ -269,6 +275,7 @@ public:
         shared_->ensure_current();
         assert(offset + bytes <= buffer.desc().size);
         if (bytes == 0) return;
+        ++cpu_waits_;
         glGetNamedBufferSubData(static_cast<const GlBuffer&>(buffer).id(), GLintptr(offset), GLsizeiptr(bytes), out);
     }
 
@@ -279,6 +286,7 @@ public:
         // Results go to client memory only while no query buffer is bound (an application's may be).
         const GlStateGuard guard(resources_.borrowed_context);
         glBindBuffer(GL_QUERY_BUFFER, 0);
+        ++cpu_waits_;
         for (uint32_t i = 0; i < count; ++i) {
             GLuint64 value = 0;
             glGetQueryObjectui64v(p.id(first + i), GL_QUERY_RESULT, &value);
@@ -342,6 +350,7 @@ private:
     Fence last_fence_ = 0;
     bool debug_installed_ = false;
     bool previous_debug_enabled_ = false;
+    uint64_t cpu_waits_ = 0;
     GLDEBUGPROC previous_callback_ = nullptr;
     const void* previous_user_ = nullptr;
 };

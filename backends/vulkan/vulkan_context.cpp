@@ -65,6 +65,7 @@ void Context::wait_value(uint64_t value) {
         collect();
         return;
     }
+    ++blocking_waits;
     VkSemaphoreWaitInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
     info.semaphoreCount = 1;
     info.pSemaphores = &timeline;

@@ -15,8 +15,8 @@ namespace nlbt::gpu::vk {
 struct OptionalFeatures {
     bool occlusion_query_precise = false;
     bool pipeline_statistics_query = false;
-    bool vertex_stores = false;    // vertexPipelineStoresAndAtomics
-    bool fragment_stores = false;  // fragmentStoresAndAtomics
+    bool vertex_stores = false;        // vertexPipelineStoresAndAtomics
+    bool fragment_stores = false;      // fragmentStoresAndAtomics
     bool multi_draw_indirect = false;  // multiDrawIndirect
     bool draw_indirect_count = false;  // drawIndirectCount (Vulkan 1.2)
 };
@@ -46,6 +46,7 @@ public:
     VkSemaphore timeline = VK_NULL_HANDLE;
     uint64_t submitted = 0;
     uint64_t completed = 0;
+    uint64_t blocking_waits = 0;  // wait_value calls that found the value not yet reached
     // Set while recorded but unsubmitted uploads exist: objects destroyed now must wait for submitted + 1.
     bool work_pending = false;
     bool lost = false;  // VK_ERROR_DEVICE_LOST seen: every further wait returns at once

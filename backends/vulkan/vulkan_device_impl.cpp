@@ -127,6 +127,10 @@ Fence VulkanDevice::submit(CommandList& commands) {
     return flush();
 }
 
+uint64_t VulkanDevice::cpu_waits() const {
+    return ctx_->blocking_waits;
+}
+
 void VulkanDevice::wait(Fence fence) {
     ctx_->wait_value(fence);
 }

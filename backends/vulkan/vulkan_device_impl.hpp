@@ -18,6 +18,7 @@ public:
     Status init();
 
     const DeviceInfo& info() const override { return info_; }
+    uint64_t cpu_waits() const override;
     Result<std::unique_ptr<Buffer>> create_buffer(const BufferDesc& desc) override;
     Result<std::unique_ptr<Texture>> create_texture(const TextureDesc& desc) override;
     Result<std::unique_ptr<Sampler>> create_sampler(const SamplerDesc& desc) override;

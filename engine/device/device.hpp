@@ -355,6 +355,10 @@ public:
     virtual void read_buffer(const Buffer& buffer, uint64_t offset, uint64_t bytes, void* out) = 0;
     // Waits for the results; `out` gets `count` values.
     virtual void read_queries(QueryPool& pool, uint32_t first, uint32_t count, uint64_t* out) = 0;
+
+    // How many times so far the CPU blocked on the GPU: waits for work not yet finished, and readbacks (GL cannot
+    // tell whether a readback had to wait: each counts). The embedding API reports it per frame (FrameResult).
+    virtual uint64_t cpu_waits() const = 0;
 };
 
 }  // namespace nlbt::gpu

@@ -74,6 +74,9 @@ struct FrameResult {
     // Of render_ms, reading the picture back to the CPU: frames of the eye pass alone (beam-traced frames count it
     // in stats.ms.composite).
     double readback_ms = 0.0;
+    // Times the CPU blocked on the GPU during render() (waits for unfinished work and readbacks: statistics, the
+    // picture). The embedding goal is none; docs/EMBEDDING.md says what is left.
+    uint64_t cpu_waits = 0;
 };
 
 class SceneRenderer;

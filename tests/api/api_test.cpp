@@ -116,6 +116,10 @@ TEST_CASE("a mirror scene built in code renders through Context and SceneRendere
     CHECK(result.stats.beams > 0);
     CHECK(result.draws == 3);
     CHECK_FALSE(result.default_camera);
+    // The picture comes back to the CPU, so the frame waits at least for it (the embedding goal is none; counted
+    // here so that the figure is measured, docs/PERFORMANCE.md).
+    CHECK(result.cpu_waits >= 1);
+    MESSAGE("CPU waits in a beam-traced frame on " << test::backend_label() << ": " << result.cpu_waits);
     CHECK(test::expect_images_close("api_mirror", gpu, reference_of(shared().app.scene, desc), 16, 0.03));
     test::check_no_messages();
 }

@@ -124,8 +124,8 @@ bool render(nlbt::Context& context, const nlbt::Scene& scene, nlbt::Image8& out)
     auto frame = (*renderer)->render(frame_desc());
     if (!frame) return fail("render: " + frame.error().message);
     if (!frame->beam_traced || frame->stats.beams == 0) return fail("the mirror was not beam traced");
-    std::printf("consumer: %s: %zu beams, %.0f ms\n", context.device_name().c_str(), frame->stats.beams,
-                frame->render_ms);
+    std::printf("consumer: %s: %zu beams, %.0f ms, %llu CPU waits\n", context.device_name().c_str(), frame->stats.beams,
+                frame->render_ms, static_cast<unsigned long long>(frame->cpu_waits));
     out = nlbt::encode_srgb(frame->image);
     return true;
 }
