@@ -7,18 +7,18 @@
 
 namespace nlbt {
 
-// The BT mesh of one mirror/refractor primitive, as BeamRenderer::create built it.
+// The BT mesh of one mirror/refractor primitive, as the renderer built it.
 struct BtMeshInfo {
     int mesh = -1, primitive = -1;
     size_t fine_triangles = 0, bt_triangles = 0;
-    bool chosen = false;           // by the error bound (BeamRenderOptions::bt_triangles unset)
+    bool chosen = false;           // by the error bound (BeamOptions::bt_triangles unset)
     bool bound_met = true;         // chosen: the bound was met within bt_max_triangles
     float error_degrees = 0;       // the reflection error's 95 % quantile , any choice
     float mean_error_degrees = 0;  // its area-weighted mean
 };
 
 struct BeamFrameStats {
-    std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (static: BeamRenderer::bt_meshes)
+    std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (also SceneRenderer::bt_meshes)
     size_t beams = 0;                           // beams rendered, all levels
     std::vector<int> beams_per_level;           // [k]: level k + 1
     std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
@@ -36,14 +36,14 @@ struct BeamFrameStats {
     size_t pairs_quick_empty = 0;        // CPU bound sources: pairs the quick bound showed no ray can hit
     size_t pairs_large = 0;              // pair pipeline: pairs bounded by a polygon cut into tiles
     int pair_resubmits = 0;              // pair pipeline: renders repeated because a list outgrew its buffer
-    bool lod = false;                    // geometry LOD was on (BeamRenderOptions::lod)
+    bool lod = false;                    // geometry LOD was on (BeamOptions::lod)
     size_t lod_object_pairs = 0;         // (beam, object) pairs drawn at a coarser LOD level than the full mesh
     size_t lod_pairs_saved = 0;          // (beam, triangle) pairs those levels left out
     double overdraw = 0.0;               // fragments / covered_px (0 when nothing is covered)
     size_t unmapped_mirror_px = 0;       // mirror pixels of the image whose BT triangle had no beam (should be 0)
     // Wall time of each stage on the CPU. The beam pass and the shading submit without waiting for the GPU (the
-    // frame waits once, for the image), so what the GPU does for them shows in gpu_ms, and in the wall time of the
-    // stage that waits: the composite.
+    // frame waits at its end, for the image and the counters of these statistics: FrameResult::cpu_waits), so what
+    // the GPU does for them shows in gpu_ms, and in the wall time of the stage that waits: the composite.
     struct {
         double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
         double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)

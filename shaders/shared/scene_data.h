@@ -6,7 +6,7 @@
 
 #define NLBT_MAX_LIGHTS 8
 
-// Surface kinds (SurfaceKind in engine/scene/scene.hpp).
+// Surface kinds (SurfaceKind in include/nlbt/scene.hpp).
 #define NLBT_KIND_DIFFUSE 0u
 #define NLBT_KIND_UNLIT 1u
 #define NLBT_KIND_MIRROR 2u
