@@ -9,13 +9,6 @@
 #include "render/eye_pass.hpp"
 #include "shared/scene_data.h"
 
-#ifdef NLBT_HAVE_VULKAN
-#include "vulkan/vulkan_device.hpp"
-#endif
-#ifdef NLBT_HAVE_GL
-#include "gl/gl_device.hpp"
-#endif
-
 #include <cmath>
 
 namespace nlbt {
@@ -41,30 +34,6 @@ struct SceneRenderer::Impl {
 };
 
 namespace {
-
-Result<std::unique_ptr<gpu::Device>> create_device(const ContextDesc& desc) {
-    if (desc.backend == Backend::Vulkan) {
-#ifdef NLBT_HAVE_VULKAN
-        gpu::VulkanDeviceOptions o;
-        o.validation = desc.validation;
-        o.on_message = desc.on_message;
-        if (desc.vulkan) return gpu::create_vulkan_device_over(*desc.vulkan, o);
-        return gpu::create_vulkan_device(o);
-#else
-        return Error::runtime("ContextDesc::backend Vulkan: this nlbt was built without it (NLBT_WITH_VULKAN=OFF)");
-#endif
-    }
-    if (desc.vulkan) return Error::invalid("ContextDesc::vulkan is set but ContextDesc::backend is OpenGL");
-#ifdef NLBT_HAVE_GL
-    gpu::GlDeviceOptions o;
-    o.debug_output = desc.validation;
-    o.on_message = desc.on_message;
-    if (desc.gl_use_current_context) return gpu::create_gl_device_over_current_context(o);
-    return gpu::create_gl_device(o);
-#else
-    return Error::runtime("ContextDesc::backend OpenGL: this nlbt was built without it (NLBT_WITH_GL=OFF)");
-#endif
-}
 
 bool finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -133,7 +102,15 @@ Context::Context(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Context::~Context() = default;
 
 Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
-    auto device = create_device(desc);
+    if (desc.vulkan && desc.backend != Backend::Vulkan)
+        return Error::invalid("ContextDesc::vulkan is set but ContextDesc::backend is OpenGL");
+    gpu::DeviceOptions options;
+    options.validation = desc.validation;
+    options.on_message = desc.on_message;
+    options.vulkan = desc.vulkan;
+    options.gl_use_current_context = desc.gl_use_current_context;
+    auto device = gpu::create_device(
+        desc.backend == Backend::Vulkan ? gpu::BackendType::Vulkan : gpu::BackendType::OpenGL, options);
     if (!device) return device.error();
     auto impl = std::make_unique<Impl>();
     impl->backend = desc.backend;

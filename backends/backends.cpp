@@ -28,6 +28,8 @@ std::vector<BackendType> compiled_backends() {
 }
 
 Result<std::unique_ptr<Device>> create_device(BackendType type, [[maybe_unused]] const DeviceOptions& options) {
+    if (options.vulkan && type != BackendType::Vulkan)
+        return Error::invalid("Vulkan objects were given for the " + std::string(backend_name(type)) + " backend");
     switch (type) {
         case BackendType::Vulkan:
 #ifdef NLBT_HAVE_VULKAN
@@ -35,6 +37,7 @@ Result<std::unique_ptr<Device>> create_device(BackendType type, [[maybe_unused]]
             VulkanDeviceOptions o;
             o.validation = options.validation;
             o.on_message = options.on_message;
+            if (options.vulkan) return create_vulkan_device_over(*options.vulkan, o);
             return create_vulkan_device(o);
         }
 #else
@@ -47,6 +50,7 @@ Result<std::unique_ptr<Device>> create_device(BackendType type, [[maybe_unused]]
             o.debug_output = options.validation;
             o.on_message = options.on_message;
             o.use_spirv = options.gl_use_spirv;
+            if (options.gl_use_current_context) return create_gl_device_over_current_context(o);
             return create_gl_device(o);
         }
 #else

@@ -7,12 +7,19 @@
 #include <string>
 #include <vector>
 
+namespace nlbt {
+struct VulkanObjects;
+}
+
 namespace nlbt::gpu {
 
 struct DeviceOptions {
-    bool validation = false;    // Vulkan validation layer / GL debug output
+    bool validation = false;  // Vulkan validation layer / GL debug output
     MessageCallback on_message;
     bool gl_use_spirv = true;
+    // Over the application's objects instead of nlbt's own (nlbt/vulkan.hpp; the context current on this thread).
+    const VulkanObjects* vulkan = nullptr;
+    bool gl_use_current_context = false;
 };
 
 // "vulkan" or "gl"; anything else is an InvalidInput error that lists the names.
