@@ -7,6 +7,7 @@
 #include "core/clock.hpp"
 #include "render/beam_renderer.hpp"
 #include "render/eye_pass.hpp"
+#include "scene/frame_counts.hpp"
 #include "shared/scene_data.h"
 
 #include <cmath>
@@ -158,15 +159,10 @@ Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
     if (!frame) return frame.error();
     FrameResult out;
     out.default_camera = frame->camera.is_default;
-    out.draws = frame->draws.size();
-    bool any_lit = false;
-    for (const DrawItem& d : frame->draws) {
-        const Primitive& p = scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
-        out.triangles += p.triangle_count();
-        any_lit = any_lit || scene.material(p.material).kind() == SurfaceKind::Diffuse;
-    }
-    // Only worth telling when some surface is lit by it.
-    out.default_lights = frame->default_lights && any_lit;
+    const FrameCounts counts = count_frame(scene, *frame);
+    out.draws = counts.draws;
+    out.triangles = counts.triangles;
+    out.default_lights = counts.default_lights;
     if (impl_->beams) {
         auto image = impl_->beams->render(*frame, desc.width, desc.height, &out.stats);
         if (!image) return image.error();

@@ -11,6 +11,8 @@
 
 #include <nlbt/renderer.hpp>
 
+#include "scene/frame_counts.hpp"
+
 #include <chrono>
 
 namespace nlbt::cli {
@@ -106,15 +108,10 @@ Result<RenderResult> RenderSession::render(float time) {
     eval.aspect = float(request.width) / float(request.height);
     const SceneFrame frame = evaluate_scene(scene, eval);
     out.default_camera = frame.camera.is_default;
-    out.draws = frame.draws.size();
-    bool any_lit = false;
-    for (const DrawItem& d : frame.draws) {
-        const Primitive& p = scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
-        out.triangles += p.triangle_count();
-        any_lit = any_lit || scene.material(p.material).kind() == SurfaceKind::Diffuse;
-    }
-    // Only worth telling when some surface is lit by it.
-    out.default_lights = frame.default_lights && any_lit;
+    const FrameCounts counts = count_frame(scene, frame);
+    out.draws = counts.draws;
+    out.triangles = counts.triangles;
+    out.default_lights = counts.default_lights;
 #ifdef NLBT_HAVE_EMBREE
     const auto t0 = Clock::now();
     reference::ReferenceOptions options;

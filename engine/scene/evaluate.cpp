@@ -6,6 +6,8 @@
 // shining from behind the camera's upper-left shoulder, direction (1, -1, -1) in camera space.
 #include <nlbt/scene.hpp>
 
+#include "scene/frame_counts.hpp"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -296,6 +298,20 @@ bool scene_has_mirrors(const Scene& scene) {
                 k == SurfaceKind::Mirror || k == SurfaceKind::Refractor)
                 return true;
     return false;
+}
+
+FrameCounts count_frame(const Scene& scene, const SceneFrame& frame) {
+    FrameCounts c;
+    c.draws = frame.draws.size();
+    bool any_lit = false;
+    for (const DrawItem& d : frame.draws) {
+        const Primitive& p = scene.meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
+        c.triangles += p.triangle_count();
+        any_lit = any_lit || scene.material(p.material).kind() == SurfaceKind::Diffuse;
+    }
+    // Only worth telling when some surface is lit by it.
+    c.default_lights = frame.default_lights && any_lit;
+    return c;
 }
 
 }  // namespace nlbt
