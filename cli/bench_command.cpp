@@ -9,9 +9,7 @@
 #include "render_job.hpp"
 
 #include <nlbt/gltf.hpp>
-#include "scenes/dynamic_scene.hpp"
-#include "scenes/glass_sphere.hpp"
-#include "scenes/two_teapots.hpp"
+#include "scenes/built_in.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -173,9 +171,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
     }
     samples::TeapotSceneOptions scene_options;
     scene_options.scale = preset->paper ? samples::SceneScale::Paper : samples::SceneScale::Small;
-    samples::MirrorTeapotScene s = fig8a   ? samples::build_two_teapots_scene(scene_options)
-                                   : fig8b ? samples::build_glass_sphere_scene(scene_options)
-                                           : samples::build_mirror_teapot_scene(scene_options);
+    auto built = samples::build_named_scene(*scene_name, scene_options);
+    if (!built) return fail(built.error());
+    samples::MirrorTeapotScene s = std::move(built).value();
     environment->apply(s.scene);
     const std::vector<int> deforming = s.deforming_meshes();
     request.scene_name = std::string(fig8a   ? "fig8a: two teapots"

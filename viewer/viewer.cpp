@@ -9,9 +9,7 @@
 #include "args.hpp"
 #include "beam_case_file.hpp"
 #include "beam_options.hpp"
-#include "scenes/dynamic_scene.hpp"
-#include "scenes/glass_sphere.hpp"
-#include "scenes/two_teapots.hpp"
+#include "scenes/built_in.hpp"
 
 #include <nlbt/nlbt.hpp>
 
@@ -74,14 +72,9 @@ struct Shown {
 Result<Shown> load_shown(const cli::Args& args) {
     Shown shown;
     if (auto name = args.get("--scene")) {
-        if (*name == "teapot")
-            shown.built_in = samples::build_mirror_teapot_scene();
-        else if (*name == "fig8a")
-            shown.built_in = samples::build_two_teapots_scene();
-        else if (*name == "fig8b")
-            shown.built_in = samples::build_glass_sphere_scene();
-        else
-            return Error::invalid("--scene " + *name + ": unknown scene (expected teapot, fig8a or fig8b)");
+        auto built = samples::build_named_scene(*name);
+        if (!built) return built.error();
+        shown.built_in = std::move(built).value();
         shown.deforming = shown.built_in->deforming_meshes();
         return shown;
     }

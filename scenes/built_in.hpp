@@ -1,0 +1,16 @@
+// The built-in scenes by the names the tool and the viewer take: teapot (Fig. 1), fig8a (two mirror teapots), fig8b
+// (a glass sphere).
+#pragma once
+
+#include "scenes/dynamic_scene.hpp"
+
+#include "core/error.hpp"
+
+#include <string>
+
+namespace nlbt::samples {
+
+// An unknown name is an InvalidInput error listing the known ones.
+Result<MirrorTeapotScene> build_named_scene(const std::string& name, const TeapotSceneOptions& options = {});
+
+}  // namespace nlbt::samples
