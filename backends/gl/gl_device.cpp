@@ -7,7 +7,9 @@
 #include "gl/gl_state.hpp"
 
 #include <cassert>
+#include <cstdio>
 #include <deque>
+#include <unordered_map>
 
 namespace nlbt::gpu {
 
@@ -91,6 +93,10 @@ public:
     ~GlDevice() override {
         shared_->ensure_current();
         wait_idle();
+        for (auto& [id, r] : readbacks_) {
+            glDeleteSync(r.sync);
+            glDeleteBuffers(1, &r.buffer);
+        }
         shared_->framebuffers.clear();
         glDeleteVertexArrays(1, &resources_.vao);
         glDeleteBuffers(1, &resources_.push_buffer);
@@ -279,6 +285,87 @@ public:
         glGetNamedBufferSubData(static_cast<const GlBuffer&>(buffer).id(), GLintptr(offset), GLsizeiptr(bytes), out);
     }
 
+    Readback read_buffer_later(const Buffer& buffer, uint64_t offset, uint64_t bytes) override {
+        shared_->ensure_current();
+        if (bytes == 0 || offset + bytes > buffer.desc().size) {
+            shared_->report(MessageSeverity::Error, "read_buffer_later: " + std::to_string(bytes) + " bytes at " +
+                                                        std::to_string(offset) + " are not within the buffer of " +
+                                                        std::to_string(buffer.desc().size) + "; nothing read");
+            return 0;
+        }
+        const GLuint copy = readback_buffer(bytes);
+        glCopyNamedBufferSubData(static_cast<const GlBuffer&>(buffer).id(), copy, GLintptr(offset), 0,
+                                 GLsizeiptr(bytes));
+        return add_readback(copy, bytes);
+    }
+
+    Readback read_queries_later(QueryPool& pool, uint32_t first, uint32_t count) override {
+        shared_->ensure_current();
+        if (count == 0 || uint64_t(first) + count > pool.desc().count) {
+            shared_->report(MessageSeverity::Error, "read_queries_later: queries " + std::to_string(first) + "+" +
+                                                        std::to_string(count) + " are not within the pool of " +
+                                                        std::to_string(pool.desc().count) + "; nothing read");
+            return 0;
+        }
+        const auto& p = static_cast<const GlQueryPool&>(pool);
+        const GLuint copy = readback_buffer(uint64_t(count) * 8);
+        // Written by the GL server once each result is there (GL 4.5's query buffer objects): no client wait.
+        for (uint32_t i = 0; i < count; ++i)
+            glGetQueryBufferObjectui64v(p.id(first + i), copy, GL_QUERY_RESULT, GLintptr(i) * 8);
+        return add_readback(copy, uint64_t(count) * 8);
+    }
+
+    bool take_readback(Readback readback, void* out, bool wait) override {
+        shared_->ensure_current();
+        const auto it = readbacks_.find(readback);
+        if (it == readbacks_.end()) {
+            shared_->report(MessageSeverity::Error,
+                            "take_readback: readback " + std::to_string(readback) + " does not exist (taken already?)");
+            return false;
+        }
+        GlReadback& r = it->second;
+        GLenum status = glClientWaitSync(r.sync, 0, 0);
+        if (status == GL_TIMEOUT_EXPIRED) {
+            if (!wait) return false;
+            ++cpu_waits_;
+            while (status == GL_TIMEOUT_EXPIRED)
+                status = glClientWaitSync(r.sync, GL_SYNC_FLUSH_COMMANDS_BIT, 1'000'000'000);
+        }
+        glGetNamedBufferSubData(r.buffer, 0, GLsizeiptr(r.bytes), out);
+        drop_readback(readback);
+        return true;
+    }
+
+    void drop_readback(Readback readback) override {
+        const auto it = readbacks_.find(readback);
+        if (it == readbacks_.end()) return;
+        shared_->ensure_current();
+        glDeleteSync(it->second.sync);
+        glDeleteBuffers(1, &it->second.buffer);
+        readbacks_.erase(it);
+    }
+
+    Result<std::unique_ptr<Texture>> wrap_texture(GLuint id, const TextureDesc& desc) {
+        shared_->ensure_current();
+        const std::string what = "wrap_gl_texture: texture " + std::to_string(id);
+        if (!glIsTexture(id)) return Error::invalid(what + " is not a texture name of the current context");
+        GLint target = 0, immutable = 0, width = 0, height = 0, internal = 0;
+        glGetTextureParameteriv(id, GL_TEXTURE_TARGET, &target);
+        if (GLenum(target) != GL_TEXTURE_2D) return Error::invalid(what + " is not a GL_TEXTURE_2D");
+        glGetTextureParameteriv(id, GL_TEXTURE_IMMUTABLE_FORMAT, &immutable);
+        glGetTextureLevelParameteriv(id, 0, GL_TEXTURE_WIDTH, &width);
+        glGetTextureLevelParameteriv(id, 0, GL_TEXTURE_HEIGHT, &height);
+        glGetTextureLevelParameteriv(id, 0, GL_TEXTURE_INTERNAL_FORMAT, &internal);
+        if (!immutable) return Error::invalid(what + " has no immutable storage (glTextureStorage2D)");
+        if (uint32_t(width) != desc.width || uint32_t(height) != desc.height)
+            return Error::invalid(what + " is " + std::to_string(width) + "x" + std::to_string(height) +
+                                  ", the frame " + std::to_string(desc.width) + "x" + std::to_string(desc.height));
+        if (GLenum(internal) != gl_format(desc.format).internal_format)
+            return Error::invalid(what + ": its internal format 0x" + hex(GLenum(internal)) + " is not 0x" +
+                                  hex(gl_format(desc.format).internal_format) + " as the format given says");
+        return std::unique_ptr<Texture>(std::make_unique<GlTexture>(shared_, desc, id, false));
+    }
+
     void read_queries(QueryPool& pool, uint32_t first, uint32_t count, uint64_t* out) override {
         shared_->ensure_current();
         assert(first + count <= pool.desc().count);
@@ -299,6 +386,32 @@ private:
         Fence fence;
         GLsync sync;
     };
+    struct GlReadback {
+        GLuint buffer = 0;
+        GLsync sync = nullptr;
+        uint64_t bytes = 0;
+    };
+
+    static std::string hex(GLenum value) {
+        char text[16];
+        std::snprintf(text, sizeof text, "%X", unsigned(value));
+        return text;
+    }
+
+    static GLuint readback_buffer(uint64_t bytes) {
+        GLuint id = 0;
+        glCreateBuffers(1, &id);
+        glNamedBufferStorage(id, GLsizeiptr(bytes), nullptr, GL_CLIENT_STORAGE_BIT);
+        return id;
+    }
+
+    Readback add_readback(GLuint buffer, uint64_t bytes) {
+        GlReadback r{buffer, glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0), bytes};
+        glFlush();  // so that the fence signals without anyone waiting on it
+        const Readback id = next_readback_++;
+        readbacks_[id] = r;
+        return id;
+    }
 
     static void label(GLenum kind, GLuint id, const std::string& name) {
         if (!name.empty()) glObjectLabel(kind, id, GLsizei(name.size()), name.c_str());
@@ -347,6 +460,8 @@ private:
     uint32_t push_stride_ = kMaxPushConstantBytes;
     bool has_pipeline_statistics_ = false;
     std::deque<Pending> pending_;
+    std::unordered_map<Readback, GlReadback> readbacks_;
+    Readback next_readback_ = 1;
     Fence last_fence_ = 0;
     bool debug_installed_ = false;
     bool previous_debug_enabled_ = false;
@@ -361,6 +476,11 @@ Result<std::unique_ptr<Device>> create_gl_device(const GlDeviceOptions& options)
     auto context = create_owned_context(options.debug_output);
     if (!context) return context.error();
     return std::unique_ptr<Device>(std::make_unique<GlDevice>(std::move(context).value(), options));
+}
+
+Result<std::unique_ptr<Texture>> wrap_gl_texture(Device& device, unsigned texture, const TextureDesc& desc) {
+    if (device.info().backend != BackendType::OpenGL) return Error::invalid("wrap_gl_texture: not an OpenGL device");
+    return static_cast<GlDevice&>(device).wrap_texture(texture, desc);
 }
 
 Result<std::unique_ptr<Device>> create_gl_device_over_current_context(const GlDeviceOptions& options) {

@@ -22,4 +22,8 @@ Result<std::unique_ptr<Device>> create_gl_device(const GlDeviceOptions& options)
 // that nlbt's submissions and transfers set is put back when they return (gl_state.hpp).
 Result<std::unique_ptr<Device>> create_gl_device_over_current_context(const GlDeviceOptions& options);
 
+// An application's texture (GL_TEXTURE_2D with immutable storage of desc's size and format) as a texture nlbt
+// renders into; nlbt never deletes it. Errors: not a texture of that kind, size or format.
+Result<std::unique_ptr<Texture>> wrap_gl_texture(Device& device, unsigned texture, const TextureDesc& desc);
+
 }  // namespace nlbt::gpu

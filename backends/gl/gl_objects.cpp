@@ -10,6 +10,9 @@ GlFormat gl_format(Format format) {
     switch (format) {
         case Format::RGBA8Unorm: return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, false};
         case Format::RGBA8Srgb: return {GL_SRGB8_ALPHA8, GL_RGBA, GL_UNSIGNED_BYTE, false};
+        // No BGRA internal format in GL: stored as RGBA, transferred in BGRA order.
+        case Format::BGRA8Unorm: return {GL_RGBA8, GL_BGRA, GL_UNSIGNED_BYTE, false};
+        case Format::BGRA8Srgb: return {GL_SRGB8_ALPHA8, GL_BGRA, GL_UNSIGNED_BYTE, false};
         case Format::RGBA16Float: return {GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, false};
         case Format::RGBA32Float: return {GL_RGBA32F, GL_RGBA, GL_FLOAT, false};
         case Format::R32Uint: return {GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, true};
@@ -93,7 +96,7 @@ GlTexture::~GlTexture() {
     shared_->ensure_current();
     // GL reuses names: an FBO left holding this one would alias the next texture.
     shared_->framebuffers.forget_texture(id_);
-    glDeleteTextures(1, &id_);
+    if (owned_) glDeleteTextures(1, &id_);
 }
 
 GlSampler::~GlSampler() {

@@ -78,8 +78,9 @@ private:
 
 class GlTexture final : public Texture {
 public:
-    GlTexture(std::shared_ptr<GlShared> shared, const TextureDesc& desc, GLuint id)
-        : shared_(std::move(shared)), desc_(desc), id_(id) {}
+    // owned false: an application's texture (wrap_gl_texture), which nlbt never deletes.
+    GlTexture(std::shared_ptr<GlShared> shared, const TextureDesc& desc, GLuint id, bool owned = true)
+        : shared_(std::move(shared)), desc_(desc), id_(id), owned_(owned) {}
     ~GlTexture() override;
     const TextureDesc& desc() const override { return desc_; }
     GLuint id() const { return id_; }
@@ -92,6 +93,7 @@ private:
     std::shared_ptr<GlShared> shared_;
     TextureDesc desc_;
     GLuint id_;
+    bool owned_;
 };
 
 class GlSampler final : public Sampler {
@@ -186,6 +188,6 @@ Result<std::unique_ptr<Shader>> create_gl_shader(const std::shared_ptr<GlShared>
 Result<std::unique_ptr<Pipeline>> create_gl_pipeline(const std::shared_ptr<GlShared>& shared,
                                                      const GraphicsPipelineDesc& desc);
 Result<std::unique_ptr<ComputePipeline>> create_gl_compute_pipeline(const std::shared_ptr<GlShared>& shared,
-                                                                   const ComputePipelineDesc& desc);
+                                                                    const ComputePipelineDesc& desc);
 
 }  // namespace nlbt::gpu::gl

@@ -103,8 +103,8 @@ void VulkanCommandList::draw_indexed(uint32_t index_count, uint32_t instance_cou
 void VulkanCommandList::draw_indirect(const IndirectDraw& d) {
     assert(in_pass_ && d.args && (d.args->desc().usage & BufferUsageIndirect) && d.offset % 4 == 0);
     assert(!d.count || ((d.count->desc().usage & BufferUsageIndirect) && d.count_offset % 4 == 0));
-    const uint32_t stride = d.stride ? d.stride
-                                     : uint32_t(d.indexed ? sizeof(DrawIndexedIndirectArgs) : sizeof(DrawIndirectArgs));
+    const uint32_t stride =
+        d.stride ? d.stride : uint32_t(d.indexed ? sizeof(DrawIndexedIndirectArgs) : sizeof(DrawIndirectArgs));
     if (d.max_draws == 0) return;
     commands.push_back(cmd::DrawIndirect{static_cast<const VulkanBuffer*>(d.args), d.offset, d.max_draws, stride,
                                          static_cast<const VulkanBuffer*>(d.count), d.count_offset, d.indexed});

@@ -94,8 +94,8 @@ struct FillBuffer {
 
 using Command = std::variant<cmd::BeginPass, cmd::EndPass, cmd::SetViewport, cmd::SetScissor, cmd::BindPipeline,
                              cmd::BindBuffer, cmd::BindTexture, cmd::PushConstants, cmd::BindIndexBuffer, cmd::Draw,
-                             cmd::DrawIndexed, cmd::DrawIndirect, cmd::WriteTimestamp, cmd::BeginQuery, cmd::EndQuery, cmd::ResetQueries,
-                             cmd::BindComputePipeline, cmd::Dispatch, cmd::FillBuffer>;
+                             cmd::DrawIndexed, cmd::DrawIndirect, cmd::WriteTimestamp, cmd::BeginQuery, cmd::EndQuery,
+                             cmd::ResetQueries, cmd::BindComputePipeline, cmd::Dispatch, cmd::FillBuffer>;
 
 // A render pass as encoded: the targets and the area, already clipped to them.
 struct PassTargets {

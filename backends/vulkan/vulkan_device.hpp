@@ -27,4 +27,20 @@ Result<std::unique_ptr<Device>> create_vulkan_device(const VulkanDeviceOptions& 
 Result<std::unique_ptr<Device>> create_vulkan_device_over(const VulkanObjects& objects,
                                                           const VulkanDeviceOptions& options);
 
+// Recording into an application's command buffer. Between begin and end, every submit() on `device` records into
+// `command_buffer` (recording, outside a render pass) instead of submitting, and uploads and deferred readbacks go
+// there too; end returns the value of timeline_semaphore(device) that the application's submission of that command
+// buffer must signal. The application submits it, to the device's queue, before its next call into nlbt. Nothing
+// may wait meanwhile: a wait or synchronous readback is reported as an error and returns.
+Status begin_external_recording(Device& device, VkCommandBuffer command_buffer);
+Fence end_external_recording(Device& device);
+VkSemaphore timeline_semaphore(Device& device);
+
+// An application's image as a texture (the image is not owned; the view nlbt makes is). `layout`: the layout the
+// image is in where the recorded work begins (its earlier writes are waited for).
+Result<std::unique_ptr<Texture>> wrap_vulkan_image(Device& device, VkImage image, const TextureDesc& desc,
+                                                   VkImageLayout layout);
+// Records the move of a wrapped image into `layout`, visible to all later work of the application.
+void release_vulkan_image(Device& device, Texture& texture, VkImageLayout layout);
+
 }  // namespace nlbt::gpu

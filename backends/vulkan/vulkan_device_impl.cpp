@@ -14,6 +14,7 @@ constexpr size_t kIdleChunksKept = 4;
 }  // namespace
 
 VulkanDevice::~VulkanDevice() {
+    if (external_) end_external();  // the application's to submit
     if (open_index_ >= 0) flush();
     ctx_->wait_value(ctx_->submitted);
     for (StagingChunk& c : chunks_) destroy_chunk(c);
@@ -56,6 +57,7 @@ std::unique_ptr<CommandList> VulkanDevice::create_command_list() {
 }
 
 VkCommandBuffer VulkanDevice::open() {
+    if (external_) return external_;
     if (open_index_ >= 0) return command_buffers_[size_t(open_index_)].cb;
     recycle();
     for (size_t i = 0; i < command_buffers_.size(); ++i) {
@@ -91,6 +93,7 @@ VkCommandBuffer VulkanDevice::open() {
 }
 
 Fence VulkanDevice::flush() {
+    if (external_) return ctx_->submitted + 1;  // the application submits it
     const VkCommandBuffer cb = open();
     if (!cb) return ctx_->submitted;
     ctx_->vk.vkEndCommandBuffer(cb);
@@ -132,10 +135,55 @@ uint64_t VulkanDevice::cpu_waits() const {
 }
 
 void VulkanDevice::wait(Fence fence) {
+    if (fence > ctx_->submitted && refuse_wait("wait")) return;
     ctx_->wait_value(fence);
 }
 
+bool VulkanDevice::refuse_wait(const char* what) const {
+    if (!external_) return false;
+    ctx_->report(MessageSeverity::Error, std::string(what) +
+                                             ": waits for work recorded into the application's command buffer, "
+                                             "which only the application submits; not waiting");
+    return true;
+}
+
+Status VulkanDevice::begin_external(VkCommandBuffer cb) {
+    if (!cb) return Error::invalid("begin_external_recording: the command buffer is VK_NULL_HANDLE");
+    if (external_) return Error::invalid("begin_external_recording: already recording into a command buffer");
+    if (ctx_->lost) return Error::runtime("Vulkan: the device was lost");
+    // nlbt's own pending uploads go first, on the queue, ahead of the application's submission.
+    if (open_index_ >= 0) flush();
+    external_ = cb;
+    ctx_->work_pending = true;  // objects destroyed while recording wait for the application's submission
+    return ok();
+}
+
+Fence VulkanDevice::end_external() {
+    if (!external_) return ctx_->submitted;
+    external_ = VK_NULL_HANDLE;
+    ctx_->work_pending = false;
+    ctx_->submitted += 1;
+    return ctx_->submitted;
+}
+
+Result<std::unique_ptr<Texture>> VulkanDevice::wrap_image(VkImage image, const TextureDesc& desc,
+                                                          VkImageLayout layout) {
+    return wrap_vk_image(ctx_, image, desc, layout);
+}
+
+void VulkanDevice::release_image(Texture& texture, VkImageLayout layout) {
+    auto& t = static_cast<VulkanTexture&>(texture);
+    const VkCommandBuffer cb = open();
+    if (!cb) return;
+    BarrierBatch batch;
+    batch.use_image(
+        t.state, t.image, t.aspect,
+        {VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_READ_BIT, VK_ACCESS_MEMORY_WRITE_BIT, layout});
+    batch.record(ctx_->vk, cb);
+}
+
 void VulkanDevice::wait_idle() {
+    if (refuse_wait("wait_idle")) return;
     if (open_index_ >= 0) flush();
     ctx_->wait_value(ctx_->submitted);
     recycle();
@@ -148,8 +196,19 @@ void VulkanDevice::destroy_chunk(StagingChunk& c) {
     c = {};
 }
 
+void VulkanDevice::harvest() {
+    for (auto& [id, r] : readbacks_) {
+        if (r.harvested || r.fence > ctx_->completed) continue;
+        r.data.assign(r.staged, r.staged + r.bytes);
+        if (r.timestamps) to_nanoseconds(reinterpret_cast<uint64_t*>(r.data.data()), uint32_t(r.bytes / 8));
+        r.staged = nullptr;
+        r.harvested = true;
+    }
+}
+
 void VulkanDevice::recycle() {
     ctx_->collect();
+    harvest();
     size_t idle = 0;
     for (auto it = chunks_.begin(); it != chunks_.end();) {
         if (it->fence > ctx_->completed) {
@@ -169,6 +228,7 @@ void VulkanDevice::recycle() {
 
 Result<VulkanDevice::Staging> VulkanDevice::stage(uint64_t bytes) {
     const uint64_t fence = ctx_->submitted + 1;  // the open command buffer's
+    harvest();                                   // before any finished chunk is handed out again
     for (StagingChunk& c : chunks_) {
         if (c.fence <= ctx_->completed) c.used = 0;
         const uint64_t at = (c.used + kStagingAlignment - 1) / kStagingAlignment * kStagingAlignment;
@@ -266,6 +326,10 @@ void VulkanDevice::read_texture(const Texture& texture, const Rect& rect, void* 
         std::memset(out, 0, bytes);
         return;
     }
+    if (refuse_wait("read_texture")) {
+        std::memset(out, 0, bytes);
+        return;
+    }
     const VkCommandBuffer cb = open();
     auto staging = stage(bytes);
     if (!cb || !staging) {
@@ -301,6 +365,10 @@ void VulkanDevice::read_buffer(const Buffer& buffer, uint64_t offset, uint64_t b
         std::memset(out, 0, bytes);
         return;
     }
+    if (refuse_wait("read_buffer")) {
+        std::memset(out, 0, bytes);
+        return;
+    }
     const VkCommandBuffer cb = open();
     auto staging = stage(bytes);
     if (!cb || !staging) {
@@ -329,6 +397,7 @@ void VulkanDevice::read_queries(QueryPool& pool, uint32_t first, uint32_t count,
                                                  std::to_string(p.desc().count) + "; returning zeros");
         return;
     }
+    if (p.last_use > ctx_->submitted && refuse_wait("read_queries")) return;
     ctx_->wait_value(p.last_use);
     // No WAIT flag: after the fence every query that was submitted has its result, and one that never
     // was must not hang the caller.
@@ -340,13 +409,133 @@ void VulkanDevice::read_queries(QueryPool& pool, uint32_t first, uint32_t count,
                                                    " were never ended in a submitted list; they read 0");
     else if (r != VK_SUCCESS)
         ctx_->report(MessageSeverity::Error, vk_error("vkGetQueryPoolResults", r, "").message);
-    if (p.desc().type == QueryType::Timestamp) {
-        // Ticks of timestampPeriod nanoseconds, valid in the low timestampValidBits.
-        const uint32_t bits = ctx_->timestamp_valid_bits;
-        const uint64_t mask = bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
-        const double period = ctx_->properties.limits.timestampPeriod;
-        for (uint32_t i = 0; i < count; ++i) out[i] = uint64_t(double(out[i] & mask) * period + 0.5);
+    if (p.desc().type == QueryType::Timestamp) to_nanoseconds(out, count);
+}
+
+void VulkanDevice::to_nanoseconds(uint64_t* values, uint32_t count) const {
+    // Ticks of timestampPeriod nanoseconds, valid in the low timestampValidBits.
+    const uint32_t bits = ctx_->timestamp_valid_bits;
+    const uint64_t mask = bits >= 64 ? ~uint64_t(0) : (uint64_t(1) << bits) - 1;
+    const double period = ctx_->properties.limits.timestampPeriod;
+    for (uint32_t i = 0; i < count; ++i) values[i] = uint64_t(double(values[i] & mask) * period + 0.5);
+}
+
+Readback VulkanDevice::read_buffer_later(const Buffer& buffer, uint64_t offset, uint64_t bytes) {
+    const auto& b = static_cast<const VulkanBuffer&>(buffer);
+    if (bytes == 0 || offset + bytes > b.desc().size || offset + bytes < offset) {
+        ctx_->report(MessageSeverity::Error, "read_buffer_later: " + std::to_string(bytes) + " bytes at " +
+                                                 std::to_string(offset) + " are not within the buffer of " +
+                                                 std::to_string(b.desc().size) + "; nothing read");
+        return 0;
     }
+    const VkCommandBuffer cb = open();
+    auto staging = stage(bytes);
+    if (!cb || !staging) {
+        if (!staging) ctx_->report(MessageSeverity::Error, "read_buffer_later: " + staging.error().message);
+        return 0;
+    }
+    BarrierBatch batch;
+    batch.use_buffer(b.state, {VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT, 0});
+    batch.record(ctx_->vk, cb);
+    const VkBufferCopy region{offset, staging->offset, bytes};
+    ctx_->vk.vkCmdCopyBuffer(cb, b.buffer, staging->buffer, 1, &region);
+    batch.host_read_after_transfer();
+    batch.record(ctx_->vk, cb);
+    const Readback id = next_readback_++;
+    readbacks_[id] = {ctx_->submitted + 1, staging->data, bytes, false, false, {}};
+    return id;
+}
+
+Readback VulkanDevice::read_queries_later(QueryPool& pool, uint32_t first, uint32_t count) {
+    auto& p = static_cast<VulkanQueryPool&>(pool);
+    if (count == 0 || uint64_t(first) + count > p.desc().count) {
+        ctx_->report(MessageSeverity::Error, "read_queries_later: queries " + std::to_string(first) + "+" +
+                                                 std::to_string(count) + " are not within the pool of " +
+                                                 std::to_string(p.desc().count) + "; nothing read");
+        return 0;
+    }
+    const VkCommandBuffer cb = open();
+    const uint64_t bytes = uint64_t(count) * sizeof(uint64_t);
+    auto staging = stage(bytes);
+    if (!cb || !staging) {
+        if (!staging) ctx_->report(MessageSeverity::Error, "read_queries_later: " + staging.error().message);
+        return 0;
+    }
+    // On the GPU, after the queries' own commands (query commands on one queue run in submission order).
+    ctx_->vk.vkCmdCopyQueryPoolResults(cb, p.pool, first, count, staging->buffer, staging->offset, sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    BarrierBatch batch;
+    batch.host_read_after_transfer();
+    batch.record(ctx_->vk, cb);
+    p.last_use = ctx_->submitted + 1;
+    const Readback id = next_readback_++;
+    readbacks_[id] = {ctx_->submitted + 1, staging->data, bytes, p.desc().type == QueryType::Timestamp, false, {}};
+    return id;
+}
+
+bool VulkanDevice::take_readback(Readback readback, void* out, bool wait) {
+    const auto it = readbacks_.find(readback);
+    if (it == readbacks_.end()) {
+        ctx_->report(MessageSeverity::Error,
+                     "take_readback: readback " + std::to_string(readback) + " does not exist (taken already?)");
+        return false;
+    }
+    PendingReadback& r = it->second;
+    // Still in the open command buffer: nlbt's own is submitted now (no wait) so that the copy happens; an
+    // application's is theirs to submit.
+    if (!r.harvested && r.fence > ctx_->submitted && open_index_ >= 0 && !external_) flush();
+    if (!r.harvested) {
+        ctx_->collect();
+        if (r.fence > ctx_->completed) {
+            if (!wait || r.fence > ctx_->submitted) return false;
+            ctx_->wait_value(r.fence);
+        }
+        harvest();
+    }
+    std::memcpy(out, r.data.data(), r.bytes);
+    readbacks_.erase(it);
+    return true;
+}
+
+void VulkanDevice::drop_readback(Readback readback) {
+    readbacks_.erase(readback);
 }
 
 }  // namespace nlbt::gpu::vk
+
+namespace nlbt::gpu {
+
+namespace {
+vk::VulkanDevice* as_vulkan(Device& device) {
+    return device.info().backend == BackendType::Vulkan ? static_cast<vk::VulkanDevice*>(&device) : nullptr;
+}
+}  // namespace
+
+Status begin_external_recording(Device& device, VkCommandBuffer command_buffer) {
+    vk::VulkanDevice* d = as_vulkan(device);
+    if (!d) return Error::invalid("begin_external_recording: not a Vulkan device");
+    return d->begin_external(command_buffer);
+}
+
+Fence end_external_recording(Device& device) {
+    vk::VulkanDevice* d = as_vulkan(device);
+    return d ? d->end_external() : 0;
+}
+
+VkSemaphore timeline_semaphore(Device& device) {
+    vk::VulkanDevice* d = as_vulkan(device);
+    return d ? d->timeline() : VK_NULL_HANDLE;
+}
+
+Result<std::unique_ptr<Texture>> wrap_vulkan_image(Device& device, VkImage image, const TextureDesc& desc,
+                                                   VkImageLayout layout) {
+    vk::VulkanDevice* d = as_vulkan(device);
+    if (!d) return Error::invalid("wrap_vulkan_image: not a Vulkan device");
+    return d->wrap_image(image, desc, layout);
+}
+
+void release_vulkan_image(Device& device, Texture& texture, VkImageLayout layout) {
+    if (vk::VulkanDevice* d = as_vulkan(device)) d->release_image(texture, layout);
+}
+
+}  // namespace nlbt::gpu

@@ -5,6 +5,7 @@
 #include "vulkan/vulkan_context.hpp"
 
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 namespace nlbt::gpu::vk {
@@ -38,8 +39,22 @@ public:
     void read_texture(const Texture& texture, const Rect& rect, void* out) override;
     void read_buffer(const Buffer& buffer, uint64_t offset, uint64_t bytes, void* out) override;
     void read_queries(QueryPool& pool, uint32_t first, uint32_t count, uint64_t* out) override;
+    Readback read_buffer_later(const Buffer& buffer, uint64_t offset, uint64_t bytes) override;
+    Readback read_queries_later(QueryPool& pool, uint32_t first, uint32_t count) override;
+    bool take_readback(Readback readback, void* out, bool wait) override;
+    void drop_readback(Readback readback) override;
+
+    // Recording into an application's command buffer (vulkan_device.hpp).
+    Status begin_external(VkCommandBuffer cb);
+    Fence end_external();
+    VkSemaphore timeline() const { return ctx_->timeline; }
+    Result<std::unique_ptr<Texture>> wrap_image(VkImage image, const TextureDesc& desc, VkImageLayout layout);
+    void release_image(Texture& texture, VkImageLayout layout);
 
 private:
+    // A wait for work that only the application can submit would never return: reported instead.
+    bool refuse_wait(const char* what) const;
+
     // Host-visible memory for uploads and readbacks, handed out linearly and reused once the
     // submission that last used it has completed.
     struct StagingChunk {
@@ -65,6 +80,10 @@ private:
     Fence flush();
     Result<Staging> stage(uint64_t bytes);
     void recycle();
+    // Copies the staging bytes of finished readbacks out before their chunks can be reused.
+    void harvest();
+    // Converts timestamp ticks to nanoseconds (timestampPeriod, timestampValidBits).
+    void to_nanoseconds(uint64_t* values, uint32_t count) const;
     void destroy_chunk(StagingChunk& chunk);
 
     std::shared_ptr<Context> ctx_;
@@ -72,7 +91,18 @@ private:
     VkCommandPool pool_ = VK_NULL_HANDLE;
     std::vector<CommandBuffer> command_buffers_;
     int open_index_ = -1;
+    VkCommandBuffer external_ = VK_NULL_HANDLE;  // the application's, while recording into it
     std::vector<StagingChunk> chunks_;
+    struct PendingReadback {
+        uint64_t fence = 0;
+        const uint8_t* staged = nullptr;  // in a chunk fenced by `fence`, until harvested
+        uint64_t bytes = 0;
+        bool timestamps = false;
+        bool harvested = false;
+        std::vector<uint8_t> data;
+    };
+    std::unordered_map<Readback, PendingReadback> readbacks_;
+    Readback next_readback_ = 1;
 };
 
 }  // namespace nlbt::gpu::vk

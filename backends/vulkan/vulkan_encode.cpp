@@ -155,27 +155,27 @@ void gather_uses(const VulkanCommandList& list, size_t begin, size_t end, PassUs
         }
     };
     for (size_t i = begin + 1; i < end; ++i) {
-        std::visit(Overloaded{
-                       [&](const cmd::BindPipeline& c) { pipeline = c.pipeline; },
-                       [&](const cmd::BindBuffer& c) {
-                           slots[c.slot] = {c.buffer, c.offset, c.size};
-                       },
-                       [&](const cmd::BindTexture& c) {
-                           slots[c.slot] = {nullptr, 0, 0, c.texture, c.sampler};
-                       },
-                       [&](const cmd::BindIndexBuffer& c) { index = c.buffer; },
-                       [&](const cmd::Draw&) { on_draw(false); },
-                       [&](const cmd::DrawIndexed&) { on_draw(true); },
-                       [&](const cmd::DrawIndirect& c) {
-                           on_draw(c.indexed);
-                           const Access indirect{VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, VK_ACCESS_INDIRECT_COMMAND_READ_BIT,
-                                                 0};
-                           uses.buffer(c.args, indirect);
-                           if (c.count) uses.buffer(c.count, indirect);
-                       },
-                       [](const auto&) {},
-                   },
-                   list.commands[i]);
+        std::visit(
+            Overloaded{
+                [&](const cmd::BindPipeline& c) { pipeline = c.pipeline; },
+                [&](const cmd::BindBuffer& c) {
+                    slots[c.slot] = {c.buffer, c.offset, c.size};
+                },
+                [&](const cmd::BindTexture& c) {
+                    slots[c.slot] = {nullptr, 0, 0, c.texture, c.sampler};
+                },
+                [&](const cmd::BindIndexBuffer& c) { index = c.buffer; },
+                [&](const cmd::Draw&) { on_draw(false); },
+                [&](const cmd::DrawIndexed&) { on_draw(true); },
+                [&](const cmd::DrawIndirect& c) {
+                    on_draw(c.indexed);
+                    const Access indirect{VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, VK_ACCESS_INDIRECT_COMMAND_READ_BIT, 0};
+                    uses.buffer(c.args, indirect);
+                    if (c.count) uses.buffer(c.count, indirect);
+                },
+                [](const auto&) {},
+            },
+            list.commands[i]);
     }
 }
 
@@ -327,12 +327,10 @@ bool DrawState::before_draw(bool indexed) {
         DescriptorWrites w;
         const int missing = w.gather(*pipeline_, slots_);
         if (missing >= 0) {
-            ctx_.report(MessageSeverity::Error, std::string("nlbt Vulkan: draw with no ") +
-                                                    (pipeline_->types[size_t(missing)] == BindingType::SampledTexture
-                                                         ? "texture"
-                                                         : "buffer") +
-                                                    " bound at slot " + std::to_string(missing) + " (pipeline" +
-                                                    name() + "); skipped");
+            ctx_.report(MessageSeverity::Error,
+                        std::string("nlbt Vulkan: draw with no ") +
+                            (pipeline_->types[size_t(missing)] == BindingType::SampledTexture ? "texture" : "buffer") +
+                            " bound at slot " + std::to_string(missing) + " (pipeline" + name() + "); skipped");
             return false;
         }
         w.push(ctx_.vk, cb_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_->layout);
@@ -465,10 +463,10 @@ public:
                 return;
             }
             const bool uniform = pipeline_->types[s] == BindingType::UniformBuffer;
-            batch.use_buffer(b.buffer->state,
-                             {VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                              uniform ? VkAccessFlags(VK_ACCESS_UNIFORM_READ_BIT) : VkAccessFlags(VK_ACCESS_SHADER_READ_BIT),
-                              pipeline_->writable[s] ? VkAccessFlags(VK_ACCESS_SHADER_WRITE_BIT) : 0});
+            batch.use_buffer(b.buffer->state, {VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                                               uniform ? VkAccessFlags(VK_ACCESS_UNIFORM_READ_BIT)
+                                                       : VkAccessFlags(VK_ACCESS_SHADER_READ_BIT),
+                                               pipeline_->writable[s] ? VkAccessFlags(VK_ACCESS_SHADER_WRITE_BIT) : 0});
         }
         if (c.indirect)
             batch.use_buffer(c.indirect->state,
@@ -532,7 +530,9 @@ void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffe
                            r.pool->last_use = fence;
                        },
                        [&](const cmd::BindComputePipeline& b) { compute.bind_pipeline(b.pipeline); },
-                       [&](const cmd::BindBuffer& b) { compute.bind(b.slot, {b.buffer, b.offset, b.size}); },
+                       [&](const cmd::BindBuffer& b) {
+                           compute.bind(b.slot, {b.buffer, b.offset, b.size});
+                       },
                        [&](const cmd::PushConstants& p) { compute.push(p); },
                        [&](const cmd::Dispatch& d) { compute.dispatch(d); },
                        [&](const cmd::FillBuffer& f) { fill_buffer(ctx, f, cb); },

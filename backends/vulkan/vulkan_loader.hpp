@@ -66,6 +66,7 @@ namespace nlbt::gpu::vk {
     X(vkCreateQueryPool)             \
     X(vkDestroyQueryPool)            \
     X(vkGetQueryPoolResults)         \
+    X(vkCmdCopyQueryPoolResults)     \
     X(vkCreateSemaphore)             \
     X(vkDestroySemaphore)            \
     X(vkWaitSemaphores)              \

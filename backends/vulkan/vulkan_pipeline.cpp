@@ -38,8 +38,9 @@ const char* type_name(BindingType type) {
 
 // The slots of a pipeline against what its shaders declare, so that a mismatch is an error naming the
 // slot instead of a validation-layer message at draw time. Fills used / types / writable per slot.
-Status check_slots(const Context& ctx, const std::vector<BindingDesc>& bindings, std::initializer_list<const Shader*> shaders,
-                   uint32_t push_constant_bytes, const std::string& where, PipelineObjects& out) {
+Status check_slots(const Context& ctx, const std::vector<BindingDesc>& bindings,
+                   std::initializer_list<const Shader*> shaders, uint32_t push_constant_bytes, const std::string& where,
+                   PipelineObjects& out) {
     if (push_constant_bytes > kMaxPushConstantBytes || push_constant_bytes % 4 != 0)
         return Error::invalid(where + ": push_constant_bytes " + std::to_string(push_constant_bytes) + " (at most " +
                               std::to_string(kMaxPushConstantBytes) + ", a multiple of 4)");
@@ -72,10 +73,10 @@ Status check_slots(const Context& ctx, const std::vector<BindingDesc>& bindings,
                 const ShaderStage stage = s->stage();
                 if ((stage == ShaderStage::Vertex && !ctx.features.vertex_stores) ||
                     (stage == ShaderStage::Fragment && !ctx.features.fragment_stores))
-                    return Error::runtime(where + ": " + slot + " is a writable storage buffer, which needs " +
-                                          (stage == ShaderStage::Vertex ? "vertexPipelineStoresAndAtomics"
-                                                                        : "fragmentStoresAndAtomics") +
-                                          " (absent or not enabled); declare it readonly if it is only read");
+                    return Error::runtime(
+                        where + ": " + slot + " is a writable storage buffer, which needs " +
+                        (stage == ShaderStage::Vertex ? "vertexPipelineStoresAndAtomics" : "fragmentStoresAndAtomics") +
+                        " (absent or not enabled); declare it readonly if it is only read");
                 out.writable[b.binding] = true;
             }
         }
@@ -130,8 +131,9 @@ Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Conte
     auto out = std::make_unique<VulkanPipeline>(ctx, d);
     NLBT_TRY(check(*ctx, d, where, *out));
     const auto& vk = ctx->vk;
-    NLBT_TRY(make_layout(*ctx, d.bindings, d.push_constant_bytes, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                         where, out->set_layout, out->layout));
+    NLBT_TRY(make_layout(*ctx, d.bindings, d.push_constant_bytes,
+                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, where, out->set_layout,
+                         out->layout));
     VkResult r = VK_SUCCESS;
 
     VkPipelineShaderStageCreateInfo shader_stages[2]{};
@@ -201,7 +203,7 @@ Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Conte
 }
 
 Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::shared_ptr<Context>& ctx,
-                                                                   const ComputePipelineDesc& d) {
+                                                                    const ComputePipelineDesc& d) {
     const std::string where =
         "create_compute_pipeline" + (d.debug_name.empty() ? std::string() : " '" + d.debug_name + "'");
     if (!d.compute || d.compute->stage() != ShaderStage::Compute)
@@ -211,8 +213,8 @@ Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::s
     NLBT_TRY(make_layout(*ctx, d.bindings, d.push_constant_bytes, VK_SHADER_STAGE_COMPUTE_BIT, where, out->set_layout,
                          out->layout));
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT,
-                  static_cast<const VulkanShader*>(d.compute)->module, "main", nullptr};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,      VK_SHADER_STAGE_COMPUTE_BIT,
+                  static_cast<const VulkanShader*>(d.compute)->module, "main",  nullptr};
     info.layout = out->layout;
     const VkResult r = ctx->vk.vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &info, nullptr, &out->pipeline);
     if (r != VK_SUCCESS) return vk_error("vkCreateComputePipelines", r, where);

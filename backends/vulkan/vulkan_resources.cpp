@@ -9,6 +9,8 @@ VkFormat to_vk_format(Format format) {
     switch (format) {
         case Format::RGBA8Unorm: return VK_FORMAT_R8G8B8A8_UNORM;
         case Format::RGBA8Srgb: return VK_FORMAT_R8G8B8A8_SRGB;
+        case Format::BGRA8Unorm: return VK_FORMAT_B8G8R8A8_UNORM;
+        case Format::BGRA8Srgb: return VK_FORMAT_B8G8R8A8_SRGB;
         case Format::RGBA16Float: return VK_FORMAT_R16G16B16A16_SFLOAT;
         case Format::RGBA32Float: return VK_FORMAT_R32G32B32A32_SFLOAT;
         case Format::R32Uint: return VK_FORMAT_R32_UINT;
@@ -24,6 +26,8 @@ const char* format_name(Format format) {
     switch (format) {
         case Format::RGBA8Unorm: return "RGBA8Unorm";
         case Format::RGBA8Srgb: return "RGBA8Srgb";
+        case Format::BGRA8Unorm: return "BGRA8Unorm";
+        case Format::BGRA8Srgb: return "BGRA8Srgb";
         case Format::RGBA16Float: return "RGBA16Float";
         case Format::RGBA32Float: return "RGBA32Float";
         case Format::R32Uint: return "R32Uint";
@@ -47,7 +51,7 @@ VulkanBuffer::~VulkanBuffer() {
 }
 
 VulkanTexture::~VulkanTexture() {
-    ctx_->defer([ctx = ctx_.get(), i = image, m = memory, v = view] {
+    ctx_->defer([ctx = ctx_.get(), i = owns_image ? image : VK_NULL_HANDLE, m = memory, v = view] {
         ctx->vk.vkDestroyImageView(ctx->device, v, nullptr);
         ctx->vk.vkDestroyImage(ctx->device, i, nullptr);
         ctx->vk.vkFreeMemory(ctx->device, m, nullptr);
@@ -164,6 +168,28 @@ Result<std::unique_ptr<Texture>> create_vk_texture(const std::shared_ptr<Context
     r = ctx->vk.vkCreateImageView(ctx->device, &view, nullptr, &out->view);
     if (r != VK_SUCCESS) return vk_error("vkCreateImageView", r, what);
     ctx->set_name(VK_OBJECT_TYPE_IMAGE, uint64_t(out->image), desc.debug_name);
+    return std::unique_ptr<Texture>(std::move(out));
+}
+
+Result<std::unique_ptr<Texture>> wrap_vk_image(const std::shared_ptr<Context>& ctx, VkImage image,
+                                               const TextureDesc& desc, VkImageLayout layout) {
+    if (!image) return Error::invalid("wrap_vulkan_image: VK_NULL_HANDLE");
+    const bool depth = is_depth_format(desc.format);
+    auto out = std::make_unique<VulkanTexture>(ctx, desc);
+    out->image = image;
+    out->owns_image = false;
+    out->aspect = depth ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+    // Whatever the application did before: its writes are waited for at the first use.
+    out->state.layout = layout;
+    out->state.write_stages = VK_PIPELINE_STAGE_ALL_COMMANDS_BIT;
+    out->state.write_access = VK_ACCESS_MEMORY_WRITE_BIT;
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = image;
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.format = to_vk_format(desc.format);
+    view.subresourceRange = {out->aspect, 0, 1, 0, 1};
+    const VkResult r = ctx->vk.vkCreateImageView(ctx->device, &view, nullptr, &out->view);
+    if (r != VK_SUCCESS) return vk_error("vkCreateImageView", r, "the application's image " + desc.debug_name);
     return std::unique_ptr<Texture>(std::move(out));
 }
 

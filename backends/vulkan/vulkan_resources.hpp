@@ -39,6 +39,7 @@ public:
     VkDeviceMemory memory = VK_NULL_HANDLE;
     VkImageView view = VK_NULL_HANDLE;
     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    bool owns_image = true;       // false: an application's image (wrap_vulkan_image)
     mutable ResourceState state;  // queue-order hazard state, updated while encoding
 
 private:
@@ -127,6 +128,8 @@ private:
 
 Result<std::unique_ptr<Buffer>> create_vk_buffer(const std::shared_ptr<Context>& ctx, const BufferDesc& desc);
 Result<std::unique_ptr<Texture>> create_vk_texture(const std::shared_ptr<Context>& ctx, const TextureDesc& desc);
+Result<std::unique_ptr<Texture>> wrap_vk_image(const std::shared_ptr<Context>& ctx, VkImage image,
+                                               const TextureDesc& desc, VkImageLayout layout);
 Result<std::unique_ptr<Sampler>> create_vk_sampler(const std::shared_ptr<Context>& ctx, const SamplerDesc& desc);
 Result<std::unique_ptr<Shader>> create_vk_shader(const std::shared_ptr<Context>& ctx, const ShaderDesc& desc);
 Result<std::unique_ptr<QueryPool>> create_vk_query_pool(const std::shared_ptr<Context>& ctx, const QueryPoolDesc& desc);
@@ -134,6 +137,6 @@ Result<std::unique_ptr<QueryPool>> create_vk_query_pool(const std::shared_ptr<Co
 Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Context>& ctx,
                                                      const GraphicsPipelineDesc& desc);
 Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::shared_ptr<Context>& ctx,
-                                                                   const ComputePipelineDesc& desc);
+                                                                    const ComputePipelineDesc& desc);
 
 }  // namespace nlbt::gpu::vk

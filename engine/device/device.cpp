@@ -15,6 +15,8 @@ uint32_t format_bytes_per_pixel(Format format) {
     switch (format) {
         case Format::RGBA8Unorm:
         case Format::RGBA8Srgb:
+        case Format::BGRA8Unorm:
+        case Format::BGRA8Srgb:
         case Format::R32Uint:
         case Format::D32Float: return 4;
         case Format::RGBA16Float: return 8;
@@ -24,6 +26,8 @@ uint32_t format_bytes_per_pixel(Format format) {
     return 0;
 }
 
-bool is_depth_format(Format format) { return format == Format::D32Float; }
+bool is_depth_format(Format format) {
+    return format == Format::D32Float;
+}
 
 }  // namespace nlbt::gpu

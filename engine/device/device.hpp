@@ -26,7 +26,9 @@ const char* backend_name(BackendType type);
 
 enum class Format {
     RGBA8Unorm,
-    RGBA8Srgb,  // sampled: decoded to linear before filtering
+    RGBA8Srgb,   // sampled: decoded to linear before filtering
+    BGRA8Unorm,  // Vulkan only (swapchain images); OpenGL has no such internal format
+    BGRA8Srgb,
     RGBA16Float,
     RGBA32Float,
     R32Uint,
@@ -324,6 +326,9 @@ struct DeviceInfo {
 
 using Fence = uint64_t;
 
+// GPU data on its way to the CPU without a wait (Device::read_buffer_later, read_queries_later). 0: none.
+using Readback = uint64_t;
+
 class Device {
 public:
     virtual ~Device() = default;
@@ -355,6 +360,18 @@ public:
     virtual void read_buffer(const Buffer& buffer, uint64_t offset, uint64_t bytes, void* out) = 0;
     // Waits for the results; `out` gets `count` values.
     virtual void read_queries(QueryPool& pool, uint32_t first, uint32_t count, uint64_t* out) = 0;
+
+    // Deferred readbacks, for statistics read frames later: the copy is recorded in order with the work submitted
+    // so far (it sees all of it) and nothing waits. take_readback hands the bytes to `out` once the GPU has done that
+    // copy: without `wait` it returns false while it has not (ask again later; the device submits what it holds back
+    // so that it will), with `wait` it blocks until then (a counted wait if it had to). Each readback is taken once;
+    // drop_readback forgets one that will not be. Over an application's command buffer (the Vulkan backend's
+    // external recording) the readback completes once the application's submission has.
+    virtual Readback read_buffer_later(const Buffer& buffer, uint64_t offset, uint64_t bytes) = 0;
+    // `count` 64-bit results of queries ended in submitted lists (timestamps in nanoseconds, as read_queries).
+    virtual Readback read_queries_later(QueryPool& pool, uint32_t first, uint32_t count) = 0;
+    virtual bool take_readback(Readback readback, void* out, bool wait) = 0;
+    virtual void drop_readback(Readback readback) = 0;
 
     // How many times so far the CPU blocked on the GPU: waits for work not yet finished, and readbacks (GL cannot
     // tell whether a readback had to wait: each counts). The embedding API reports it per frame (FrameResult).

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 using namespace nlbt;
@@ -63,12 +64,11 @@ void main() {
 TEST_CASE("compute: a dispatch appends, an indirect dispatch sized on the GPU consumes, fills reset") {
     auto device = test::create_test_device();
     REQUIRE(device->info().features.compute);
-    auto append = compute_pipeline(*device, "append.comp", kAppend,
-                                   {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer},
-                                    {2, BindingType::StorageBuffer}},
-                                   16);
-    auto sum = compute_pipeline(*device, "sum.comp", kSum,
-                                {{1, BindingType::StorageBuffer}, {3, BindingType::StorageBuffer}});
+    auto append = compute_pipeline(
+        *device, "append.comp", kAppend,
+        {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer}, {2, BindingType::StorageBuffer}}, 16);
+    auto sum =
+        compute_pipeline(*device, "sum.comp", kSum, {{1, BindingType::StorageBuffer}, {3, BindingType::StorageBuffer}});
     constexpr uint32_t kCount = 1000;
     std::vector<uint32_t> values(kCount);
     std::iota(values.begin(), values.end(), 1u);
@@ -260,8 +260,10 @@ std::vector<int> white_columns(Device& device, const Texture& target) {
         int white = 0;
         for (int y = 0; y < 8; ++y)
             for (int x = 8 * k; x < 8 * k + 8; ++x) white += px[size_t(y * 32 + x) * 4] == 255 ? 1 : 0;
-        if (white == 64) out.push_back(k);
-        else CHECK_MESSAGE(white == 0, "column ", k, " partly drawn: ", white, " of 64 pixels");
+        if (white == 64)
+            out.push_back(k);
+        else
+            CHECK_MESSAGE(white == 0, "column ", k, " partly drawn: ", white, " of 64 pixels");
     }
     return out;
 }
@@ -271,9 +273,9 @@ std::vector<int> white_columns(Device& device, const Texture& target) {
 TEST_CASE("draw_indirect: single, multi, indexed and GPU-counted draws from arguments a dispatch wrote") {
     auto device = test::create_test_device();
     const DeviceFeatures& f = device->info().features;
-    auto writer = compute_pipeline(*device, "args.comp", kWriteArgs,
-                                   {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer},
-                                    {2, BindingType::StorageBuffer}});
+    auto writer = compute_pipeline(
+        *device, "args.comp", kWriteArgs,
+        {{0, BindingType::StorageBuffer}, {1, BindingType::StorageBuffer}, {2, BindingType::StorageBuffer}});
     const ColumnPipeline columns = column_pipeline(*device);
     const uint32_t indirect = BufferUsageStorage | BufferUsageIndirect;
     auto args = buffer(*device, 4 * sizeof(DrawIndirectArgs), indirect);
@@ -294,10 +296,16 @@ TEST_CASE("draw_indirect: single, multi, indexed and GPU-counted draws from argu
         {"one draw, column 1", {args.get(), sizeof(DrawIndirectArgs), 1}, false, false, {1}},
         {"multi-draw of columns 2 and 3", {args.get(), 2 * sizeof(DrawIndirectArgs), 2}, true, false, {2, 3}},
         {"up to four draws, the GPU's count says 2", {args.get(), 0, 4, 0, count.get(), 0}, true, true, {0, 1}},
-        {"indexed, column 3", {indexed_args.get(), 3 * sizeof(DrawIndexedIndirectArgs), 1, 0, nullptr, 0, true},
-         false, false, {3}},
+        {"indexed, column 3",
+         {indexed_args.get(), 3 * sizeof(DrawIndexedIndirectArgs), 1, 0, nullptr, 0, true},
+         false,
+         false,
+         {3}},
         {"indexed with a stride, columns 0 and 2",
-         {indexed_args.get(), 0, 2, 2 * sizeof(DrawIndexedIndirectArgs), nullptr, 0, true}, true, false, {0, 2}},
+         {indexed_args.get(), 0, 2, 2 * sizeof(DrawIndexedIndirectArgs), nullptr, 0, true},
+         true,
+         false,
+         {0, 2}},
         {"indexed, GPU-counted", {indexed_args.get(), 0, 4, 0, count.get(), 0, true}, true, true, {0, 1}},
     };
     for (const Case& c : cases) {
@@ -384,4 +392,80 @@ void main() {
     CHECK(gpu_ns <= wall_ns * 1.05 + 1e6);
     CHECK(gpu_ns > 1e3);
     CHECK(white_columns(*device, **target) == std::vector<int>{0, 1, 2, 3});
+}
+
+TEST_CASE("deferred readbacks: buffers and queries come back without a wait, in order with the work before them") {
+    auto device = test::create_test_device();
+    const char* busy = R"(#version 450
+layout(local_size_x = 64) in;
+layout(std430, NLBT_SET_BINDING(0)) buffer Out { uint values[]; };
+NLBT_PUSH_CONSTANTS Push { uvec4 add; } push;
+void main() {
+    float x = float(gl_GlobalInvocationID.x);
+    for (int i = 0; i < 256; ++i) x = sin(x) * 1.0001 + 0.5;
+    values[gl_GlobalInvocationID.x] = gl_GlobalInvocationID.x + push.add.x + (x > 100.0 ? 1u : 0u);
+}
+)";
+    auto work = compute_pipeline(*device, "busy.comp", busy, {{0, BindingType::StorageBuffer}}, 16);
+    const uint32_t n = 1u << 20;
+    auto out = buffer(*device, n * 4);
+    std::unique_ptr<QueryPool> stamps;
+    if (device->info().features.timestamps) {
+        auto pool = device->create_query_pool({QueryType::Timestamp, 2});
+        REQUIRE(pool.has_value());
+        stamps = std::move(pool).value();
+    }
+    const uint64_t waits0 = device->cpu_waits();
+    // Two rounds into the same buffer: each readback sees the round recorded before it, not the later one.
+    std::vector<Readback> reads, times;
+    for (uint32_t round = 0; round < 2; ++round) {
+        auto cl = device->create_command_list();
+        if (stamps) {
+            cl->reset_queries(*stamps, 0, 2);
+            cl->write_timestamp(*stamps, 0);
+        }
+        cl->bind_compute_pipeline(*work);
+        cl->bind_buffer(0, *out);
+        const uint32_t push[4] = {round * 1000u, 0, 0, 0};
+        cl->push_constants(push, sizeof push);
+        cl->dispatch(n / 64);
+        if (stamps) cl->write_timestamp(*stamps, 1);
+        device->submit(*cl);
+        reads.push_back(device->read_buffer_later(*out, 4 * 10, 8));
+        if (stamps) times.push_back(device->read_queries_later(*stamps, 0, 2));
+        CHECK(reads.back() != 0);
+    }
+    CHECK(device->cpu_waits() == waits0);  // nothing above waited
+    // Polled without waiting until they are there (the device submits what it held back).
+    uint32_t values[2][2] = {};
+    bool done[2] = {false, false};
+    for (int tries = 0; tries < 20000 && !(done[0] && done[1]); ++tries) {
+        for (int r = 0; r < 2; ++r)
+            if (!done[r]) done[r] = device->take_readback(reads[size_t(r)], values[r], false);
+        if (!(done[0] && done[1])) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    REQUIRE(done[0]);
+    REQUIRE(done[1]);
+    CHECK(device->cpu_waits() == waits0);
+    CHECK(values[0][0] == 10u);
+    CHECK(values[0][1] == 11u);
+    CHECK(values[1][0] == 1010u);
+    CHECK(values[1][1] == 1011u);
+    for (Readback t : times) {
+        uint64_t ns[2] = {};
+        REQUIRE(device->take_readback(t, ns, true));
+        CHECK(ns[0] > 0u);
+        CHECK(ns[1] > ns[0]);
+        CHECK(double(ns[1] - ns[0]) < 60e9);  // nanoseconds, not raw ticks of another period
+    }
+    // Taken once; a second take is an error message, not a crash.
+    test::clear_device_messages();
+    uint32_t again[2];
+    CHECK_FALSE(device->take_readback(reads[0], again, false));
+    CHECK(test::device_messages().size() == 1);
+    // A dropped readback is forgotten.
+    const Readback dropped = device->read_buffer_later(*out, 0, 4);
+    device->drop_readback(dropped);
+    CHECK_FALSE(device->take_readback(dropped, again, true));
+    test::clear_device_messages();
 }
