@@ -11,6 +11,7 @@
 #include "shared/scene_data.h"
 
 #include <cmath>
+#include <deque>
 
 namespace nlbt {
 
@@ -32,6 +33,16 @@ struct SceneRenderer::Impl {
     std::unique_ptr<BeamRenderer> beams;
     std::unique_ptr<EyePass> eye;
     size_t max_size = 0;
+    uint64_t frames = 0;  // rendered so far
+    // render_to frames whose GPU-counted statistics are on their way back, oldest first.
+    struct Pending {
+        uint64_t frame = 0;
+        bool beam_traced = false;
+        BeamFrameStats stats;
+        FrameReadbacks readbacks;
+    };
+    std::deque<Pending> pending;
+    static constexpr size_t kMaxPending = 16;
 };
 
 namespace {
@@ -120,6 +131,10 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     return std::unique_ptr<Context>(new Context(std::move(impl)));
 }
 
+uint64_t Context::vulkan_timeline_handle() const {
+    return gpu::timeline_handle(*impl_->device);
+}
+
 Backend Context::backend() const {
     return impl_->backend;
 }
@@ -177,6 +192,76 @@ Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
     }
     out.render_ms = ms_since(t0);
     out.cpu_waits = impl_->context->device->cpu_waits() - waits0;
+    out.frame = ++impl_->frames;
+    return out;
+}
+
+Result<FrameResult> SceneRenderer::render_to(const FrameDesc& desc, const FrameTargets& targets) {
+    const auto t0 = Clock::now();
+    gpu::Device& device = *impl_->context->device;
+    const uint64_t waits0 = device.cpu_waits();
+    const Scene& scene = *impl_->scene;
+    auto frame = make_frame(scene, desc, impl_->max_size);
+    if (!frame) return frame.error();
+    FrameResult out;
+    out.default_camera = frame->camera.is_default;
+    const FrameCounts counts = count_frame(scene, *frame);
+    out.draws = counts.draws;
+    out.triangles = counts.triangles;
+    out.default_lights = counts.default_lights;
+    auto app = gpu::begin_app_frame(device, targets, uint32_t(desc.width), uint32_t(desc.height));
+    if (!app) return app.error();
+    // A reverse-Z projection is drawn as its forward twin (nlbt's depth targets): the application's depth is 1 - it.
+    const bool reverse = frame->camera.projection_matrix && is_reverse_z(*frame->camera.projection_matrix);
+    Impl::Pending pending;
+    Status drawn = ok();
+    if (impl_->beams) {
+        const BeamOutput output{app->color.get(), app->depth.get(), reverse};
+        drawn = impl_->beams->render_to(*frame, desc.width, desc.height, output, pending.stats, pending.readbacks);
+        out.beam_traced = true;
+    } else {
+        drawn = impl_->eye->draw(*frame, desc.width, desc.height);
+        if (drawn) drawn = impl_->eye->output(*app->color, app->depth.get(), reverse);
+    }
+    if (!drawn) {
+        // Invalid input is found before anything is recorded; anything else may have recorded part of the frame.
+        pending.readbacks.drop(device);
+        if (drawn.error().kind == ErrorKind::InvalidInput) {
+            gpu::abandon_app_frame(device, *app);
+            return drawn.error();
+        }
+        gpu::end_app_frame(device, targets, *app);
+        return Error{drawn.error().kind, drawn.error().message +
+                                             " (the command buffer holds part of a frame: submit it as usual and "
+                                             "do not show its targets)"};
+    }
+    out.vulkan_signal_value = gpu::end_app_frame(device, targets, *app);
+    out.stats = pending.stats;
+    out.stats_pending = !pending.readbacks.empty();
+    out.frame = ++impl_->frames;
+    if (out.stats_pending) {
+        pending.frame = out.frame;
+        pending.beam_traced = out.beam_traced;
+        impl_->pending.push_back(std::move(pending));
+        while (impl_->pending.size() > Impl::kMaxPending) {
+            impl_->pending.front().readbacks.drop(device);
+            impl_->pending.pop_front();
+        }
+    }
+    out.render_ms = ms_since(t0);
+    out.cpu_waits = device.cpu_waits() - waits0;
+    return out;
+}
+
+std::vector<FrameStats> SceneRenderer::take_stats(bool wait) {
+    std::vector<FrameStats> out;
+    gpu::Device& device = *impl_->context->device;
+    while (!impl_->pending.empty()) {
+        Impl::Pending& p = impl_->pending.front();
+        if (!p.readbacks.finish(device, p.stats, wait)) break;
+        out.push_back({p.frame, p.beam_traced, std::move(p.stats)});
+        impl_->pending.pop_front();
+    }
     return out;
 }
 

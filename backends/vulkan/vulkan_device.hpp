@@ -34,6 +34,9 @@ Result<std::unique_ptr<Device>> create_vulkan_device_over(const VulkanObjects& o
 // may wait meanwhile: a wait or synchronous readback is reported as an error and returns.
 Status begin_external_recording(Device& device, VkCommandBuffer command_buffer);
 Fence end_external_recording(Device& device);
+// Ends a recording into which nothing that matters was recorded (the application resets the command buffer):
+// the timeline value is not used up and readbacks recorded meanwhile are forgotten.
+void abandon_external_recording(Device& device);
 VkSemaphore timeline_semaphore(Device& device);
 
 // An application's image as a texture (the image is not owned; the view nlbt makes is). `layout`: the layout the

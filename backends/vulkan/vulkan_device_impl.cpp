@@ -166,6 +166,15 @@ Fence VulkanDevice::end_external() {
     return ctx_->submitted;
 }
 
+void VulkanDevice::abandon_external() {
+    if (!external_) return;
+    external_ = VK_NULL_HANDLE;
+    ctx_->work_pending = false;
+    const uint64_t never = ctx_->submitted + 1;
+    for (auto it = readbacks_.begin(); it != readbacks_.end();)
+        it = it->second.fence == never ? readbacks_.erase(it) : std::next(it);
+}
+
 Result<std::unique_ptr<Texture>> VulkanDevice::wrap_image(VkImage image, const TextureDesc& desc,
                                                           VkImageLayout layout) {
     return wrap_vk_image(ctx_, image, desc, layout);
@@ -520,6 +529,10 @@ Status begin_external_recording(Device& device, VkCommandBuffer command_buffer) 
 Fence end_external_recording(Device& device) {
     vk::VulkanDevice* d = as_vulkan(device);
     return d ? d->end_external() : 0;
+}
+
+void abandon_external_recording(Device& device) {
+    if (vk::VulkanDevice* d = as_vulkan(device)) d->abandon_external();
 }
 
 VkSemaphore timeline_semaphore(Device& device) {

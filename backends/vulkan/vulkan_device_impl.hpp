@@ -47,6 +47,7 @@ public:
     // Recording into an application's command buffer (vulkan_device.hpp).
     Status begin_external(VkCommandBuffer cb);
     Fence end_external();
+    void abandon_external();
     VkSemaphore timeline() const { return ctx_->timeline; }
     Result<std::unique_ptr<Texture>> wrap_image(VkImage image, const TextureDesc& desc, VkImageLayout layout);
     void release_image(Texture& texture, VkImageLayout layout);

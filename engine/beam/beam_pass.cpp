@@ -15,7 +15,6 @@ namespace nlbt {
 
 namespace {
 
-
 template <typename T>
 Result<std::unique_ptr<T>> named(Result<std::unique_ptr<T>> r, const std::string& what) {
     if (!r) return Error{r.error().kind, "beam pass: " + what + ": " + r.error().message};
@@ -62,10 +61,9 @@ Result<BeamTargets> BeamTargets::create(gpu::Device& device, uint32_t width, uin
         return Error::invalid("beam targets: an atlas of " + std::to_string(width) + "x" + std::to_string(height) +
                               " is not supported by this device (1.." + std::to_string(max_size) + ")");
     BeamTargets t;
-    auto hits = named(
-        device.create_texture({width, height, gpu::Format::RGBA32Uint,
-                               gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "beam hits"}),
-        "hit target");
+    auto hits = named(device.create_texture({width, height, gpu::Format::RGBA32Uint,
+                                             gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "beam hits"}),
+                      "hit target");
     if (!hits) return hits.error();
     auto depth =
         named(device.create_texture({width, height, gpu::Format::D32Float, gpu::TextureUsageDepthTarget, "beam depth"}),
@@ -87,9 +85,9 @@ struct BeamPass::Impl {
     gpu::Device* device = nullptr;
     // Pipelines are created on first use: with every bound mode inlined a vertex shader takes seconds to
     // compile on a software rasterizer, and most callers use one bound source.
-    std::unique_ptr<gpu::Shader> shaders[7];    // by ShaderId
-    std::unique_ptr<gpu::Shader> triangle_frags[3][2];  // CpuTriangle: [NLBT_BEAM_*][colour target]
-    std::unique_ptr<gpu::Pipeline> fans[2][2];  // [inline bound][colour target]
+    std::unique_ptr<gpu::Shader> shaders[7];             // by ShaderId
+    std::unique_ptr<gpu::Shader> triangle_frags[3][2];   // CpuTriangle: [NLBT_BEAM_*][colour target]
+    std::unique_ptr<gpu::Pipeline> fans[2][2];           // [inline bound][colour target]
     std::unique_ptr<gpu::Pipeline> triangle_fans[3][2];  // CpuTriangle: [NLBT_BEAM_*][colour target]
     std::unique_ptr<gpu::Pipeline> prepass;
     bool prepass_tried = false;
@@ -97,7 +95,7 @@ struct BeamPass::Impl {
 
     BeamBatch batch;
     std::vector<uint32_t> pair_offset;  // per draw: its first pair within its chunk
-    struct Chunk {                       // draws that share one submission and one polygon buffer
+    struct Chunk {                      // draws that share one submission and one polygon buffer
         size_t first_draw = 0, draws = 0;
         size_t first_pair = 0, pairs = 0;  // first_pair: in the whole batch
     };
@@ -311,7 +309,8 @@ Status BeamPass::upload(const BeamBatch& batch) {
     const size_t n = batch.beams.size();
     for (const BeamBatch::Draw& d : batch.draws)
         if (d.cull || d.exclude_bt != BeamBatch::kNoExclusion)
-            return Error::invalid("beam pass: draws that cull or exclude triangles need the pair pipeline (PairPipeline)");
+            return Error::invalid(
+                "beam pass: draws that cull or exclude triangles need the pair pipeline (PairPipeline)");
     // Draws larger than one submission's polygon buffer are split; then submissions are cut between draws.
     BeamBatch stored;
     stored.beams = batch.beams;
@@ -385,8 +384,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     const size_t counter_words = batch.beams.size() * NLBT_COUNTER_SLOTS * NLBT_COUNTER_STRIDE;
     const std::vector<uint32_t> zeros(counter_words, 0u);
     if (!zeros.empty()) s.device->write_buffer(*s.counters, 0, zeros.data(), zeros.size() * sizeof(uint32_t));
-    const bool keep_polygons = st.source == BoundSource::Cpu ||
-                               (draw.read_polygons && (st.source == BoundSource::GpuPrepass || triangles));
+    const bool keep_polygons =
+        st.source == BoundSource::Cpu || (draw.read_polygons && (st.source == BoundSource::GpuPrepass || triangles));
     if (keep_polygons) st.polygons.resize(s.pairs);
     CpuBounds cpu_bounds;
     if (cpu) {
@@ -424,7 +423,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     for (size_t c = 0; c < chunks.size(); ++c) {
         const Impl::Chunk& chunk = chunks[c];
         if (st.source == BoundSource::Cpu && chunk.pairs > 0)
-            s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair], chunk.pairs * sizeof(glsl::BeamPairPoly));
+            s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair],
+                                   chunk.pairs * sizeof(glsl::BeamPairPoly));
         // CpuTriangle: the chunk's kept pairs, CpuBounds::kTriangleVec4s vec4 each.
         uint32_t chunk_base = 0, chunk_kept = 0;
         if (triangles && chunk.draws > 0) {
@@ -493,7 +493,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         s.device->submit(*cmd);
         if (keep_polygons && st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             const auto tc = Clock::now();
-            s.device->read_buffer(*s.polys, 0, chunk.pairs * sizeof(glsl::BeamPairPoly), &st.polygons[chunk.first_pair]);
+            s.device->read_buffer(*s.polys, 0, chunk.pairs * sizeof(glsl::BeamPairPoly),
+                                  &st.polygons[chunk.first_pair]);
             st.counters_ms += ms_since(tc);
         }
     }
@@ -502,16 +503,27 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     const auto tc = Clock::now();
     std::vector<uint32_t> counts(counter_words, 0u);
     // CpuTriangle counts its fragments on the CPU: nothing to read back, and no wait for the GPU here.
-    if (!counts.empty() && !triangles)
-        s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
-    st.bounding_px.assign(batch.beams.size(), 0);
-    for (size_t b = 0; b < batch.beams.size(); ++b)
-        for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot)
-            st.bounding_px[b] += counts[(b * NLBT_COUNTER_SLOTS + slot) * NLBT_COUNTER_STRIDE];
+    if (!counts.empty() && !triangles) {
+        if (draw.defer_counters) {
+            st.counters = s.device->read_buffer_later(*s.counters, 0, counts.size() * sizeof(uint32_t));
+            st.counter_words = counts.size();
+        } else {
+            s.device->read_buffer(*s.counters, 0, counts.size() * sizeof(uint32_t), counts.data());
+        }
+    }
+    st.bounding_px = beam_fragments(counts.data(), batch.beams.size());
     if (triangles)
         for (size_t b = 0; b < cpu_bounds.pixels.size(); ++b) st.bounding_px[b] += cpu_bounds.pixels[b];
     st.counters_ms += ms_since(tc);
     return st;
+}
+
+std::vector<uint64_t> beam_fragments(const uint32_t* counters, size_t beams) {
+    std::vector<uint64_t> px(beams, 0);
+    for (size_t b = 0; b < beams; ++b)
+        for (uint32_t slot = 0; slot < NLBT_COUNTER_SLOTS; ++slot)
+            px[b] += counters[(b * NLBT_COUNTER_SLOTS + slot) * NLBT_COUNTER_STRIDE];
+    return px;
 }
 
 std::vector<glm::uvec4> BeamPass::read_hits(const BeamTargets& targets, gpu::Rect rect) const {

@@ -94,6 +94,9 @@ struct BeamDraw {
     static constexpr float kQuickBoxPx = 16.0f;
     static constexpr float kRefineMinPx = 64.0f;
     gpu::TimerStage timer;  // GPU time of the pass's submissions, one span each
+    // The GPU's fragment counters come back later (BeamRenderStats::counters, no wait) instead of into
+    // bounding_px (a wait for the pass).
+    bool defer_counters = false;
 };
 
 struct BeamRenderStats {
@@ -104,7 +107,14 @@ struct BeamRenderStats {
     size_t quick = 0, quick_empty = 0;            // BeamDraw::quick: pairs drawn from the quick hexagon, or not drawn
     double render_ms = 0.0;                       // upload of per-draw data, record, submit, wait
     double counters_ms = 0.0;                     // reading back the fragment counters (and polygons)
+    // BeamDraw::defer_counters with counters on the GPU: their readback (counter_words uints; a beam's fragments
+    // are the sum of its NLBT_COUNTER_SLOTS slots, beam_fragments), bounding_px holding the CPU-counted part.
+    gpu::Readback counters = 0;
+    size_t counter_words = 0;
 };
+
+// Per beam, the fragments of `counters` as the GPU's fragment counters hold them (NLBT_COUNTER_INDEX).
+std::vector<uint64_t> beam_fragments(const uint32_t* counters, size_t beams);
 
 class BeamPass {
 public:

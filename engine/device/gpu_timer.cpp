@@ -50,4 +50,21 @@ std::vector<double> GpuTimer::read(Device& device) {
     return ms;
 }
 
+GpuTimer::Later GpuTimer::read_later(Device& device) {
+    assert(!open_);
+    Later later;
+    later.stages = stages_;
+    later.span_stage = span_stage_;
+    later.values = 2 * uint32_t(span_stage_.size());
+    if (later.values) later.readback = device.read_queries_later(*pool_, 0, later.values);
+    return later;
+}
+
+std::vector<double> GpuTimer::Later::stage_ms(const uint64_t* t) const {
+    std::vector<double> ms(stages, 0.0);
+    for (size_t s = 0; s < span_stage.size(); ++s)
+        if (t[2 * s + 1] >= t[2 * s]) ms[span_stage[s]] += double(t[2 * s + 1] - t[2 * s]) * 1e-6;
+    return ms;
+}
+
 }  // namespace nlbt::gpu

@@ -25,6 +25,16 @@ public:
     void end(CommandList& cmd);
     // Once the frame's lists have been submitted: milliseconds per stage (waits for the results).
     std::vector<double> read(Device& device);
+    // The same without a wait: the spans' timestamps on their way back (2 uint64 per span), and what turns them
+    // into milliseconds per stage once they are here (the frame's spans, kept apart from later frames').
+    struct Later {
+        Readback readback = 0;
+        uint32_t values = 0;
+        std::vector<uint32_t> span_stage;
+        uint32_t stages = 0;
+        std::vector<double> stage_ms(const uint64_t* timestamps) const;
+    };
+    Later read_later(Device& device);
     bool overflowed() const { return overflowed_; }
 
 private:

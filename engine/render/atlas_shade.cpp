@@ -248,4 +248,11 @@ uint64_t AtlasShadePass::covered_texels() {
     return covered;
 }
 
+gpu::Readback AtlasShadePass::covered_texels_later(uint32_t& count) {
+    Impl& s = *impl_;
+    count = s.texels ? uint32_t(s.groups.size() * s.shaded) : 0u;
+    if (count == 0) return 0;
+    return s.device->read_queries_later(*s.texels, 0, count);
+}
+
 }  // namespace nlbt

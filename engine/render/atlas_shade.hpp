@@ -60,6 +60,8 @@ public:
     // The texels the shade() calls since begin_frame() found holding a hit (waits for them; 0 where the device has
     // no exact occlusion queries).
     uint64_t covered_texels();
+    // The same without a wait: the readback of `count` uint64 query results, summed by the caller.
+    gpu::Readback covered_texels_later(uint32_t& count);
 
 private:
     struct Impl;

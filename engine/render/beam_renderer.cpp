@@ -17,6 +17,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <string>
 #include <thread>
@@ -118,7 +119,10 @@ struct BeamRenderer::Impl {
     // Renders one level's beams into targets (hits, depth).
     Status render_level(const BeamTree& tree, int level, const SceneFrame& frame, FrameGeometry& geometry,
                         const ObjectRanges& objects, const std::vector<glsl::ShadeTriangle>& shade_triangles,
-                        BeamBatch& batch, BeamFrameStats& st);
+                        BeamBatch& batch, BeamFrameStats& st, FrameReadbacks& pending);
+    // Everything of a frame but its picture's way out: the tree, the levels, the eye pass with the composite,
+    // submitted without a wait; what the GPU counts goes to `pending`.
+    Status draw_frame(const SceneFrame& frame, int width, int height, BeamFrameStats& st, FrameReadbacks& pending);
     // Uploads how level `level`'s beams find their children (level + 1) for its shading.
     Status upload_children(const BeamTree& tree, int level);
     Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
@@ -495,7 +499,7 @@ Status BeamRenderer::update_meshes(std::span<const int> meshes) {
 Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const SceneFrame& frame,
                                         FrameGeometry& geometry, const ObjectRanges& objects,
                                         const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
-                                        BeamFrameStats& st) {
+                                        BeamFrameStats& st, FrameReadbacks& pending) {
     // The level's beams, one region each (a beam's region index is its index in the level), and their culled draws
     // in the tree's depth-first order.
     const BeamLevel& lv = tree.levels.at(size_t(level - 1));
@@ -544,9 +548,22 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         draw.read_polygons = false;
         draw.quick = options.quick_bound;
         draw.timer = beams_timer;
+        draw.defer_counters = true;
         auto rendered = beams->render(draw, targets);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
+        if (rendered->counters) {
+            const size_t nbeams = batch.beams.size();
+            pending.add(rendered->counters, rendered->counter_words * 4,
+                        [level, nbeams](const std::vector<uint8_t>& b, BeamFrameStats& f) {
+                            uint64_t sum = 0;
+                            for (uint64_t px : beam_fragments(reinterpret_cast<const uint32_t*>(b.data()), nbeams))
+                                sum += px;
+                            f.fragments += sum;
+                            if (size_t(level) <= f.fragments_per_level.size())
+                                f.fragments_per_level[size_t(level - 1)] += sum;
+                        });
+        }
         st.ms.bounds += rendered->bound_ms;
         st.pairs_quick += rendered->quick;
         st.pairs_quick_empty += rendered->quick_empty;
@@ -595,9 +612,41 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     Impl& s = *impl_;
     BeamFrameStats local;
     BeamFrameStats& st = stats ? *stats : local;
+    const auto t_total = Clock::now();
+    FrameReadbacks pending;
+    NLBT_TRY(s.draw_frame(frame, width, height, st, pending));
+    if (stats) st.bt_meshes = s.bt_infos;
+    // The picture's readback waits for the whole frame; the statistics' readbacks have then arrived.
+    const auto t_read = Clock::now();
+    ImageF image = s.eye->read_image();
+    pending.finish(*s.device, st, true);
+    st.ms.composite += ms_since(t_read);
+    st.ms.total = ms_since(t_total);
+    return image;
+}
+
+Status BeamRenderer::render_to(const SceneFrame& frame, int width, int height, const BeamOutput& output,
+                               BeamFrameStats& st, FrameReadbacks& pending) {
+    Impl& s = *impl_;
+    if (!output.color) return Error::invalid("render_to: no colour target");
+    if (s.pairs)
+        return Error::invalid(
+            "raster PairPipeline: the pair pipeline reads its list sizes back inside the frame (a CPU wait); "
+            "frames recorded into an application's targets use Raster::Hardware (Auto)");
+    const auto t_total = Clock::now();
+    NLBT_TRY(s.draw_frame(frame, width, height, st, pending));
+    const auto t_out = Clock::now();
+    NLBT_TRY(s.eye->output(*output.color, output.depth, output.reverse_depth));
+    st.ms.composite += ms_since(t_out);
+    st.ms.total = ms_since(t_total);
+    return ok();
+}
+
+Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int height, BeamFrameStats& st,
+                                      FrameReadbacks& pending) {
+    Impl& s = *this;
     st = BeamFrameStats{};
     st.lod = s.options.lod;
-    if (stats) st.bt_meshes = s.bt_infos;
     const auto t_total = Clock::now();
     if (width <= 0 || height <= 0)
         return Error::invalid("image size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -621,10 +670,10 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     if (!interfaces) return interfaces.error();
     if (interfaces->empty()) {
         const auto t0 = Clock::now();
-        auto image = s.eye->render(frame, width, height);
+        NLBT_TRY(s.eye->draw(frame, width, height));
         st.ms.composite = ms_since(t0);
         st.ms.total = ms_since(t_total);
-        return image;
+        return ok();
     }
     std::vector<uint8_t> mirror_draw(frame.draws.size(), 0);
     for (const BeamInterface& in : *interfaces) mirror_draw[size_t(in.draw)] = 1;
@@ -706,7 +755,7 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     for (int level = depth; level >= 1; --level) {
         const uint64_t fragments_before = st.fragments;
         const size_t pairs_before = st.pairs_drawn;
-        NLBT_TRY(s.render_level(*tree, level, frame, geometry, objects, shade_triangles, batch, st));
+        NLBT_TRY(s.render_level(*tree, level, frame, geometry, objects, shade_triangles, batch, st, pending));
         st.fragments_per_level[size_t(level - 1)] = st.fragments - fragments_before;
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
@@ -766,26 +815,42 @@ Result<ImageF> BeamRenderer::render(const SceneFrame& frame, int width, int heig
     comp.counters = s.eye_counters.get();
     comp.atlas = shaded(1);
     comp.atlas_sampler = s.nearest.get();
-    auto image = s.eye->render(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite});
-    if (!image) return image.error();
+    NLBT_TRY(s.eye->draw(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite}));
+    // What the GPU counted comes back later, without a wait (FrameReadbacks).
     if (s.timer) {
-        const std::vector<double> gpu = s.timer->read(*s.device);
-        st.gpu_ms.beams = gpu[Impl::kTimedBeams];
-        st.gpu_ms.shade = gpu[Impl::kTimedShade];
-        st.gpu_ms.composite = gpu[Impl::kTimedComposite];
-        st.gpu_timed = true;
+        gpu::GpuTimer::Later later = s.timer->read_later(*s.device);
+        const size_t bytes = size_t(later.values) * 8;
+        pending.add(later.readback, bytes,
+                    [later = std::move(later)](const std::vector<uint8_t>& b, BeamFrameStats& f) {
+                        const std::vector<double> gpu = later.stage_ms(reinterpret_cast<const uint64_t*>(b.data()));
+                        f.gpu_ms.beams = gpu[Impl::kTimedBeams];
+                        f.gpu_ms.shade = gpu[Impl::kTimedShade];
+                        f.gpu_ms.composite = gpu[Impl::kTimedComposite];
+                        f.gpu_timed = true;
+                    });
     }
-    // Statistics once the frame is done: the image readback has waited for the GPU.
-    uint32_t unmapped = 0;
-    s.device->read_buffer(*s.eye_counters, 0, sizeof(unmapped), &unmapped);
-    st.unmapped_mirror_px = unmapped;
-    st.covered_px = s.shade->covered_texels();
-    st.overdraw = st.covered_px ? double(st.fragments) / double(st.covered_px) : 0.0;
+    pending.add(s.device->read_buffer_later(*s.eye_counters, 0, sizeof(uint32_t)), sizeof(uint32_t),
+                [](const std::vector<uint8_t>& b, BeamFrameStats& f) {
+                    uint32_t unmapped = 0;
+                    std::memcpy(&unmapped, b.data(), sizeof unmapped);
+                    f.unmapped_mirror_px = unmapped;
+                });
+    uint32_t texel_queries = 0;
+    const gpu::Readback texels_read = s.shade->covered_texels_later(texel_queries);
+    pending.add(texels_read, size_t(texel_queries) * 8, [](const std::vector<uint8_t>& b, BeamFrameStats& f) {
+        uint64_t covered = 0;
+        for (size_t i = 0; i + 8 <= b.size(); i += 8) {
+            uint64_t n = 0;
+            std::memcpy(&n, b.data() + i, 8);
+            covered += n;
+        }
+        f.covered_px = covered;
+    });
     const uint64_t texels = uint64_t(s.options.atlas_size) * uint64_t(s.options.atlas_size);
     st.atlas_bytes = texels * (16 + 4) + texels * 16 * (s.atlas_colors[1] ? 2 : 1);
     st.ms.composite = ms_since(t_comp);
     st.ms.total = ms_since(t_total);
-    return image;
+    return ok();
 }
 
 }  // namespace nlbt

@@ -25,6 +25,7 @@
 #include <nlbt/stats.hpp>
 #include "core/image.hpp"
 #include "device/device.hpp"
+#include "render/frame_readbacks.hpp"
 #include "scene/lod.hpp"
 
 #include <cstdint>
@@ -37,6 +38,14 @@ namespace nlbt {
 
 // The bound source `options` resolves to on `device`.
 BoundSource resolved_bound_source(const BeamOptions& options, const gpu::Device& device);
+
+// Where render_to puts the picture: an application's colour target (any colour format) and optionally its depth
+// (D32Float), which gets 1 - depth when reverse_depth (a reverse-Z projection, drawn as its forward twin).
+struct BeamOutput {
+    gpu::Texture* color = nullptr;
+    gpu::Texture* depth = nullptr;
+    bool reverse_depth = false;
+};
 
 class BeamRenderer {
 public:
@@ -57,6 +66,14 @@ public:
     // Errors (InvalidInput): a size the device cannot render; more beams than max_beams; an atlas
     // too small for the beams (the message gives the smallest size that fits).
     Result<ImageF> render(const SceneFrame& frame, int width, int height, BeamFrameStats* stats = nullptr);
+
+    // The same frame recorded and submitted without any CPU wait, its picture (linear RGBA) and depth going into
+    // `output`'s targets (an application's, of the frame's size) instead of a CPU image. The statistics the GPU
+    // counts (fragments, covered texels, unmapped pixels, GPU times) are left in `pending`, to be applied to `stats`
+    // frames later (FrameReadbacks::finish). Errors as render(), and Raster::PairPipeline (it waits for its list
+    // sizes).
+    Status render_to(const SceneFrame& frame, int width, int height, const BeamOutput& output, BeamFrameStats& stats,
+                     FrameReadbacks& pending);
 
     const BeamOptions& options() const;
 

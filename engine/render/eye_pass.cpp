@@ -71,6 +71,24 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Shader> sky_shaders[2];
     std::unique_ptr<gpu::Pipeline> sky_pipeline;
     std::unique_ptr<gpu::Texture> color, depth;
+    // The copy into an application's targets (passes/eye_output.frag), per colour format and depth; made on use.
+    struct OutputPipeline {
+        gpu::Format format;
+        bool depth;
+        std::unique_ptr<gpu::Pipeline> pipeline;
+    };
+    std::vector<OutputPipeline> outputs;
+    std::unique_ptr<gpu::Shader> output_shaders[2];
+    std::unique_ptr<gpu::Sampler> nearest_sampler;
+    const gpu::Sampler* nearest() {
+        if (!nearest_sampler) {
+            auto n = device->create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
+                                             gpu::AddressMode::ClampToEdge});
+            if (n) nearest_sampler = std::move(n).value();
+        }
+        return nearest_sampler.get();
+    }
+    Status create_output_pipeline(gpu::Format color_format, bool with_depth);
 
     Status upload_geometry();
     Status upload_materials();
@@ -289,7 +307,7 @@ Status EyePass::Impl::ensure_targets(int width, int height) {
                    "eye colour target");
     if (!c) return c.error();
     auto d = check(device->create_texture({uint32_t(width), uint32_t(height), gpu::Format::D32Float,
-                                           gpu::TextureUsageDepthTarget, "eye depth"}),
+                                           gpu::TextureUsageDepthTarget | gpu::TextureUsageSampled, "eye depth"}),
                    "eye depth target");
     if (!d) return d.error();
     color = std::move(c).value();
@@ -365,6 +383,86 @@ const gpu::Sampler& EyePass::environment_sampler() const {
 
 Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, EyePassStats* stats,
                                const EyeComposite* composite, gpu::TimerStage timer) {
+    NLBT_TRY(draw(frame, width, height, stats, composite, timer));
+    const auto t0 = Clock::now();
+    ImageF image = read_image();
+    if (stats) stats->readback_ms = ms_since(t0);
+    return image;
+}
+
+ImageF EyePass::read_image() const {
+    const Impl& s = *impl_;
+    if (!s.color) return {};
+    const uint32_t w = s.color->desc().width, h = s.color->desc().height;
+    ImageF image{int(w), int(h)};
+    s.device->read_texture(*s.color, {0, 0, w, h}, image.rgba.data());  // waits for the frame
+    return image;
+}
+
+Status EyePass::Impl::create_output_pipeline(gpu::Format color_format, bool with_depth) {
+    for (const OutputPipeline& o : outputs)
+        if (o.format == color_format && o.depth == with_depth) return ok();
+    if (!output_shaders[0]) {
+        auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/fullscreen.vert", ""});
+        if (!v) return v.error();
+        auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye_output.frag", ""});
+        if (!f) return f.error();
+        output_shaders[0] = std::move(v).value();
+        output_shaders[1] = std::move(f).value();
+    }
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex = output_shaders[0].get();
+    desc.fragment = output_shaders[1].get();
+    desc.bindings = {{NLBT_SLOT_OUTPUT_COLOR, gpu::BindingType::SampledTexture},
+                     {NLBT_SLOT_OUTPUT_DEPTH, gpu::BindingType::SampledTexture}};
+    desc.push_constant_bytes = sizeof(glm::uvec4);
+    desc.cull = gpu::CullMode::None;
+    desc.color_formats = {color_format};
+    desc.has_depth = with_depth;
+    desc.depth_test = with_depth;
+    desc.depth_write = with_depth;
+    desc.depth_compare = gpu::CompareOp::Always;
+    desc.depth_format = gpu::Format::D32Float;
+    desc.debug_name = "eye pass: output into the application's targets";
+    auto p = device->create_pipeline(desc);
+    if (!p) return p.error();
+    outputs.push_back({color_format, with_depth, std::move(p).value()});
+    return ok();
+}
+
+Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth) {
+    Impl& s = *impl_;
+    if (!s.color) return Error::invalid("eye pass output: nothing drawn yet");
+    const gpu::TextureDesc& d = s.color->desc();
+    auto same_size = [&](const gpu::Texture& t) { return t.desc().width == d.width && t.desc().height == d.height; };
+    if (!same_size(color) || (depth && !same_size(*depth)))
+        return Error::invalid("eye pass output: the targets are not " + std::to_string(d.width) + "x" +
+                              std::to_string(d.height) + " as the frame");
+    NLBT_TRY(s.create_output_pipeline(color.desc().format, depth != nullptr));
+    const gpu::Pipeline* pipeline = nullptr;
+    for (const Impl::OutputPipeline& o : s.outputs)
+        if (o.format == color.desc().format && o.depth == (depth != nullptr)) pipeline = o.pipeline.get();
+    auto cmd = s.device->create_command_list();
+    gpu::RenderPassDesc pass;
+    pass.colors = {{&color, gpu::LoadOp::DontCare}};  // every pixel is written
+    if (depth) {
+        pass.depth = depth;
+        pass.depth_load = gpu::LoadOp::DontCare;
+    }
+    cmd->begin_render_pass(pass);
+    cmd->bind_pipeline(*pipeline);
+    cmd->bind_texture(NLBT_SLOT_OUTPUT_COLOR, *s.color, *s.nearest());
+    cmd->bind_texture(NLBT_SLOT_OUTPUT_DEPTH, *s.depth, *s.nearest());
+    const glm::uvec4 push(reverse_depth ? 1u : 0u, 0u, 0u, 0u);
+    cmd->push_constants(&push, sizeof push);
+    cmd->draw(3);
+    cmd->end_render_pass();
+    s.device->submit(*cmd);
+    return ok();
+}
+
+Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStats* stats, const EyeComposite* composite,
+                     gpu::TimerStage timer) {
     Impl& s = *impl_;
     if (composite) NLBT_TRY(s.create_mirror_pipelines());
     if (frame.environment != Environment::Black) NLBT_TRY(s.create_sky_pipeline());
@@ -478,14 +576,9 @@ Result<ImageF> EyePass::render(const SceneFrame& frame, int width, int height, E
     }
     cmd->end_render_pass();
     timer.end(*cmd);
-    s.device->wait(s.device->submit(*cmd));
+    s.device->submit(*cmd);  // no wait: read_image or the output pass follow in order
     st.render_ms = ms_since(t0);
-
-    t0 = Clock::now();
-    ImageF image(width, height);
-    s.device->read_texture(*s.color, {0, 0, uint32_t(width), uint32_t(height)}, image.rgba.data());
-    st.readback_ms = ms_since(t0);
-    return image;
+    return ok();
 }
 
 }  // namespace nlbt

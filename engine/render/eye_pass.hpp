@@ -46,6 +46,16 @@ public:
     Result<ImageF> render(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr,
                           const EyeComposite* composite = nullptr, gpu::TimerStage timer = {});
 
+    // The same in two steps: draw records and submits the frame into the pass's own targets without waiting;
+    // read_image then reads the picture back (a wait), or output copies it into other targets (an application's).
+    Status draw(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr,
+                const EyeComposite* composite = nullptr, gpu::TimerStage timer = {});
+    ImageF read_image() const;
+    // The last drawn picture (linear RGBA) into `color` (any colour format: an sRGB one encodes) and its depth into
+    // `depth` (D32Float; nullptr: none), both of the frame's size; reverse_depth writes 1 - depth (the picture of a
+    // reverse-Z projection, drawn as its forward twin). Submitted, no wait.
+    Status output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth);
+
     // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
     // them. Vertex and index counts must not change.
     Status update_mesh(int mesh);

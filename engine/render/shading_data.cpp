@@ -27,9 +27,11 @@ glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect) {
     fd.camera_position = frame.camera.world[3];
     fd.ambient = glm::vec4(glm::vec3(NLBT_AMBIENT), 0.0f);
     const size_t nl = std::min<size_t>(frame.lights.size(), NLBT_MAX_LIGHTS);
-    fd.counts = glm::uvec4(uint32_t(nl), frame.environment == Environment::Sky   ? NLBT_ENV_SKY
-                                              : frame.environment == Environment::Map ? NLBT_ENV_MAP
-                                                                                      : NLBT_ENV_BLACK, 0, 0);
+    fd.counts = glm::uvec4(uint32_t(nl),
+                           frame.environment == Environment::Sky   ? NLBT_ENV_SKY
+                           : frame.environment == Environment::Map ? NLBT_ENV_MAP
+                                                                   : NLBT_ENV_BLACK,
+                           0, 0);
     for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
     return fd;
 }

@@ -255,7 +255,7 @@ glm::mat4 CameraView::projection(float aspect) const {
     glm::mat4 p = projection_matrix ? *projection_matrix : perspective(aspect);
     // A reverse-Z projection (depth 1 at the near plane: clip z's constant term positive) drawn into nlbt's own depth
     // targets as forward Z, z' = w - z: the same picture, and every pass keeps its depth tests.
-    if (p[3][2] > 0.0f)
+    if (is_reverse_z(p))
         for (int column = 0; column < 4; ++column) p[column][2] = p[column][3] - p[column][2];
     // clip.xy += jitter * clip.w: the picture moves by jitter in NDC whatever the depth.
     for (int column = 0; column < 4; ++column) {
@@ -263,6 +263,10 @@ glm::mat4 CameraView::projection(float aspect) const {
         p[column][1] += jitter_ndc.y * p[column][3];
     }
     return p;
+}
+
+bool is_reverse_z(const glm::mat4& projection) {
+    return projection[3][2] > 0.0f;
 }
 
 glm::mat4 clip_from_gl(const glm::mat4& gl_projection) {

@@ -31,7 +31,26 @@ namespace nlbt {
 enum class Backend { Vulkan, OpenGL };
 const char* backend_name(Backend backend);  // "vulkan", "gl"
 
-struct VulkanObjects;  // nlbt/vulkan.hpp
+struct VulkanObjects;       // nlbt/vulkan.hpp
+struct VulkanFrameTargets;  // nlbt/vulkan.hpp
+
+// The colour format of an application's target. The picture is linear radiance: an sRGB format encodes it, the
+// others receive it as it is (the engine tone-maps). BGRA formats are Vulkan's only (swapchain images).
+enum class TargetFormat { RGBA8Unorm, RGBA8Srgb, BGRA8Unorm, BGRA8Srgb, RGBA16Float, RGBA32Float };
+
+// The application's own targets a frame renders into (SceneRenderer::render_to), of the frame's size. Every pixel of
+// the colour target is written (alpha 1), and the depth target, when given, gets each pixel's depth in the
+// application's projection (reverse-Z included): the engine can draw over the frame with its own depth test.
+struct FrameTargets {
+    TargetFormat color_format = TargetFormat::RGBA8Srgb;
+    // Vulkan: the command buffer to record into and the images (nlbt/vulkan.hpp).
+    const VulkanFrameTargets* vulkan = nullptr;
+    // OpenGL: names of the application's GL_TEXTURE_2D textures in its current context, with immutable storage
+    // (glTextureStorage2D) of the frame's size: colour in color_format's internal format (GL_RGBA8,
+    // GL_SRGB8_ALPHA8, GL_RGBA16F, GL_RGBA32F), depth GL_DEPTH_COMPONENT32F (0: none).
+    unsigned gl_color_texture = 0;
+    unsigned gl_depth_texture = 0;
+};
 
 struct ContextDesc {
     Backend backend = Backend::Vulkan;
@@ -77,6 +96,20 @@ struct FrameResult {
     // Times the CPU blocked on the GPU during render() (waits for unfinished work and readbacks: statistics, the
     // picture). The embedding goal is none; docs/EMBEDDING.md says what is left.
     uint64_t cpu_waits = 0;
+    // This frame's number on its renderer (1, 2, ...): the statistics of a render_to frame arrive later under it.
+    uint64_t frame = 0;
+    // render_to: the statistics that the GPU counts (BeamFrameStats::fragments, covered_px, overdraw,
+    // unmapped_mirror_px, gpu_ms) are not in `stats` yet; take_stats hands them over once the GPU is done.
+    bool stats_pending = false;
+    // render_to on Vulkan: the value of timeline_semaphore(context) the application's submission signals.
+    uint64_t vulkan_signal_value = 0;
+};
+
+// The complete statistics of a frame rendered by render_to, once the GPU has finished it.
+struct FrameStats {
+    uint64_t frame = 0;
+    bool beam_traced = false;
+    BeamFrameStats stats;
 };
 
 class SceneRenderer;
@@ -91,6 +124,9 @@ public:
 
     Backend backend() const;
     const std::string& device_name() const;  // the GPU and API version that render
+    // Vulkan: nlbt's timeline semaphore as a 64-bit handle (nlbt/vulkan.hpp's timeline_semaphore gives the
+    // VkSemaphore); 0 on OpenGL.
+    uint64_t vulkan_timeline_handle() const;
 
     // Uploads the scene (geometry, materials, textures) and builds the BT meshes of its mirrors and refractors.
     // The scene is validated here (validate_scene; load_gltf's scenes already are) and must outlive the renderer.
@@ -114,6 +150,22 @@ public:
     // transform, more beams than BeamOptions::max_beams, an atlas too small for the beams (with the size that fits).
     // No partial picture: an error leaves nothing.
     Result<FrameResult> render(const FrameDesc& frame);
+
+    // Renders one frame into the application's targets without any CPU wait: on Vulkan recorded into its command
+    // buffer (nlbt/vulkan.hpp: VulkanFrameTargets says what the application submits), on OpenGL issued in its
+    // current context (every piece of GL state nlbt sets restored). FrameResult has no image; its statistics that
+    // the GPU counts come later (take_stats). Frames in flight: the GPU work of successive frames is ordered by
+    // nlbt's barriers, so the application may record the next frame while the GPU still runs this one.
+    // Errors as render(), plus targets that are missing, of another size or format (named), and
+    // BeamOptions::raster PairPipeline (it reads list sizes back within the frame). An InvalidInput error records
+    // nothing; a Runtime error (out of memory, device lost) may leave part of a frame in the command buffer, which
+    // the application then submits as usual (with the signal) and does not show.
+    Result<FrameResult> render_to(const FrameDesc& frame, const FrameTargets& targets);
+
+    // The statistics of render_to frames that the GPU has finished, oldest first; never waits unless `wait`
+    // (then it blocks for every frame given so far, which on Vulkan must have been submitted). Frames whose
+    // statistics are not taken are kept for the 16 latest frames, then dropped.
+    std::vector<FrameStats> take_stats(bool wait = false);
 
     // The vertex data (positions, normals) of these meshes changed in the Scene since the last call (deforming
     // objects): re-uploads them. Meshes keep their vertex and index counts. A deforming mirror keeps the BT mesh it

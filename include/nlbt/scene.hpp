@@ -221,6 +221,9 @@ Status validate_camera(const CameraView& camera);
 // An OpenGL-convention projection (NDC y = +1 at the top, depth in [-1, 1]; glm::perspective's default) in nlbt's
 // clip convention, for CameraView::projection_matrix.
 glm::mat4 clip_from_gl(const glm::mat4& gl_projection);
+// Whether a projection in nlbt's clip convention is reverse-Z (depth 1 at the near plane: clip z's constant term is
+// positive).
+bool is_reverse_z(const glm::mat4& projection);
 
 struct WorldLight {
     LightType type = LightType::Point;

@@ -65,6 +65,10 @@
         // GL's texture units and Vulkan's per-pipeline layouts keep it apart from
         // PAIR_DEPTH's storage)
 
+// The eye pass's output into an application's targets (passes/eye_output.frag).
+#define NLBT_SLOT_OUTPUT_COLOR 0  // sampled texture: the eye pass's picture (RGBA32Float)
+#define NLBT_SLOT_OUTPUT_DEPTH 1  // sampled texture: the eye pass's depth (D32Float)
+
 // Per-fragment counters (the beam pass's bounding_px where the GPU counts it) are spread over slots on
 // separate 64-byte lines: software rasterizers shade 64x64-pixel tiles on several threads at once, and atomics of
 // two threads on one cache line serialise (lavapipe: a third of the beam pass's time with one shared line).

@@ -8,3 +8,20 @@ if(TARGET nlbt_gl)
     LIBS nlbt_api nlbt_reference PkgConfig::EGL PkgConfig::EPOXY LABELS gl)
   target_include_directories(test_gl_state PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference ${CMAKE_CURRENT_SOURCE_DIR}/../backend)
 endif()
+
+# render_to over the application's own device, command buffers and targets (its VkDevice, or its EGL context).
+set(render_to_libs nlbt_api nlbt_reference nlbt_scenes)
+set(render_to_defs "")
+if(TARGET nlbt_vulkan)
+  list(APPEND render_to_libs Vulkan::Vulkan)
+  list(APPEND render_to_defs NLBT_TEST_VULKAN=1)
+endif()
+if(TARGET nlbt_gl)
+  list(APPEND render_to_libs PkgConfig::EGL PkgConfig::EPOXY)
+  list(APPEND render_to_defs NLBT_TEST_GL=1)
+endif()
+nlbt_add_test(test_render_to SOURCES render_to_test.cpp app_scene.cpp ../reference/test_scenes.cpp
+  LIBS ${render_to_libs} PER_BACKEND)
+target_include_directories(test_render_to PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference
+  ${CMAKE_CURRENT_SOURCE_DIR}/../backend)
+target_compile_definitions(test_render_to PRIVATE ${render_to_defs})

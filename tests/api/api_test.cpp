@@ -17,7 +17,8 @@ using namespace nlbt;
 
 namespace {
 
-constexpr int kWidth = 160, kHeight = 120;
+using test::kHeight;
+using test::kWidth;
 
 ContextDesc context_desc() {
     ContextDesc desc;
@@ -49,24 +50,10 @@ Shared& shared() {
     return s;
 }
 
-const glm::mat4 kView = glm::lookAt(glm::vec3(0.5f, 2.2f, 5.0f), glm::vec3(0.0f, 0.6f, 0.0f), glm::vec3(0, 1, 0));
+using test::kView;
 
-// The reference of the frame `desc` describes: the same evaluation, camera and transforms, built here by hand.
 Image8 reference_of(const Scene& scene, const FrameDesc& desc) {
-    EvaluateOptions eval;
-    eval.time = desc.time;
-    eval.aspect = float(desc.width) / float(desc.height);
-    eval.node_transforms = desc.node_transforms;
-    SceneFrame frame = evaluate_scene(scene, eval);
-    if (desc.view) frame.camera.world = glm::inverse(*desc.view);
-    if (desc.projection) frame.camera.projection_matrix = *desc.projection;
-    frame.camera.jitter_ndc = 2.0f * desc.jitter_px / glm::vec2(float(desc.width), float(desc.height));
-    if (desc.lights) frame.lights = *desc.lights;
-    reference::ReferenceOptions o = test::options(desc.width, desc.height);
-    o.max_depth = shared().renderer->options().max_depth;
-    auto image = reference::render_reference(scene, frame, o);
-    REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
-    return encode_srgb(*image);
+    return test::reference_of(scene, desc, shared().renderer->options().max_depth);
 }
 
 Image8 render(const FrameDesc& desc, FrameResult* result = nullptr) {
@@ -76,14 +63,7 @@ Image8 render(const FrameDesc& desc, FrameResult* result = nullptr) {
     return encode_srgb(frame->image);
 }
 
-FrameDesc app_frame() {
-    FrameDesc d;
-    d.width = kWidth;
-    d.height = kHeight;
-    d.view = kView;
-    d.projection = clip_from_gl(glm::perspective(0.9f, float(kWidth) / float(kHeight), 0.1f, 50.0f));
-    return d;
-}
+using test::app_frame;
 
 // At most 3 % of the pixels beyond 16/255 of the reference (the mirror's BT approximation and edges), and a
 // picture that differs from the plain app_frame's where `changes` (so that a field the renderers ignored would fail).

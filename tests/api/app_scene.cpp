@@ -3,6 +3,10 @@
 
 #include "test_scenes.hpp"
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <doctest/doctest.h>
+
 namespace nlbt::test {
 
 namespace {
@@ -29,6 +33,34 @@ int add_material(Scene& scene, const Material& m) {
 }
 
 }  // namespace
+
+const glm::mat4 kView = glm::lookAt(glm::vec3(0.5f, 2.2f, 5.0f), glm::vec3(0.0f, 0.6f, 0.0f), glm::vec3(0, 1, 0));
+
+FrameDesc app_frame() {
+    FrameDesc d;
+    d.width = kWidth;
+    d.height = kHeight;
+    d.view = kView;
+    d.projection = clip_from_gl(glm::perspective(0.9f, float(kWidth) / float(kHeight), 0.1f, 50.0f));
+    return d;
+}
+
+Image8 reference_of(const Scene& scene, const FrameDesc& desc, int max_depth) {
+    EvaluateOptions eval;
+    eval.time = desc.time;
+    eval.aspect = float(desc.width) / float(desc.height);
+    eval.node_transforms = desc.node_transforms;
+    SceneFrame frame = evaluate_scene(scene, eval);
+    if (desc.view) frame.camera.world = glm::inverse(*desc.view);
+    if (desc.projection) frame.camera.projection_matrix = *desc.projection;
+    frame.camera.jitter_ndc = 2.0f * desc.jitter_px / glm::vec2(float(desc.width), float(desc.height));
+    if (desc.lights) frame.lights = *desc.lights;
+    reference::ReferenceOptions o = options(desc.width, desc.height);
+    o.max_depth = max_depth;
+    auto image = reference::render_reference(scene, frame, o);
+    REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+    return encode_srgb(*image);
+}
 
 AppScene app_scene() {
     AppScene a;
