@@ -22,3 +22,30 @@ if(TARGET nlbt_gl)
   add_executable(embed_gl embed_gl/main.cpp)
   target_link_libraries(embed_gl PRIVATE nlbt::nlbt PkgConfig::EPOXY PkgConfig::EGL nlbt_warnings)
 endif()
+
+# The Vulkan embedding sample: a minimal Vulkan "engine" that records nlbt into its own command buffers and targets
+# (two frames in flight) and draws its own objects over nlbt's picture with nlbt's depth. Its shaders are compiled
+# to SPIR-V at build time (glslang-tools), as an engine compiles its own.
+if(TARGET nlbt_vulkan)
+  find_program(NLBT_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+  set(embed_vulkan_gen ${CMAKE_CURRENT_BINARY_DIR}/embed_vulkan_shaders)
+  set(embed_vulkan_headers "")
+  foreach(stage vert frag)
+    string(SUBSTRING ${stage} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${stage} 1 -1 rest)
+    set(header ${embed_vulkan_gen}/marker_${stage}.h)
+    add_custom_command(
+      OUTPUT ${header}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${embed_vulkan_gen}
+      COMMAND ${NLBT_GLSLANG_VALIDATOR} -V --quiet --vn kMarker${first}${rest}
+              ${CMAKE_CURRENT_SOURCE_DIR}/embed_vulkan/marker.${stage} -o ${header}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_vulkan/marker.${stage}
+      COMMENT "Compiling embed_vulkan/marker.${stage}"
+      VERBATIM)
+    list(APPEND embed_vulkan_headers ${header})
+  endforeach()
+  add_executable(embed_vulkan embed_vulkan/main.cpp ${embed_vulkan_headers})
+  target_include_directories(embed_vulkan PRIVATE ${embed_vulkan_gen})
+  target_link_libraries(embed_vulkan PRIVATE nlbt::nlbt Vulkan::Vulkan nlbt_warnings)
+endif()

@@ -7,9 +7,10 @@
 // renderers are used from one thread at a time; on OpenGL that thread has the context current (nlbt's own, made
 // current by Context::create, or the application's). Nothing is shared between Contexts.
 //
-// What a frame costs today: render() records and submits the frame on the Context's queue and waits for it, then
-// hands back the picture as a CPU image (linear RGBA, row 0 at the top). Recording into the application's own
-// command buffer and render targets, without a CPU wait, is not built yet (docs/EMBEDDING.md says what is).
+// Two ways to render a frame: render() records and submits it on the Context's queue and hands back the picture as a
+// CPU image (one wait for the GPU, for that image); render_to() records it into the application's own command buffer
+// (Vulkan) or current context (OpenGL) and targets, with no CPU wait, any number of frames in flight, and the
+// statistics that the GPU counts read back frames later (take_stats). docs/EMBEDDING.md has the frame loops.
 #pragma once
 
 #include <nlbt/image.hpp>
@@ -84,7 +85,8 @@ struct FrameDesc {
 };
 
 struct FrameResult {
-    ImageF image;              // linear RGBA, row 0 at the top
+    // render(): the picture, linear RGBA, row 0 at the top; render_to(): empty (the picture is in the targets).
+    ImageF image;
     bool beam_traced = false;  // the scene has mirrors or refractors: stats holds the beam renderer's figures
     BeamFrameStats stats;
     size_t draws = 0, triangles = 0;  // what the frame drew from the eye
@@ -93,8 +95,8 @@ struct FrameResult {
     // Of render_ms, reading the picture back to the CPU: frames of the eye pass alone (beam-traced frames count it
     // in stats.ms.composite).
     double readback_ms = 0.0;
-    // Times the CPU blocked on the GPU during render() (waits for unfinished work and readbacks: statistics, the
-    // picture). The embedding goal is none; docs/EMBEDDING.md says what is left.
+    // Times the CPU blocked on the GPU during the call (waits for unfinished work and readbacks): render() one, for
+    // its picture; render_to() none.
     uint64_t cpu_waits = 0;
     // This frame's number on its renderer (1, 2, ...): the statistics of a render_to frame arrive later under it.
     uint64_t frame = 0;

@@ -4,9 +4,9 @@
 //
 //   embed_gl [--frames N] [--width W] [--height H] [--out DIR]
 //
-// Today nlbt renders the whole picture and hands it back as an image (docs/EMBEDDING.md); the engine uploads it and
-// uses it where its mirror is. The engine's GL state survives nlbt's calls (nlbt puts back everything it sets), so
-// the engine binds nothing again after calling it.
+// nlbt renders the frame into a texture of the engine's (SceneRenderer::render_to: no CPU wait, no readback); the
+// engine's mirror shader reads it where its mirror is. The engine's GL state survives nlbt's calls (nlbt puts back
+// everything it sets), so the engine binds nothing again after calling it.
 #include <nlbt/nlbt.hpp>
 
 #include <epoxy/egl.h>
@@ -137,8 +137,11 @@ void main() {
     if (mirror != 0) {
         ivec2 size = textureSize(nlbt_picture, 0);
         ivec2 p = ivec2(gl_FragCoord.xy);
+        // nlbt's texture is sRGB: the fetch decodes it to linear; the engine's framebuffer holds display values.
+        vec3 c = texelFetch(nlbt_picture, ivec2(p.x, size.y - 1 - p.y), 0).rgb;
+        vec3 srgb = mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
         // Alpha marks the engine's mirror pixels, for the check in main (the files get alpha 1).
-        out_colour = vec4(texelFetch(nlbt_picture, ivec2(p.x, size.y - 1 - p.y), 0).rgb, 0.5);
+        out_colour = vec4(srgb, 0.5);
         return;
     }
     float lambert = max(dot(normalize(v_normal), sun), 0.0);
@@ -239,8 +242,8 @@ int main(int argc, char** argv) {
         glCreateFramebuffers(1, &fbo);
         glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, colour, 0);
         glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-        glCreateTextures(GL_TEXTURE_2D, 1, &picture);
-        glTextureStorage2D(picture, 1, GL_RGBA8, width, height);
+        glCreateTextures(GL_TEXTURE_2D, 1, &picture);  // nlbt renders into it
+        glTextureStorage2D(picture, 1, GL_SRGB8_ALPHA8, width, height);
 
         // nlbt, in the engine's context, over the same scene.
         const nlbt::Scene scene = describe(meshes, objects);
@@ -281,13 +284,18 @@ int main(int argc, char** argv) {
             f.view = view;
             f.projection = nlbt::clip_from_gl(projection);
             f.node_transforms = moved;
-            auto result = (*renderer)->render(f);
+            nlbt::FrameTargets targets;
+            targets.color_format = nlbt::TargetFormat::RGBA8Srgb;
+            targets.gl_color_texture = picture;
+            auto result = (*renderer)->render_to(f, targets);
             if (!result) {
                 code = fail(result.error().message);
                 break;
             }
-            const nlbt::Image8 reflection = nlbt::encode_srgb(result->image);
-            glTextureSubImage2D(picture, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, reflection.rgba.data());
+            if (result->cpu_waits != 0) {
+                code = fail("nlbt waited " + std::to_string(result->cpu_waits) + " times in render_to");
+                break;
+            }
 
             // The engine's own pass.
             glClearColor(0.55f, 0.7f, 0.9f, 1.0f);
@@ -311,7 +319,11 @@ int main(int argc, char** argv) {
             const size_t stride = size_t(width) * 4;
             for (int y = 0; y < height; ++y)
                 std::memcpy(&image.rgba[size_t(y) * stride], &rows[size_t(height - 1 - y) * stride], stride);
-            // Where the engine drew its mirror, its pixels are nlbt's: the two agree on the mirror's silhouette.
+            // nlbt's picture as the engine's check reads it, and where the engine drew its mirror, its pixels are
+            // nlbt's: the two agree on the mirror's silhouette.
+            nlbt::Image8 reflection(width, height);
+            glGetTextureImage(picture, 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(reflection.rgba.size()),
+                              reflection.rgba.data());
             size_t mirror = 0, same = 0;
             for (size_t i = 0; i < image.rgba.size(); i += 4) {
                 if (image.rgba[i + 3] > 160) continue;

@@ -24,3 +24,12 @@ if(TARGET embed_gl)
            --out ${PROJECT_BINARY_DIR}/test-artifacts)
   set_tests_properties(test_embed_gl PROPERTIES ENVIRONMENT "EGL_PLATFORM=surfaceless" LABELS gl)
 endif()
+
+# test_embed_vulkan: the Vulkan embedding sample records nlbt into its own command buffers, two frames in flight, with
+# the validation layer; it checks itself (no CPU wait in nlbt, every frame's statistics, its markers against nlbt's
+# depth, its last frame against render()'s picture) and fails otherwise.
+if(TARGET embed_vulkan)
+  add_test(NAME test_embed_vulkan COMMAND embed_vulkan --frames 3 --width 160 --height 120 --validation 1
+           --compare-render 1 --out ${PROJECT_BINARY_DIR}/test-artifacts)
+  set_tests_properties(test_embed_vulkan PROPERTIES LABELS vulkan)
+endif()
