@@ -15,7 +15,7 @@ Context::~Context() {
         wait_value(submitted);
         for (auto& d : deferred_) d.destroy();
         deferred_.clear();
-        if (timeline) vk.vkDestroySemaphore(device, timeline, nullptr);
+        if (timeline) vk.vkDestroySemaphore(device, timeline, allocator);
         if (owns_device) vk.vkDestroyDevice(device, nullptr);
     }
     if (messenger) vk.vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
@@ -27,7 +27,7 @@ Status Context::init_timeline() {
     type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
     type.initialValue = 0;
     VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &type};
-    const VkResult r = vk.vkCreateSemaphore(device, &info, nullptr, &timeline);
+    const VkResult r = vk.vkCreateSemaphore(device, &info, allocator, &timeline);
     if (r != VK_SUCCESS) return vk_error("vkCreateSemaphore", r, "timeline semaphore");
     set_name(VK_OBJECT_TYPE_SEMAPHORE, uint64_t(timeline), "nlbt timeline");
     return ok();
@@ -100,7 +100,7 @@ Result<VkDeviceMemory> Context::allocate(const VkMemoryRequirements& requirement
     info.allocationSize = requirements.size;
     info.memoryTypeIndex = uint32_t(type);
     VkDeviceMemory out = VK_NULL_HANDLE;
-    const VkResult r = vk.vkAllocateMemory(device, &info, nullptr, &out);
+    const VkResult r = vk.vkAllocateMemory(device, &info, allocator, &out);
     if (r != VK_SUCCESS)
         return vk_error("vkAllocateMemory", r, std::string(what) + ", " + std::to_string(requirements.size) + " bytes");
     return out;

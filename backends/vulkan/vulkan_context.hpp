@@ -32,6 +32,8 @@ public:
     VkDevice device = VK_NULL_HANDLE;
     VkQueue queue = VK_NULL_HANDLE;
     uint32_t queue_family = 0;
+    // The application's host allocator for every device-level object nlbt creates and destroys (null: Vulkan's).
+    const VkAllocationCallbacks* allocator = nullptr;
     bool owns_instance = false;
     bool owns_device = false;
     bool debug_utils = false;  // object names and the messenger

@@ -355,6 +355,7 @@ Result<std::unique_ptr<Device>> create_vulkan_device_over(const VulkanObjects& o
     if (!loader.empty()) return Error::runtime("Vulkan: " + loader);
     ctx->instance = objects.instance;
     ctx->physical_device = objects.physical_device;
+    ctx->allocator = objects.allocation_callbacks;
     const bool debug_utils = contains(objects.enabled_instance_extensions, VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     if (options.validation && !debug_utils)
         return Error::invalid(where +

@@ -18,14 +18,14 @@ VulkanDevice::~VulkanDevice() {
     if (open_index_ >= 0) flush();
     ctx_->wait_value(ctx_->submitted);
     for (StagingChunk& c : chunks_) destroy_chunk(c);
-    if (pool_) ctx_->vk.vkDestroyCommandPool(ctx_->device, pool_, nullptr);
+    if (pool_) ctx_->vk.vkDestroyCommandPool(ctx_->device, pool_, ctx_->allocator);
 }
 
 Status VulkanDevice::init() {
     VkCommandPoolCreateInfo info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
     info.queueFamilyIndex = ctx_->queue_family;
-    const VkResult r = ctx_->vk.vkCreateCommandPool(ctx_->device, &info, nullptr, &pool_);
+    const VkResult r = ctx_->vk.vkCreateCommandPool(ctx_->device, &info, ctx_->allocator, &pool_);
     if (r != VK_SUCCESS) return vk_error("vkCreateCommandPool", r, "");
     return ok();
 }
@@ -200,8 +200,8 @@ void VulkanDevice::wait_idle() {
 
 void VulkanDevice::destroy_chunk(StagingChunk& c) {
     if (c.mapped) ctx_->vk.vkUnmapMemory(ctx_->device, c.memory);
-    ctx_->vk.vkDestroyBuffer(ctx_->device, c.buffer, nullptr);
-    ctx_->vk.vkFreeMemory(ctx_->device, c.memory, nullptr);
+    ctx_->vk.vkDestroyBuffer(ctx_->device, c.buffer, ctx_->allocator);
+    ctx_->vk.vkFreeMemory(ctx_->device, c.memory, ctx_->allocator);
     c = {};
 }
 
@@ -252,7 +252,7 @@ Result<VulkanDevice::Staging> VulkanDevice::stage(uint64_t bytes) {
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = c.size;
     info.usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    VkResult r = ctx_->vk.vkCreateBuffer(ctx_->device, &info, nullptr, &c.buffer);
+    VkResult r = ctx_->vk.vkCreateBuffer(ctx_->device, &info, ctx_->allocator, &c.buffer);
     if (r != VK_SUCCESS) return vk_error("vkCreateBuffer", r, "staging buffer");
     VkMemoryRequirements req;
     ctx_->vk.vkGetBufferMemoryRequirements(ctx_->device, c.buffer, &req);

@@ -109,7 +109,7 @@ Status make_layout(const Context& ctx, const std::vector<BindingDesc>& slots, ui
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     set_info.bindingCount = uint32_t(bindings.size());
     set_info.pBindings = bindings.data();
-    VkResult r = vk.vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, &set_layout);
+    VkResult r = vk.vkCreateDescriptorSetLayout(ctx.device, &set_info, ctx.allocator, &set_layout);
     if (r != VK_SUCCESS) return vk_error("vkCreateDescriptorSetLayout", r, where);
 
     const VkPushConstantRange push{stages, 0, push_constant_bytes};
@@ -118,7 +118,7 @@ Status make_layout(const Context& ctx, const std::vector<BindingDesc>& slots, ui
     layout_info.pSetLayouts = &set_layout;
     layout_info.pushConstantRangeCount = push_constant_bytes ? 1 : 0;
     layout_info.pPushConstantRanges = &push;
-    r = vk.vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &layout);
+    r = vk.vkCreatePipelineLayout(ctx.device, &layout_info, ctx.allocator, &layout);
     if (r != VK_SUCCESS) return vk_error("vkCreatePipelineLayout", r, where);
     return ok();
 }
@@ -196,7 +196,7 @@ Result<std::unique_ptr<Pipeline>> create_vk_pipeline(const std::shared_ptr<Conte
     info.pColorBlendState = &blend_state;
     info.pDynamicState = &dynamic;
     info.layout = out->layout;
-    r = vk.vkCreateGraphicsPipelines(ctx->device, VK_NULL_HANDLE, 1, &info, nullptr, &out->pipeline);
+    r = vk.vkCreateGraphicsPipelines(ctx->device, VK_NULL_HANDLE, 1, &info, ctx->allocator, &out->pipeline);
     if (r != VK_SUCCESS) return vk_error("vkCreateGraphicsPipelines", r, where);
     ctx->set_name(VK_OBJECT_TYPE_PIPELINE, uint64_t(out->pipeline), d.debug_name);
     return std::unique_ptr<Pipeline>(std::move(out));
@@ -216,7 +216,8 @@ Result<std::unique_ptr<ComputePipeline>> create_vk_compute_pipeline(const std::s
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,      VK_SHADER_STAGE_COMPUTE_BIT,
                   static_cast<const VulkanShader*>(d.compute)->module, "main",  nullptr};
     info.layout = out->layout;
-    const VkResult r = ctx->vk.vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &info, nullptr, &out->pipeline);
+    const VkResult r =
+        ctx->vk.vkCreateComputePipelines(ctx->device, VK_NULL_HANDLE, 1, &info, ctx->allocator, &out->pipeline);
     if (r != VK_SUCCESS) return vk_error("vkCreateComputePipelines", r, where);
     ctx->set_name(VK_OBJECT_TYPE_PIPELINE, uint64_t(out->pipeline), d.debug_name);
     return std::unique_ptr<ComputePipeline>(std::move(out));

@@ -45,38 +45,38 @@ std::string quoted(const std::string& name) {
 
 VulkanBuffer::~VulkanBuffer() {
     ctx_->defer([ctx = ctx_.get(), b = buffer, m = memory] {
-        ctx->vk.vkDestroyBuffer(ctx->device, b, nullptr);
-        ctx->vk.vkFreeMemory(ctx->device, m, nullptr);
+        ctx->vk.vkDestroyBuffer(ctx->device, b, ctx->allocator);
+        ctx->vk.vkFreeMemory(ctx->device, m, ctx->allocator);
     });
 }
 
 VulkanTexture::~VulkanTexture() {
     ctx_->defer([ctx = ctx_.get(), i = owns_image ? image : VK_NULL_HANDLE, m = memory, v = view] {
-        ctx->vk.vkDestroyImageView(ctx->device, v, nullptr);
-        ctx->vk.vkDestroyImage(ctx->device, i, nullptr);
-        ctx->vk.vkFreeMemory(ctx->device, m, nullptr);
+        ctx->vk.vkDestroyImageView(ctx->device, v, ctx->allocator);
+        ctx->vk.vkDestroyImage(ctx->device, i, ctx->allocator);
+        ctx->vk.vkFreeMemory(ctx->device, m, ctx->allocator);
     });
 }
 
 VulkanSampler::~VulkanSampler() {
-    ctx_->defer([ctx = ctx_.get(), s = sampler] { ctx->vk.vkDestroySampler(ctx->device, s, nullptr); });
+    ctx_->defer([ctx = ctx_.get(), s = sampler] { ctx->vk.vkDestroySampler(ctx->device, s, ctx->allocator); });
 }
 
 VulkanShader::~VulkanShader() {
     // Pipelines made from it keep working without it; nothing on the GPU refers to a module.
-    ctx_->vk.vkDestroyShaderModule(ctx_->device, module, nullptr);
+    ctx_->vk.vkDestroyShaderModule(ctx_->device, module, ctx_->allocator);
 }
 
 PipelineObjects::~PipelineObjects() {
     ctx_->defer([ctx = ctx_.get(), p = pipeline, l = layout, s = set_layout] {
-        ctx->vk.vkDestroyPipeline(ctx->device, p, nullptr);
-        ctx->vk.vkDestroyPipelineLayout(ctx->device, l, nullptr);
-        ctx->vk.vkDestroyDescriptorSetLayout(ctx->device, s, nullptr);
+        ctx->vk.vkDestroyPipeline(ctx->device, p, ctx->allocator);
+        ctx->vk.vkDestroyPipelineLayout(ctx->device, l, ctx->allocator);
+        ctx->vk.vkDestroyDescriptorSetLayout(ctx->device, s, ctx->allocator);
     });
 }
 
 VulkanQueryPool::~VulkanQueryPool() {
-    ctx_->defer([ctx = ctx_.get(), p = pool] { ctx->vk.vkDestroyQueryPool(ctx->device, p, nullptr); });
+    ctx_->defer([ctx = ctx_.get(), p = pool] { ctx->vk.vkDestroyQueryPool(ctx->device, p, ctx->allocator); });
 }
 
 Result<std::unique_ptr<Buffer>> create_vk_buffer(const std::shared_ptr<Context>& ctx, const BufferDesc& desc) {
@@ -93,7 +93,7 @@ Result<std::unique_ptr<Buffer>> create_vk_buffer(const std::shared_ptr<Context>&
     if (desc.usage & BufferUsageIndex) info.usage |= VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
     if (desc.usage & BufferUsageIndirect) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    VkResult r = ctx->vk.vkCreateBuffer(ctx->device, &info, nullptr, &out->buffer);
+    VkResult r = ctx->vk.vkCreateBuffer(ctx->device, &info, ctx->allocator, &out->buffer);
     if (r != VK_SUCCESS) return vk_error("vkCreateBuffer", r, what);
     VkMemoryRequirements req;
     ctx->vk.vkGetBufferMemoryRequirements(ctx->device, out->buffer, &req);
@@ -150,7 +150,7 @@ Result<std::unique_ptr<Texture>> create_vk_texture(const std::shared_ptr<Context
     if (desc.usage & TextureUsageDepthTarget) info.usage |= VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    VkResult r = ctx->vk.vkCreateImage(ctx->device, &info, nullptr, &out->image);
+    VkResult r = ctx->vk.vkCreateImage(ctx->device, &info, ctx->allocator, &out->image);
     if (r != VK_SUCCESS) return vk_error("vkCreateImage", r, what);
     VkMemoryRequirements req;
     ctx->vk.vkGetImageMemoryRequirements(ctx->device, out->image, &req);
@@ -165,7 +165,7 @@ Result<std::unique_ptr<Texture>> create_vk_texture(const std::shared_ptr<Context
     view.viewType = VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
     view.subresourceRange = {out->aspect, 0, 1, 0, 1};
-    r = ctx->vk.vkCreateImageView(ctx->device, &view, nullptr, &out->view);
+    r = ctx->vk.vkCreateImageView(ctx->device, &view, ctx->allocator, &out->view);
     if (r != VK_SUCCESS) return vk_error("vkCreateImageView", r, what);
     ctx->set_name(VK_OBJECT_TYPE_IMAGE, uint64_t(out->image), desc.debug_name);
     return std::unique_ptr<Texture>(std::move(out));
@@ -188,7 +188,7 @@ Result<std::unique_ptr<Texture>> wrap_vk_image(const std::shared_ptr<Context>& c
     view.viewType = VK_IMAGE_VIEW_TYPE_2D;
     view.format = to_vk_format(desc.format);
     view.subresourceRange = {out->aspect, 0, 1, 0, 1};
-    const VkResult r = ctx->vk.vkCreateImageView(ctx->device, &view, nullptr, &out->view);
+    const VkResult r = ctx->vk.vkCreateImageView(ctx->device, &view, ctx->allocator, &out->view);
     if (r != VK_SUCCESS) return vk_error("vkCreateImageView", r, "the application's image " + desc.debug_name);
     return std::unique_ptr<Texture>(std::move(out));
 }
@@ -213,7 +213,7 @@ Result<std::unique_ptr<Sampler>> create_vk_sampler(const std::shared_ptr<Context
     info.maxLod = 0.0f;  // textures have one level
     info.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
     auto out = std::make_unique<VulkanSampler>(ctx);
-    const VkResult r = ctx->vk.vkCreateSampler(ctx->device, &info, nullptr, &out->sampler);
+    const VkResult r = ctx->vk.vkCreateSampler(ctx->device, &info, ctx->allocator, &out->sampler);
     if (r != VK_SUCCESS) return vk_error("vkCreateSampler", r, "sampler");
     return std::unique_ptr<Sampler>(std::move(out));
 }
@@ -229,7 +229,7 @@ Result<std::unique_ptr<Shader>> create_vk_shader(const std::shared_ptr<Context>&
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     info.codeSize = compiled->spirv.size() * sizeof(uint32_t);
     info.pCode = compiled->spirv.data();
-    const VkResult r = ctx->vk.vkCreateShaderModule(ctx->device, &info, nullptr, &out->module);
+    const VkResult r = ctx->vk.vkCreateShaderModule(ctx->device, &info, ctx->allocator, &out->module);
     if (r != VK_SUCCESS) return vk_error("vkCreateShaderModule", r, "shader " + desc.name);
     ctx->set_name(VK_OBJECT_TYPE_SHADER_MODULE, uint64_t(out->module), desc.name);
     return std::unique_ptr<Shader>(std::move(out));
@@ -259,7 +259,7 @@ Result<std::unique_ptr<QueryPool>> create_vk_query_pool(const std::shared_ptr<Co
         info.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_FRAGMENT_SHADER_INVOCATIONS_BIT;
     }
     auto out = std::make_unique<VulkanQueryPool>(ctx, desc);
-    const VkResult r = ctx->vk.vkCreateQueryPool(ctx->device, &info, nullptr, &out->pool);
+    const VkResult r = ctx->vk.vkCreateQueryPool(ctx->device, &info, ctx->allocator, &out->pool);
     if (r != VK_SUCCESS) return vk_error("vkCreateQueryPool", r, "query pool of " + std::to_string(desc.count));
     return std::unique_ptr<QueryPool>(std::move(out));
 }

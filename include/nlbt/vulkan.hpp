@@ -34,6 +34,10 @@ struct VulkanObjects {
     const VkPhysicalDeviceFeatures2* enabled_features = nullptr;
     // The application's loader entry point; nullptr: the one of the system's libvulkan.so.1.
     PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
+    // The application's host allocator (allocator hooks): passed to every device-level Vulkan object nlbt creates
+    // and destroys — buffers, images, views, samplers, shader modules, pipelines and layouts, query pools, the
+    // command pool, the timeline semaphore, device memory. nullptr: the driver's. Must outlive the Context.
+    const VkAllocationCallbacks* allocation_callbacks = nullptr;
 };
 
 // One of the application's images a frame renders into (FrameTargets::vulkan). The image has the frame's size, one
