@@ -224,16 +224,14 @@ Result<FrameResult> SceneRenderer::render_to(const FrameDesc& desc, const FrameT
         if (drawn) drawn = impl_->eye->output(*app->color, app->depth.get(), reverse);
     }
     if (!drawn) {
-        // Invalid input is found before anything is recorded; anything else may have recorded part of the frame.
+        // Invalid input is found before anything is recorded. Anything else may have recorded part of the frame: it
+        // is abandoned all the same (the timeline value stays unused, so nothing ever waits for it).
         pending.readbacks.drop(device);
-        if (drawn.error().kind == ErrorKind::InvalidInput) {
-            gpu::abandon_app_frame(device, *app);
-            return drawn.error();
-        }
-        gpu::end_app_frame(device, targets, *app);
+        gpu::abandon_app_frame(device, *app);
+        if (drawn.error().kind == ErrorKind::InvalidInput) return drawn.error();
         return Error{drawn.error().kind, drawn.error().message +
-                                             " (the command buffer holds part of a frame: submit it as usual and "
-                                             "do not show its targets)"};
+                                             " (the command buffer may hold part of a frame: reset it instead of "
+                                             "submitting it)"};
     }
     out.vulkan_signal_value = gpu::end_app_frame(device, targets, *app);
     out.stats = pending.stats;

@@ -1,15 +1,21 @@
 // `nlbt view`: a GLFW window showing the scene beam traced each frame by nlbt's public API on the chosen backend,
 // an orbit/fly camera, keys for the renderer's options, and a Dear ImGui overlay with the frame's figures.
 //
-// The window is an OpenGL 4.5 context. With --backend gl nlbt renders in that very context (ContextDesc::
-// gl_use_current_context: it puts back the GL state it sets); with --backend vulkan on its own Vulkan device. Either
-// way the frame comes back as a picture that the window shows texel for texel (a Vulkan swapchain is not built yet).
+// With --backend gl the window is an OpenGL 4.5 context and nlbt renders in that very context (ContextDesc::
+// gl_use_current_context: it puts back the GL state it sets) into a texture the window shows texel for texel. With
+// --backend vulkan the window has no GL context: the viewer makes its own Vulkan device and swapchain
+// (vulkan_window.hpp) and nlbt records each frame straight into the acquired swapchain image. Either way nlbt's
+// frames are render_to frames: no CPU wait for the picture, the overlay's figures from the frame's own statistics
+// where the CPU has them and from take_stats (frames later) for the GPU's.
 #include "viewer.hpp"
 
 #include "args.hpp"
 #include "beam_case_file.hpp"
 #include "beam_options.hpp"
 #include "scenes/built_in.hpp"
+#ifdef NLBT_VIEWER_VULKAN
+#include "vulkan_window.hpp"
+#endif
 
 #include <nlbt/nlbt.hpp>
 
@@ -125,7 +131,9 @@ struct Blit {
         const char* fs =
             "#version 450\nlayout(binding = 0) uniform sampler2D picture;\nlayout(location = 0) out vec4 colour;\n"
             "void main() { ivec2 size = textureSize(picture, 0); ivec2 p = ivec2(gl_FragCoord.xy);\n"
-            "colour = texelFetch(picture, ivec2(p.x, size.y - 1 - p.y), 0); }\n";
+            "vec3 c = texelFetch(picture, ivec2(p.x, size.y - 1 - p.y), 0).rgb;\n"
+            "colour = vec4(mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c)), 1.0); "
+            "}\n";
         program = glCreateProgram();
         for (auto [type, text] : {std::pair{GL_VERTEX_SHADER, vs}, std::pair{GL_FRAGMENT_SHADER, fs}}) {
             const GLuint s = glCreateShader(type);
@@ -140,16 +148,16 @@ struct Blit {
         glCreateVertexArrays(1, &vao);
         return linked != 0;
     }
-    void upload(const Image8& image) {
-        if (image.width != width || image.height != height) {
+    // The texture nlbt renders the frame into (sRGB: the fetch decodes, the blit encodes for the window).
+    GLuint target(int w, int h) {
+        if (w != width || h != height) {
             if (texture) glDeleteTextures(1, &texture);
             glCreateTextures(GL_TEXTURE_2D, 1, &texture);
-            glTextureStorage2D(texture, 1, GL_RGBA8, image.width, image.height);
-            width = image.width;
-            height = image.height;
+            glTextureStorage2D(texture, 1, GL_SRGB8_ALPHA8, w, h);
+            width = w;
+            height = h;
         }
-        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        glTextureSubImage2D(texture, 0, 0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+        return texture;
     }
     void draw(int fb_width, int fb_height) {
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -340,39 +348,72 @@ int cmd_view(const std::vector<std::string>& argv) {
     if (shown.built_in || args.get("--environment")) environment->apply(shown.get());
 
     if (!glfwInit()) return fail(Error::runtime("view: no window system (GLFW could not start: is DISPLAY set?)"));
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    const bool vulkan = backend == Backend::Vulkan;
+    if (vulkan) {
+        glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);  // a Vulkan swapchain, no GL context
+    } else {
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    }
     glfwWindowHint(GLFW_RESIZABLE, screenshot ? GLFW_FALSE : GLFW_TRUE);
     const std::string title = "nlbt view — " + (args.get("--scene") ? *args.get("--scene") : args.positional[0]);
     GLFWwindow* window = glfwCreateWindow(*width, *height, title.c_str(), nullptr, nullptr);
     if (!window) {
         glfwTerminate();
-        return fail(Error::runtime("view: no OpenGL 4.5 core window"));
+        return fail(Error::runtime(vulkan ? "view: no window" : "view: no OpenGL 4.5 core window"));
     }
-    glfwMakeContextCurrent(window);
-    glfwSwapInterval(screenshot ? 0 : 1);
+    if (!vulkan) {
+        glfwMakeContextCurrent(window);
+        glfwSwapInterval(screenshot ? 0 : 1);
+    }
+    const bool overlay = !args.has("--no-overlay");
+    if (overlay) {
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;
+    }
     int code = 0;
     {
+#ifdef NLBT_VIEWER_VULKAN
+        std::unique_ptr<VulkanWindow> vk_window;
+        if (vulkan) {
+            auto w = VulkanWindow::create(window, args.has("--validation"), overlay);
+            if (!w)
+                code = fail(w.error());
+            else
+                vk_window = std::move(w).value();
+        }
+#else
+        struct NoWindow {};
+        std::unique_ptr<NoWindow> vk_window;
+        if (vulkan) code = fail(Error::runtime("view: this nlbt was built without the Vulkan backend"));
+#endif
         ContextDesc desc;
         desc.backend = backend;
-        desc.gl_use_current_context = backend == Backend::OpenGL;  // nlbt draws in the window's context
+        desc.gl_use_current_context = !vulkan;  // nlbt draws in the window's context
+#ifdef NLBT_VIEWER_VULKAN
+        if (vk_window) desc.vulkan = &vk_window->objects();
+#endif
         desc.validation = args.has("--validation");
         desc.on_message = [](MessageSeverity, const std::string& m) { std::cerr << "nlbt: driver: " << m << "\n"; };
-        auto context = Context::create(desc);
-        if (!context) {
-            glfwDestroyWindow(window);
-            glfwTerminate();
-            return fail(context.error());
+        std::unique_ptr<Context> context;
+        if (code == 0) {
+            auto c = Context::create(desc);
+            if (!c)
+                code = fail(c.error());
+            else
+                context = std::move(c).value();
         }
+#ifdef NLBT_VIEWER_VULKAN
+        if (vk_window && context) vk_window->set_context(*context);
+#endif
         Blit blit;
-        if (!blit.create()) code = fail(Error::runtime("view: the window's blit shader does not compile"));
-        const bool overlay = !args.has("--no-overlay");
-        if (overlay) {
-            ImGui::CreateContext();
-            ImGui::GetIO().IniFilename = nullptr;
-            ImGui_ImplGlfw_InitForOpenGL(window, false);
-            ImGui_ImplOpenGL3_Init("#version 450");
+        if (code == 0 && !vulkan) {
+            if (!blit.create()) code = fail(Error::runtime("view: the window's blit shader does not compile"));
+            if (overlay) {
+                ImGui_ImplGlfw_InitForOpenGL(window, false);
+                ImGui_ImplOpenGL3_Init("#version 450");
+            }
         }
         OrbitCamera camera;
         Input input;
@@ -392,6 +433,8 @@ int cmd_view(const std::vector<std::string>& argv) {
         double fps = 0.0;
         auto last = std::chrono::steady_clock::now();
         bool camera_set = false;
+        // The overlay's figures: the frame's own, completed by its statistics from the GPU as they arrive.
+        BeamFrameStats gpu_stats;
         for (int frame = 0; code == 0 && !glfwWindowShouldClose(window); ++frame) {
             glfwPollEvents();
             const auto now = std::chrono::steady_clock::now();
@@ -400,7 +443,7 @@ int cmd_view(const std::vector<std::string>& argv) {
             if (frame > 0 && dt > 0) fps = fps == 0.0 ? 1.0 / dt : 0.9 * fps + 0.1 / dt;
             if (!renderer || input.options_changed) {
                 renderer.reset();
-                auto r = (*context)->create_renderer(shown.get(), options);
+                auto r = context->create_renderer(shown.get(), options);
                 if (!r) {
                     code = fail(r.error());
                     break;
@@ -436,34 +479,68 @@ int cmd_view(const std::vector<std::string>& argv) {
             }
             if (overlay) move_camera(window, input, dt);
             if (camera.moved) desc.view = camera.view();
-            auto result = renderer->render(desc);
+            const bool last_frame = screenshot && frame + 1 == *frames;
+            for (FrameStats& f : renderer->take_stats(last_frame)) gpu_stats = f.stats;
+            FrameResult shown_result;
+            auto ui = [&] {
+                FrameResult with_gpu = shown_result;
+                with_gpu.stats.overdraw = gpu_stats.overdraw;
+                draw_overlay(*context, options, with_gpu, fps, input.paused);
+            };
+#ifdef NLBT_VIEWER_VULKAN
+            if (vk_window) {
+                // The overlay reads the frame's figures, which exist once render_to has returned: the window calls
+                // `ui` after it.
+                FrameResult pending_result;
+                auto result = vk_window->frame(*renderer, desc,
+                                               input.overlay ? std::function<void()>([&] {
+                                                   FrameResult with_gpu = pending_result;
+                                                   with_gpu.stats.overdraw = gpu_stats.overdraw;
+                                                   draw_overlay(*context, options, with_gpu, fps, input.paused);
+                                               })
+                                                             : std::function<void()>(),
+                                               last_frame ? screenshot : std::nullopt, &pending_result);
+                if (!result) {
+                    code = fail(result.error());
+                    break;
+                }
+                if (last_frame) break;
+                continue;
+            }
+#endif
+            FrameTargets targets;
+            targets.color_format = TargetFormat::RGBA8Srgb;
+            targets.gl_color_texture = blit.target(fb_width, fb_height);
+            auto result = renderer->render_to(desc, targets);
             if (!result) {
                 code = fail(result.error());
                 break;
             }
-            blit.upload(encode_srgb(result->image));
+            shown_result = *result;
             blit.draw(fb_width, fb_height);
             if (input.overlay) {
                 ImGui_ImplOpenGL3_NewFrame();
                 ImGui_ImplGlfw_NewFrame();
                 ImGui::NewFrame();
-                draw_overlay(**context, options, *result, fps, input.paused);
+                ui();
                 ImGui::Render();
                 ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             }
-            if (screenshot && frame + 1 == *frames) {  // what the window shows, overlay included
+            if (last_frame) {  // what the window shows, overlay included
                 if (Status s = write_png(*screenshot, read_window(fb_width, fb_height)); !s) code = fail(s.error());
                 break;
             }
             glfwSwapBuffers(window);
         }
         renderer.reset();
-        if (overlay) {
+        if (overlay && !vulkan && context) {
             ImGui_ImplOpenGL3_Shutdown();
             ImGui_ImplGlfw_Shutdown();
-            ImGui::DestroyContext();
         }
+        context.reset();
+        vk_window.reset();
     }
+    if (overlay) ImGui::DestroyContext();
     glfwDestroyWindow(window);
     glfwTerminate();
     return code;

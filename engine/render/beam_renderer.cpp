@@ -635,6 +635,7 @@ Status BeamRenderer::render_to(const SceneFrame& frame, int width, int height, c
             "frames recorded into an application's targets use Raster::Hardware (Auto)");
     const auto t_total = Clock::now();
     NLBT_TRY(s.draw_frame(frame, width, height, st, pending));
+    st.bt_meshes = s.bt_infos;
     const auto t_out = Clock::now();
     NLBT_TRY(s.eye->output(*output.color, output.depth, output.reverse_depth));
     st.ms.composite += ms_since(t_out);

@@ -161,7 +161,7 @@ public:
     // Errors as render(), plus targets that are missing, of another size or format (named), and
     // BeamOptions::raster PairPipeline (it reads list sizes back within the frame). An InvalidInput error records
     // nothing; a Runtime error (out of memory, device lost) may leave part of a frame in the command buffer, which
-    // the application then submits as usual (with the signal) and does not show.
+    // the application then resets instead of submitting (there is no signal to add).
     Result<FrameResult> render_to(const FrameDesc& frame, const FrameTargets& targets);
 
     // The statistics of render_to frames that the GPU has finished, oldest first; never waits unless `wait`
