@@ -216,12 +216,16 @@ Result<FrameResult> SceneRenderer::render_to(const FrameDesc& desc, const FrameT
     Impl::Pending pending;
     Status drawn = ok();
     if (impl_->beams) {
-        const BeamOutput output{app->color.get(), app->depth.get(), reverse};
+        const BeamOutput output{app->color.get(), app->depth.get(), reverse,
+                                targets.content == FrameTargets::Content::Reflections};
         drawn = impl_->beams->render_to(*frame, desc.width, desc.height, output, pending.stats, pending.readbacks);
         out.beam_traced = true;
     } else {
         drawn = impl_->eye->draw(*frame, desc.width, desc.height);
-        if (drawn) drawn = impl_->eye->output(*app->color, app->depth.get(), reverse);
+        // No mirror in the scene: the reflections alone are nothing (every pixel 0, 0, 0, 0).
+        if (drawn)
+            drawn = impl_->eye->output(*app->color, app->depth.get(), reverse,
+                                       targets.content == FrameTargets::Content::Reflections);
     }
     if (!drawn) {
         // Invalid input is found before anything is recorded. Anything else may have recorded part of the frame: it

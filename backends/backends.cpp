@@ -82,6 +82,8 @@ Result<AppFrame> begin_app_frame(Device& device, const FrameTargets& targets, ui
     if (unsigned(targets.color_format) > unsigned(TargetFormat::RGBA32Float))
         return Error::invalid("FrameTargets::color_format: unknown format " +
                               std::to_string(unsigned(targets.color_format)));
+    if (unsigned(targets.content) > unsigned(FrameTargets::Content::Reflections))
+        return Error::invalid("FrameTargets::content: unknown value " + std::to_string(unsigned(targets.content)));
     const TextureDesc color{width, height, format_of(targets.color_format), TextureUsageColorTarget,
                             "application colour target"};
     const TextureDesc depth{width, height, Format::D32Float, TextureUsageDepthTarget, "application depth target"};

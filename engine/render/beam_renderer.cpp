@@ -637,7 +637,7 @@ Status BeamRenderer::render_to(const SceneFrame& frame, int width, int height, c
     NLBT_TRY(s.draw_frame(frame, width, height, st, pending));
     st.bt_meshes = s.bt_infos;
     const auto t_out = Clock::now();
-    NLBT_TRY(s.eye->output(*output.color, output.depth, output.reverse_depth));
+    NLBT_TRY(s.eye->output(*output.color, output.depth, output.reverse_depth, output.reflections_only));
     st.ms.composite += ms_since(t_out);
     st.ms.total = ms_since(t_total);
     return ok();

@@ -45,6 +45,7 @@ struct BeamOutput {
     gpu::Texture* color = nullptr;
     gpu::Texture* depth = nullptr;
     bool reverse_depth = false;
+    bool reflections_only = false;  // EyePass::output's: the mirrors' and refractors' pixels alone, alpha the mask
 };
 
 class BeamRenderer {

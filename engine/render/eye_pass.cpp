@@ -11,6 +11,7 @@
 #include <glm/gtc/packing.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -396,6 +397,7 @@ ImageF EyePass::read_image() const {
     const uint32_t w = s.color->desc().width, h = s.color->desc().height;
     ImageF image{int(w), int(h)};
     s.device->read_texture(*s.color, {0, 0, w, h}, image.rgba.data());  // waits for the frame
+    for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = std::min(image.rgba[i], 1.0f);  // the mask's mark
     return image;
 }
 
@@ -430,7 +432,7 @@ Status EyePass::Impl::create_output_pipeline(gpu::Format color_format, bool with
     return ok();
 }
 
-Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth) {
+Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth, bool reflections_only) {
     Impl& s = *impl_;
     if (!s.color) return Error::invalid("eye pass output: nothing drawn yet");
     const gpu::TextureDesc& d = s.color->desc();
@@ -453,7 +455,7 @@ Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_de
     cmd->bind_pipeline(*pipeline);
     cmd->bind_texture(NLBT_SLOT_OUTPUT_COLOR, *s.color, *s.nearest());
     cmd->bind_texture(NLBT_SLOT_OUTPUT_DEPTH, *s.depth, *s.nearest());
-    const glm::uvec4 push(reverse_depth ? 1u : 0u, 0u, 0u, 0u);
+    const glm::uvec4 push(reverse_depth ? 1u : 0u, reflections_only ? 1u : 0u, 0u, 0u);
     cmd->push_constants(&push, sizeof push);
     cmd->draw(3);
     cmd->end_render_pass();

@@ -53,8 +53,9 @@ public:
     ImageF read_image() const;
     // The last drawn picture (linear RGBA) into `color` (any colour format: an sRGB one encodes) and its depth into
     // `depth` (D32Float; nullptr: none), both of the frame's size; reverse_depth writes 1 - depth (the picture of a
-    // reverse-Z projection, drawn as its forward twin). Submitted, no wait.
-    Status output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth);
+    // reverse-Z projection, drawn as its forward twin). reflections_only: the colour of mirror and refractor pixels
+    // with alpha 1, (0, 0, 0, 0) elsewhere. Submitted, no wait.
+    Status output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth, bool reflections_only = false);
 
     // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
     // them. Vertex and index counts must not change.

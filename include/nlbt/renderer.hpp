@@ -44,6 +44,11 @@ enum class TargetFormat { RGBA8Unorm, RGBA8Srgb, BGRA8Unorm, BGRA8Srgb, RGBA16Fl
 // application's projection (reverse-Z included): the engine can draw over the frame with its own depth test.
 struct FrameTargets {
     TargetFormat color_format = TargetFormat::RGBA8Srgb;
+    // What the colour target gets: the whole shaded frame, or the reflections alone — the radiance nlbt's beams bring
+    // to every visible mirror and refractor pixel with alpha 1, and (0, 0, 0, 0) on every other pixel — for an engine
+    // that shades the rest itself and composites (alpha is the mask). Depth is the whole frame's either way.
+    enum class Content { Frame, Reflections };
+    Content content = Content::Frame;
     // Vulkan: the command buffer to record into and the images (nlbt/vulkan.hpp).
     const VulkanFrameTargets* vulkan = nullptr;
     // OpenGL: names of the application's GL_TEXTURE_2D textures in its current context, with immutable storage

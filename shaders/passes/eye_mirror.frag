@@ -36,7 +36,7 @@ void main() {
     BeamRegion r;
     if (!mirror_locate(md, md.info, v_triangle, v_object, at, r)) {
         atomicAdd(counters[0], 1u);  // a visible mirror point whose BT triangle has no beam
-        out_color = vec4(placeholder_color(NLBT_KIND_MIRROR), 1.0);
+        out_color = vec4(placeholder_color(NLBT_KIND_MIRROR), NLBT_EYE_ALPHA_MIRROR);
         return;
     }
     vec3 color = mirror_read_region(atlas, at, r);
@@ -54,5 +54,6 @@ void main() {
             color = mix(color, mirror_read_region(atlas, at_r, rr), f);
         }
     }
-    out_color = vec4(color, 1.0);
+    // Alpha marks a mirror or refractor pixel in the eye pass's own target (eye_output.frag's reflection mask).
+    out_color = vec4(color, NLBT_EYE_ALPHA_MIRROR);
 }

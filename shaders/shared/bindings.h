@@ -68,6 +68,9 @@
 // The eye pass's output into an application's targets (passes/eye_output.frag).
 #define NLBT_SLOT_OUTPUT_COLOR 0  // sampled texture: the eye pass's picture (RGBA32Float)
 #define NLBT_SLOT_OUTPUT_DEPTH 1  // sampled texture: the eye pass's depth (D32Float)
+// The eye pass's own colour target holds alpha 1, and this on the pixels of mirrors and refractors (a float target;
+// the output pass and the picture's readback turn it back into 1).
+#define NLBT_EYE_ALPHA_MIRROR 2.0
 
 // Per-fragment counters (the beam pass's bounding_px where the GPU counts it) are spread over slots on
 // separate 64-byte lines: software rasterizers shade 64x64-pixel tiles on several threads at once, and atomics of

@@ -44,6 +44,7 @@ public:
     virtual Image8 color(int slot) = 0;
     virtual std::vector<float> depth(int slot) = 0;
     virtual std::string backend() const = 0;
+    FrameTargets::Content content = FrameTargets::Content::Frame;  // what record asks for
 };
 
 #ifdef NLBT_TEST_VULKAN
@@ -118,6 +119,7 @@ public:
         FrameTargets targets;
         targets.color_format = TargetFormat::RGBA8Srgb;
         targets.vulkan = &v;
+        targets.content = content;
         auto result = renderer.render_to(desc, targets);
         if (!result) {
             vkEndCommandBuffer(s.cb);  // an InvalidInput error recorded nothing: the application drops it
@@ -255,6 +257,7 @@ public:
         targets.color_format = TargetFormat::RGBA8Srgb;
         targets.gl_color_texture = colors_[slot];
         targets.gl_depth_texture = depths_[slot];
+        targets.content = content;
         return renderer.render_to(desc, targets);
     }
     bool finished(int) override { return false; }
@@ -513,5 +516,42 @@ TEST_CASE("render_to: targets that are missing or wrong are errors naming the fi
     REQUIRE(expected.has_value());
     CHECK(test::expect_images_close("render_to_after_errors_" + h.app->backend(), h.app->color(1),
                                     encode_srgb(expected->image), 2, 0.001));
+    test::check_no_messages();
+}
+
+TEST_CASE("render_to: the reflections alone, alpha the mask, for an engine that shades the rest itself") {
+    test::clear_device_messages();
+    const test::AppScene scene = test::app_scene();
+    BeamOptions options;
+    options.bt_triangles = 200;
+    Harness h(scene.scene, test::kWidth, test::kHeight, options);
+    const FrameDesc a = test::app_frame();
+    h.record(a, 0);
+    h.app->content = FrameTargets::Content::Reflections;
+    const FrameResult r = h.record(a, 1);
+    CHECK(r.cpu_waits == 0);
+    h.app->wait_all();
+    const Image8 frame = h.app->color(0), reflections = h.app->color(1);
+    CHECK(write_png(test::artifact_dir() + "/render_to_reflections_" + h.app->backend() + ".png", reflections)
+              .has_value());
+    // Inside the mask the frame's own pixels; outside nothing at all.
+    size_t masked = 0, differ = 0, stray = 0;
+    for (size_t i = 0; i < frame.rgba.size(); i += 4) {
+        if (reflections.rgba[i + 3] == 255) {
+            ++masked;
+            for (int c = 0; c < 3; ++c) differ += std::abs(int(frame.rgba[i + c]) - int(reflections.rgba[i + c])) > 1;
+        } else {
+            for (int c = 0; c < 4; ++c) stray += reflections.rgba[i + c] != 0;
+        }
+    }
+    const size_t pixels = frame.rgba.size() / 4;
+    MESSAGE(h.app->backend() << ": " << masked << " of " << pixels << " pixels are the mirror sphere's");
+    CHECK(differ == 0);
+    CHECK(stray == 0);
+    // The sphere (radius 0.8 at 5.3 from the eye, 0.9 rad field of view) covers about 9 % of the picture.
+    CHECK(masked > pixels / 25);
+    CHECK(masked < pixels / 6);
+    // Depth stays the whole frame's (the floor, the sky).
+    check_depth(h.app->depth(1), a, 1.0f);
     test::check_no_messages();
 }
