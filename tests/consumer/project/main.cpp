@@ -1,6 +1,8 @@
 // An application that embeds nlbt from its installed package: it makes its own Vulkan device and its own EGL context,
 // builds a mirror scene in code (nothing read from nlbt's source tree), renders it through both, and checks the
-// pixels: the mirror shows the floor's checkers, and the two APIs agree.
+// pixels: the mirror shows the floor's checkers, and the two APIs agree. Then, on each, it has nlbt render the frame
+// into a target of its own (render_to: a VkImage recorded into its own command buffer; a GL texture), reads that back
+// itself and finds render()'s picture there.
 #include <nlbt/nlbt.hpp>
 #include <nlbt/vulkan.hpp>
 
@@ -134,6 +136,7 @@ bool render(nlbt::Context& context, const nlbt::Scene& scene, nlbt::Image8& out)
 
 struct AppVulkan {
     VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
     VkDevice device = VK_NULL_HANDLE;
     nlbt::VulkanObjects objects;
     VkPhysicalDeviceVulkan13Features v13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
@@ -148,7 +151,6 @@ struct AppVulkan {
         info.pApplicationInfo = &app;
         if (vkCreateInstance(&info, nullptr, &instance) != VK_SUCCESS) return fail("vkCreateInstance failed");
         uint32_t n = 1;
-        VkPhysicalDevice physical = VK_NULL_HANDLE;
         if (vkEnumeratePhysicalDevices(instance, &n, &physical) < 0 || n == 0) return fail("no Vulkan device");
         VkPhysicalDeviceProperties props;
         vkGetPhysicalDeviceProperties(physical, &props);
@@ -198,6 +200,112 @@ struct AppVulkan {
     }
 };
 
+// The frame rendered by nlbt into the application's own image, recorded into its own command buffer, which it submits
+// with nlbt's timeline signal and reads back itself.
+bool render_to_own_image(AppVulkan& app, nlbt::Context& context, const nlbt::Scene& scene, nlbt::Image8& out) {
+    auto renderer = context.create_renderer(scene);
+    if (!renderer) return fail("create_renderer: " + renderer.error().message);
+    VkDevice d = app.device;
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ii.imageType = VK_IMAGE_TYPE_2D;
+    ii.format = VK_FORMAT_R8G8B8A8_SRGB;
+    ii.extent = {uint32_t(kWidth), uint32_t(kHeight), 1};
+    ii.mipLevels = ii.arrayLayers = 1;
+    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    VkImage image = VK_NULL_HANDLE;
+    if (vkCreateImage(d, &ii, nullptr, &image) != VK_SUCCESS) return fail("vkCreateImage failed");
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = uint64_t(kWidth) * kHeight * 4;
+    bi.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    if (vkCreateBuffer(d, &bi, nullptr, &buffer) != VK_SUCCESS) return fail("vkCreateBuffer failed");
+    VkPhysicalDeviceMemoryProperties mem;
+    vkGetPhysicalDeviceMemoryProperties(app.physical, &mem);
+    auto allocate = [&](VkMemoryRequirements req, VkMemoryPropertyFlags want) {
+        VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+        ai.allocationSize = req.size;
+        while (ai.memoryTypeIndex < mem.memoryTypeCount &&
+               !((req.memoryTypeBits >> ai.memoryTypeIndex & 1u) &&
+                 (mem.memoryTypes[ai.memoryTypeIndex].propertyFlags & want) == want))
+            ++ai.memoryTypeIndex;
+        VkDeviceMemory m = VK_NULL_HANDLE;
+        vkAllocateMemory(d, &ai, nullptr, &m);
+        return m;
+    };
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(d, image, &req);
+    VkDeviceMemory image_memory = allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    vkBindImageMemory(d, image, image_memory, 0);
+    vkGetBufferMemoryRequirements(d, buffer, &req);
+    VkDeviceMemory host = allocate(req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    vkBindBufferMemory(d, buffer, host, 0);
+    VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    cp.queueFamilyIndex = app.objects.queue_family;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    vkCreateCommandPool(d, &cp, nullptr, &pool);
+    VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ca.commandPool = pool;
+    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ca.commandBufferCount = 1;
+    VkCommandBuffer cb = VK_NULL_HANDLE;
+    vkAllocateCommandBuffers(d, &ca, &cb);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    vkBeginCommandBuffer(cb, &begin);
+    nlbt::VulkanFrameTargets targets;
+    targets.command_buffer = cb;
+    targets.color = {image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+    nlbt::FrameTargets t;
+    t.color_format = nlbt::TargetFormat::RGBA8Srgb;
+    t.vulkan = &targets;
+    auto frame = (*renderer)->render_to(frame_desc(), t);
+    bool ok = bool(frame);
+    if (!frame) fail("render_to: " + frame.error().message);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {uint32_t(kWidth), uint32_t(kHeight), 1};
+    if (ok) vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier, 0, nullptr, 0,
+                         nullptr);
+    vkEndCommandBuffer(cb);
+    if (ok) {
+        const VkSemaphore timeline = nlbt::timeline_semaphore(context);
+        VkTimelineSemaphoreSubmitInfo values{VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO};
+        values.signalSemaphoreValueCount = 1;
+        values.pSignalSemaphoreValues = &frame->vulkan_signal_value;
+        VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO, &values};
+        submit.commandBufferCount = 1;
+        submit.pCommandBuffers = &cb;
+        submit.signalSemaphoreCount = 1;
+        submit.pSignalSemaphores = &timeline;
+        VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        VkFence fence = VK_NULL_HANDLE;
+        vkCreateFence(d, &fi, nullptr, &fence);
+        ok = vkQueueSubmit(app.objects.queue, 1, &submit, fence) == VK_SUCCESS &&
+             vkWaitForFences(d, 1, &fence, VK_TRUE, UINT64_MAX) == VK_SUCCESS;
+        vkDestroyFence(d, fence, nullptr);
+        void* mapped = nullptr;
+        out = nlbt::Image8(kWidth, kHeight);
+        if (ok && vkMapMemory(d, host, 0, VK_WHOLE_SIZE, 0, &mapped) == VK_SUCCESS) {
+            std::memcpy(out.rgba.data(), mapped, out.rgba.size());
+            vkUnmapMemory(d, host);
+        }
+        std::printf("consumer: vulkan render_to into the application's image: %llu CPU waits\n",
+                    static_cast<unsigned long long>(frame->cpu_waits));
+        if (frame->cpu_waits != 0) ok = fail("render_to waited");
+    }
+    renderer->reset();
+    vkDestroyCommandPool(d, pool, nullptr);
+    vkDestroyBuffer(d, buffer, nullptr);
+    vkDestroyImage(d, image, nullptr);
+    vkFreeMemory(d, host, nullptr);
+    vkFreeMemory(d, image_memory, nullptr);
+    return ok;
+}
+
 // ---- The application's GL context: EGL, surfaceless, 4.5 core. ----
 
 struct AppGl {
@@ -229,6 +337,59 @@ struct AppGl {
     }
 };
 
+// The frame rendered by nlbt into the application's own GL texture; the GL entry points are the application's own
+// (asked of EGL: an engine has its loader).
+bool render_to_own_texture(nlbt::Context& context, const nlbt::Scene& scene, nlbt::Image8& out) {
+    using CreateTextures = void (*)(unsigned, int, unsigned*);
+    using TextureStorage2D = void (*)(unsigned, int, unsigned, int, int);
+    using GetTextureImage = void (*)(unsigned, int, unsigned, unsigned, int, void*);
+    using DeleteTextures = void (*)(int, const unsigned*);
+    using PixelStorei = void (*)(unsigned, int);
+    const auto create = reinterpret_cast<CreateTextures>(eglGetProcAddress("glCreateTextures"));
+    const auto storage = reinterpret_cast<TextureStorage2D>(eglGetProcAddress("glTextureStorage2D"));
+    const auto get = reinterpret_cast<GetTextureImage>(eglGetProcAddress("glGetTextureImage"));
+    const auto destroy = reinterpret_cast<DeleteTextures>(eglGetProcAddress("glDeleteTextures"));
+    const auto pixel_store = reinterpret_cast<PixelStorei>(eglGetProcAddress("glPixelStorei"));
+    if (!create || !storage || !get || !destroy || !pixel_store) return fail("no GL 4.5 entry points");
+    constexpr unsigned kTexture2D = 0x0DE1, kSrgb8Alpha8 = 0x8C43, kRgba = 0x1908, kUnsignedByte = 0x1401,
+                       kPackAlignment = 0x0D05;
+    auto renderer = context.create_renderer(scene);
+    if (!renderer) return fail("create_renderer: " + renderer.error().message);
+    unsigned texture = 0;
+    create(kTexture2D, 1, &texture);
+    storage(texture, 1, kSrgb8Alpha8, kWidth, kHeight);
+    nlbt::FrameTargets t;
+    t.color_format = nlbt::TargetFormat::RGBA8Srgb;
+    t.gl_color_texture = texture;
+    auto frame = (*renderer)->render_to(frame_desc(), t);
+    bool ok = bool(frame);
+    if (!frame) fail("render_to: " + frame.error().message);
+    if (ok) {
+        out = nlbt::Image8(kWidth, kHeight);
+        pixel_store(kPackAlignment, 1);
+        get(texture, 0, kRgba, kUnsignedByte, int(out.rgba.size()), out.rgba.data());
+        std::printf("consumer: gl render_to into the application's texture: %llu CPU waits\n",
+                    static_cast<unsigned long long>(frame->cpu_waits));
+        if (frame->cpu_waits != 0) ok = fail("render_to waited");
+    }
+    renderer->reset();
+    destroy(1, &texture);
+    return ok;
+}
+
+// At most 0.5 % of the pixels beyond 2/255 of each other.
+bool agree(const nlbt::Image8& a, const nlbt::Image8& b, const std::string& what) {
+    int over = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size() && i + 3 < b.rgba.size(); i += 4) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])));
+        over += d > 2;
+    }
+    std::printf("consumer: %s: %d of %d pixels beyond 2/255\n", what.c_str(), over, kWidth * kHeight);
+    if (a.rgba.size() != b.rgba.size() || over * 200 > kWidth * kHeight) return fail(what + ": the pictures differ");
+    return true;
+}
+
 // The mirror shows the floor: in the lower half of the sphere's disc (centred in the picture), both checker colours.
 bool mirror_shows_floor(const nlbt::Image8& image, const char* api) {
     int dark = 0, light = 0, total = 0;
@@ -257,7 +418,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "consumer: nlbt message: %s\n", m.c_str());
     };
 
-    nlbt::Image8 vulkan_image, gl_image;
+    nlbt::Image8 vulkan_image, gl_image, vulkan_own, gl_own;
     {
         AppVulkan app;
         if (!app.create()) return 1;
@@ -268,6 +429,7 @@ int main(int argc, char** argv) {
         auto context = nlbt::Context::create(desc);
         if (!context) return fail("Vulkan context: " + context.error().message), 1;
         if (!render(**context, scene, vulkan_image)) return 1;
+        if (!render_to_own_image(app, **context, scene, vulkan_own)) return 1;
     }
     {
         AppGl app;
@@ -279,6 +441,7 @@ int main(int argc, char** argv) {
         auto context = nlbt::Context::create(desc);
         if (!context) return fail("GL context: " + context.error().message), 1;
         if (!render(**context, scene, gl_image)) return 1;
+        if (!render_to_own_texture(**context, scene, gl_own)) return 1;
         if (eglGetCurrentContext() != app.context) return fail("nlbt changed the current GL context"), 1;
     }
     if (argc > 1) {  // a folder for the pictures, to look at
@@ -286,16 +449,10 @@ int main(int argc, char** argv) {
         (void)nlbt::write_png(std::string(argv[1]) + "/consumer_gl.png", gl_image);
     }
     if (!mirror_shows_floor(vulkan_image, "vulkan") || !mirror_shows_floor(gl_image, "gl")) return 1;
-    // The two APIs agree: at most 0.5 % of the pixels beyond 2/255.
-    int over = 0;
-    for (size_t i = 0; i + 3 < vulkan_image.rgba.size(); i += 4) {
-        int d = 0;
-        for (int c = 0; c < 3; ++c)
-            d = std::max(d, std::abs(int(vulkan_image.rgba[i + c]) - int(gl_image.rgba[i + c])));
-        over += d > 2;
-    }
-    std::printf("consumer: GL vs Vulkan: %d of %d pixels beyond 2/255\n", over, kWidth * kHeight);
-    if (over * 200 > kWidth * kHeight) return fail("GL and Vulkan disagree"), 1;
+    // The two APIs agree, and each one's picture in the application's own target is render()'s.
+    if (!agree(vulkan_image, gl_image, "GL vs Vulkan")) return 1;
+    if (!agree(vulkan_own, vulkan_image, "Vulkan render_to vs render")) return 1;
+    if (!agree(gl_own, gl_image, "GL render_to vs render")) return 1;
     if (messages) return fail(std::to_string(messages) + " driver messages"), 1;
     std::printf("consumer: ok\n");
     return 0;
