@@ -151,7 +151,7 @@ Status BeamRenderer::Impl::build_mirrors() {
         const Mesh& mesh = scene->meshes[m];
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             const Primitive& prim = mesh.primitives[p];
-            // Refractors get BT meshes too (the tree asks for them), but no beams until refraction lands.
+            // Refractors get BT meshes as mirrors do: the tree refracts (and with Fresnel also reflects) through them.
             const SurfaceKind kind = scene->material(prim.material).kind();
             if (kind != SurfaceKind::Mirror && kind != SurfaceKind::Refractor) continue;
             MirrorPrimitive mp;

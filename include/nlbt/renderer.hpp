@@ -175,8 +175,9 @@ public:
     std::vector<FrameStats> take_stats(bool wait = false);
 
     // The vertex data (positions, normals) of these meshes changed in the Scene since the last call (deforming
-    // objects): re-uploads them. Meshes keep their vertex and index counts. A deforming mirror keeps the BT mesh it
-    // was created with (its fine surface, which the picture shows, follows).
+    // objects): re-uploads them. Meshes keep their vertex and index counts. When one of them is a mirror or a
+    // refractor, every BT mesh and fine→BT map is built again from the new vertices (correct, but a full rebuild:
+    // seconds for large mirrors, not a per-frame operation).
     Status update_meshes(std::span<const int> meshes);
 
     // The BT mesh chosen for each mirror/refractor primitive (empty for a scene without any).
