@@ -21,6 +21,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -45,6 +46,8 @@ public:
     virtual std::vector<float> depth(int slot) = 0;
     virtual std::string backend() const = 0;
     FrameTargets::Content content = FrameTargets::Content::Frame;  // what record asks for
+    bool srgb =
+        true;  // the colour targets' format: RGBA8 sRGB, else RGBA8 unorm (linear values); before create_targets
 };
 
 #ifdef NLBT_TEST_VULKAN
@@ -84,7 +87,8 @@ public:
         pool.queueFamilyIndex = app_.family;
         REQUIRE(vkCreateCommandPool(app_.device, &pool, nullptr, &pool_) == VK_SUCCESS);
         for (Slot& s : slots_) {
-            s.color = image(VK_FORMAT_R8G8B8A8_SRGB, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, s.color_memory);
+            s.color = image(srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
+                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, s.color_memory);
             s.depth = image(VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, s.depth_memory);
             VkBufferCreateInfo b{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
             b.size = uint64_t(width_) * height_ * 8;
@@ -117,7 +121,7 @@ public:
         v.color = {s.color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
         v.depth = {s.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
         FrameTargets targets;
-        targets.color_format = TargetFormat::RGBA8Srgb;
+        targets.color_format = srgb ? TargetFormat::RGBA8Srgb : TargetFormat::RGBA8Unorm;
         targets.vulkan = &v;
         targets.content = content;
         auto result = renderer.render_to(desc, targets);
@@ -248,13 +252,13 @@ public:
         glCreateTextures(GL_TEXTURE_2D, 2, colors_);
         glCreateTextures(GL_TEXTURE_2D, 2, depths_);
         for (int i = 0; i < 2; ++i) {
-            glTextureStorage2D(colors_[i], 1, GL_SRGB8_ALPHA8, width, height);
+            glTextureStorage2D(colors_[i], 1, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width, height);
             glTextureStorage2D(depths_[i], 1, GL_DEPTH_COMPONENT32F, width, height);
         }
     }
     Result<FrameResult> record(Context&, SceneRenderer& renderer, const FrameDesc& desc, int slot) override {
         FrameTargets targets;
-        targets.color_format = TargetFormat::RGBA8Srgb;
+        targets.color_format = srgb ? TargetFormat::RGBA8Srgb : TargetFormat::RGBA8Unorm;
         targets.gl_color_texture = colors_[slot];
         targets.gl_depth_texture = depths_[slot];
         targets.content = content;
@@ -297,9 +301,10 @@ struct Harness {
     std::unique_ptr<AppGpu> app;
     std::unique_ptr<Context> context;
     std::unique_ptr<SceneRenderer> renderer;
-    Harness(const Scene& scene, int width, int height, BeamOptions options = {}) {
+    Harness(const Scene& scene, int width, int height, BeamOptions options = {}, bool srgb = true) {
         app = make_app();
         REQUIRE(app);
+        app->srgb = srgb;
         app->create_targets(width, height);
         auto c = Context::create(app->context_desc());
         REQUIRE_MESSAGE(c.has_value(), (c ? std::string() : c.error().message));
@@ -553,5 +558,31 @@ TEST_CASE("render_to: the reflections alone, alpha the mask, for an engine that 
     CHECK(masked < pixels / 6);
     // Depth stays the whole frame's (the floor, the sky).
     check_depth(h.app->depth(1), a, 1.0f);
+    test::check_no_messages();
+}
+
+TEST_CASE("render_to: a scene without mirrors, into linear RGBA8 targets, equals render()'s picture") {
+    test::clear_device_messages();
+    test::AppScene scene = test::app_scene();
+    // The sphere diffuse: nothing to beam trace, the eye pass alone.
+    for (Material& m : scene.scene.materials) m.metallic = 0.0f;
+    REQUIRE_FALSE(scene_has_mirrors(scene.scene));
+    Harness h(scene.scene, test::kWidth, test::kHeight, {}, false);
+    const FrameDesc a = test::app_frame();
+    const FrameResult r = h.record(a, 0);
+    CHECK_FALSE(r.beam_traced);
+    CHECK_FALSE(r.stats_pending);
+    CHECK(r.cpu_waits == 0);
+    h.app->wait_all();
+    CHECK(h.renderer->take_stats(true).empty());
+    auto expected = h.renderer->render(a);
+    REQUIRE(expected.has_value());
+    // An unorm target receives the linear values as they are: render()'s linear picture, quantized.
+    const Image8 got = h.app->color(0);
+    Image8 linear(a.width, a.height);
+    for (size_t i = 0; i < linear.rgba.size(); ++i)
+        linear.rgba[i] = uint8_t(std::lround(std::clamp(expected->image.rgba[i], 0.0f, 1.0f) * 255.0f));
+    CHECK(test::expect_images_close("render_to_linear_" + h.app->backend(), got, linear, 1, 0.0));
+    check_depth(h.app->depth(0), a, 1.0f);
     test::check_no_messages();
 }
