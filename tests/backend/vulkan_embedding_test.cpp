@@ -17,6 +17,39 @@ using namespace nlbt::test::vulkan_kit;
 using nlbt::test::vulkan_app::App;
 using nlbt::test::vulkan_app::g_app_messages;
 
+namespace {
+
+// A green triangle over the upper-left half of a size x size target cleared to black, read back (RGBA8).
+std::vector<uint8_t> draw_triangle(gpu::Device& device, uint32_t size) {
+    const float positions[] = {-1, -1, 0.5f, 1, -1, 1, 0.5f, 1, 1, -1, 0.5f, 1};
+    auto vbuf = buffer(device, sizeof(positions), gpu::BufferUsageStorage, positions);
+    auto vert = shader(device, gpu::ShaderStage::Vertex, "pulled.vert", kPulledVert);
+    auto frag = shader(device, gpu::ShaderStage::Fragment, "color.frag", kColorFrag);
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex = vert.get();
+    desc.fragment = frag.get();
+    desc.bindings = {{0, gpu::BindingType::StorageBuffer}};
+    desc.push_constant_bytes = sizeof(Push);
+    desc.color_formats = {gpu::Format::RGBA8Unorm};
+    desc.cull = gpu::CullMode::Back;
+    auto pipe = pipeline(device, desc);
+    auto target = texture(device, size, size, gpu::Format::RGBA8Unorm, gpu::TextureUsageColorTarget, "embedded");
+    auto list = device.create_command_list();
+    gpu::RenderPassDesc pass;
+    pass.colors = {{target.get(), gpu::LoadOp::Clear, {0, 0, 0, 1}}};
+    list->begin_render_pass(pass);
+    list->bind_pipeline(*pipe);
+    list->bind_buffer(0, *vbuf);
+    const Push push{{0, 1, 0, 1}, {}};
+    list->push_constants(&push, sizeof(push));
+    list->draw(3);
+    list->end_render_pass();
+    device.submit(*list);
+    return read_rgba8(device, *target);
+}
+
+}  // namespace
+
 TEST_CASE("vulkan embedding: nlbt renders a triangle with the application's instance, device and queue") {
     test::clear_device_messages();
     g_app_messages = 0;
@@ -32,31 +65,7 @@ TEST_CASE("vulkan embedding: nlbt renders a triangle with the application's inst
         auto device = std::move(created).value();
         CHECK_FALSE(device->info().owns_context);
 
-        const float positions[] = {-1, -1, 0.5f, 1, -1, 1, 0.5f, 1, 1, -1, 0.5f, 1};
-        auto vbuf = buffer(*device, sizeof(positions), gpu::BufferUsageStorage, positions);
-        auto vert = shader(*device, gpu::ShaderStage::Vertex, "pulled.vert", kPulledVert);
-        auto frag = shader(*device, gpu::ShaderStage::Fragment, "color.frag", kColorFrag);
-        gpu::GraphicsPipelineDesc desc;
-        desc.vertex = vert.get();
-        desc.fragment = frag.get();
-        desc.bindings = {{0, gpu::BindingType::StorageBuffer}};
-        desc.push_constant_bytes = sizeof(Push);
-        desc.color_formats = {gpu::Format::RGBA8Unorm};
-        desc.cull = gpu::CullMode::Back;
-        auto pipe = pipeline(*device, desc);
-        auto target = texture(*device, 32, 32, gpu::Format::RGBA8Unorm, gpu::TextureUsageColorTarget, "embedded");
-        auto list = device->create_command_list();
-        gpu::RenderPassDesc pass;
-        pass.colors = {{target.get(), gpu::LoadOp::Clear, {0, 0, 0, 1}}};
-        list->begin_render_pass(pass);
-        list->bind_pipeline(*pipe);
-        list->bind_buffer(0, *vbuf);
-        const Push push{{0, 1, 0, 1}, {}};
-        list->push_constants(&push, sizeof(push));
-        list->draw(3);
-        list->end_render_pass();
-        device->submit(*list);
-        const auto rgba = read_rgba8(*device, *target);
+        const auto rgba = draw_triangle(*device, 32);
         CHECK(pixel(rgba, 32, 2, 2) == std::array{0, 255, 0, 255});  // upper-left half: the triangle
         CHECK(pixel(rgba, 32, 29, 29) == std::array{0, 0, 0, 255});  // lower-right half: the clear
         CHECK(pixel(rgba, 32, 20, 5) == std::array{0, 255, 0, 255});
@@ -160,30 +169,7 @@ TEST_CASE("vulkan embedding: the application's allocation callbacks serve every 
         auto created = gpu::create_vulkan_device_over(objects, options);
         REQUIRE_MESSAGE(created.has_value(), (created ? std::string() : created.error().message));
         auto device = std::move(created).value();
-        const float positions[] = {-1, -1, 0.5f, 1, -1, 1, 0.5f, 1, 1, -1, 0.5f, 1};
-        auto vbuf = buffer(*device, sizeof(positions), gpu::BufferUsageStorage, positions);
-        auto vert = shader(*device, gpu::ShaderStage::Vertex, "pulled.vert", kPulledVert);
-        auto frag = shader(*device, gpu::ShaderStage::Fragment, "color.frag", kColorFrag);
-        gpu::GraphicsPipelineDesc desc;
-        desc.vertex = vert.get();
-        desc.fragment = frag.get();
-        desc.bindings = {{0, gpu::BindingType::StorageBuffer}};
-        desc.push_constant_bytes = sizeof(Push);
-        desc.color_formats = {gpu::Format::RGBA8Unorm};
-        auto pipe = pipeline(*device, desc);
-        auto target = texture(*device, 16, 16, gpu::Format::RGBA8Unorm, gpu::TextureUsageColorTarget, "allocated");
-        auto list = device->create_command_list();
-        gpu::RenderPassDesc pass;
-        pass.colors = {{target.get(), gpu::LoadOp::Clear, {0, 0, 0, 1}}};
-        list->begin_render_pass(pass);
-        list->bind_pipeline(*pipe);
-        list->bind_buffer(0, *vbuf);
-        const Push push{{0, 1, 0, 1}, {}};
-        list->push_constants(&push, sizeof(push));
-        list->draw(3);
-        list->end_render_pass();
-        device->submit(*list);
-        const auto rgba = read_rgba8(*device, *target);
+        const auto rgba = draw_triangle(*device, 16);
         CHECK(pixel(rgba, 16, 2, 2) == std::array{0, 255, 0, 255});
         CHECK(counting.allocations > 0);  // the driver asked the application's allocator
         MESSAGE("allocations through the application's callbacks: " << counting.allocations.load() << ", live "
