@@ -292,7 +292,8 @@ void draw_overlay(const Context& context, const BeamOptions& o, const FrameResul
     ImGui::Begin("nlbt", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
     ImGui::Text("%s", context.device_name().c_str());
-    ImGui::Text("%.1f fps, %.1f ms a frame%s", fps, f.render_ms, paused ? " (paused)" : "");
+    // render_ms is the CPU's time in render_to (recording; on GL also the driver's work done in the calls).
+    ImGui::Text("%.1f fps, nlbt %.1f ms of CPU a frame%s", fps, f.render_ms, paused ? " (paused)" : "");
     if (f.beam_traced) {
         std::string levels;
         for (int n : f.stats.beams_per_level) levels += (levels.empty() ? "" : " + ") + std::to_string(n);
