@@ -40,12 +40,16 @@ const char* kBeamCaseHelp =
     "Bump beams perturb each pixel's C0 direction by the smooth field of docs/BEAM_MATH.md, never by more than D.\n";
 
 const char* kOverdrawHelp =
-    "usage: nlbt overdraw --sweep size|distance --backend vulkan|gl [--json] [--plot OUT.png] [--resolution R]\n"
+    "usage: nlbt overdraw --sweep size|distance|bump --backend vulkan|gl [--json] [--plot OUT.png] [--resolution R]\n"
     "\n"
     "Reproduces the paper's Fig. 5: one diverging beam (an equilateral base of edge 10 units, rays from a point\n"
     "5 units below its centre) and one scene triangle (equilateral, tilted 20 degrees, turned 30 degrees in its\n"
     "plane, centred on the beam's axis). size: edge 10..60 at distance 50; distance: 5..50 at edge 10. C0 is the\n"
-    "main series; S3 beams with reflector normals tilted outwards by 2, 5, 10 and 20 degrees follow.\n";
+    "main series; S3 beams with reflector normals tilted outwards by 2, 5, 10 and 20 degrees follow.\n"
+    "bump: the same beam perturbed (the bump parameterization, §4.3.2) by up to delta = 0..60 degrees, the triangle "
+    "of\n"
+    "edge 10 at distance 50; every mode's overdraw and missed pixels against the exact `full` (the paper limits\n"
+    "delta to 30 degrees).\n";
 
 Result<std::unique_ptr<gpu::Device>> make_device(const Args& args) {
     auto backend = args.get("--backend");
@@ -76,7 +80,9 @@ BeamCase to_case(const BeamCaseSpec& spec) {
 }
 
 nlohmann::json mode_json(const BeamCaseResult& r, const BeamModeResult& m) {
-    return {{"covered_px", r.covered_px}, {"bounding_px", m.bounding_px}, {"missed_px", m.missed_px},
+    return {{"covered_px", r.covered_px},
+            {"bounding_px", m.bounding_px},
+            {"missed_px", m.missed_px},
             {"overdraw", m.overdraw}};
 }
 
@@ -148,7 +154,8 @@ int cmd_beam_case(const std::vector<std::string>& argv) {
 }
 
 int cmd_overdraw(const std::vector<std::string>& argv) {
-    auto parsed = parse_args(argv, {"--backend", "--sweep", "--plot", "--resolution"}, {"--help", "--json", "--validation"});
+    auto parsed =
+        parse_args(argv, {"--backend", "--sweep", "--plot", "--resolution"}, {"--help", "--json", "--validation"});
     if (!parsed) return fail(parsed.error());
     const Args& args = *parsed;
     if (args.has("--help")) {
@@ -157,7 +164,8 @@ int cmd_overdraw(const std::vector<std::string>& argv) {
     }
     if (!args.positional.empty()) return fail(Error::invalid("overdraw takes no file (see --help)"));
     const std::string sweep = args.get("--sweep").value_or("");
-    if (sweep != "size" && sweep != "distance") return fail(Error::invalid("overdraw needs --sweep size|distance"));
+    if (sweep != "size" && sweep != "distance" && sweep != "bump")
+        return fail(Error::invalid("overdraw needs --sweep size|distance|bump"));
     if (!args.get("--backend")) return fail(Error::invalid("overdraw needs --backend vulkan|gl"));
     if (auto b = gpu::parse_backend(*args.get("--backend")); !b) return fail(b.error());
     auto resolution = args.get_int("--resolution", 1024, 64, 2048);
@@ -165,36 +173,58 @@ int cmd_overdraw(const std::vector<std::string>& argv) {
     auto device = make_device(args);
     if (!device) return fail(device.error());
 
+    const bool bump = sweep == "bump";
     std::vector<float> xs;
-    for (float x = sweep == "size" ? 10.0f : 5.0f; x <= (sweep == "size" ? 60.0f : 50.0f) + 1e-3f;
-         x += sweep == "size" ? 5.0f : 4.5f)
-        xs.push_back(x);
+    if (bump) {
+        xs = {0.0f, 5.0f, 10.0f, 20.0f, 30.0f, 45.0f, 60.0f};
+    } else {
+        for (float x = sweep == "size" ? 10.0f : 5.0f; x <= (sweep == "size" ? 60.0f : 50.0f) + 1e-3f;
+             x += sweep == "size" ? 5.0f : 4.5f)
+            xs.push_back(x);
+    }
     struct Series {
         std::string name;
         unsigned param;
         float tilt;
     };
-    const std::vector<Series> series = {{"C0", NLBT_BEAM_C0, 0.0f},     {"S3_2deg", NLBT_BEAM_S3, 2.0f},
-                                        {"S3_5deg", NLBT_BEAM_S3, 5.0f}, {"S3_10deg", NLBT_BEAM_S3, 10.0f},
-                                        {"S3_20deg", NLBT_BEAM_S3, 20.0f}};
+    const std::vector<Series> series = bump ? std::vector<Series>{{"bump", NLBT_BEAM_BUMP, 0.0f}}
+                                            : std::vector<Series>{{"C0", NLBT_BEAM_C0, 0.0f},
+                                                                  {"S3_2deg", NLBT_BEAM_S3, 2.0f},
+                                                                  {"S3_5deg", NLBT_BEAM_S3, 5.0f},
+                                                                  {"S3_10deg", NLBT_BEAM_S3, 10.0f},
+                                                                  {"S3_20deg", NLBT_BEAM_S3, 20.0f}};
     std::vector<BeamCase> cases;
     for (const Series& s : series)
-        for (float x : xs)
-            cases.push_back(sweep == "size" ? sweep_case(x, kSizeSweepDistance, s.param, s.tilt, *resolution)
-                                            : sweep_case(kDistanceSweepSize, x, s.param, s.tilt, *resolution));
+        for (float x : xs) {
+            if (bump) {
+                BeamCase c = sweep_case(kDistanceSweepSize, kSizeSweepDistance, s.param, 0.0f, *resolution);
+                c.delta_deg = x;
+                cases.push_back(c);
+            } else {
+                cases.push_back(sweep == "size" ? sweep_case(x, kSizeSweepDistance, s.param, s.tilt, *resolution)
+                                                : sweep_case(kDistanceSweepSize, x, s.param, s.tilt, *resolution));
+            }
+        }
     auto results = run_beam_cases(**device, cases);
     if (!results) return fail(results.error());
 
     nlohmann::json out;
     out["sweep"] = sweep;
-    out["unit"] = sweep == "size" ? "triangle edge, in units where the base triangle's edge is 10; at distance 50"
-                                  : "distance above the base, in units where the base triangle's edge is 10; triangle edge 10";
-    out["param"] = "C0";
+    out["unit"] =
+        bump ? "delta, the largest deviation of a perturbed ray from the C0 ray, in degrees; triangle edge 10 at "
+               "distance 50"
+        : sweep == "size" ? "triangle edge, in units where the base triangle's edge is 10; at distance 50"
+                          : "distance above the base, in units where the base triangle's edge is 10; triangle edge 10";
+    out["param"] = bump ? "bump" : "C0";
     out["resolution"] = *resolution;
     out["series"] = nlohmann::json::object();
     PlotSpec plot;
-    plot.title = "OVERDRAW, " + std::string(sweep == "size" ? "SIZE" : "DISTANCE") + " SWEEP (" + args.get("--backend").value() + ")";
-    plot.x_label = sweep == "size" ? "TRIANGLE SIZE" : "DISTANCE";
+    plot.title = "OVERDRAW, " +
+                 std::string(bump              ? "BUMP"
+                             : sweep == "size" ? "SIZE"
+                                               : "DISTANCE") +
+                 " SWEEP (" + args.get("--backend").value() + ")";
+    plot.x_label = bump ? "DELTA (DEGREES)" : sweep == "size" ? "TRIANGLE SIZE" : "DISTANCE";
     plot.y_label = "OVERDRAW";
     const uint8_t colors[3][3] = {{200, 40, 40}, {40, 90, 200}, {30, 150, 60}};
     for (size_t si = 0; si < series.size(); ++si) {
@@ -215,19 +245,21 @@ int cmd_overdraw(const std::vector<std::string>& argv) {
             }
             points.push_back(p);
         }
-        if (si == 0) out["points"] = points;
-        else out["series"][series[si].name] = points;
+        if (si == 0)
+            out["points"] = points;
+        else
+            out["series"][series[si].name] = points;
         if (si == 0 || series[si].name == "S3_10deg") {
             const char* names[3] = {"PAPER", "HOU", "TIGHT"};
             for (int k = 0; k < 3; ++k) {
-                lines[k].name = std::string(names[k]) + (si == 0 ? " C0" : " S3 10");
+                lines[k].name = std::string(names[k]) + (bump ? " BUMP" : si == 0 ? " C0" : " S3 10");
                 std::copy(colors[k], colors[k] + 3, lines[k].rgb);
                 lines[k].dashed = si != 0;
                 plot.series.push_back(lines[k]);
             }
         }
     }
-    out["series"]["S3"] = out["series"]["S3_10deg"];
+    if (!bump) out["series"]["S3"] = out["series"]["S3_10deg"];
     if (auto path = args.get("--plot")) {
         if (auto st = write_png(*path, draw_plot(plot)); !st) return fail(st.error());
     }

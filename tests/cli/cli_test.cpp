@@ -2,6 +2,7 @@
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
@@ -181,4 +182,25 @@ TEST_CASE("beam-case: paper and tight give exactly full's image on both backends
             CHECK(r.output.find("\"missed_px\":0", tight) != std::string::npos);
         }
     }
+}
+
+TEST_CASE("overdraw --sweep bump: the bump beam from 0 to 60 degrees, no missed pixel for hou and tight") {
+    const Run r = run_nlbt("overdraw --sweep bump --backend vulkan --resolution 128 --json");
+    REQUIRE(r.exit_code == 0);
+    const auto json = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+    CHECK(json["param"] == "bump");
+    const auto& points = json["points"];
+    REQUIRE(points.size() == 7);
+    CHECK(points.front()["x"] == 0.0);
+    CHECK(points.back()["x"] == 60.0);
+    for (const auto& p : points) {
+        CAPTURE(p.dump());
+        CHECK(p["covered_px"].get<int>() > 0);
+        CHECK(p["tight"]["missed_px"].get<int>() == 0);
+        CHECK(p["hou"]["missed_px"].get<int>() == 0);
+        CHECK(p["tight"]["overdraw"].get<double>() <= p["hou"]["overdraw"].get<double>() + 1e-9);
+    }
+    // Without perturbation tight is near the projection; the cone of the perturbation widens it.
+    CHECK(points.front()["tight"]["overdraw"].get<double>() < 3.0);
+    CHECK(points.back()["tight"]["overdraw"].get<double>() > points.front()["tight"]["overdraw"].get<double>());
 }
