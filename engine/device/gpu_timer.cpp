@@ -39,17 +39,6 @@ void GpuTimer::end(CommandList& cmd) {
     open_ = false;
 }
 
-std::vector<double> GpuTimer::read(Device& device) {
-    std::vector<double> ms(stages_, 0.0);
-    assert(!open_);
-    if (span_stage_.empty()) return ms;
-    std::vector<uint64_t> t(2 * span_stage_.size());
-    device.read_queries(*pool_, 0, uint32_t(t.size()), t.data());
-    for (size_t s = 0; s < span_stage_.size(); ++s)
-        if (t[2 * s + 1] >= t[2 * s]) ms[span_stage_[s]] += double(t[2 * s + 1] - t[2 * s]) * 1e-6;
-    return ms;
-}
-
 GpuTimer::Later GpuTimer::read_later(Device& device) {
     assert(!open_);
     Later later;

@@ -23,10 +23,9 @@ public:
     // max_spans a frame are not timed (overflowed() says so).
     void begin(CommandList& cmd, uint32_t stage);
     void end(CommandList& cmd);
-    // Once the frame's lists have been submitted: milliseconds per stage (waits for the results).
-    std::vector<double> read(Device& device);
-    // The same without a wait: the spans' timestamps on their way back (2 uint64 per span), and what turns them
-    // into milliseconds per stage once they are here (the frame's spans, kept apart from later frames').
+    // Once the frame's lists have been recorded: the spans' timestamps on their way back without a wait (2 uint64 per
+    // span), and what turns them into milliseconds per stage once they are here (the frame's spans, kept apart from
+    // later frames').
     struct Later {
         Readback readback = 0;
         uint32_t values = 0;

@@ -238,16 +238,6 @@ void AtlasShadePass::begin_frame() {
     impl_->shaded = 0;
 }
 
-uint64_t AtlasShadePass::covered_texels() {
-    Impl& s = *impl_;
-    if (!s.texels || s.shaded == 0) return 0;
-    std::vector<uint64_t> counts(s.groups.size() * s.shaded, 0);
-    s.device->read_queries(*s.texels, 0, uint32_t(counts.size()), counts.data());
-    uint64_t covered = 0;
-    for (uint64_t n : counts) covered += n;
-    return covered;
-}
-
 gpu::Readback AtlasShadePass::covered_texels_later(uint32_t& count) {
     Impl& s = *impl_;
     count = s.texels ? uint32_t(s.groups.size() * s.shaded) : 0u;

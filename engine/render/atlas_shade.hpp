@@ -57,10 +57,9 @@ public:
     // At most this many shade() calls between begin_frame() calls (one per tree level).
     static constexpr uint32_t kMaxLevels = 8;
     void begin_frame();
-    // The texels the shade() calls since begin_frame() found holding a hit (waits for them; 0 where the device has
+    // The texels the shade() calls since begin_frame() found holding a hit, on their way back without a wait: the
+    // readback of `count` uint64 query results, which the caller sums (count 0 and no readback where the device has
     // no exact occlusion queries).
-    uint64_t covered_texels();
-    // The same without a wait: the readback of `count` uint64 query results, summed by the caller.
     gpu::Readback covered_texels_later(uint32_t& count);
 
 private:
