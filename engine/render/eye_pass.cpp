@@ -80,16 +80,8 @@ struct EyePass::Impl {
     };
     std::vector<OutputPipeline> outputs;
     std::unique_ptr<gpu::Shader> output_shaders[2];
-    std::unique_ptr<gpu::Sampler> nearest_sampler;
-    const gpu::Sampler* nearest() {
-        if (!nearest_sampler) {
-            auto n = device->create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
-                                             gpu::AddressMode::ClampToEdge});
-            if (n) nearest_sampler = std::move(n).value();
-        }
-        return nearest_sampler.get();
-    }
-    Status create_output_pipeline(gpu::Format color_format, bool with_depth);
+    std::unique_ptr<gpu::Sampler> nearest_sampler;  // the output pass's texel fetches
+    Result<const gpu::Pipeline*> output_pipeline(gpu::Format color_format, bool with_depth);
 
     Status upload_geometry();
     Status upload_materials();
@@ -401,10 +393,15 @@ ImageF EyePass::read_image() const {
     return image;
 }
 
-Status EyePass::Impl::create_output_pipeline(gpu::Format color_format, bool with_depth) {
+Result<const gpu::Pipeline*> EyePass::Impl::output_pipeline(gpu::Format color_format, bool with_depth) {
     for (const OutputPipeline& o : outputs)
-        if (o.format == color_format && o.depth == with_depth) return ok();
+        if (o.format == color_format && o.depth == with_depth) return o.pipeline.get();
     if (!output_shaders[0]) {
+        auto n = check(device->create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest,
+                                               gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge}),
+                       "output sampler");
+        if (!n) return n.error();
+        nearest_sampler = std::move(n).value();
         auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/fullscreen.vert", ""});
         if (!v) return v.error();
         auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/eye_output.frag", ""});
@@ -429,7 +426,7 @@ Status EyePass::Impl::create_output_pipeline(gpu::Format color_format, bool with
     auto p = device->create_pipeline(desc);
     if (!p) return p.error();
     outputs.push_back({color_format, with_depth, std::move(p).value()});
-    return ok();
+    return outputs.back().pipeline.get();
 }
 
 Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth, bool reflections_only) {
@@ -440,10 +437,8 @@ Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_de
     if (!same_size(color) || (depth && !same_size(*depth)))
         return Error::invalid("eye pass output: the targets are not " + std::to_string(d.width) + "x" +
                               std::to_string(d.height) + " as the frame");
-    NLBT_TRY(s.create_output_pipeline(color.desc().format, depth != nullptr));
-    const gpu::Pipeline* pipeline = nullptr;
-    for (const Impl::OutputPipeline& o : s.outputs)
-        if (o.format == color.desc().format && o.depth == (depth != nullptr)) pipeline = o.pipeline.get();
+    auto pipeline = s.output_pipeline(color.desc().format, depth != nullptr);
+    if (!pipeline) return pipeline.error();
     auto cmd = s.device->create_command_list();
     gpu::RenderPassDesc pass;
     pass.colors = {{&color, gpu::LoadOp::DontCare}};  // every pixel is written
@@ -452,9 +447,9 @@ Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_de
         pass.depth_load = gpu::LoadOp::DontCare;
     }
     cmd->begin_render_pass(pass);
-    cmd->bind_pipeline(*pipeline);
-    cmd->bind_texture(NLBT_SLOT_OUTPUT_COLOR, *s.color, *s.nearest());
-    cmd->bind_texture(NLBT_SLOT_OUTPUT_DEPTH, *s.depth, *s.nearest());
+    cmd->bind_pipeline(**pipeline);
+    cmd->bind_texture(NLBT_SLOT_OUTPUT_COLOR, *s.color, *s.nearest_sampler);
+    cmd->bind_texture(NLBT_SLOT_OUTPUT_DEPTH, *s.depth, *s.nearest_sampler);
     const glm::uvec4 push(reverse_depth ? 1u : 0u, reflections_only ? 1u : 0u, 0u, 0u);
     cmd->push_constants(&push, sizeof push);
     cmd->draw(3);
