@@ -70,7 +70,7 @@ Status validate_lights(const std::vector<WorldLight>& lights) {
 
 // The frame the renderers draw: the scene evaluated at desc.time with the application's transforms, camera and
 // lights. Every error names the FrameDesc field.
-Result<SceneFrame> make_frame(const Scene& scene, const FrameDesc& desc, size_t max_size) {
+Result<SceneFrame> evaluate_frame(const Scene& scene, const FrameDesc& desc, size_t max_size) {
     if (desc.width < 1 || desc.height < 1 || size_t(desc.width) > max_size || size_t(desc.height) > max_size)
         return Error::invalid("FrameDesc::width/height " + std::to_string(desc.width) + "x" +
                               std::to_string(desc.height) + ": not within 1.." + std::to_string(max_size) +
@@ -105,6 +105,18 @@ Result<SceneFrame> make_frame(const Scene& scene, const FrameDesc& desc, size_t 
         frame.lights = *desc.lights;
         frame.default_lights = false;
     }
+    return frame;
+}
+
+// The same, with what FrameResult says of it (camera, lights, what the eye draws) filled in `out`.
+Result<SceneFrame> make_frame(const Scene& scene, const FrameDesc& desc, size_t max_size, FrameResult& out) {
+    auto frame = evaluate_frame(scene, desc, max_size);
+    if (!frame) return frame.error();
+    out.default_camera = frame->camera.is_default;
+    const FrameCounts counts = count_frame(scene, *frame);
+    out.draws = counts.draws;
+    out.triangles = counts.triangles;
+    out.default_lights = counts.default_lights;
     return frame;
 }
 
@@ -169,15 +181,9 @@ SceneRenderer::~SceneRenderer() = default;
 Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
     const auto t0 = Clock::now();
     const uint64_t waits0 = impl_->context->device->cpu_waits();
-    const Scene& scene = *impl_->scene;
-    auto frame = make_frame(scene, desc, impl_->max_size);
-    if (!frame) return frame.error();
     FrameResult out;
-    out.default_camera = frame->camera.is_default;
-    const FrameCounts counts = count_frame(scene, *frame);
-    out.draws = counts.draws;
-    out.triangles = counts.triangles;
-    out.default_lights = counts.default_lights;
+    auto frame = make_frame(*impl_->scene, desc, impl_->max_size, out);
+    if (!frame) return frame.error();
     if (impl_->beams) {
         auto image = impl_->beams->render(*frame, desc.width, desc.height, &out.stats);
         if (!image) return image.error();
@@ -200,15 +206,9 @@ Result<FrameResult> SceneRenderer::render_to(const FrameDesc& desc, const FrameT
     const auto t0 = Clock::now();
     gpu::Device& device = *impl_->context->device;
     const uint64_t waits0 = device.cpu_waits();
-    const Scene& scene = *impl_->scene;
-    auto frame = make_frame(scene, desc, impl_->max_size);
-    if (!frame) return frame.error();
     FrameResult out;
-    out.default_camera = frame->camera.is_default;
-    const FrameCounts counts = count_frame(scene, *frame);
-    out.draws = counts.draws;
-    out.triangles = counts.triangles;
-    out.default_lights = counts.default_lights;
+    auto frame = make_frame(*impl_->scene, desc, impl_->max_size, out);
+    if (!frame) return frame.error();
     auto app = gpu::begin_app_frame(device, targets, uint32_t(desc.width), uint32_t(desc.height));
     if (!app) return app.error();
     // A reverse-Z projection is drawn as its forward twin (nlbt's depth targets): the application's depth is 1 - it.
