@@ -334,6 +334,13 @@ struct Harness {
     }
 };
 
+// The app scene's options: a coarse BT mesh for the sphere, so that frames are quick.
+BeamOptions app_options() {
+    BeamOptions o;
+    o.bt_triangles = 200;
+    return o;
+}
+
 // The depth the application's projection gives the floor (y = 0) at pixel (x, y), from the ray through its centre.
 float floor_depth(const glm::mat4& projection, const glm::mat4& view, int x, int y, int width, int height) {
     const glm::mat4 inv = glm::inverse(projection * view);
@@ -380,9 +387,7 @@ void check_depth(const std::vector<float>& depth, const FrameDesc& desc, float b
 TEST_CASE("render_to: two frames in flight in the application's targets, no CPU wait, equal to render()") {
     test::clear_device_messages();
     const test::AppScene scene = test::app_scene();
-    BeamOptions options;
-    options.bt_triangles = 200;
-    Harness h(scene.scene, test::kWidth, test::kHeight, options);
+    Harness h(scene.scene, test::kWidth, test::kHeight, app_options());
 
     const FrameDesc a = test::app_frame();
     FrameDesc b = test::app_frame();
@@ -472,9 +477,7 @@ TEST_CASE("render_to: the Fig. 1 scene at its small scale records with no CPU wa
 TEST_CASE("render_to: targets that are missing or wrong are errors naming the field, and record nothing") {
     test::clear_device_messages();
     const test::AppScene scene = test::app_scene();
-    BeamOptions options;
-    options.bt_triangles = 200;
-    Harness h(scene.scene, test::kWidth, test::kHeight, options);
+    Harness h(scene.scene, test::kWidth, test::kHeight, app_options());
     const FrameDesc a = test::app_frame();
     auto none = h.renderer->render_to(a, FrameTargets{});
     REQUIRE_FALSE(none.has_value());
@@ -506,7 +509,7 @@ TEST_CASE("render_to: targets that are missing or wrong are errors naming the fi
     }
 #endif
     // The pair pipeline reads its list sizes back inside a frame: refused by name.
-    BeamOptions pairs = options;
+    BeamOptions pairs = app_options();
     pairs.raster = BeamOptions::Raster::PairPipeline;
     auto pr = h.context->create_renderer(scene.scene, pairs);
     REQUIRE(pr.has_value());
@@ -527,9 +530,7 @@ TEST_CASE("render_to: targets that are missing or wrong are errors naming the fi
 TEST_CASE("render_to: the reflections alone, alpha the mask, for an engine that shades the rest itself") {
     test::clear_device_messages();
     const test::AppScene scene = test::app_scene();
-    BeamOptions options;
-    options.bt_triangles = 200;
-    Harness h(scene.scene, test::kWidth, test::kHeight, options);
+    Harness h(scene.scene, test::kWidth, test::kHeight, app_options());
     const FrameDesc a = test::app_frame();
     h.record(a, 0);
     h.app->content = FrameTargets::Content::Reflections;
