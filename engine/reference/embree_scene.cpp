@@ -1,6 +1,8 @@
 // The Embree side of the reference tracer: world-space triangle geometries per draw, back-face culling, queries.
 #include "reference/tracer_impl.hpp"
 
+#include "scene/normal_map.hpp"
+
 #include <cmath>
 
 namespace nlbt::reference {
@@ -115,6 +117,14 @@ Status ReferenceTracer::Impl::build(const SceneFrame& frame) {
             g.texture = &scene->textures[size_t(g.material->base_color_texture)];
             g.image = &scene->images[size_t(g.texture->image)];
         }
+        // Bump-mapped mirrors reflect about the normal map's normals, in the frame the beam tracer uses.
+        if (g.kind == SurfaceKind::Mirror && g.material->normal_texture >= 0 && !prim.texcoords.empty()) {
+            g.normal_texture = &scene->textures[size_t(g.material->normal_texture)];
+            g.normal_image = &scene->images[size_t(g.normal_texture->image)];
+            g.normal_scale = g.material->normal_scale;
+            for (const glm::vec4& t : primitive_tangents(prim))
+                g.tangents.push_back(world_tangent(item.world, item.mirrored, t));
+        }
         geometries.push_back(std::move(g));
     }
     epsilon = 1e-5f * extent;
@@ -176,12 +186,19 @@ std::optional<RayHit> ReferenceTracer::Impl::intersect(const Ray& ray, unsigned 
     const glm::vec3 n = w * g.normals[t[0]] + hit.u * g.normals[t[1]] + hit.v * g.normals[t[2]];
     const float length = glm::length(n);
     // A zero interpolated normal would be NaN on the GPU; the flat normal is the sensible stand-in.
-    const glm::vec3 shading = length > 0.0f ? n / length : front;
-    hit.shading_normal = hit.front_face ? shading : -shading;
+    glm::vec3 shading = length > 0.0f ? n / length : front;
     if (!g.texcoords->empty()) {
         const auto& uv = *g.texcoords;
         hit.texcoord = w * uv[t[0]] + hit.u * uv[t[1]] + hit.v * uv[t[2]];
     }
+    if (g.normal_image && !g.tangents.empty() && length > 0.0f) {
+        // The frame of the unflipped normal: a reflection about n' and about -n' is the same one.
+        const glm::vec4 tangent = w * g.tangents[t[0]] + hit.u * g.tangents[t[1]] + hit.v * g.tangents[t[2]];
+        const float handed = g.tangents[t[0]].w;  // one handedness per triangle: its first corner's
+        shading = perturb_normal(shading, glm::vec4(glm::vec3(tangent), handed),
+                                 sample_normal_map(*g.normal_image, *g.normal_texture, hit.texcoord, g.normal_scale));
+    }
+    hit.shading_normal = hit.front_face ? shading : -shading;
     return hit;
 }
 

@@ -24,6 +24,11 @@ struct GeometryRecord {
     const std::vector<uint32_t>* indices = nullptr;
     const SceneImage* image = nullptr;  // base colour texture, or null
     const SceneTexture* texture = nullptr;
+    // A mirror's normal map (bump-mapped reflection), or null; world tangents per vertex (scene/normal_map.hpp).
+    const SceneImage* normal_image = nullptr;
+    const SceneTexture* normal_texture = nullptr;
+    float normal_scale = 1.0f;
+    std::vector<glm::vec4> tangents;
 
     // Unit normal of the front side of a triangle.
     glm::vec3 front_normal(uint32_t triangle) const;

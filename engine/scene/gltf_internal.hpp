@@ -12,6 +12,10 @@
 
 namespace nlbt::gltf {
 
+// nlbt's own material extension: the paper's procedural bump (BumpField: frequency, angleDegrees, resolution),
+// baked into the material's normal texture on load. Written back as the baked normal texture.
+inline constexpr const char* kBumpExtension = "NLBT_materials_bump";
+
 // What one load needs to say where a problem is. Every message starts with the file as the caller named it.
 struct Context {
     const tinygltf::Model& model;

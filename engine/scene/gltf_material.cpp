@@ -67,6 +67,9 @@ Status convert_material(const Context& ctx, size_t index, Material& out) {
     out.normal_texture = m.normalTexture.index;
     if (!std::isfinite(m.normalTexture.scale)) return ctx.fail(name + ".normalTexture.scale is not finite");
     out.normal_scale = float(m.normalTexture.scale);
+    if (out.normal_texture >= 0 && m.normalTexture.texCoord != 0)
+        ctx.warn(name + ".normalTexture uses TEXCOORD_" + std::to_string(m.normalTexture.texCoord) +
+                 ", but only TEXCOORD_0 is loaded");
     out.double_sided = m.doubleSided;
 
     out.unlit = m.extensions.count("KHR_materials_unlit") != 0;
@@ -157,6 +160,27 @@ Status decode_image(const Context& ctx, size_t index, SceneImage& out) {
 Status convert_materials(const Context& ctx, Scene& scene) {
     scene.materials.resize(ctx.model.materials.size());
     for (size_t i = 0; i < ctx.model.materials.size(); ++i) NLBT_TRY(convert_material(ctx, i, scene.materials[i]));
+    // NLBT_materials_bump: the paper's procedural bump (BumpField), baked into the material's normal texture.
+    for (size_t i = 0; i < ctx.model.materials.size(); ++i) {
+        const auto it = ctx.model.materials[i].extensions.find(kBumpExtension);
+        if (it == ctx.model.materials[i].extensions.end()) continue;
+        const std::string who = ref("materials", i) + ".extensions." + kBumpExtension;
+        if (!it->second.IsObject()) return ctx.fail(who + " is not an object");
+        BumpField field;
+        auto f = extension_number(ctx, it->second, "frequency", field.frequency, who);
+        if (!f) return f.error();
+        auto a = extension_number(ctx, it->second, "angleDegrees", field.angle_degrees, who);
+        if (!a) return a.error();
+        auto r = extension_number(ctx, it->second, "resolution", field.resolution, who);
+        if (!r) return r.error();
+        if (*r != std::floor(*r)) return ctx.fail(who + ".resolution is not an integer");
+        if (scene.materials[i].normal_texture >= 0) ctx.warn(who + " replaces the material's normalTexture");
+        field.frequency = float(*f);
+        field.angle_degrees = float(*a);
+        field.resolution = std::abs(*r) < 1e9 ? int(*r) : -1;
+        auto added = add_procedural_bump(scene, int(i), field);
+        if (!added) return ctx.fail(who + ": " + added.error().message);
+    }
     return ok();
 }
 

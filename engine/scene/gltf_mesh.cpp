@@ -56,6 +56,7 @@ glm::vec3 face_normal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c
 void unweld_with_flat_normals(Primitive& p) {
     std::vector<glm::vec3> positions, normals;
     std::vector<glm::vec2> texcoords;
+    std::vector<glm::vec4> tangents;
     positions.reserve(p.indices.size());
     normals.reserve(p.indices.size());
     for (size_t t = 0; t + 2 < p.indices.size(); t += 3) {
@@ -65,12 +66,14 @@ void unweld_with_flat_normals(Primitive& p) {
             positions.push_back(p.positions[p.indices[t + k]]);
             normals.push_back(n);
             if (!p.texcoords.empty()) texcoords.push_back(p.texcoords[p.indices[t + k]]);
+            if (!p.tangents.empty()) tangents.push_back(p.tangents[p.indices[t + k]]);
         }
     }
     for (size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = uint32_t(i);
     p.positions = std::move(positions);
     p.normals = std::move(normals);
     p.texcoords = std::move(texcoords);
+    p.tangents = std::move(tangents);
 }
 
 // Unit normals; a zero-length normal from the file takes the mean of its triangles' face normals.
@@ -146,6 +149,8 @@ Status convert_primitive(const Context& ctx, const std::string& name, const tiny
     if (!normals) return normals.error();
     auto texcoords = read_attribute(ctx, src, "TEXCOORD_0", name, TINYGLTF_TYPE_VEC2, vertex_count);
     if (!texcoords) return texcoords.error();
+    auto tangents = read_attribute(ctx, src, "TANGENT", name, TINYGLTF_TYPE_VEC4, vertex_count);
+    if (!tangents) return tangents.error();
 
     std::vector<uint32_t> indices;
     if (src.indices >= 0) {
@@ -176,6 +181,18 @@ Status convert_primitive(const Context& ctx, const std::string& name, const tiny
         p.texcoords.resize(vertex_count);
         for (size_t i = 0; i < vertex_count; ++i)
             p.texcoords[i] = glm::vec2((*texcoords)[2 * i], (*texcoords)[2 * i + 1]);
+    }
+    if (!tangents->empty()) {
+        // Unit xyz and w = ±1 by the spec; tolerate files that are slightly off, refuse ones that say nothing.
+        p.tangents.resize(vertex_count);
+        for (size_t i = 0; i < vertex_count; ++i) {
+            const glm::vec4 t((*tangents)[4 * i], (*tangents)[4 * i + 1], (*tangents)[4 * i + 2],
+                              (*tangents)[4 * i + 3]);
+            const float len = glm::length(glm::vec3(t));
+            if (!(len > 0.0f) || !std::isfinite(len) || !std::isfinite(t.w))
+                return ctx.fail(name + ": TANGENT " + std::to_string(i) + " has no direction");
+            p.tangents[i] = glm::vec4(glm::vec3(t) / len, t.w < 0.0f ? -1.0f : 1.0f);
+        }
     }
     if (normals->empty()) {
         unweld_with_flat_normals(p);

@@ -21,9 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<const char*, 5> kSupportedExtensions = {"KHR_materials_unlit", "KHR_materials_transmission",
-                                                             "KHR_materials_ior", "KHR_lights_punctual",
-                                                             "KHR_mesh_quantization"};
+constexpr std::array<const char*, 6> kSupportedExtensions = {"KHR_materials_unlit",   "KHR_materials_transmission",
+                                                             "KHR_materials_ior",     "KHR_lights_punctual",
+                                                             "KHR_mesh_quantization", kBumpExtension};
 
 Error fail(const std::string& file, const std::string& what) {
     return Error::invalid(file + ": " + what);
@@ -278,6 +278,10 @@ Status check_material(const std::string& file, const json& m, const std::string&
                               {{"transmissionFactor", Kind::Number}, {"transmissionTexture", Kind::Object}}));
     if (const json& ior = member(ext, "KHR_materials_ior"); !ior.is_null())
         NLBT_TRY(check_fields(file, ior, name + ".extensions.KHR_materials_ior", {{"ior", Kind::Number}}));
+    if (const json& bump = member(ext, kBumpExtension); !bump.is_null())
+        NLBT_TRY(
+            check_fields(file, bump, name + ".extensions." + kBumpExtension,
+                         {{"frequency", Kind::Number}, {"angleDegrees", Kind::Number}, {"resolution", Kind::Index}}));
     return ok();
 }
 

@@ -97,7 +97,8 @@ Status check_references(const Scene& s) {
             for (uint32_t i : prim.indices)
                 if (i >= prim.positions.size()) return bad(where + " has an index past its vertices");
             if ((!prim.normals.empty() && prim.normals.size() != prim.positions.size()) ||
-                (!prim.texcoords.empty() && prim.texcoords.size() != prim.positions.size()))
+                (!prim.texcoords.empty() && prim.texcoords.size() != prim.positions.size()) ||
+                (!prim.tangents.empty() && prim.tangents.size() != prim.positions.size()))
                 return bad(where + " has attributes of different lengths");
             if (prim.material >= int(s.materials.size())) return bad(where + " names a missing material");
         }
@@ -206,6 +207,9 @@ void add_meshes(const Scene& s, tinygltf::Model& model, ModelBuilder& b) {
             if (!p.texcoords.empty())
                 prim.attributes["TEXCOORD_0"] = b.accessor(p.texcoords, TINYGLTF_COMPONENT_TYPE_FLOAT,
                                                            TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+            if (!p.tangents.empty())
+                prim.attributes["TANGENT"] = b.accessor(p.tangents, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
+                                                        TINYGLTF_TARGET_ARRAY_BUFFER);
             prim.indices = b.accessor(p.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
                                       TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
             out.primitives.push_back(prim);

@@ -142,6 +142,17 @@ private:
                 if (!p.texcoords.empty() && p.texcoords.size() != n)
                     return fail(name + ": " + std::to_string(p.texcoords.size()) + " texcoords for " +
                                 std::to_string(n) + " positions");
+                if (!p.tangents.empty() && p.tangents.size() != n)
+                    return fail(name + ": " + std::to_string(p.tangents.size()) + " tangents for " + std::to_string(n) +
+                                " positions");
+                for (size_t i = 0; i < p.tangents.size(); ++i)
+                    if (!finite(p.tangents[i]) || !(glm::length(glm::vec3(p.tangents[i])) > 0.0f))
+                        return fail(name + ": tangent " + std::to_string(i) + " is not a finite direction");
+                if (p.texcoords.empty() && p.material >= 0 && in_range(p.material, s_.materials.size()) &&
+                    s_.materials[size_t(p.material)].normal_texture >= 0 &&
+                    s_.materials[size_t(p.material)].kind() == SurfaceKind::Mirror)
+                    return fail(name + ": its mirror material " + std::to_string(p.material) +
+                                " has a normal texture, but the primitive has no TEXCOORD_0 to place it");
                 for (size_t i = 0; i < n; ++i) {
                     if (!finite(p.positions[i]))
                         return fail(name + ": position " + std::to_string(i) + " is not finite");

@@ -49,6 +49,9 @@ struct Material {
     int base_color_texcoord = 0;
     float metallic = 1.0f;  // glTF defaults
     float roughness = 1.0f;
+    // Tangent-space normal map (glTF normalTexture: linear RGB, +x along u, +y against v, +z off the surface), its
+    // texel vectors' x and y scaled by normal_scale. The beam tracer and the reference perturb mirrors by it (bump-
+    // mapped reflection); the other kinds are shaded with their smooth normals for now.
     int normal_texture = -1;
     float normal_scale = 1.0f;
     bool double_sided = false;
@@ -86,9 +89,12 @@ struct Primitive {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;    // unit length; computed (flat, as glTF asks) when the file has none
     std::vector<glm::vec2> texcoords;  // TEXCOORD_0; empty when absent
-    std::vector<uint32_t> indices;     // 3 per triangle
-    int material = -1;                 // -1: the glTF default material
-    Aabb bounds;                       // object space
+    // TANGENT: xyz unit, along increasing u; w = ±1, the bitangent w · cross(normal, tangent) runs against v (glTF's
+    // convention). Empty when absent: primitive_tangents generates them where a normal map needs them.
+    std::vector<glm::vec4> tangents;
+    std::vector<uint32_t> indices;  // 3 per triangle
+    int material = -1;              // -1: the glTF default material
+    Aabb bounds;                    // object space
 
     size_t triangle_count() const { return indices.size() / 3; }
 };
@@ -176,6 +182,28 @@ struct Scene {
 
 // Whether some primitive is a mirror or a refractor (then the scene is beam traced).
 bool scene_has_mirrors(const Scene& scene);
+
+// ---- Bump maps ----
+
+// A primitive's per-vertex tangents: its own TANGENT when it has them, else generated from its positions, normals
+// and TEXCOORD_0 (per-triangle UV derivatives summed over each vertex's triangles, made orthogonal to the normal,
+// handedness from the bitangent; MikkTSpace gives the same frames on smooth, seam-free parameterizations and differs
+// where UVs are mirrored or degenerate). Empty when the primitive has no texcoords.
+std::vector<glm::vec4> primitive_tangents(const Primitive& primitive);
+
+// The paper's kind of bump (§4.3.2, Fig. 7): a smooth height field h = sin(2π f u) · sin(2π f v) over the texture
+// coordinates, as a tangent-space normal map whose normals tilt from the smooth one by at most angle_degrees.
+// An integer frequency tiles seamlessly under the Repeat wrap.
+struct BumpField {
+    float frequency = 8.0f;       // bumps per unit of u and of v, > 0
+    float angle_degrees = 10.0f;  // the largest tilt of the perturbed normal, 0..60
+    int resolution = 0;           // texels per side of the baked map; 0: 32 per bump, 256..2048
+};
+
+// Bakes `field` into an RGBA8 normal map (a new Scene::images and Scene::textures entry, Repeat, Linear) and makes it
+// material `material`'s normal texture (scale 1). Returns the texture's index. Errors name the field: a material
+// out of range, a frequency that is not positive or finite, an angle outside 0..60, a resolution outside 0..8192.
+Result<int> add_procedural_bump(Scene& scene, int material, const BumpField& field);
 
 // ---- The scene evaluated at one time t: flat world-space lists every renderer consumes. ----
 
