@@ -17,6 +17,10 @@ target_link_libraries(multi_bounce PRIVATE nlbt_sample_app nlbt_warnings)
 add_executable(refraction refraction/main.cpp)
 target_link_libraries(refraction PRIVATE nlbt_sample_app nlbt_warnings)
 
+# The Fig. 7 program: a bump-mapped mirror, its beams perturbed per texel by the normal map.
+add_executable(bump_mirror bump_mirror/main.cpp)
+target_link_libraries(bump_mirror PRIVATE nlbt_sample_app nlbt_warnings)
+
 # The embedding sample: a minimal GL "engine" that draws its own scene and calls nlbt (public API only) for its mirror.
 if(TARGET nlbt_gl)
   add_executable(embed_gl embed_gl/main.cpp)

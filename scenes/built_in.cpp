@@ -1,6 +1,7 @@
 // build_named_scene: the one table from a scene's name to its builder.
 #include "scenes/built_in.hpp"
 
+#include "scenes/bump_mirror.hpp"
 #include "scenes/glass_sphere.hpp"
 #include "scenes/two_teapots.hpp"
 
@@ -10,7 +11,8 @@ Result<MirrorTeapotScene> build_named_scene(const std::string& name, const Teapo
     if (name == "teapot") return build_mirror_teapot_scene(options);
     if (name == "fig8a") return build_two_teapots_scene(options);
     if (name == "fig8b") return build_glass_sphere_scene(options);
-    return Error::invalid("--scene " + name + ": unknown scene (expected teapot, fig8a or fig8b)");
+    if (name == "fig7") return build_bump_mirror_scene(options);
+    return Error::invalid("--scene " + name + ": unknown scene (expected teapot, fig7, fig8a or fig8b)");
 }
 
 }  // namespace nlbt::samples

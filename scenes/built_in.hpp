@@ -1,5 +1,5 @@
-// The built-in scenes by the names the tool and the viewer take: teapot (Fig. 1), fig8a (two mirror teapots), fig8b
-// (a glass sphere).
+// The built-in scenes by the names the tool and the viewer take: teapot (Fig. 1), fig7 (a bump-mapped mirror sphere),
+// fig8a (two mirror teapots), fig8b (a glass sphere).
 #pragma once
 
 #include "scenes/dynamic_scene.hpp"

@@ -16,6 +16,9 @@ enum class SceneScale {
 struct TeapotSceneOptions {
     SceneScale scale = SceneScale::Small;
     int butterflies = -1;  // -1: by scale (5 small, 24 paper)
+    // Scenes with a bump-mapped mirror (Fig. 7): its procedural bump; angle_degrees 0 leaves the mirror smooth
+    // (no normal map at all).
+    BumpField bump{6.0f, 8.0f, 0};
 };
 
 // The scene and what update_mirror_teapot_scene needs to find its moving parts again.

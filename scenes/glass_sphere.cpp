@@ -4,9 +4,7 @@
 #include <cmath>
 
 namespace nlbt::samples {
-namespace {
 
-// A closed UV sphere with radial normals, counter-clockwise seen from outside.
 Primitive uv_sphere(glm::vec3 centre, float radius, int segments, int rings) {
     Primitive p;
     for (int r = 0; r <= rings; ++r) {
@@ -16,6 +14,7 @@ Primitive uv_sphere(glm::vec3 centre, float radius, int segments, int rings) {
             const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
             p.positions.push_back(centre + radius * n);
             p.normals.push_back(n);
+            p.texcoords.emplace_back(float(s) / float(segments), float(r) / float(rings));
         }
     }
     const auto at = [&](int r, int s) { return uint32_t(r * (segments + 1) + s); };
@@ -27,8 +26,6 @@ Primitive uv_sphere(glm::vec3 centre, float radius, int segments, int rings) {
     p.bounds = {centre - glm::vec3(radius), centre + glm::vec3(radius)};
     return p;
 }
-
-}  // namespace
 
 MirrorTeapotScene build_glass_sphere_scene(const TeapotSceneOptions& options) {
     MirrorTeapotScene out = build_mirror_teapot_scene(options);

@@ -103,6 +103,10 @@ struct BeamPass::Impl {
     size_t pairs = 0;
     size_t max_pairs = BeamPass::kMaxPairsPerSubmission;
     std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, polys, counters;
+    // Mapped bump beams' directions (BeamDraw::directions), or a 1x1 stand-in; read by texelFetch.
+    std::unique_ptr<gpu::Texture> no_directions;
+    std::unique_ptr<gpu::Sampler> nearest;
+    const gpu::Texture* directions = nullptr;
 
     enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag, TriangleVert };
     Result<gpu::Shader*> shader(ShaderId id);
@@ -154,7 +158,8 @@ gpu::GraphicsPipelineDesc BeamPass::Impl::base_desc() const {
                      {NLBT_SLOT_BEAM_TRIANGLES, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_BEAM_TRIANGLE_IDS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_BEAM_POLYS, gpu::BindingType::StorageBuffer},
-                     {NLBT_SLOT_BEAM_COUNTERS, gpu::BindingType::StorageBuffer}};
+                     {NLBT_SLOT_BEAM_COUNTERS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_BEAM_DIRECTIONS, gpu::BindingType::SampledTexture}};
     desc.push_constant_bytes = sizeof(glsl::BeamPush);
     desc.cull = gpu::CullMode::None;  // region maps may flip the polygon's winding
     desc.color_formats = {gpu::Format::RGBA32Uint};
@@ -233,6 +238,7 @@ void BeamPass::Impl::bind_all(gpu::CommandList& cmd) const {
     cmd.bind_buffer(NLBT_SLOT_BEAM_TRIANGLE_IDS, *ids);
     cmd.bind_buffer(NLBT_SLOT_BEAM_POLYS, *polys);
     cmd.bind_buffer(NLBT_SLOT_BEAM_COUNTERS, *counters);
+    cmd.bind_texture(NLBT_SLOT_BEAM_DIRECTIONS, directions ? *directions : *no_directions, *nearest);
 }
 
 BeamPass::BeamPass(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -241,6 +247,17 @@ BeamPass::~BeamPass() = default;
 Result<std::unique_ptr<BeamPass>> BeamPass::create(gpu::Device& device) {
     auto impl = std::make_unique<Impl>();
     impl->device = &device;
+    auto nd = named(device.create_texture({1, 1, gpu::Format::RGBA32Float, gpu::TextureUsageSampled, "no directions"}),
+                    "direction stand-in");
+    if (!nd) return nd.error();
+    impl->no_directions = std::move(nd).value();
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    device.write_texture(*impl->no_directions, zero);
+    auto ns = named(device.create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
+                                           gpu::AddressMode::ClampToEdge}),
+                    "nearest sampler");
+    if (!ns) return ns.error();
+    impl->nearest = std::move(ns).value();
     // The small pipeline that every source but per-vertex uses: shader errors show up here, not mid-frame.
     auto fan = impl->fan(false, false);
     if (!fan) return fan.error();
@@ -371,6 +388,15 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         return s.fan(false, targets.color != nullptr, int(std::min(batch.beams[batch.draws[d].beam].info.x, 2u)));
     };
     if (!targets.hits || !targets.depth) return Error::invalid("beam pass: targets have no hit or depth texture");
+    if (draw.directions &&
+        (draw.directions->desc().width != targets.width() || draw.directions->desc().height != targets.height() ||
+         draw.directions->desc().format != gpu::Format::RGBA32Float))
+        return Error::invalid("beam pass: the direction atlas must be RGBA32Float of the targets' size");
+    bool mapped = false;
+    for (const glsl::BeamInfo& b : batch.beams) mapped |= (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
+    if (mapped && !draw.directions)
+        return Error::invalid("beam pass: the batch has normal-mapped bump beams but no direction atlas");
+    s.directions = draw.directions;
     const float w = float(targets.width()), h = float(targets.height());
     for (size_t b = 0; b < batch.beams.size(); ++b) {
         const glsl::BeamRegion& r = batch.regions[b];

@@ -97,6 +97,9 @@ struct BeamDraw {
     // The GPU's fragment counters come back later (BeamRenderStats::counters, no wait) instead of into
     // bounding_px (a wait for the pass).
     bool defer_counters = false;
+    // Per atlas texel, the ray direction of normal-mapped bump beams (NLBT_BEAM_FLAG_MAPPED; BumpDirectionPass):
+    // RGBA32Float of the targets' size. Required when the batch has such beams.
+    const gpu::Texture* directions = nullptr;
 };
 
 struct BeamRenderStats {

@@ -30,8 +30,8 @@ struct PairPipeline::Impl {
     std::unique_ptr<gpu::Shader> cull_cs, bound_cs, raster_cs, resolve_vs, resolve_fs;
     std::unique_ptr<gpu::ComputePipeline> cull, bound, raster;
     std::unique_ptr<gpu::Pipeline> resolve;
-    std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, chunks, pairs, counts, small_hits, large, polys,
-        tiles, fragments, depth, winner, owner, no_exclusions;
+    std::unique_ptr<gpu::Buffer> beams, regions, triangles, ids, chunks, pairs, counts, small_hits, large, polys, tiles,
+        fragments, depth, winner, owner, no_exclusions;
     // List capacities (entries); grown when a frame's counts exceed them.
     size_t pair_cap = 0, small_cap = 0, large_cap = 0, tile_cap = 0;
 
@@ -67,8 +67,7 @@ PairPipeline::PairPipeline(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) 
 PairPipeline::~PairPipeline() = default;
 
 Result<std::unique_ptr<PairPipeline>> PairPipeline::create(gpu::Device& device) {
-    if (!device.info().features.compute)
-        return Error::runtime("pair pipeline: the device has no compute pipelines");
+    if (!device.info().features.compute) return Error::runtime("pair pipeline: the device has no compute pipelines");
     auto s = std::make_unique<Impl>();
     s->device = &device;
     auto cull = s->make(s->cull_cs, "passes/pair_cull.comp",
@@ -81,11 +80,11 @@ Result<std::unique_ptr<PairPipeline>> PairPipeline::create(gpu::Device& device) 
                           NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_LARGE, NLBT_SLOT_PAIR_TILES});
     if (!bound) return bound.error();
     s->bound = std::move(bound).value();
-    auto raster = s->make(s->raster_cs, "passes/pair_raster.comp",
-                          {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_COUNTERS,
-                           NLBT_SLOT_BEAM_POLYS, NLBT_SLOT_PAIR_LIST, NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_SMALL,
-                           NLBT_SLOT_PAIR_LARGE, NLBT_SLOT_PAIR_TILES, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
-                           NLBT_SLOT_PAIR_OWNER});
+    auto raster = s->make(
+        s->raster_cs, "passes/pair_raster.comp",
+        {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_COUNTERS,
+         NLBT_SLOT_BEAM_POLYS, NLBT_SLOT_PAIR_LIST, NLBT_SLOT_PAIR_COUNTS, NLBT_SLOT_PAIR_SMALL, NLBT_SLOT_PAIR_LARGE,
+         NLBT_SLOT_PAIR_TILES, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_PAIR_OWNER});
     if (!raster) return raster.error();
     s->raster = std::move(raster).value();
 
@@ -98,9 +97,9 @@ Result<std::unique_ptr<PairPipeline>> PairPipeline::create(gpu::Device& device) 
     gpu::GraphicsPipelineDesc d;
     d.vertex = s->resolve_vs.get();
     d.fragment = s->resolve_fs.get();
-    for (uint32_t slot : {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES,
-                          NLBT_SLOT_BEAM_TRIANGLE_IDS, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
-                          NLBT_SLOT_PAIR_OWNER})
+    for (uint32_t slot :
+         {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_TRIANGLE_IDS,
+          NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_PAIR_OWNER})
         d.bindings.push_back({slot, BindingType::StorageBuffer});
     d.push_constant_bytes = sizeof(glsl::PairPush);
     d.color_formats = {gpu::Format::RGBA32Uint};
@@ -118,7 +117,13 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     Impl& s = *impl_;
     gpu::Device& dev = *s.device;
     NLBT_TRY(validate(batch));
-    if (draw.mode > NLBT_BOUND_TIGHT) return Error::invalid("pair pipeline: unknown bounding mode " + std::to_string(draw.mode));
+    if (draw.mode > NLBT_BOUND_TIGHT)
+        return Error::invalid("pair pipeline: unknown bounding mode " + std::to_string(draw.mode));
+    for (size_t b = 0; b < batch.beams.size(); ++b)
+        if ((batch.beams[b].info.y & NLBT_BEAM_FLAG_MAPPED) != 0u)
+            return Error::invalid("pair pipeline: beam " + std::to_string(b) +
+                                  " is a normal-mapped bump beam, which only the hardware raster renders "
+                                  "(BeamOptions::Raster::Hardware)");
     const uint32_t width = targets.width(), height = targets.height();
     for (size_t b = 0; b < batch.regions.size(); ++b) {
         const glsl::BeamRegion& r = batch.regions[b];
@@ -150,9 +155,12 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
     st.chunks = chunks.size();
     const size_t nbeams = std::max<size_t>(batch.beams.size(), 1);
     NLBT_TRY(s.upload(s.beams, batch.beams.data(), batch.beams.size() * sizeof(glsl::BeamInfo), "pair beams"));
-    NLBT_TRY(s.upload(s.regions, batch.regions.data(), batch.regions.size() * sizeof(glsl::BeamRegion), "pair regions"));
-    NLBT_TRY(s.upload(s.triangles, batch.triangles.data(), batch.triangles.size() * sizeof(glm::vec4), "pair triangles"));
-    NLBT_TRY(s.upload(s.ids, batch.triangle_ids.data(), batch.triangle_ids.size() * sizeof(uint32_t), "pair triangle ids"));
+    NLBT_TRY(
+        s.upload(s.regions, batch.regions.data(), batch.regions.size() * sizeof(glsl::BeamRegion), "pair regions"));
+    NLBT_TRY(
+        s.upload(s.triangles, batch.triangles.data(), batch.triangles.size() * sizeof(glm::vec4), "pair triangles"));
+    NLBT_TRY(
+        s.upload(s.ids, batch.triangle_ids.data(), batch.triangle_ids.size() * sizeof(uint32_t), "pair triangle ids"));
     NLBT_TRY(s.upload(s.chunks, chunks.data(), chunks.size() * sizeof(glsl::PairChunk), "pair chunks"));
     const size_t texels = size_t(width) * height;
     NLBT_TRY(s.ensure(s.depth, texels * 4, "pair depth"));
@@ -182,12 +190,14 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
         NLBT_TRY(s.ensure(s.polys, std::max<size_t>(s.large_cap, 1) * sizeof(glsl::BeamPairPoly), "pair polygons"));
         NLBT_TRY(s.ensure(s.tiles, s.tile_cap * 8, "pair tiles"));
         std::array<uint32_t, NLBT_PAIR_COUNTER_UINTS> init{};
-        for (uint32_t at : {NLBT_PAIR_ARGS_PAIRS, NLBT_PAIR_ARGS_SMALL, NLBT_PAIR_ARGS_TILES, NLBT_PAIR_ARGS_LARGE_BOUND})
+        for (uint32_t at :
+             {NLBT_PAIR_ARGS_PAIRS, NLBT_PAIR_ARGS_SMALL, NLBT_PAIR_ARGS_TILES, NLBT_PAIR_ARGS_LARGE_BOUND})
             init[at + 2] = 1;  // z of each dispatch; x and y grow on the GPU
         dev.write_buffer(*s.counts, 0, init.data(), sizeof init);
 
         glsl::PairPush push{};
-        push.sizes = glm::uvec4(uint32_t(chunks.size()), uint32_t(s.pair_cap), uint32_t(s.small_cap), uint32_t(s.large_cap));
+        push.sizes =
+            glm::uvec4(uint32_t(chunks.size()), uint32_t(s.pair_cap), uint32_t(s.small_cap), uint32_t(s.large_cap));
         push.mode = glm::uvec4(draw.mode, width, quick ? 1u : 0u, 0u);
         const bool refine = draw.refine_large == PairDraw::Refine::Always ||
                             (draw.refine_large == PairDraw::Refine::Auto && !dev.info().features.software);

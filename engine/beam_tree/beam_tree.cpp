@@ -70,6 +70,14 @@ Status check_interface(const Scene& scene, const SceneFrame& frame, const BeamIn
         if (v >= m.positions.size())
             return Error::invalid(at + ": BT index " + std::to_string(v) + " out of range (" +
                                   std::to_string(m.positions.size()) + " vertices)");
+    if (in.bump_delta) {
+        if (in.bump_delta->size() != m.triangle_count())
+            return Error::invalid(at + ": " + std::to_string(in.bump_delta->size()) + " bump angles for " +
+                                  std::to_string(m.triangle_count()) + " BT triangles");
+        for (float d : *in.bump_delta)
+            if (!(d >= 0.0f) || !std::isfinite(d))
+                return Error::invalid(at + ": a bump angle is negative or not finite");
+    }
     interface_of_draw[size_t(in.draw)] = int(i);
     return ok();
 }
@@ -83,6 +91,7 @@ Result<WorldInterface> to_world(const Scene& scene, const SceneFrame& frame, con
     w.kind = in.kind;
     w.ior = in.ior;
     w.mesh = &m;
+    w.bump_delta = in.bump_delta;
     w.positions.resize(m.positions.size());
     w.normals.resize(m.normals.size());
     for (size_t v = 0; v < m.positions.size(); ++v) {
@@ -145,6 +154,14 @@ Status add_level(BeamTree& tree, std::vector<Candidate>& candidates, int level,
         }
         b.beam.bump = glm::vec4(options.bump_delta, options.bump_frequency, options.bump_phase, 0.0f);
         b.beam.kind = glm::uvec4(kind, NLBT_BEAM_KEEP_LENGTHS, 0u, 0u);
+        // A normal-mapped mirror: C0 followed by its map's perturbation (§4.3.2), bounded by its triangle's δ.
+        if (wi.bump_delta && wi.kind == SurfaceKind::Mirror && !c.reflection) {
+            const float delta = (*wi.bump_delta)[size_t(c.triangle)];
+            if (delta > 0.0f) {
+                b.beam.bump = glm::vec4(delta, 0.0f, 0.0f, 0.0f);
+                b.beam.kind = glm::uvec4(NLBT_BEAM_BUMP, NLBT_BEAM_MAPPED, 0u, 0u);
+            }
+        }
         b.info = glsl::beam_prepare(b.beam);
         b.parent = c.parent;
         b.level = level;

@@ -25,6 +25,9 @@ struct BeamInterface {
     const BtMesh* bt_mesh = nullptr;         // not owned; read during build_beam_tree only
     SurfaceKind kind = SurfaceKind::Mirror;  // Mirror or Refractor
     float ior = 1.5f;                        // refractors: the material's index of refraction
+    // A normal-mapped mirror (bt/bt_bump.hpp): per BT triangle the perturbation angle δ, radians. Its beams with
+    // δ > 0 become bump beams whose directions the renderer's direction atlas gives (NLBT_BEAM_MAPPED); null: smooth.
+    const std::vector<float>* bump_delta = nullptr;
 };
 
 // Every draw whose material is a Mirror or a Refractor, with the BT mesh bt_mesh_of(mesh, primitive)

@@ -13,10 +13,11 @@ struct WorldInterface {
     SurfaceKind kind = SurfaceKind::Mirror;
     float ior = 1.5f;
     const BtMesh* mesh = nullptr;
-    std::vector<glm::vec3> positions;     // world
-    std::vector<glm::vec3> normals;       // world, unit
-    std::vector<glm::vec3> face_normals;  // unit, outward (the winding is flipped for mirrored draws)
-    std::vector<glm::vec4> face_spheres;  // xyz: centre, w: radius (bounds the triangle)
+    const std::vector<float>* bump_delta = nullptr;  // BeamInterface::bump_delta
+    std::vector<glm::vec3> positions;                // world
+    std::vector<glm::vec3> normals;                  // world, unit
+    std::vector<glm::vec3> face_normals;             // unit, outward (the winding is flipped for mirrored draws)
+    std::vector<glm::vec4> face_spheres;             // xyz: centre, w: radius (bounds the triangle)
 
     size_t triangle_count() const { return mesh->triangle_count(); }
     uint32_t vertex(size_t triangle, int k) const { return mesh->indices[3 * triangle + size_t(k)]; }

@@ -4,11 +4,14 @@
 
 #include "beam/beam_pass.hpp"
 #include "beam/pair_pipeline.hpp"
+#include "bt/bt_bump.hpp"
 #include "bt/bt_resolution.hpp"
 #include "bt/fine_mapping.hpp"
 #include "render/atlas_shade.hpp"
+#include "render/bump_directions.hpp"
 #include "render/eye_pass.hpp"
 #include "render/frame_geometry.hpp"
+#include "scene/normal_map.hpp"
 
 #include "shared/beam_bounds.glsl"
 #include "shared/composite_data.h"
@@ -34,6 +37,10 @@ struct MirrorPrimitive {
     FineToBtMap map;
     uint32_t fine_base = 0;  // its offset table in the candidate buffer
     uint32_t bt_triangle_base = 0;
+    // A normal-mapped mirror: corner frames and δ per BT triangle (empty vectors: smooth), its map and scale.
+    BtBump bump;
+    int normal_texture = -1;
+    float normal_scale = 1.0f;
 };
 
 }  // namespace
@@ -101,6 +108,9 @@ struct BeamRenderer::Impl {
     std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions;
     std::unique_ptr<gpu::Sampler> nearest;
     BeamTargets targets;
+    // Normal-mapped mirrors: the pass that writes their beams' rays, and the level's direction atlas it writes.
+    std::unique_ptr<BumpDirectionPass> bump_pass;
+    std::unique_ptr<gpu::Texture> directions;
 
     Status build_mirrors();
     // Per beam of the tree, the triangles of each object its culling kept: the object's LOD level chosen for that
@@ -123,6 +133,9 @@ struct BeamRenderer::Impl {
     // Everything of a frame but its picture's way out: the tree, the levels, the eye pass with the composite,
     // submitted without a wait; what the GPU counts goes to `pending`.
     Status draw_frame(const SceneFrame& frame, int width, int height, BeamFrameStats& st, FrameReadbacks& pending);
+    // Normal-mapped mirrors' beams of the level (NLBT_BEAM_FLAG_MAPPED): their rays into the direction atlas.
+    Status bump_directions(const BeamTree& tree, int level, const SceneFrame& frame, const BeamBatch& batch,
+                           BeamFrameStats& st);
     // Uploads how level `level`'s beams find their children (level + 1) for its shading.
     Status upload_children(const BeamTree& tree, int level);
     Status ensure_buffer(std::unique_ptr<gpu::Buffer>& b, size_t bytes, const char* name) {
@@ -195,6 +208,18 @@ Status BeamRenderer::Impl::build_mirrors() {
                 info.mean_error_degrees = error.reflection.mean_degrees;
             }
             info.bt_triangles = mp.bt.triangle_count();
+            const Material& material = scene->material(prim.material);
+            if (kind == SurfaceKind::Mirror && material.normal_texture >= 0) {
+                const SceneTexture& tex = scene->textures[size_t(material.normal_texture)];
+                auto bump = build_bt_bump(prim, mp.bt, scene->images[size_t(tex.image)], tex, material.normal_scale);
+                if (!bump) return failed(bump.error());
+                mp.bump = std::move(bump).value();
+                mp.normal_texture = material.normal_texture;
+                mp.normal_scale = material.normal_scale;
+                info.bump = true;
+                info.bump_max_delta_degrees = mp.bump.max_delta * 57.29578f;
+                info.bump_flat_triangles = mp.bump.flat_triangles;
+            }
             bt_infos.push_back(info);
             // Candidate buffer: the offset table (absolute indices), then the candidates.
             mp.fine_base = uint32_t(fine_data.size());
@@ -479,6 +504,21 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
             {gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge});
         if (!s) return s.error();
         im->nearest = std::move(s).value();
+        if (std::any_of(im->mirrors.begin(), im->mirrors.end(),
+                        [](const MirrorPrimitive& m) { return m.normal_texture >= 0; })) {
+            if (pair_pipeline)
+                return Error::invalid(
+                    "raster: the pair pipeline does not render normal-mapped mirrors yet; use the "
+                    "hardware raster (BeamOptions::Raster::Hardware)");
+            auto bp = BumpDirectionPass::create(device, scene);
+            if (!bp) return bp.error();
+            im->bump_pass = std::move(bp).value();
+            auto d =
+                device.create_texture({a, a, gpu::Format::RGBA32Float,
+                                       gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "bump directions"});
+            if (!d) return d.error();
+            im->directions = std::move(d).value();
+        }
     }
     return std::unique_ptr<BeamRenderer>(new BeamRenderer(std::move(im)));
 }
@@ -511,6 +551,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         batch.beams[size_t(tb.region)] = tb.info;
         batch.regions[size_t(tb.region)] = beam_region(lv.atlas.regions[size_t(tb.region)]);
     }
+    NLBT_TRY(bump_directions(tree, level, frame, batch, st));
     // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
     // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
     // a few of its triangles): on the GPU by the pair pipeline, else here.
@@ -549,6 +590,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         draw.quick = options.quick_bound;
         draw.timer = beams_timer;
         draw.defer_counters = true;
+        draw.directions = directions.get();
         auto rendered = beams->render(draw, targets);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
@@ -570,6 +612,38 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
     }
     st.ms.beams += ms_since(t_beams);
     return ok();
+}
+
+Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, const SceneFrame& frame,
+                                           const BeamBatch& batch, BeamFrameStats& st) {
+    if (!bump_pass) return ok();
+    const BeamLevel& lv = tree.levels.at(size_t(level - 1));
+    std::vector<glsl::BumpBeam> records;
+    std::vector<int> maps;
+    for (int k = 0; k < lv.count; ++k) {
+        const TreeBeam& tb = tree.beams[size_t(lv.first + k)];
+        if ((tb.info.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u) continue;
+        const DrawItem& d = frame.draws[size_t(tb.draw)];
+        const MirrorPrimitive& mp = mirrors[mirror_of.at({d.mesh, d.primitive})];
+        const glsl::BeamRegion& r = batch.regions[size_t(tb.region)];
+        glsl::BumpBeam b{};
+        b.p12 = r.p12;
+        b.p3 = glm::vec4(r.p3.x, r.p3.y, mp.normal_scale, 0.0f);
+        const size_t t = size_t(tb.bt_triangle);
+        for (int c = 0; c < 3; ++c) {
+            b.dirs[c] = glm::vec4(glm::vec3(tb.info.dirs[c]), 0.0f);
+            b.normals[c] =
+                glm::vec4(glm::normalize(d.normal_matrix * mp.bt.normals[mp.bt.indices[3 * t + size_t(c)]]), 0.0f);
+            b.tangents[c] = world_tangent(d.world, d.mirrored, mp.bump.corner_tangent[3 * t + size_t(c)]);
+        }
+        b.uv01 = glm::vec4(mp.bump.corner_uv[3 * t], mp.bump.corner_uv[3 * t + 1]);
+        b.uv2 = glm::vec4(mp.bump.corner_uv[3 * t + 2], 0.0f, 0.0f);
+        records.push_back(b);
+        maps.push_back(mp.normal_texture);
+    }
+    st.bump_beams += records.size();
+    if (records.empty()) return ok();
+    return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBeams});
 }
 
 Status BeamRenderer::Impl::upload_children(const BeamTree& tree, int level) {
@@ -669,6 +743,11 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         return it == s.mirror_of.end() ? nullptr : &s.mirrors[it->second].bt;
     });
     if (!interfaces) return interfaces.error();
+    for (BeamInterface& in : *interfaces) {
+        const DrawItem& d = frame.draws[size_t(in.draw)];
+        const MirrorPrimitive& mp = s.mirrors[s.mirror_of.at({d.mesh, d.primitive})];
+        if (mp.normal_texture >= 0) in.bump_delta = &mp.bump.delta;
+    }
     if (interfaces->empty()) {
         const auto t0 = Clock::now();
         NLBT_TRY(s.eye->draw(frame, width, height));
@@ -848,7 +927,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         f.covered_px = covered;
     });
     const uint64_t texels = uint64_t(s.options.atlas_size) * uint64_t(s.options.atlas_size);
-    st.atlas_bytes = texels * (16 + 4) + texels * 16 * (s.atlas_colors[1] ? 2 : 1);
+    st.atlas_bytes = texels * (16 + 4) + texels * 16 * (s.atlas_colors[1] ? 2 : 1) + (s.directions ? texels * 16 : 0);
     st.ms.composite = ms_since(t_comp);
     st.ms.total = ms_since(t_total);
     return ok();

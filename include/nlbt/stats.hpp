@@ -15,11 +15,17 @@ struct BtMeshInfo {
     bool bound_met = true;         // chosen: the bound was met within bt_max_triangles
     float error_degrees = 0;       // the reflection error's 95 % quantile , any choice
     float mean_error_degrees = 0;  // its area-weighted mean
+    // A normal-mapped mirror (bump-mapped reflection): the largest perturbation angle δ of its BT triangles' beams
+    // (twice the map's largest normal tilt over a triangle), and how many triangles see a flat map (ordinary beams).
+    bool bump = false;
+    float bump_max_delta_degrees = 0;
+    size_t bump_flat_triangles = 0;
 };
 
 struct BeamFrameStats {
     std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (also SceneRenderer::bt_meshes)
     size_t beams = 0;                           // beams rendered, all levels
+    size_t bump_beams = 0;                      // of those, perturbed by a normal map (bump beams)
     std::vector<int> beams_per_level;           // [k]: level k + 1
     std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
     std::vector<size_t> pairs_per_level;        // [k]: level k + 1's share of pairs_drawn

@@ -29,6 +29,7 @@ namespace {
 const char* g_name = "sample";
 std::function<MirrorTeapotScene(const TeapotSceneOptions&)> g_build;
 std::function<void(BeamOptions&)> g_beam_defaults;
+bool g_bump_options = false;
 
 std::string usage(const SampleProgram& p) {
     return std::string("usage: ") + p.name +
@@ -58,6 +59,11 @@ std::string usage(const SampleProgram& p) {
                "                     what rays that leave the scene see: black, a procedural sky (the default),\n"
                "                     or an equirectangular image (.hdr linear; .png, .jpg sRGB)\n"
                "  --validation       Vulkan validation layer / GL debug output\n") +
+           (p.bump_options ? "  --bump-angle DEG   the mirror's bumps: the largest tilt of its normals, 0..60 degrees "
+                             "(default 8;\n"
+                             "                     0: no normal map at all, a smooth mirror)\n"
+                             "  --bump-frequency F bumps per unit of its texture coordinates (default 6)\n"
+                           : "") +
            cli::kBeamOptionsHelp +
            "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
 }
@@ -79,6 +85,7 @@ struct SampleOptions {
     std::string out;  // default: out/NAME
     std::string gltf;
     BeamOptions beam;
+    BumpField bump = TeapotSceneOptions{}.bump;
 };
 
 // Every argument checked before anything is built, so a typo costs nothing.
@@ -86,6 +93,7 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",      "--time",
                                            "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
+    if (g_bump_options) value_options.insert({"--bump-angle", "--bump-frequency"});
     auto parsed =
         cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders", "--fresnel"});
     if (!parsed) return parsed.error();
@@ -117,6 +125,14 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
     if (!butterflies) return butterflies.error();
     o.butterflies = *butterflies;
+    if (g_bump_options) {
+        auto angle = args.get_double("--bump-angle", o.bump.angle_degrees, 0.0, 60.0);
+        if (!angle) return angle.error();
+        auto frequency = args.get_double("--bump-frequency", o.bump.frequency, 1e-3, 1e3);
+        if (!frequency) return frequency.error();
+        o.bump.angle_degrees = float(*angle);
+        o.bump.frequency = float(*frequency);
+    }
     auto environment = cli::parse_environment(args, Environment::Sky);
     if (!environment) return environment.error();
     o.environment = *environment;
@@ -149,6 +165,7 @@ int run(const SampleOptions& o) {
     TeapotSceneOptions scene_options;
     scene_options.scale = o.paper ? SceneScale::Paper : SceneScale::Small;
     scene_options.butterflies = o.butterflies;
+    scene_options.bump = o.bump;
     MirrorTeapotScene teapot = g_build(scene_options);
     o.environment.apply(teapot.scene);
     update_mirror_teapot_scene(teapot, o.time);
@@ -246,6 +263,7 @@ int sample_main(const SampleProgram& program, int argc, char** argv) {
     g_name = program.name;
     g_build = program.build;
     g_beam_defaults = program.beam_defaults;
+    g_bump_options = program.bump_options;
     try {
         bool help = false;
         auto options = parse_options(std::vector<std::string>(argv + 1, argv + argc), &help);

@@ -17,6 +17,8 @@ struct SampleProgram {
     std::function<MirrorTeapotScene(const TeapotSceneOptions&)> build;
     // Adjusts the scale's beam-renderer defaults (before the command line's options apply); may be empty.
     std::function<void(BeamOptions&)> beam_defaults;
+    // The scene has a bump-mapped mirror: --bump-angle and --bump-frequency set TeapotSceneOptions::bump.
+    bool bump_options = false;
 };
 
 // Parses argv (the usage text with --help), runs the frames, returns the exit code: 0 success, 1 runtime failure,

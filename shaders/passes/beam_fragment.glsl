@@ -9,6 +9,9 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_REGIONS)) readonly buffer Regions
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLES)) readonly buffer Triangles { vec4 corners[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_TRIANGLE_IDS)) readonly buffer TriangleIds { uint triangle_ids[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_COUNTERS)) buffer Counters { uint counters[]; };
+// Normal-mapped bump beams (NLBT_BEAM_FLAG_MAPPED): their perturbed direction at each atlas texel, which
+// passes/bump_directions.frag wrote from the same pixel centre's ω.
+layout(NLBT_SET_BINDING(NLBT_SLOT_BEAM_DIRECTIONS)) uniform sampler2D directions;
 
 NLBT_PUSH_CONSTANTS Push { BeamPush p; } push;
 
@@ -54,10 +57,13 @@ void main() {
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
     const BeamInfo b = beams[push.p.draw.x];
 #ifdef NLBT_BEAM_PARAM
-    const BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
+    BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
+    const bool mapped = NLBT_BEAM_PARAM == NLBT_BEAM_BUMP && (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
 #else
-    const BeamRay ray = beam_ray(b, w);
+    BeamRay ray = beam_ray(b, w);
+    const bool mapped = (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
 #endif
+    if (mapped) ray.dir = texelFetch(directions, ivec2(gl_FragCoord.xy), 0).xyz;
 #ifdef NLBT_BEAM_FLAT_TRIANGLE
     const vec3 q1 = v_q[0].xyz, q2 = v_q[1].xyz, q3 = v_q[2].xyz;
     const float sides = v_q[0].w;

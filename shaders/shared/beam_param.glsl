@@ -122,7 +122,10 @@ NLBT_FN vec3 beam_smooth_direction_as(BeamInfo b, vec3 w, uint kind) {
 // Ray direction d(ω), perturbed for bump beams.
 NLBT_FN vec3 beam_direction_as(BeamInfo b, vec3 w, uint kind) {
     const vec3 d = beam_smooth_direction_as(b, w, kind);
-    if (kind == NLBT_BEAM_BUMP) return beam_perturb(d, w, b.bump.x, b.bump.y, b.bump.z);
+    // Mapped bump beams: the perturbed direction is the direction atlas's (the beam pass reads it); the smooth one
+    // stands in wherever no atlas is at hand.
+    if (kind == NLBT_BEAM_BUMP && (b.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u)
+        return beam_perturb(d, w, b.bump.x, b.bump.y, b.bump.z);
     return d;
 }
 

@@ -192,7 +192,10 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
     b.normal = vec4(nb, 0.0f);
 
     const float delta = beam.kind.x == NLBT_BEAM_BUMP ? clamp(beam.bump.x, 0.0f, 1.4f) : 0.0f;
-    if (!beam_extremal(b, dir_ctrl, delta)) flags |= NLBT_BEAM_FLAG_NO_CONE;
+    if (beam.kind.x == NLBT_BEAM_BUMP && (beam.kind.y & NLBT_BEAM_MAPPED) != 0u) flags |= NLBT_BEAM_FLAG_MAPPED;
+    // A δ past the clamp (a normal map's texels tilted beyond 35°) leaves no cone that is known to hold the rays.
+    if (!beam_extremal(b, dir_ctrl, delta) || (beam.kind.x == NLBT_BEAM_BUMP && !(beam.bump.x <= 1.4f)))
+        flags |= NLBT_BEAM_FLAG_NO_CONE;
     float sin_min = 1.0f;
     for (int i = 0; i < 3; ++i) {
         if ((flags & NLBT_BEAM_FLAG_NO_CONE) != 0u) b.extremal[i] = vec4(d[i] / b.dirs[i].w, 0.0f);

@@ -17,6 +17,9 @@
 // mirror images (a planar reflector at any depth), and S3 reduces to C0 on a plane. Bump beams ignore it
 // (their bounds read di·nb as the sine of the elevation).
 #define NLBT_BEAM_KEEP_LENGTHS 1u
+// Bump: the perturbed directions come from a normal map (the frame's direction atlas, written per texel by
+// passes/bump_directions.frag), not from the synthetic field beam_bump_field; δ bounds them all the same.
+#define NLBT_BEAM_MAPPED 2u
 
 // Bounding modes (§4.3).
 #define NLBT_BOUND_PAPER 0u  // Table 2 as published (+ Eq. 4 for bump beams)
@@ -37,6 +40,7 @@
 #define NLBT_BEAM_FLAG_NO_CONE 2u     // no extremal cone above the base plane (bump δ ≥ elevation): whole base
 #define NLBT_BEAM_FLAG_CLAMPED 4u     // a vertex direction was turned towards nb (§4.1, grazing rays)
 #define NLBT_BEAM_FLAG_WIDE_CONE 8u   // bounding cone angle ≥ 90°: Eq. 6 culling accepts everything
+#define NLBT_BEAM_FLAG_MAPPED 16u     // NLBT_BEAM_MAPPED: the fragment reads its direction from the direction atlas
 
 // Polygon sizes: the GPU draws at most NLBT_BEAM_POLY_MAX corners (a fan of 7 triangles); clipping
 // works in a larger buffer before the corner count is brought down conservatively.
@@ -51,7 +55,7 @@ struct Beam {
     vec4 dirs[3];     // xyz: ray direction di at Pi (any length; only kept with NLBT_BEAM_KEEP_LENGTHS)
     vec4 normals[3];  // xyz: reflector normal ni at Pi (used by S3)
     vec4 bump;        // x: δ in radians (bump beams), y: field frequency, z: field phase
-    uvec4 kind;       // x: NLBT_BEAM_C0 / NLBT_BEAM_S3 / NLBT_BEAM_BUMP, y: NLBT_BEAM_KEEP_LENGTHS or 0
+    uvec4 kind;       // x: NLBT_BEAM_C0 / NLBT_BEAM_S3 / NLBT_BEAM_BUMP, y: NLBT_BEAM_KEEP_LENGTHS | NLBT_BEAM_MAPPED
 };
 
 // Everything the vertex and fragment stages need per beam (App. A), computed once by beam_prepare.

@@ -23,6 +23,11 @@
 #define NLBT_SLOT_BEAM_TRIANGLE_IDS 10  // storage: uint id per scene triangle
 #define NLBT_SLOT_BEAM_POLYS 11         // storage: BeamPairPoly per (beam, triangle) pair of a draw
 #define NLBT_SLOT_BEAM_COUNTERS 12      // storage: uint fragment counters (bounding_px)
+#define NLBT_SLOT_BEAM_DIRECTIONS 13    // sampled texture: per atlas texel, mapped bump beams' ray directions (RGBA32F)
+
+// Bump directions (passes/bump_directions.*): normal-mapped mirrors' perturbed rays per atlas texel.
+#define NLBT_SLOT_BUMP_BEAMS 7  // storage: BumpBeam per drawn beam (shared/bump_data.h)
+#define NLBT_SLOT_NORMAL_MAP 6  // sampled texture: the group's normal map (RGBA8 unorm, the texture's sampler)
 
 // GPU-driven pair pipeline (passes/pair_*): with BEAMS, BEAM_REGIONS, BEAM_TRIANGLES, BEAM_TRIANGLE_IDS,
 // BEAM_POLYS (per large pair) and BEAM_COUNTERS (fragments per beam). Numbers repeat only between slots

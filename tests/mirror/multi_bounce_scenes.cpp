@@ -1,6 +1,8 @@
 // The scenes of the multiple-bounce tests (tests/mirror/multi_bounce_test.cpp, mirror_cross_test.cpp).
 #include "multi_bounce_scenes.hpp"
 
+#include <doctest/doctest.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -53,6 +55,22 @@ TestScene glass_sphere() {
     add_room(t);
     t.add(quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(diffuse({0.3f, 0.5f, 0.9f}))));
     t.frame.camera = look_at({0.3f, 0.6f, 3.2f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
+    finish(t);
+    return t;
+}
+
+TestScene bump_sphere(float frequency, float angle_degrees) {
+    TestScene t;
+    const int mirror_m = t.add_material(mirror());
+    t.add(sphere({0, 0, 0}, 1.0f, 64, 32, mirror_m));
+    add_room(t);
+    t.add(quad({-1.5f, -1, -2.5f}, {1, 0, 0}, {0, 1.2f, 0}, t.add_material(diffuse({0.3f, 0.5f, 0.9f}))));
+    BumpField field;
+    field.frequency = frequency;
+    field.angle_degrees = angle_degrees;
+    const auto added = add_procedural_bump(t.scene, mirror_m, field);
+    REQUIRE_MESSAGE(added.has_value(), (added ? std::string() : added.error().message));
+    t.frame.camera = look_at({0.3f, 0.5f, 3.4f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
     finish(t);
     return t;
 }

@@ -1,0 +1,17 @@
+// bump_mirror: the paper's Fig. 7 — bump-mapped reflection by perturbed beams — as a mirror sphere with a procedural
+// bump map among the Fig. 1 scene's walking creature and butterflies, beam traced on Vulkan or OpenGL, optionally
+// side by side with the Embree reference that reflects about the same perturbed normals.
+#include "common/sample_app.hpp"
+#include "scenes/bump_mirror.hpp"
+
+int main(int argc, char** argv) {
+    return nlbt::samples::sample_main(
+        {"bump_mirror",
+         "Beam traces a bump-mapped mirror sphere (the paper's Fig. 7): a sin · sin height field baked into a\n"
+         "normal map perturbs each beam's rays per texel (C0 followed by the map's normals), and each beam's\n"
+         "bounds grow by the largest perturbation its BT triangle's texels allow (δ, twice their largest tilt).\n"
+         "The mirror reflects the checkered floor, the walking creature and the butterflies, re-posed each frame.",
+         [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_bump_mirror_scene(o); }, nullptr,
+         true},
+        argc, argv);
+}
