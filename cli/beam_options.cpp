@@ -10,9 +10,9 @@
 namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
-    static const std::set<std::string> names = {"--param",  "--bounding",  "--bt-triangles", "--bt-error",
-                                                "--bt-max", "--atlas",     "--max-beams",    "--raster",
-                                                "--lod",    "--lod-error", "--max-depth"};
+    static const std::set<std::string> names = {
+        "--param",  "--bounding", "--bt-triangles", "--bt-error",  "--bt-max",     "--atlas",           "--max-beams",
+        "--raster", "--lod",      "--lod-error",    "--max-depth", "--bump-split", "--bump-split-error"};
     return names;
 }
 
@@ -38,7 +38,12 @@ const char* const kBeamOptionsHelp =
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
     "  --lod on|off       geometry LOD per (beam, object) from the object's box projected on the beam (default off,\n"
     "                     as the paper's timings)\n"
-    "  --lod-error PX     with --lod on: the largest geometric error of a chosen level, in atlas texels (default 1)\n";
+    "  --lod-error PX     with --lod on: the largest geometric error of a chosen level, in atlas texels (default 1)\n"
+    "  --bump-split on|off\n"
+    "                     bump-mapped mirrors: cut beams into sub-beams fitted to the normal map (default on),\n"
+    "                     or bound each beam by one perturbation angle over its BT triangle, as the paper (off)\n"
+    "  --bump-split-error DEG\n"
+    "                     with --bump-split on: the largest perturbation a sub-beam aims for (default 2)\n";
 
 Result<Parameterization> parse_parameterization(const std::string& name) {
     if (name == "c0" || name == "C0") return Parameterization::C0;
@@ -109,6 +114,13 @@ Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defa
     if (!lod_error) return lod_error.error();
     o.lod_error_px = float(*lod_error);
     if (args.get("--lod-error") && !o.lod) return Error::invalid("--lod-error: only with --lod on");
+    if (auto b = args.get("--bump-split")) {
+        if (*b != "on" && *b != "off") return Error::invalid("--bump-split " + *b + ": expected on or off");
+        o.bump_split = *b == "on";
+    }
+    auto split_error = args.get_double("--bump-split-error", o.bump_split_degrees, -1e30, 1e30);
+    if (!split_error) return split_error.error();
+    o.bump_split_degrees = float(*split_error);
     if (auto st = validate(o); !st) return with_flag_names(st.error());
     return o;
 }
@@ -142,9 +154,11 @@ Result<EnvironmentChoice> parse_environment(const Args& args, Environment fallba
 Error with_flag_names(Error error) {
     // BeamOptions' fields as the library's messages name them, and the options that set them here.
     static const std::pair<const char*, const char*> kFlags[] = {
-        {"bt_triangles", "--bt-triangles"}, {"bt_error_degrees", "--bt-error"}, {"bt_max_triangles", "--bt-max"},
-        {"atlas_size", "--atlas"},          {"max_beams", "--max-beams"},       {"max_depth", "--max-depth"},
-        {"bounding", "--bounding"},         {"lod_error_px", "--lod-error"},    {"parameterization", "--param"},
+        {"bt_triangles", "--bt-triangles"}, {"bt_error_degrees", "--bt-error"},
+        {"bt_max_triangles", "--bt-max"},   {"atlas_size", "--atlas"},
+        {"max_beams", "--max-beams"},       {"max_depth", "--max-depth"},
+        {"bounding", "--bounding"},         {"lod_error_px", "--lod-error"},
+        {"parameterization", "--param"},    {"bump_split_degrees", "--bump-split-error"},
     };
     std::string& m = error.message;
     for (const auto& [field, flag] : kFlags) {

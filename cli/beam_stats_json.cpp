@@ -17,9 +17,14 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
                       {"chosen", m.chosen},
                       {"bound_met", m.bound_met},
                       {"error_deg_q95", m.error_degrees},
-                      {"error_deg_mean", m.mean_error_degrees}});
+                      {"error_deg_mean", m.mean_error_degrees},
+                      {"bump", m.bump},
+                      {"bump_max_delta_deg", m.bump_max_delta_degrees},
+                      {"bump_flat_triangles", m.bump_flat_triangles}});
     return {{"bt_meshes", bt},
             {"beams", s.beams},
+            {"bump_beams", s.bump_beams},
+            {"bump_sub_beams", s.bump_sub_beams},
             {"beams_per_level", s.beams_per_level},
             {"fragments_per_level", s.fragments_per_level},
             {"pairs_per_level", s.pairs_per_level},

@@ -3,6 +3,7 @@
 
 #include "bt/weld.hpp"
 #include "scene/normal_map.hpp"
+#include "shared/bump.glsl"
 
 #include <algorithm>
 #include <cmath>
@@ -27,26 +28,91 @@ float shifted(float x, float near, WrapMode mode) {
     return x;
 }
 
-// Whether the triangle a, b, c meets the closed box [lo, hi] (separating axes: the box's and the edges' normals).
-bool meets_box(glm::vec2 a, glm::vec2 b, glm::vec2 c, glm::vec2 lo, glm::vec2 hi) {
-    if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x) return false;
-    if (std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y) return false;
-    const glm::vec2 p[3] = {a, b, c};
-    for (int k = 0; k < 3; ++k) {
-        const glm::vec2 e0 = p[k], e1 = p[(k + 1) % 3], other = p[(k + 2) % 3];
-        const glm::vec2 n(e0.y - e1.y, e1.x - e0.x);
-        if (n.x == 0.0f && n.y == 0.0f) continue;
-        const float edge = glm::dot(n, e0), side = glm::dot(n, other) - edge;
-        const float b0 = glm::dot(n, lo) - edge, b1 = glm::dot(n, glm::vec2(hi.x, lo.y)) - edge,
-                    b2 = glm::dot(n, glm::vec2(lo.x, hi.y)) - edge, b3 = glm::dot(n, hi) - edge;
-        // The box lies wholly on the side of the edge's line away from the triangle.
-        if (side > 0.0f && std::max({b0, b1, b2, b3}) < 0.0f) return false;
-        if (side < 0.0f && std::min({b0, b1, b2, b3}) > 0.0f) return false;
+// The triangle a, b, c clipped to the box [lo, hi]: the clipped polygon's bounding box, false when nothing is left.
+bool clipped_box(const glm::vec2 (&tri)[3], glm::vec2 lo, glm::vec2 hi, glm::vec2& out_lo, glm::vec2& out_hi) {
+    std::vector<glm::vec2> poly(tri, tri + 3), next;
+    for (int side = 0; side < 4; ++side) {
+        const int axis = side / 2;
+        const bool upper = side % 2 == 1;
+        const float bound = upper ? hi[axis] : lo[axis];
+        const auto inside = [&](glm::vec2 p) { return upper ? p[axis] <= bound : p[axis] >= bound; };
+        next.clear();
+        for (size_t i = 0; i < poly.size(); ++i) {
+            const glm::vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+            if (inside(a)) next.push_back(a);
+            if (inside(a) != inside(b)) {
+                const float t = (bound - a[axis]) / (b[axis] - a[axis]);
+                glm::vec2 x = a + t * (b - a);
+                x[axis] = bound;
+                next.push_back(x);
+            }
+        }
+        poly.swap(next);
+        if (poly.empty()) return false;
     }
+    out_lo = out_hi = poly[0];
+    for (const glm::vec2& p : poly) out_lo = glm::min(out_lo, p), out_hi = glm::max(out_hi, p);
     return true;
 }
 
+// Calls visit(v) with vectors v (decoded, scaled, not normalised) whose positive combinations hold every value a
+// bilinear lookup inside the UV triangle can return. Inside one cell of four texel centres the lookup is bilinear
+// in the position, so over a box it stays within the hull of its values at the box's corners: each cell the
+// triangle meets gives the corners of the box around the part of the triangle inside it (grown by 1/64 texel for
+// the GPU's fixed-point filter weights). A footprint as wide as the map (or not finite) gives every texel.
+template <typename Visit>
+void for_footprint(const glm::vec2 uv[3], int w, int h, const SceneTexture& texture, const std::vector<glm::vec3>& raw,
+                   Visit&& visit) {
+    glm::vec2 q[3];
+    for (int k = 0; k < 3; ++k) q[k] = uv[k] * glm::vec2(float(w), float(h)) - 0.5f;
+    const float lo_x = std::min({q[0].x, q[1].x, q[2].x}), hi_x = std::max({q[0].x, q[1].x, q[2].x});
+    const float lo_y = std::min({q[0].y, q[1].y, q[2].y}), hi_y = std::max({q[0].y, q[1].y, q[2].y});
+    if (!(hi_x - lo_x < float(w)) || !(hi_y - lo_y < float(h)) || !std::isfinite(lo_x + hi_x + lo_y + hi_y)) {
+        for (const glm::vec3& v : raw) visit(v);
+        return;
+    }
+    constexpr float kGrow = 1.0f / 64.0f;
+    const auto fetch = [&](int i, int j) {
+        return raw[size_t(wrap_texel(j, h, texture.wrap_t)) * size_t(w) + size_t(wrap_texel(i, w, texture.wrap_s))];
+    };
+    const int i0 = int(std::floor(lo_x - kGrow)), i1 = int(std::floor(hi_x + kGrow));
+    const int j0 = int(std::floor(lo_y - kGrow)), j1 = int(std::floor(hi_y + kGrow));
+    for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+            // Cell (i, j): texel centres i, i + 1 by j, j + 1.
+            glm::vec2 blo, bhi;
+            if (!clipped_box(q, glm::vec2(float(i), float(j)) - kGrow, glm::vec2(float(i + 1), float(j + 1)) + kGrow,
+                             blo, bhi))
+                continue;
+            blo = glm::clamp(blo - kGrow, glm::vec2(float(i), float(j)), glm::vec2(float(i + 1), float(j + 1)));
+            bhi = glm::clamp(bhi + kGrow, glm::vec2(float(i), float(j)), glm::vec2(float(i + 1), float(j + 1)));
+            const glm::vec3 t00 = fetch(i, j), t10 = fetch(i + 1, j), t01 = fetch(i, j + 1), t11 = fetch(i + 1, j + 1);
+            for (float y : {blo.y, bhi.y})
+                for (float x : {blo.x, bhi.x}) {
+                    const float ax = x - float(i), ay = y - float(j);
+                    visit(glm::mix(glm::mix(t00, t10, ax), glm::mix(t01, t11, ax), ay));
+                }
+        }
+}
+
 }  // namespace
+
+void split_corners(int k, int sub, glm::vec3 corners[3]) {
+    // Row r (the second corner's weight r / k) holds k - r upward and k - r - 1 downward triangles.
+    int r = 0;
+    while (sub >= 2 * (k - r) - 1) sub -= 2 * (k - r) - 1, ++r;
+    const auto at = [&](int i, int j) {  // weights i / k of corner 2, j / k of corner 3
+        const float b = float(i) / float(k), c = float(j) / float(k);
+        return glm::vec3(1.0f - b - c, b, c);
+    };
+    if (sub < k - r) {
+        const int j = sub;
+        corners[0] = at(r, j), corners[1] = at(r + 1, j), corners[2] = at(r, j + 1);
+    } else {
+        const int j = sub - (k - r);
+        corners[0] = at(r + 1, j), corners[1] = at(r + 1, j + 1), corners[2] = at(r, j + 1);
+    }
+}
 
 Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const SceneImage& map,
                              const SceneTexture& texture, float scale) {
@@ -74,24 +140,28 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
         if (copies[v].empty())
             return Error::invalid("bump map: BT vertex " + std::to_string(v) + " lies on no vertex of the fine mesh");
 
-    // Tilt of every texel (after the scale), and per row its largest.
     const int w = map.width, h = map.height;
-    std::vector<float> tilt(size_t(w) * size_t(h));
-    std::vector<float> row_max(size_t(h), 0.0f);
-    float all_max = 0.0f;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float t = texel_tilt(map, x, y, scale);
-            tilt[size_t(y) * size_t(w) + size_t(x)] = t;
-            row_max[size_t(y)] = std::max(row_max[size_t(y)], t);
-            all_max = std::max(all_max, t);
-        }
+    // Every texel decoded and scaled (2 x - 1, x and y times the scale), not normalised: what the filter mixes.
+    std::vector<glm::vec3> raw(size_t(w) * size_t(h));
+    for (size_t i = 0; i < raw.size(); ++i) {
+        const uint8_t* p = &map.rgba[i * 4];
+        glm::vec3 v = glm::vec3(p[0], p[1], p[2]) / 255.0f * 2.0f - 1.0f;
+        raw[i] = glm::vec3(v.x * scale, v.y * scale, v.z);
+    }
+    // The tilt from (0, 0, 1) and the direction of one such vector (no length: flat, bump_decode's fallback).
+    const auto tilt_of = [](glm::vec3 v) { return std::atan2(std::sqrt(v.x * v.x + v.y * v.y), v.z); };
+    const auto unit_of = [](glm::vec3 v) {
+        const float len = glm::length(v);
+        return len > 0.0f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
+    };
 
     BtBump out;
     const size_t n = bt.triangle_count();
     out.corner_uv.resize(3 * n);
     out.corner_tangent.resize(3 * n);
     out.delta.resize(n);
+    out.cones.resize(n * BtBump::kConesPerTriangle);
+    out.level_beta.resize(n * BtBump::kSplitLevels);
     for (size_t t = 0; t < n; ++t) {
         const uint32_t v[3] = {bt.indices[3 * t], bt.indices[3 * t + 1], bt.indices[3 * t + 2]};
         // Among the copies, the corners that lie closest together in UV space.
@@ -123,37 +193,58 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
             out.corner_tangent[3 * t + size_t(k)] = chosen[k].tangent;
         }
 
-        // The texels a bilinear lookup inside the UV triangle reads: point p (texel-centre units) reads the 2x2 block
-        // from floor(p), so texel (i, j) is read only if the triangle meets [i - 1, i + 1] x [j - 1, j + 1].
-        glm::vec2 q[3];
-        for (int k = 0; k < 3; ++k) q[k] = chosen[k].uv * glm::vec2(float(w), float(h)) - 0.5f;
-        const float lo_x = std::min({q[0].x, q[1].x, q[2].x}), hi_x = std::max({q[0].x, q[1].x, q[2].x});
-        const float lo_y = std::min({q[0].y, q[1].y, q[2].y}), hi_y = std::max({q[0].y, q[1].y, q[2].y});
+        const glm::vec2 uv[3] = {chosen[0].uv, chosen[1].uv, chosen[2].uv};
         float worst = 0.0f;
-        if (!(hi_x - lo_x < float(w)) || !(hi_y - lo_y < float(h)) || !std::isfinite(lo_x + hi_x + lo_y + hi_y)) {
-            worst = all_max;  // the footprint spans a whole period (or is not finite): every texel may be read
-        } else {
-            const int i0 = int(std::floor(lo_x)), i1 = int(std::floor(hi_x)) + 1;
-            const int j0 = int(std::floor(lo_y)), j1 = int(std::floor(hi_y)) + 1;
-            for (int j = j0; j <= j1; ++j) {
-                const int jj = wrap_texel(j, h, texture.wrap_t);
-                if (row_max[size_t(jj)] <= worst) continue;
-                for (int i = i0; i <= i1; ++i) {
-                    const int ii = wrap_texel(i, w, texture.wrap_s);
-                    const float a = tilt[size_t(jj) * size_t(w) + size_t(ii)];
-                    if (a <= worst) continue;
-                    if (meets_box(q[0], q[1], q[2], glm::vec2(float(i - 1), float(j - 1)),
-                                  glm::vec2(float(i + 1), float(j + 1))))
-                        worst = a;
-                }
-            }
-        }
+        for_footprint(uv, w, h, texture, raw, [&](glm::vec3 v) { worst = std::max(worst, tilt_of(v)); });
         // A footprint of flat texels makes a C0 beam. An 8-bit map cannot say "flat": (128, 128, 255) decodes to a
         // tilt of 0.32°, so tilts up to kFlatTilt count as none (those beams' rays then ignore them: at most 1°).
         const float delta = worst > kFlatTilt ? std::min(2.0f * worst + 1e-4f, kPi) : 0.0f;
         out.delta[t] = delta;
         out.max_delta = std::max(out.max_delta, delta);
         out.flat_triangles += delta == 0.0f ? 1 : 0;
+
+        // The sub-triangles' cones: the mean of their texels' normals as the axis, or the smooth normal (0, 0, 1)
+        // where that spreads less.
+        std::vector<glm::vec3> values;
+        for (int level = 0; level < BtBump::kSplitLevels; ++level) {
+            const int k = BtBump::split_k(level);
+            float level_max = 0.0f;
+            for (int sub = 0; sub < k * k; ++sub) {
+                glm::vec3 c[3];
+                split_corners(k, sub, c);
+                glm::vec2 suv[3];
+                for (int q = 0; q < 3; ++q) suv[q] = c[q].x * uv[0] + c[q].y * uv[1] + c[q].z * uv[2];
+                glm::vec3 sum(0.0f);
+                float z_spread = 0.0f;
+                for_footprint(suv, w, h, texture, raw, [&](glm::vec3 v) {
+                    sum += unit_of(v);
+                    z_spread = std::max(z_spread, tilt_of(v));
+                });
+                glm::vec3 axis(0.0f, 0.0f, 1.0f);
+                float beta = z_spread;
+                if (glm::length(sum) > 0.0f) {
+                    // From the mean towards the smallest enclosing cone (Bădoiu–Clarkson: step towards the farthest
+                    // direction by 1 / (i + 2)); any axis is correct with its own spread, so the best one met is kept.
+                    values.clear();
+                    for_footprint(suv, w, h, texture, raw, [&](glm::vec3 v) { values.push_back(unit_of(v)); });
+                    glm::vec3 c = glm::normalize(sum);
+                    for (int i = 0; i < 24; ++i) {
+                        float spread = 0.0f;
+                        glm::vec3 far = c;
+                        for (const glm::vec3& v : values) {
+                            const float a = std::acos(std::clamp(glm::dot(c, v), -1.0f, 1.0f));
+                            if (a > spread) spread = a, far = v;
+                        }
+                        if (spread < beta) axis = c, beta = spread;
+                        c = glm::normalize(c + (far - c) / float(i + 2));
+                    }
+                }
+                out.cones[t * BtBump::kConesPerTriangle + size_t(BtBump::split_offset(level) + sub)] =
+                    glm::vec4(axis, beta);
+                level_max = std::max(level_max, beta);
+            }
+            out.level_beta[t * BtBump::kSplitLevels + size_t(level)] = level_max;
+        }
     }
     return out;
 }

@@ -19,14 +19,34 @@ struct BtBump {
     std::vector<glm::vec2> corner_uv;
     std::vector<glm::vec4> corner_tangent;
     // Per BT triangle: δ, radians, the largest angle between a perturbed ray of its beam and the beam's C0 ray there:
-    // twice the largest tilt among the map's texels that a bilinear lookup inside the triangle's UV footprint can
-    // read (a reflection about a normal tilted by α turns the reflected ray by at most 2α), plus a rounding margin.
+    // twice the largest tilt a bilinear lookup inside the triangle's UV footprint can return (a reflection about a
+    // normal tilted by α turns the reflected ray by at most 2α), plus a rounding margin. Bounded through the lookup's
+    // bilinearity per cell of texel centres: its values over a box lie in the hull of those at the box's corners.
     // 0 where every such texel is flat (tilts up to 0.5°, an 8-bit map's flat texels included): that beam is an
     // ordinary C0 beam.
     std::vector<float> delta;
     float max_delta = 0.0f;
     size_t flat_triangles = 0;  // δ = 0
+
+    // Sub-beams (BeamOptions::bump_split): per BT triangle and subdivision k = 1, 2, 4, 8, 16 (level 0..4), its k²
+    // sub-triangles (split_corners order), each the cone of the normals a lookup inside it can give (the same
+    // footprint rule as δ): xyz the axis in tangent space (unit), w the half-angle β, radians. A bilinear lookup inside
+    // the sub-triangle stays within its cone, so a field built on the axis is off by at most 2β.
+    static constexpr int kSplitLevels = 5;
+    static constexpr int kConesPerTriangle = 1 + 4 + 16 + 64 + 256;
+    std::vector<glm::vec4> cones;   // kConesPerTriangle per BT triangle, level by level
+    std::vector<float> level_beta;  // kSplitLevels per BT triangle: the largest β of the level
+
+    static int split_k(int level) { return 1 << level; }
+    static int split_offset(int level) { return (split_k(level) * split_k(level) - 1) / 3; }
+    const glm::vec4& cone(size_t triangle, int level, int sub) const {
+        return cones[triangle * kConesPerTriangle + size_t(split_offset(level) + sub)];
+    }
 };
+
+// Barycentric corners (in the BT triangle) of sub-triangle `sub` of its k x k subdivision: rows along the second
+// corner's weight, upward triangles then downward ones per row; every sub-triangle wound like the triangle.
+void split_corners(int k, int sub, glm::vec3 corners[3]);
 
 // The bump data of `bt`, built from `fine` (with texcoords; tangents from primitive_tangents) and its material's
 // normal map. Errors (InvalidInput): a fine mesh without texcoords, or a BT vertex that is no fine vertex.

@@ -103,7 +103,8 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     sky.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                     {NLBT_SLOT_BEAMS, gpu::BindingType::StorageBuffer},
                     {NLBT_SLOT_BEAM_REGIONS, gpu::BindingType::StorageBuffer},
-                    {NLBT_SLOT_ENVIRONMENT, gpu::BindingType::SampledTexture}};
+                    {NLBT_SLOT_ENVIRONMENT, gpu::BindingType::SampledTexture},
+                    {NLBT_SLOT_BEAM_DIRECTIONS, gpu::BindingType::SampledTexture}};
     sky.debug_name = "atlas shading: environment";
     auto skp = device.create_pipeline(sky);
     if (!skp) return skp.error();
@@ -223,6 +224,7 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
         cmd->bind_buffer(NLBT_SLOT_BEAMS, *m.beams);
         cmd->bind_buffer(NLBT_SLOT_BEAM_REGIONS, *m.regions);
         cmd->bind_texture(NLBT_SLOT_ENVIRONMENT, eye.environment_map(), eye.environment_sampler());
+        cmd->bind_texture(NLBT_SLOT_BEAM_DIRECTIONS, m.directions ? *m.directions : *s.empty_atlas, *s.nearest);
         const glm::uvec4 push(NLBT_SHADE_NO_HIT_GROUP, m.cell, m.columns, m.beam_count);
         cmd->push_constants(&push, sizeof(push));
         cmd->draw(3);

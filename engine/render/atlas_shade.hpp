@@ -27,6 +27,8 @@ struct AtlasLevel {
     const gpu::Buffer* child_ranges = nullptr;  // ChildRange per beam (region) of the level shaded
     const gpu::Buffer* child_beams = nullptr;   // ChildBeam list
     const gpu::Texture* child_atlas = nullptr;  // the child level's shaded atlas (RGBA32Float)
+    // Normal-mapped beams' rays per texel (BumpDirectionPass), for the environment they see; null: none.
+    const gpu::Texture* directions = nullptr;
     // The shaded level's AtlasLayout: cell side and columns, for texel → region.
     uint32_t cell = 0, columns = 0;
     // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).

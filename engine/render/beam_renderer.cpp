@@ -8,6 +8,7 @@
 #include "bt/bt_resolution.hpp"
 #include "bt/fine_mapping.hpp"
 #include "render/atlas_shade.hpp"
+#include "render/bump_beams.hpp"
 #include "render/bump_directions.hpp"
 #include "render/eye_pass.hpp"
 #include "render/frame_geometry.hpp"
@@ -68,6 +69,9 @@ Status validate(const BeamOptions& o) {
                               ": the beam tree's depth must be within 1.." + std::to_string(BeamOptions::kMaxDepth));
     if (unsigned(o.bounding) > NLBT_BOUND_TIGHT)
         return Error::invalid("bounding: unknown bounding mode " + std::to_string(unsigned(o.bounding)));
+    if (!(o.bump_split_degrees >= 0.1f && o.bump_split_degrees <= 60.0f))
+        return Error::invalid("bump_split_degrees " + std::to_string(o.bump_split_degrees) +
+                              ": a sub-beam's perturbation target must be within 0.1..60 degrees");
     if (!(o.lod_error_px > 0.0f) || !std::isfinite(o.lod_error_px))
         return Error::invalid("lod_error_px " + std::to_string(o.lod_error_px) +
                               ": the LOD error budget must be a positive number of texels");
@@ -111,6 +115,9 @@ struct BeamRenderer::Impl {
     // Normal-mapped mirrors: the pass that writes their beams' rays, and the level's direction atlas it writes.
     std::unique_ptr<BumpDirectionPass> bump_pass;
     std::unique_ptr<gpu::Texture> directions;
+    // The level being rendered: per region (tree beam) its sub-beams in the batch, [first, first + count) (count 0:
+    // drawn whole).
+    std::vector<uint32_t> sub_first, sub_count;
 
     Status build_mirrors();
     // Per beam of the tree, the triangles of each object its culling kept: the object's LOD level chosen for that
@@ -134,7 +141,8 @@ struct BeamRenderer::Impl {
     // submitted without a wait; what the GPU counts goes to `pending`.
     Status draw_frame(const SceneFrame& frame, int width, int height, BeamFrameStats& st, FrameReadbacks& pending);
     // Normal-mapped mirrors' beams of the level (NLBT_BEAM_FLAG_MAPPED): their rays into the direction atlas.
-    Status bump_directions(const BeamTree& tree, int level, const SceneFrame& frame, const BeamBatch& batch,
+    // Split ones (BeamOptions::bump_split) into their sub-beams, appended to the batch after the level's beams.
+    Status bump_directions(const BeamTree& tree, int level, const SceneFrame& frame, BeamBatch& batch,
                            BeamFrameStats& st);
     // Uploads how level `level`'s beams find their children (level + 1) for its shading.
     Status upload_children(const BeamTree& tree, int level);
@@ -379,17 +387,20 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     };
     struct Job {
         const TreeBeam* beam;
-        FrameGeometry::Range own;  // its reflector's full triangles
+        FrameGeometry::Range own;    // its reflector's full triangles
+        const glsl::BeamInfo* info;  // the beam's, or one of its sub-beams' (bump_split)
+        uint32_t region;             // the batch beam the draws render
     };
     auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull,
                          size_t& cluster_rejected) {
         const TreeBeam& tb = *job.beam;
-        const uint32_t region = uint32_t(tb.region);
-        ClusterTest cluster{&tb.info, &clusters};
+        const uint32_t region = job.region;
+        const glsl::BeamInfo& info = *job.info;
+        ClusterTest cluster{&info, &clusters};
         // Its cluster first, then the triangle's own sphere and facing.
         auto reachable = [&](uint32_t t) {
-            return cluster(t) && glsl::beam_may_reach(tb.info, glm::vec3(spheres[t]), spheres[t].w) &&
-                   glsl::beam_may_face(tb.info, glm::vec3(facing[t]), facing[t].w);
+            return cluster(t) && glsl::beam_may_reach(info, glm::vec3(spheres[t]), spheres[t].w) &&
+                   glsl::beam_may_face(info, glm::vec3(facing[t]), facing[t].w);
         };
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
             after_object_cull += r.count();
@@ -424,7 +435,14 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     std::vector<Job> order;
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
-        if (tb.level == level) order.push_back({&tb, geometry.range(size_t(tb.draw), 0)});
+        if (tb.level != level) continue;
+        const FrameGeometry::Range own = geometry.range(size_t(tb.draw), 0);
+        const uint32_t subs = sub_count.empty() ? 0u : sub_count[size_t(tb.region)];
+        if (subs == 0) order.push_back({&tb, own, &tb.info, uint32_t(tb.region)});
+        for (uint32_t k = 0; k < subs; ++k) {
+            const uint32_t i = sub_first[size_t(tb.region)] + k;
+            order.push_back({&tb, own, &batch.beams[i], i});
+        }
     }
     const size_t threads = order.size() < 16 ? 1 : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::vector<BeamBatch::Draw>> draws(threads);
@@ -614,34 +632,41 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
     return ok();
 }
 
-Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, const SceneFrame& frame,
-                                           const BeamBatch& batch, BeamFrameStats& st) {
-    if (!bump_pass) return ok();
+Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, const SceneFrame& frame, BeamBatch& batch,
+                                           BeamFrameStats& st) {
     const BeamLevel& lv = tree.levels.at(size_t(level - 1));
+    sub_first.assign(size_t(lv.count), 0);
+    sub_count.assign(size_t(lv.count), 0);
+    if (!bump_pass) return ok();
+    SubBeams subs;
     std::vector<glsl::BumpBeam> records;
-    std::vector<int> maps;
+    std::vector<int> maps, sub_maps;
+    const float target = options.bump_split_degrees * 0.017453293f;
     for (int k = 0; k < lv.count; ++k) {
         const TreeBeam& tb = tree.beams[size_t(lv.first + k)];
         if ((tb.info.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u) continue;
         const DrawItem& d = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({d.mesh, d.primitive})];
+        const BumpSurface surface{&mp.bt, &mp.bump, &d, mp.normal_scale};
         const glsl::BeamRegion& r = batch.regions[size_t(tb.region)];
-        glsl::BumpBeam b{};
-        b.p12 = r.p12;
-        b.p3 = glm::vec4(r.p3.x, r.p3.y, mp.normal_scale, 0.0f);
-        const size_t t = size_t(tb.bt_triangle);
-        for (int c = 0; c < 3; ++c) {
-            b.dirs[c] = glm::vec4(glm::vec3(tb.info.dirs[c]), 0.0f);
-            b.normals[c] =
-                glm::vec4(glm::normalize(d.normal_matrix * mp.bt.normals[mp.bt.indices[3 * t + size_t(c)]]), 0.0f);
-            b.tangents[c] = world_tangent(d.world, d.mirrored, mp.bump.corner_tangent[3 * t + size_t(c)]);
+        ++st.bump_beams;
+        if (!options.bump_split) {
+            records.push_back(whole_bump_record(tb, r, surface, uint32_t(tb.region)));
+            maps.push_back(mp.normal_texture);
+            continue;
         }
-        b.uv01 = glm::vec4(mp.bump.corner_uv[3 * t], mp.bump.corner_uv[3 * t + 1]);
-        b.uv2 = glm::vec4(mp.bump.corner_uv[3 * t + 2], 0.0f, 0.0f);
-        records.push_back(b);
-        maps.push_back(mp.normal_texture);
+        const int split = bump_split_level(mp.bump, size_t(tb.bt_triangle), target, lv.atlas.leg);
+        const size_t before = subs.records.size();
+        sub_first[size_t(tb.region)] = uint32_t(batch.beams.size() + before);
+        append_sub_beams(tb, r, surface, split, sub_first[size_t(tb.region)], subs);
+        sub_count[size_t(tb.region)] = uint32_t(subs.records.size() - before);
+        sub_maps.insert(sub_maps.end(), subs.records.size() - before, mp.normal_texture);
     }
-    st.bump_beams += records.size();
+    st.bump_sub_beams += subs.beams.size();
+    batch.beams.insert(batch.beams.end(), subs.beams.begin(), subs.beams.end());
+    batch.regions.insert(batch.regions.end(), subs.regions.begin(), subs.regions.end());
+    records.insert(records.end(), subs.records.begin(), subs.records.end());
+    maps.insert(maps.end(), sub_maps.begin(), sub_maps.end());
     if (records.empty()) return ok();
     return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBeams});
 }
@@ -852,7 +877,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
                               batch.regions.size() * sizeof(glsl::BeamRegion), "level regions"));
             m.beams = s.level_beams[size_t(level - 1)].get();
             m.regions = s.level_regions[size_t(level - 1)].get();
-            m.beam_count = uint32_t(batch.beams.size());
+            m.beam_count = uint32_t(tree->levels[size_t(level - 1)].count);  // not the sub-beams after them
         }
         const AtlasLayout& layout = tree->levels[size_t(level - 1)].atlas;
         m.cell = uint32_t(layout.cell);
@@ -863,6 +888,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         m.bt_triangles = s.bt_triangles.get();
         m.placeholders = s.options.placeholders;
         m.fresnel = s.options.fresnel;
+        m.directions = s.directions.get();
         if (level < depth) {
             NLBT_TRY(s.upload_children(*tree, level));
             m.child_ranges = s.child_ranges[size_t(level - 1)].get();

@@ -121,7 +121,8 @@ Status BumpDirectionPass::render(std::span<const glsl::BumpBeam> beams, std::spa
     gpu::RenderPassDesc pass;
     gpu::ColorAttachment c;
     c.texture = &directions;
-    c.load = gpu::LoadOp::Clear;  // texels of other beams: no direction
+    c.load = gpu::LoadOp::Clear;  // texels of other beams: no direction, owned by none (w = -1)
+    c.clear_color[3] = -1.0f;
     pass.colors = {c};
     cmd->begin_render_pass(pass);
     const float w = float(directions.desc().width), h = float(directions.desc().height);

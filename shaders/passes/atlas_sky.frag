@@ -19,6 +19,8 @@ vec3 environment(vec3 dir) {
 }
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BEAM_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
+// Normal-mapped beams' rays per texel (passes/bump_directions.frag; w < 0 where no beam owns the texel).
+layout(NLBT_SET_BINDING(NLBT_SLOT_BEAM_DIRECTIONS)) uniform sampler2D directions;
 
 // x: NLBT_SHADE_NO_HIT_GROUP; y: the layout's cell side, z: its columns; w: the level's beam count
 NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;
@@ -32,5 +34,11 @@ void main() {
     if (r >= push.group.w) discard;  // cells beyond the last beam: never read
     const BeamRegion reg = regions[r];
     const vec3 w = beam_omega_2d(vec2(texel) + 0.5, reg.p12.xy, reg.p12.zw, reg.p3.xy);
-    out_color = vec4(environment(beam_direction(beams[r], w)), 1.0);
+    const BeamInfo b = beams[r];
+    vec3 dir = beam_direction(b, w);
+    if ((b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u) {
+        const vec4 given = texelFetch(directions, texel, 0);
+        if (given.w >= 0.0 && dot(given.xyz, given.xyz) > 0.0) dir = given.xyz;
+    }
+    out_color = vec4(environment(dir), 1.0);
 }

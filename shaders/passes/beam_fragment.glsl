@@ -52,18 +52,29 @@ void main() {
     // ω from the pixel centre, not from interpolants: the same pixel gets the very same ray whatever
     // polygon rasterized it, so the images of all bounding modes can be compared bit for bit.
     const vec3 w = beam_omega_2d(gl_FragCoord.xy, r.p12.xy, r.p12.zw, r.p3.xy);
-    // The beam owns the pixels whose centres lie in its base triangle, edges included; grown polygons
-    // reach a little beyond.
-    if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) discard;
     const BeamInfo b = beams[push.p.draw.x];
 #ifdef NLBT_BEAM_PARAM
-    BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
     const bool mapped = NLBT_BEAM_PARAM == NLBT_BEAM_BUMP && (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
 #else
-    BeamRay ray = beam_ray(b, w);
     const bool mapped = (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
 #endif
-    if (mapped) ray.dir = texelFetch(directions, ivec2(gl_FragCoord.xy), 0).xyz;
+    vec4 given = vec4(0.0);
+    if (mapped) {
+        // A normal-mapped beam owns the texels the direction pass gave it (sub-beams share their beam's region,
+        // and the owner of a texel on a shared edge must be the one whose ray it holds).
+        given = texelFetch(directions, ivec2(gl_FragCoord.xy), 0);
+        if (given.w != float(push.p.draw.x)) discard;
+    } else if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) {
+        // The beam owns the pixels whose centres lie in its base triangle, edges included; grown polygons
+        // reach a little beyond.
+        discard;
+    }
+#ifdef NLBT_BEAM_PARAM
+    BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
+#else
+    BeamRay ray = beam_ray(b, w);
+#endif
+    if (mapped) ray.dir = given.xyz;
 #ifdef NLBT_BEAM_FLAT_TRIANGLE
     const vec3 q1 = v_q[0].xyz, q2 = v_q[1].xyz, q3 = v_q[2].xyz;
     const float sides = v_q[0].w;

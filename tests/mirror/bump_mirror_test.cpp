@@ -19,8 +19,9 @@ gpu::Device& device() {
 }
 
 Image8 render(const test::TestScene& scene, int width, int height, Bounds bounds, int bt_triangles, int atlas,
-              BeamFrameStats& st) {
+              BeamFrameStats& st, bool split = true) {
     BeamOptions o;
+    o.bump_split = split;
     o.bt_triangles = bt_triangles;
     o.atlas_size = atlas;
     o.max_depth = 1;
@@ -83,11 +84,13 @@ TEST_CASE("a bump-mapped mirror sphere against Embree, which reflects about the 
 }
 
 TEST_CASE("bump beams miss no pixel: tight and hou give the whole base's picture; paper's misses counted") {
+    // With sub-beams (the default) and with the paper's one δ per BT triangle: each against the whole base of the
+    // same beams (the split changes the rays a little, so each is its own ground truth).
     const int w = 128, h = 96;
     const test::TestScene bumpy = test::bump_sphere(3.0f, 3.0f);
     BeamFrameStats full_st, st;
     const Image8 full = render(bumpy, w, h, Bounds::Full, 80, 256, full_st);
-    for (Bounds b : {Bounds::Tight, Bounds::Hou, Bounds::Paper}) {
+    for (Bounds b : {Bounds::Paper, Bounds::Hou, Bounds::Tight}) {
         CAPTURE(int(b));
         const Image8 image = render(bumpy, w, h, b, 80, 256, st);
         const std::vector<uint8_t> all(size_t(w) * size_t(h), 1);
@@ -97,5 +100,13 @@ TEST_CASE("bump beams miss no pixel: tight and hou give the whole base's picture
         if (b != Bounds::Paper) CHECK(test::expect_images_close("bump_conservative", image, full, 0, 0.0));
         CHECK(st.overdraw <= full_st.overdraw * 1.0001);
     }
+    BeamFrameStats whole_full, whole_tight;
+    const Image8 full_whole = render(bumpy, w, h, Bounds::Full, 80, 256, whole_full, false);
+    const Image8 tight_whole = render(bumpy, w, h, Bounds::Tight, 80, 256, whole_tight, false);
+    CHECK(test::expect_images_close("bump_conservative_whole", tight_whole, full_whole, 0, 0.0));
+    MESSAGE("one δ per BT triangle: tight overdraw " << whole_tight.overdraw << "; split into " << st.bump_sub_beams
+                                                     << " sub-beams: " << st.overdraw);
+    CHECK(whole_tight.bump_sub_beams == 0u);
+    CHECK(st.bump_sub_beams > st.bump_beams);
     test::check_no_messages();
 }
