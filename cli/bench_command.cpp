@@ -45,7 +45,9 @@ const std::string kBenchHelp =
         "reference's ms per frame (BVH build included); ratio_paper_over_hou, ratio_tight_over_hou.\n"
         "  --scene NAME       instead of a file: teapot, the dynamic mirror teapot of the paper's Fig. 1, or\n"
         "                     fig8a, two mirror teapots that see each other (samples/multi_bounce), or\n"
-        "                     fig8b, a glass sphere refracting the same scene (samples/refraction)\n"
+        "                     fig8b, a glass sphere refracting the same scene (samples/refraction), or\n"
+        "                     fig7, a bump-mapped mirror sphere in it (samples/bump_mirror; depth 1; also timed\n"
+        "                     without its normal map in the same run: without_normal_map, ratio_bump_over_smooth)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
         "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
@@ -111,9 +113,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(Error::invalid("bench needs exactly one scene file or --scene teapot|fig8a|fig8b (see --help)"));
-    if (scene_name && *scene_name != "teapot" && *scene_name != "fig8a" && *scene_name != "fig8b")
-        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot, fig8a or fig8b)"));
+        return fail(
+            Error::invalid("bench needs exactly one scene file or --scene teapot|fig7|fig8a|fig8b (see --help)"));
+    if (scene_name && *scene_name != "teapot" && *scene_name != "fig7" && *scene_name != "fig8a" &&
+        *scene_name != "fig8b")
+        return fail(
+            Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot, fig7, fig8a or fig8b)"));
     if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene only"));
     auto backend = args.get("--backend");
     if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
@@ -136,7 +141,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
     auto warmup = args.get_int("--warmup", 1, 0, 100);
     if (!warmup) return fail(warmup.error());
     const bool fig8a = scene_name && *scene_name == "fig8a", fig8b = scene_name && *scene_name == "fig8b";
-    if (fig8a) {  // the multi_bounce sample's defaults (samples/multi_bounce/main.cpp)
+    const bool fig7 = scene_name && *scene_name == "fig7";
+    if (fig7) preset->beam.max_depth = 1;  // the bump_mirror sample's default (samples/bump_mirror/main.cpp)
+    if (fig8a) {                           // the multi_bounce sample's defaults (samples/multi_bounce/main.cpp)
         preset->beam.bt_max_triangles = std::min(preset->beam.bt_max_triangles, 384);
         preset->beam.max_beams = std::max<size_t>(preset->beam.max_beams, 16384);
         preset->beam.atlas_size = std::max(preset->beam.atlas_size, 2048);
@@ -178,6 +185,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     const std::vector<int> deforming = s.deforming_meshes();
     request.scene_name = std::string(fig8a   ? "fig8a: two teapots"
                                      : fig8b ? "fig8b: glass sphere"
+                                     : fig7  ? "fig7: bump-mapped mirror sphere"
                                              : "teapot") +
                          (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
@@ -188,6 +196,28 @@ int cmd_bench(const std::vector<std::string>& argv) {
         },
         request);
     if (!report) return fail(report.error());
+    if (fig7) {
+        // The same scene with the normal map removed, timed on the same machine in the same run (issue 11's 2x).
+        scene_options.bump.angle_degrees = 0.0f;
+        auto smooth_built = samples::build_named_scene(*scene_name, scene_options);
+        if (!smooth_built) return fail(smooth_built.error());
+        samples::MirrorTeapotScene smooth = std::move(smooth_built).value();
+        environment->apply(smooth.scene);
+        MirrorBenchRequest smooth_request = request;
+        smooth_request.scene_name = "fig7 without its normal map";
+        auto plain = run_mirror_bench(
+            smooth.scene,
+            [&](float t) {
+                samples::update_mirror_teapot_scene(smooth, t);
+                return deforming;
+            },
+            smooth_request);
+        if (!plain) return fail(plain.error());
+        const double bump_fps = (*report)["modes"]["tight"]["fps"].get<double>();
+        const double smooth_fps = (*plain)["modes"]["tight"]["fps"].get<double>();
+        (*report)["without_normal_map"] = *plain;
+        (*report)["ratio_bump_over_smooth"] = bump_fps > 0.0 ? smooth_fps / bump_fps : 0.0;  // tight's frame times
+    }
     std::cout << report->dump() << "\n";
     return 0;
 }

@@ -90,6 +90,8 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     for (size_t m = 0; m < std::size(kModes); ++m) {
         BeamOptions options = request.beam;
         options.bounding = Bounds(kModes[m]);
+        // Bump-mapped mirrors: paper mode is the paper's method, one δ per BT triangle (no sub-beams).
+        if (kModes[m] == NLBT_BOUND_PAPER) options.bump_split = false;
         auto renderer = BeamRenderer::create(**device, scene, options);
         if (!renderer) return renderer.error();
         modes[m].renderer = std::move(renderer).value();

@@ -18,6 +18,12 @@ MirrorTeapotScene build_bump_mirror_scene(const TeapotSceneOptions& options) {
     mirror.material = material;
     s.meshes[size_t(out.teapot_mesh)].name = "bump-mapped mirror sphere";
     s.materials[size_t(material)].name = "bumpy mirror";
+    // Closer than Fig. 1's camera: the bumped mirror is the picture's subject (about two thirds of its height).
+    for (Node& n : s.nodes)
+        if (n.camera >= 0) {
+            n.translation = {0.0f, 2.6f, 6.5f};
+            n.rotation = glm::angleAxis(-0.152f, glm::vec3(1.0f, 0.0f, 0.0f));
+        }
     if (options.bump.angle_degrees > 0.0f) {
         // The options come from the command line, which checks them; a failure here is a programming error.
         auto added = add_procedural_bump(s, material, options.bump);

@@ -52,12 +52,16 @@ struct Sweep {
     double seconds = 0.0;
 };
 
-Sweep run_sweep(int beams, int tris_per_beam, uint64_t seed) {
+// kind_only: every beam of that kind (NLBT_BEAM_*), else 40 % C0, 30 % S3, 30 % bump.
+Sweep run_sweep(int beams, int tris_per_beam, uint64_t seed, int kind_only = -1) {
     Sweep sweep;
     CaseGenerator gen(seed);
     const auto start = std::chrono::steady_clock::now();
     for (int bi = 0; bi < beams; ++bi) {
-        const unsigned kind = bi % 10 < 4 ? NLBT_BEAM_C0 : (bi % 10 < 7 ? NLBT_BEAM_S3 : NLBT_BEAM_BUMP);
+        const unsigned kind = kind_only >= 0 ? unsigned(kind_only)
+                              : bi % 10 < 4  ? NLBT_BEAM_C0
+                              : bi % 10 < 7  ? NLBT_BEAM_S3
+                                             : NLBT_BEAM_BUMP;
         const auto shape = BeamShape(gen.pick(int(BeamShape::Count)));
         const glsl::BeamInfo info = glsl::beam_prepare(gen.beam(kind, shape));
         const BeamOracle oracle(info);
@@ -211,6 +215,7 @@ void write_report(const std::string& name, const std::string& text) {
 void expect_conservative(const Sweep& s) {
     for (int k = 0; k < 3; ++k) {
         const KindStats& ks = s.kind[k];
+        if (ks.cases == 0) continue;  // a sweep of one kind
         INFO(kKindNames[k]);
         CHECK(ks.bad_poly == 0);
         CHECK(ks.max_corners <= NLBT_BEAM_POLY_MAX);
@@ -221,9 +226,9 @@ void expect_conservative(const Sweep& s) {
         // the base) is where the published method is not conservative.
         if (k == NLBT_BEAM_BUMP) CHECK(ks.eq4_proven_missed == 0);
         if (k == NLBT_BEAM_C0) CHECK(ks.tight_above_paper == 0);
-        CHECK(ks.quick_missed == 0);  // the quick bound of the pair pipeline
-        if (k != NLBT_BEAM_BUMP) CHECK(ks.quick_bounded > ks.cases / 4);  // it is used, not always unknown
-        CHECK(ks.box_missed == 0);  // the cluster test before the quick bound
+        CHECK(ks.quick_missed == 0);                                        // the quick bound of the pair pipeline
+        if (k != NLBT_BEAM_BUMP) CHECK(ks.quick_bounded > ks.cases / 4);    // it is used, not always unknown
+        CHECK(ks.box_missed == 0);                                          // the cluster test before the quick bound
         if (k != NLBT_BEAM_BUMP) CHECK(ks.box_empty > ks.quick_empty / 4);  // and it rejects boxes
     }
 }
@@ -246,4 +251,11 @@ TEST_CASE("slow: bounding polygons cover every projection: 1,000,000 random case
     const Sweep s = run_sweep(250000, 4, 777);
     write_report("beam_bounds_sweep_slow.txt", report(s));
     expect_conservative(s);
+}
+
+TEST_CASE("slow: perturbed beams with δ up to 60°: 1,000,000 random bump cases" * doctest::skip()) {
+    const Sweep s = run_sweep(250000, 4, 4242, NLBT_BEAM_BUMP);
+    write_report("beam_bounds_sweep_bump.txt", report(s));
+    CHECK(s.kind[NLBT_BEAM_BUMP].cases == 1000000);
+    expect_conservative(s);  // tight and hou miss nothing; paper's misses are reported (App. B.6's open case)
 }

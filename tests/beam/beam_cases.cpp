@@ -121,7 +121,8 @@ glsl::Beam CaseGenerator::beam(unsigned kind, BeamShape shape) {
         const dvec3 ni = std::cos(tilt) * nb + std::sin(tilt) * glm::cross(axis, nb);
         beam.normals[i] = v4(ni);
     }
-    const double delta = kind == NLBT_BEAM_BUMP ? uniform(0, 30) * kDeg : 0.0;
+    // Bump: δ up to 60°, twice the paper's cap (issue 11: perturbed beams past 30°).
+    const double delta = kind == NLBT_BEAM_BUMP ? uniform(0, 60) * kDeg : 0.0;
     beam.bump = glm::vec4(float(delta), float(uniform(0.5, 4)), float(uniform(0, 2 * M_PI)), 0.0f);
     beam.kind = glm::uvec4(kind, 0u, 0u, 0u);
     return beam;

@@ -64,3 +64,27 @@ TEST_CASE("GL and Vulkan render the same two mirror spheres and glass sphere at 
     }
     test::check_no_messages();
 }
+
+// Bump-mapped reflection (Fig. 7): the normal map's lookups, the direction pass and the sub-beams, under the sky
+// (the perturbed rays that leave the room read the environment).
+TEST_CASE("GL and Vulkan render the same bump-mapped mirror sphere") {
+    const test::TestScene scene = test::bump_sphere(4.0f, 8.0f);
+    std::vector<Image8> images;
+    for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
+        auto device = gpu::create_device(type, test::test_device_options());
+        REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
+        BeamOptions o;
+        o.bt_triangles = 200;
+        o.atlas_size = 512;
+        o.max_depth = 1;
+        auto r = BeamRenderer::create(**device, scene.scene, o);
+        REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
+        BeamFrameStats st;
+        auto image = (*r)->render(scene.frame, 192, 144, &st);
+        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+        CHECK(st.bump_sub_beams > 0u);
+        images.push_back(encode_srgb(*image));
+    }
+    CHECK(test::expect_images_close("bump_sphere_cross", images[0], images[1], 2, 0.005));
+    test::check_no_messages();
+}

@@ -71,7 +71,11 @@ TestScene bump_sphere(float frequency, float angle_degrees) {
     const auto added = add_procedural_bump(t.scene, mirror_m, field);
     REQUIRE_MESSAGE(added.has_value(), (added ? std::string() : added.error().message));
     t.frame.camera = look_at({0.3f, 0.5f, 3.4f}, {0, 0, 0}, {0, 1, 0}, 0.75f);
+    // Under the sky: the perturbed rays that leave the room read it (the atlas sky pass takes them from the
+    // direction pass).
+    t.scene.environment = Environment::Sky;
     finish(t);
+    t.frame.environment = Environment::Sky;
     return t;
 }
 

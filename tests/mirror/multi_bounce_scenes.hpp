@@ -14,7 +14,8 @@ TestScene glass_sphere();
 // The two mirror spheres without walls under an equirectangular environment map (Environment::Map): a smooth
 // 128 x 64 map (bands by latitude, a hue turn by longitude, radiance above 1 near the zenith).
 TestScene two_spheres_under_map();
-// One mirror sphere in the lit room, bumped by add_procedural_bump(frequency, angle_degrees): bump-mapped reflection.
+// One mirror sphere in the lit room under the sky, bumped by add_procedural_bump(frequency, angle_degrees):
+// bump-mapped reflection.
 TestScene bump_sphere(float frequency, float angle_degrees);
 
 }  // namespace nlbt::test
