@@ -67,8 +67,8 @@ TEST_CASE("a bump-mapped mirror sphere against Embree, which reflects about the 
     size_t mirror_px = 0;
     const double within16 = test::fraction_within(actual, ref.image, ref.mirror, 16, &mirror_px);
     MESSAGE("bump sphere: " << mirror_px << " mirror px, " << 100.0 * within16 << " % within 16/255; " << st.bump_beams
-                            << " of " << st.beams << " beams bumped, overdraw " << st.overdraw << ", " << st.ms.total
-                            << " ms");
+                            << " of " << st.beams << " beams bumped (" << st.bump_sub_beams << " sub-beams), overdraw "
+                            << st.overdraw << ", " << st.ms.total << " ms");
     CHECK(mirror_px > 5000u);
     CHECK(st.bump_beams > 0u);
     CHECK(st.unmapped_mirror_px == 0u);
