@@ -1,6 +1,7 @@
 // Bump directions: the scene's normal maps, the pipeline, one draw per normal map.
 #include "render/bump_directions.hpp"
 
+#include "render/shading_data.hpp"
 #include "shared/bindings.h"
 
 #include <algorithm>
@@ -9,19 +10,6 @@
 
 namespace nlbt {
 namespace {
-
-gpu::AddressMode address_mode(WrapMode mode) {
-    switch (mode) {
-        case WrapMode::Repeat: return gpu::AddressMode::Repeat;
-        case WrapMode::ClampToEdge: return gpu::AddressMode::ClampToEdge;
-        case WrapMode::MirroredRepeat: return gpu::AddressMode::MirroredRepeat;
-    }
-    return gpu::AddressMode::Repeat;
-}
-
-gpu::Filter filter(FilterMode mode) {
-    return mode == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear;
-}
 
 struct Push {
     glm::uvec4 first;
@@ -48,8 +36,7 @@ struct BumpDirectionPass::Impl {
                                            gpu::TextureUsageSampled, "normal map " + img.name});
         if (!tex) return Error{tex.error().kind, "normal map '" + img.name + "': " + tex.error().message};
         device->write_texture(**tex, img.rgba.data());
-        auto s =
-            device->create_sampler({filter(st.mag), filter(st.mag), address_mode(st.wrap_s), address_mode(st.wrap_t)});
+        auto s = device->create_sampler(sampler_desc_of(st));
         if (!s) return Error{s.error().kind, "normal map sampler: " + s.error().message};
         maps[size_t(t)] = std::move(tex).value();
         samplers[size_t(t)] = std::move(s).value();

@@ -23,19 +23,6 @@ struct PushData {
     glm::uvec4 draw;  // x = draw index, y = 1 when the world transform mirrors (front faces flip)
 };
 
-gpu::AddressMode address_mode(WrapMode mode) {
-    switch (mode) {
-        case WrapMode::Repeat: return gpu::AddressMode::Repeat;
-        case WrapMode::ClampToEdge: return gpu::AddressMode::ClampToEdge;
-        case WrapMode::MirroredRepeat: return gpu::AddressMode::MirroredRepeat;
-    }
-    return gpu::AddressMode::Repeat;
-}
-
-gpu::Filter filter(FilterMode mode) {
-    return mode == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear;
-}
-
 template <typename T>
 Result<std::unique_ptr<T>> check(Result<std::unique_ptr<T>> r, const char* what) {
     if (!r) return Error{r.error().kind, std::string(what) + ": " + r.error().message};
@@ -162,9 +149,7 @@ Status EyePass::Impl::upload_materials() {
         if (!tex) return tex.error();
         device->write_texture(**tex, img.rgba.data());
         textures.push_back(std::move(tex).value());
-        auto s = check(
-            device->create_sampler({filter(t.mag), filter(t.mag), address_mode(t.wrap_s), address_mode(t.wrap_t)}),
-            "sampler");
+        auto s = check(device->create_sampler(sampler_desc_of(t)), "sampler");
         if (!s) return s.error();
         samplers.push_back(std::move(s).value());
     }

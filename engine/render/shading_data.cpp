@@ -46,4 +46,17 @@ uint32_t surface_kind_code(SurfaceKind kind) {
     return NLBT_KIND_DIFFUSE;
 }
 
+gpu::SamplerDesc sampler_desc_of(const SceneTexture& texture) {
+    const auto address = [](WrapMode mode) {
+        switch (mode) {
+            case WrapMode::Repeat: return gpu::AddressMode::Repeat;
+            case WrapMode::ClampToEdge: return gpu::AddressMode::ClampToEdge;
+            case WrapMode::MirroredRepeat: return gpu::AddressMode::MirroredRepeat;
+        }
+        return gpu::AddressMode::Repeat;
+    };
+    const gpu::Filter filter = texture.mag == FilterMode::Nearest ? gpu::Filter::Nearest : gpu::Filter::Linear;
+    return {filter, filter, address(texture.wrap_s), address(texture.wrap_t)};
+}
+
 }  // namespace nlbt
