@@ -46,7 +46,8 @@ const std::string kBenchHelp =
         "  --scene NAME       instead of a file: teapot, the dynamic mirror teapot of the paper's Fig. 1, or\n"
         "                     fig8a, two mirror teapots that see each other (samples/multi_bounce), or\n"
         "                     fig8b, a glass sphere refracting the same scene (samples/refraction), or\n"
-        "                     fig7, a bump-mapped mirror sphere in it (samples/bump_mirror; depth 1; also timed\n"
+        "                     fig7, a bump-mapped mirror sphere in it (samples/bump_mirror; depth 1, --bt-error 1; "
+        "also timed\n"
         "                     without its normal map in the same run: without_normal_map, ratio_bump_over_smooth)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
@@ -142,8 +143,11 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!warmup) return fail(warmup.error());
     const bool fig8a = scene_name && *scene_name == "fig8a", fig8b = scene_name && *scene_name == "fig8b";
     const bool fig7 = scene_name && *scene_name == "fig7";
-    if (fig7) preset->beam.max_depth = 1;  // the bump_mirror sample's default (samples/bump_mirror/main.cpp)
-    if (fig8a) {                           // the multi_bounce sample's defaults (samples/multi_bounce/main.cpp)
+    if (fig7) {  // the bump_mirror sample's defaults (samples/bump_mirror/main.cpp)
+        preset->beam.max_depth = 1;
+        preset->beam.bt_error_degrees = 1.0f;
+    }
+    if (fig8a) {  // the multi_bounce sample's defaults (samples/multi_bounce/main.cpp)
         preset->beam.bt_max_triangles = std::min(preset->beam.bt_max_triangles, 384);
         preset->beam.max_beams = std::max<size_t>(preset->beam.max_beams, 16384);
         preset->beam.atlas_size = std::max(preset->beam.atlas_size, 2048);

@@ -11,7 +11,14 @@ int main(int argc, char** argv) {
          "normal map perturbs each beam's rays per texel (C0 followed by the map's normals), and each beam's\n"
          "bounds grow by the largest perturbation its BT triangle's texels allow (δ, twice their largest tilt).\n"
          "The mirror reflects the checkered floor, the walking creature and the butterflies, re-posed each frame.",
-         [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_bump_mirror_scene(o); }, nullptr,
+         [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_bump_mirror_scene(o); },
+         // One bounce, as the paper's figure: a convex mirror sees itself only where a bump turns a ray back onto it.
+         // BT meshes within 1° (1,022 triangles for the sphere instead of 362): smaller BT triangles need fewer
+         // sub-beams each, so the frame is faster as well as closer to the reference (docs/PERFORMANCE.md).
+         [](nlbt::BeamOptions& o) {
+             o.max_depth = 1;
+             o.bt_error_degrees = 1.0f;
+         },
          true},
         argc, argv);
 }
