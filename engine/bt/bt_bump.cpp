@@ -148,8 +148,7 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
         glm::vec3 v = glm::vec3(p[0], p[1], p[2]) / 255.0f * 2.0f - 1.0f;
         raw[i] = glm::vec3(v.x * scale, v.y * scale, v.z);
     }
-    // The tilt from (0, 0, 1) and the direction of one such vector (no length: flat, bump_decode's fallback).
-    const auto tilt_of = [](glm::vec3 v) { return std::atan2(std::sqrt(v.x * v.x + v.y * v.y), v.z); };
+    // The direction of one such vector (no length: flat, bump_decode's fallback).
     const auto unit_of = [](glm::vec3 v) {
         const float len = glm::length(v);
         return len > 0.0f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
@@ -195,7 +194,7 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
 
         const glm::vec2 uv[3] = {chosen[0].uv, chosen[1].uv, chosen[2].uv};
         float worst = 0.0f;
-        for_footprint(uv, w, h, texture, raw, [&](glm::vec3 v) { worst = std::max(worst, tilt_of(v)); });
+        for_footprint(uv, w, h, texture, raw, [&](glm::vec3 v) { worst = std::max(worst, tangent_tilt(v)); });
         // A footprint of flat texels makes a C0 beam. An 8-bit map cannot say "flat": (128, 128, 255) decodes to a
         // tilt of 0.32°, so tilts up to kFlatTilt count as none (those beams' rays then ignore them: at most 1°).
         const float delta = worst > kFlatTilt ? std::min(2.0f * worst + 1e-4f, kPi) : 0.0f;
@@ -214,29 +213,30 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
                 split_corners(k, sub, c);
                 glm::vec2 suv[3];
                 for (int q = 0; q < 3; ++q) suv[q] = c[q].x * uv[0] + c[q].y * uv[1] + c[q].z * uv[2];
+                // The footprint's directions once; the smooth normal's cone, then the mean's.
+                values.clear();
                 glm::vec3 sum(0.0f);
                 float z_spread = 0.0f;
                 for_footprint(suv, w, h, texture, raw, [&](glm::vec3 v) {
-                    sum += unit_of(v);
-                    z_spread = std::max(z_spread, tilt_of(v));
+                    values.push_back(unit_of(v));
+                    sum += values.back();
+                    z_spread = std::max(z_spread, tangent_tilt(v));
                 });
                 glm::vec3 axis(0.0f, 0.0f, 1.0f);
                 float beta = z_spread;
                 if (glm::length(sum) > 0.0f) {
                     // From the mean towards the smallest enclosing cone (Bădoiu–Clarkson: step towards the farthest
                     // direction by 1 / (i + 2)); any axis is correct with its own spread, so the best one met is kept.
-                    values.clear();
-                    for_footprint(suv, w, h, texture, raw, [&](glm::vec3 v) { values.push_back(unit_of(v)); });
-                    glm::vec3 c = glm::normalize(sum);
+                    glm::vec3 centre = glm::normalize(sum);
                     for (int i = 0; i < 24; ++i) {
                         float spread = 0.0f;
-                        glm::vec3 far = c;
+                        glm::vec3 far = centre;
                         for (const glm::vec3& v : values) {
-                            const float a = std::acos(std::clamp(glm::dot(c, v), -1.0f, 1.0f));
+                            const float a = std::acos(std::clamp(glm::dot(centre, v), -1.0f, 1.0f));
                             if (a > spread) spread = a, far = v;
                         }
-                        if (spread < beta) axis = c, beta = spread;
-                        c = glm::normalize(c + (far - c) / float(i + 2));
+                        if (spread < beta) axis = centre, beta = spread;
+                        centre = glm::normalize(centre + (far - centre) / float(i + 2));
                     }
                 }
                 out.cones[t * BtBump::kConesPerTriangle + size_t(BtBump::split_offset(level) + sub)] =

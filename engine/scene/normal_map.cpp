@@ -87,10 +87,14 @@ glm::vec3 sample_normal_map(const SceneImage& image, const SceneTexture& texture
     return glsl::bump_decode(glm::vec3(sample_texture(image, texture, uv, false)), scale);
 }
 
+float tangent_tilt(glm::vec3 v) {
+    return std::atan2(std::sqrt(v.x * v.x + v.y * v.y),
+                      v.z);  // a vector of no length counts as flat (decode's fallback)
+}
+
 float texel_tilt(const SceneImage& image, int x, int y, float scale) {
-    glm::vec3 v = glm::vec3(texel(image, x, y, false)) * 2.0f - 1.0f;
-    const float side = std::abs(scale) * std::sqrt(v.x * v.x + v.y * v.y);
-    return std::atan2(side, v.z);  // 0 .. π; a texel of no length counts as flat (decode's fallback)
+    const glm::vec3 v = glm::vec3(texel(image, x, y, false)) * 2.0f - 1.0f;
+    return tangent_tilt(glm::vec3(v.x * scale, v.y * scale, v.z));
 }
 
 glm::vec3 perturb_normal(glm::vec3 n, glm::vec4 t, glm::vec3 ts) {

@@ -20,6 +20,9 @@ int wrap_texel(int i, int size, WrapMode mode);
 // ((0, 0, 1) where that vector has no length).
 glm::vec3 sample_normal_map(const SceneImage& image, const SceneTexture& texture, glm::vec2 uv, float scale);
 
+// The tilt from (0, 0, 1) of a tangent-space vector of any length, radians (0 .. π; no length: flat).
+float tangent_tilt(glm::vec3 v);
+
 // The tilt of one texel's tangent-space normal from (0, 0, 1), radians, after `scale`: the largest a bilinear
 // lookup among texels can produce is the largest of theirs (a convex combination of vectors within a cone stays in
 // it). π/2 and beyond for texels that point sideways or back.

@@ -8,8 +8,8 @@ int main(int argc, char** argv) {
     return nlbt::samples::sample_main(
         {"bump_mirror",
          "Beam traces a bump-mapped mirror sphere (the paper's Fig. 7): a sin · sin height field baked into a\n"
-         "normal map perturbs each beam's rays per texel (C0 followed by the map's normals), and each beam's\n"
-         "bounds grow by the largest perturbation its BT triangle's texels allow (δ, twice their largest tilt).\n"
+         "normal map perturbs each beam's rays per texel (C0 followed by the map's normals); beams are cut into\n"
+         "sub-beams fitted to the map (--bump-split off: one bound per beam, grown by twice the map's largest tilt).\n"
          "The mirror reflects the checkered floor, the walking creature and the butterflies, re-posed each frame.",
          [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_bump_mirror_scene(o); },
          // One bounce, as the paper's figure: a convex mirror sees itself only where a bump turns a ray back onto it.
