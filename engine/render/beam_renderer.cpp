@@ -12,7 +12,6 @@
 #include "render/bump_directions.hpp"
 #include "render/eye_pass.hpp"
 #include "render/frame_geometry.hpp"
-#include "scene/normal_map.hpp"
 
 #include "shared/beam_bounds.glsl"
 #include "shared/composite_data.h"

@@ -193,7 +193,7 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
 
     const float delta = beam.kind.x == NLBT_BEAM_BUMP ? clamp(beam.bump.x, 0.0f, 1.4f) : 0.0f;
     if (beam.kind.x == NLBT_BEAM_BUMP && (beam.kind.y & NLBT_BEAM_MAPPED) != 0u) flags |= NLBT_BEAM_FLAG_MAPPED;
-    // A δ past the clamp (a normal map's texels tilted beyond 35°) leaves no cone that is known to hold the rays.
+    // A δ past the clamp (80°: a normal map's texels tilted beyond 40°) leaves no cone known to hold the rays.
     if (!beam_extremal(b, dir_ctrl, delta) || (beam.kind.x == NLBT_BEAM_BUMP && !(beam.bump.x <= 1.4f)))
         flags |= NLBT_BEAM_FLAG_NO_CONE;
     float sin_min = 1.0f;

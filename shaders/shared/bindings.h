@@ -26,7 +26,7 @@
 #define NLBT_SLOT_BEAM_DIRECTIONS 13    // sampled texture: per atlas texel, mapped bump beams' ray directions (RGBA32F)
 
 // Bump directions (passes/bump_directions.*): normal-mapped mirrors' perturbed rays per atlas texel.
-#define NLBT_SLOT_BUMP_BEAMS 7  // storage: BumpBeam per drawn beam (shared/bump_data.h)
+#define NLBT_SLOT_BUMP_BEAMS 7  // storage: BumpBeam per drawn beam (shared/bump.glsl)
 #define NLBT_SLOT_NORMAL_MAP 6  // sampled texture: the group's normal map (RGBA8 unorm, the texture's sampler)
 
 // GPU-driven pair pipeline (passes/pair_*): with BEAMS, BEAM_REGIONS, BEAM_TRIANGLES, BEAM_TRIANGLE_IDS,
