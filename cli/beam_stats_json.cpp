@@ -15,6 +15,8 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
                       {"fine_triangles", m.fine_triangles},
                       {"bt_triangles", m.bt_triangles},
                       {"chosen", m.chosen},
+                      {"given", m.given},
+                      {"reposes", m.reposes},
                       {"bound_met", m.bound_met},
                       {"error_deg_q95", m.error_degrees},
                       {"error_deg_mean", m.mean_error_degrees},

@@ -44,6 +44,8 @@ struct FineAsOpenMesh {
     std::vector<glm::vec3> normal_sum;  // per OpenMesh vertex: fine normals welded into it
     std::vector<uint32_t> source;       // per OpenMesh vertex: a fine vertex at its place
     std::vector<uint32_t> of_fine;      // per fine vertex: the OpenMesh vertex it went into first
+    // Per OpenMesh vertex: the fine vertices whose normals make normal_sum, once per fine triangle corner.
+    std::vector<std::vector<uint32_t>> normal_from;
 };
 
 // Connected parts of the mesh, per vertex (union-find over the faces).
@@ -80,6 +82,7 @@ Result<FineAsOpenMesh> to_openmesh(const Primitive& fine, const Welded& welded) 
     FineAsOpenMesh out;
     const auto add_vertex = [&](uint32_t fine_vertex) {
         out.normal_sum.emplace_back(0.0f);
+        out.normal_from.emplace_back();
         out.source.push_back(fine_vertex);
         const glm::vec3 p = fine.positions[fine_vertex];
         return out.mesh.add_vertex(OmMesh::Point(p.x, p.y, p.z));
@@ -112,7 +115,10 @@ Result<FineAsOpenMesh> to_openmesh(const Primitive& fine, const Welded& welded) 
             return Error::invalid("build_bt_mesh: the fine mesh cannot be made manifold at triangle " +
                                   std::to_string(t) + " (an edge shared by more than two triangles)");
         for (int k = 0; k < 3; ++k) {
-            if (!fine.normals.empty()) out.normal_sum[size_t(h[k].idx())] += fine.normals[f[k]];
+            if (!fine.normals.empty()) {
+                out.normal_sum[size_t(h[k].idx())] += fine.normals[f[k]];
+                out.normal_from[size_t(h[k].idx())].push_back(f[k]);
+            }
             if (out.of_fine[f[k]] == UINT32_MAX) out.of_fine[f[k]] = uint32_t(h[k].idx());
         }
     }
@@ -184,6 +190,7 @@ Status check_fine_mesh(const Primitive& fine) {
 BtMesh read_back(const OmMesh& mesh, const FineAsOpenMesh& converted, const std::vector<int32_t>& parts,
                  OpenMesh::VPropHandleT<int> original) {
     BtMesh bt;
+    bt.normal_offset.push_back(0);
     std::vector<int64_t> remap(mesh.n_vertices(), -1);
     for (auto v : mesh.vertices()) {
         if (mesh.has_vertex_status() && mesh.status(v).deleted()) continue;
@@ -194,6 +201,9 @@ BtMesh read_back(const OmMesh& mesh, const FineAsOpenMesh& converted, const std:
         bt.positions.emplace_back(p[0], p[1], p[2]);
         bt.normals.push_back(converted.normal_sum[o]);
         bt.source_vertex.push_back(converted.source[o]);
+        bt.normal_sources.insert(bt.normal_sources.end(), converted.normal_from[o].begin(),
+                                 converted.normal_from[o].end());
+        bt.normal_offset.push_back(uint32_t(bt.normal_sources.size()));
     }
     std::vector<glm::vec3> face_normal_sum(bt.positions.size(), glm::vec3(0.0f));
     for (auto f : mesh.faces()) {
@@ -304,29 +314,73 @@ Result<BtMesh> build_bt_mesh(const Primitive& fine, int target_triangles, const 
 }
 
 BtMesh bt_mesh_from_procedural(const Primitive& mesh) {
+    return bt_mesh_over(mesh, mesh.indices);
+}
+
+BtMesh bt_mesh_over(const Primitive& mesh, std::span<const uint32_t> indices) {
     const Welded welded = weld_positions(mesh.positions, 0.0f);
+    // Only the welded vertices the triangles use become BT vertices (a base grid uses a few of the fine ones).
     BtMesh bt;
-    for (uint32_t first : welded.first) bt.positions.push_back(mesh.positions[first]);
-    bt.normals.assign(bt.positions.size(), glm::vec3(0.0f));
-    std::vector<glm::vec3> face_normal_sum(bt.positions.size(), glm::vec3(0.0f));
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-        uint32_t tri[3];
-        for (int k = 0; k < 3; ++k) tri[k] = welded.of_vertex[mesh.indices[3 * t + size_t(k)]];
-        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) continue;
-        const glm::vec3 area2 =
-            glm::cross(bt.positions[tri[1]] - bt.positions[tri[0]], bt.positions[tri[2]] - bt.positions[tri[0]]);
+    std::vector<uint32_t> vertex_of(welded.first.size(), UINT32_MAX);
+    std::vector<std::vector<uint32_t>> normal_from;
+    for (size_t t = 0; t + 2 < indices.size(); t += 3) {
+        uint32_t w[3];
+        for (int k = 0; k < 3; ++k) w[k] = welded.of_vertex[indices[t + size_t(k)]];
+        if (w[0] == w[1] || w[1] == w[2] || w[2] == w[0]) continue;
         for (int k = 0; k < 3; ++k) {
-            bt.indices.push_back(tri[k]);
-            face_normal_sum[tri[k]] += area2;
-            if (!mesh.normals.empty()) bt.normals[tri[k]] += mesh.normals[mesh.indices[3 * t + size_t(k)]];
+            if (vertex_of[w[k]] == UINT32_MAX) {
+                vertex_of[w[k]] = uint32_t(bt.positions.size());
+                bt.positions.push_back(mesh.positions[welded.first[w[k]]]);
+                bt.source_vertex.push_back(welded.first[w[k]]);
+                normal_from.emplace_back();
+            }
+            bt.indices.push_back(vertex_of[w[k]]);
+            if (!mesh.normals.empty()) normal_from[vertex_of[w[k]]].push_back(indices[t + size_t(k)]);
         }
     }
-    for (size_t v = 0; v < bt.normals.size(); ++v) {
-        const glm::vec3 n = glm::length(bt.normals[v]) > 1e-6f ? bt.normals[v] : face_normal_sum[v];
+    bt.normal_offset.push_back(0);
+    for (const std::vector<uint32_t>& from : normal_from) {
+        bt.normal_sources.insert(bt.normal_sources.end(), from.begin(), from.end());
+        bt.normal_offset.push_back(uint32_t(bt.normal_sources.size()));
+    }
+    bt.normals.assign(bt.positions.size(), glm::vec3(0.0f));
+    compute_bt_neighbors(bt);
+    set_bt_normals(mesh, bt);
+    return bt;
+}
+
+void set_bt_normals(const Primitive& fine, BtMesh& bt) {
+    std::vector<glm::vec3> face_normal_sum(bt.positions.size(), glm::vec3(0.0f));
+    for (size_t t = 0; t < bt.triangle_count(); ++t) {
+        const uint32_t* tri = &bt.indices[3 * t];
+        const glm::vec3 area2 =
+            glm::cross(bt.positions[tri[1]] - bt.positions[tri[0]], bt.positions[tri[2]] - bt.positions[tri[0]]);
+        for (int k = 0; k < 3; ++k) face_normal_sum[tri[k]] += area2;
+    }
+    const bool from_fine = !fine.normals.empty() && bt.normal_offset.size() == bt.positions.size() + 1;
+    for (size_t v = 0; v < bt.positions.size(); ++v) {
+        glm::vec3 n(0.0f);
+        if (from_fine)
+            for (uint32_t i = bt.normal_offset[v]; i < bt.normal_offset[v + 1]; ++i)
+                n += fine.normals[bt.normal_sources[i]];
+        if (!(glm::length(n) > 1e-6f)) n = face_normal_sum[v];
         bt.normals[v] = glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f);
     }
-    compute_bt_neighbors(bt);
-    return bt;
+}
+
+Status repose_bt_mesh(const Primitive& fine, BtMesh& bt) {
+    if (bt.source_vertex.size() != bt.positions.size())
+        return Error::invalid("repose_bt_mesh: the BT mesh does not say which fine vertex each of its vertices is");
+    for (uint32_t v : bt.source_vertex)
+        if (v >= fine.positions.size())
+            return Error::invalid("repose_bt_mesh: BT vertex source " + std::to_string(v) +
+                                  " is past the fine mesh's " + std::to_string(fine.positions.size()) + " vertices");
+    for (uint32_t v : bt.normal_sources)
+        if (v >= fine.normals.size() && !fine.normals.empty())
+            return Error::invalid("repose_bt_mesh: a BT normal source is past the fine mesh's normals");
+    for (size_t v = 0; v < bt.positions.size(); ++v) bt.positions[v] = fine.positions[bt.source_vertex[v]];
+    set_bt_normals(fine, bt);
+    return ok();
 }
 
 }  // namespace nlbt

@@ -18,9 +18,13 @@ struct BtMesh {
     std::vector<glm::vec3> normals;
     std::vector<uint32_t> indices;   // 3 per triangle, wound like the fine mesh (CCW seen from outside)
     std::vector<int32_t> neighbors;  // 3 per triangle: the triangle across edge (k, k+1), -1 on a boundary
-    // Per vertex, the fine vertex it is (build_bt_mesh keeps fine vertices where they are); empty
-    // for a procedural BT mesh. Lets the fine-surface map keep each part on its own BT triangles.
+    // Per vertex, the fine vertex it is (build_bt_mesh keeps fine vertices where they are, and a procedural BT
+    // mesh is made of the fine mesh's own vertices): what repose_bt_mesh reads when the fine surface moves.
     std::vector<uint32_t> source_vertex;
+    // Per vertex, the fine vertices whose normals (once per fine triangle corner there) sum to its normal:
+    // normal_sources[normal_offset[v] .. normal_offset[v + 1]). Empty offsets (a mesh made by hand): the
+    // coarse faces' area-weighted normals.
+    std::vector<uint32_t> normal_offset, normal_sources;
     // Connected parts (the teapot's body, lid, handle, spout: parts that only touch stay apart).
     // Per BT triangle, and per vertex of the fine mesh it was built from; both empty for a
     // procedural BT mesh. The fine-surface map lands each fine vertex on a triangle of its own part.
@@ -71,6 +75,18 @@ Result<std::vector<BtMesh>> build_bt_mesh_ladder(const Primitive& fine, std::spa
 // drops triangles that collapse after welding, and fills the neighbours. Cheap enough for every
 // frame; the primitive must be valid (indices in range).
 BtMesh bt_mesh_from_procedural(const Primitive& mesh);
+// The same over a given triangulation of the primitive's own vertices (indices into mesh.positions, 3 per
+// triangle): a coarse base mesh that shares its vertices with the fine surface, as a subdivided water grid's
+// base (Primitive::bt_indices). The primitive must be valid and the indices in range.
+BtMesh bt_mesh_over(const Primitive& mesh, std::span<const uint32_t> indices);
+// A deforming reflector/refractor (§4.4: "animation coherence"): moves its BT mesh with the fine surface, topology
+// kept — every BT vertex back onto the fine vertex it is (source_vertex), its normal summed again from the fine
+// normals it was made of (normal_sources), so a BT mesh re-posed to the pose it was built at is the one built. No
+// decimation: cheap enough for every frame. Errors: a BT mesh without sources, or sources past the fine mesh (a
+// fine mesh that lost vertices since the BT mesh was built).
+Status repose_bt_mesh(const Primitive& fine, BtMesh& bt);
+// Vertex normals from normal_sources (the faces' where they cancel or are missing).
+void set_bt_normals(const Primitive& fine, BtMesh& bt);
 
 // Fills mesh.neighbors from mesh.indices (an edge used by more than two triangles links none).
 void compute_bt_neighbors(BtMesh& mesh);

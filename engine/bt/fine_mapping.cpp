@@ -148,6 +148,44 @@ BtLocation pick(const BtMesh& bt, const uint32_t* candidates, size_t count, glm:
 }
 }  // namespace
 
+namespace {
+// Whether a location inside its triangle is out of every other triangle's shell: a neighbour's shell leans over the
+// shared edge by at most |height| times how far the normals of the vertices involved differ, so a point further
+// inside (its smallest barycentric times the triangle's smallest altitude) than that is its triangle's alone. Two
+// rings out nothing leans so far on a surface whose BT triangles are not folded.
+bool beyond_neighbours(const BtMesh& bt, uint32_t t, const BtLocation& l) {
+    glm::vec3 n[6];
+    int count = 0;
+    for (int k = 0; k < 3; ++k) n[count++] = bt.normals[bt.indices[3 * t + uint32_t(k)]];
+    for (int k = 0; k < 3; ++k) {
+        const int32_t across = bt.neighbors.empty() ? -1 : bt.neighbors[3 * t + uint32_t(k)];
+        if (across < 0) continue;
+        for (int j = 0; j < 3; ++j) {
+            const uint32_t w = bt.indices[3 * size_t(across) + size_t(j)];
+            if (w != bt.indices[3 * t] && w != bt.indices[3 * t + 1] && w != bt.indices[3 * t + 2])
+                n[count++] = bt.normals[w];
+        }
+    }
+    float spread = 0.0f;
+    for (int i = 0; i < count; ++i)
+        for (int j = i + 1; j < count; ++j) spread = std::max(spread, glm::distance(n[i], n[j]));
+    const glm::vec3 a = bt.corner(t, 0), b = bt.corner(t, 1), c = bt.corner(t, 2);
+    const float area2 = glm::length(glm::cross(b - a, c - a));
+    const float longest = std::max({glm::distance(a, b), glm::distance(b, c), glm::distance(c, a)});
+    const float altitude = longest > 0.0f ? area2 / longest : 0.0f;
+    const float margin = std::min({l.bary.x, l.bary.y, l.bary.z}) * altitude;
+    return 2.0f * std::abs(l.height) * spread < margin;
+}
+
+// The candidate lists from the vertices' locations (map.vertices).
+void build_candidates(const Primitive& fine, const BtMesh& bt, const VertexTriangles& rings, FineToBtMap& map);
+// Whether the BT mesh's parts apply to this fine mesh (a decimated BT mesh's, with every part holding triangles).
+bool parts_apply(const Primitive& fine, const BtMesh& bt);
+// map_fine_to_bt's search for fine vertex v, unclamped.
+BtLocation search_from_nearest(const Primitive& fine, const BtMesh& bt, const TriangleGrid& grid,
+                               const VertexTriangles& rings, bool by_part, size_t v);
+}  // namespace
+
 BtLocation locate_on_bt(const BtMesh& bt, const uint32_t* candidates, size_t count, glm::vec3 point) {
     return clamped(pick(bt, candidates, count, point));
 }
@@ -163,6 +201,18 @@ Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
     const TriangleGrid grid(bt.positions, bt.indices, fine.positions);
     // With parts known (a decimated BT mesh), each fine vertex stays on its own part: the lid's
     // edge must not land on the rim just below it, nor the handle's end on the body.
+    const bool by_part = parts_apply(fine, bt);
+    const VertexTriangles rings(bt);
+    FineToBtMap map;
+    map.vertices.resize(fine.positions.size());
+    for (size_t v = 0; v < fine.positions.size(); ++v)
+        map.vertices[v] = clamped(search_from_nearest(fine, bt, grid, rings, by_part, v));
+    build_candidates(fine, bt, rings, map);
+    return map;
+}
+
+namespace {
+bool parts_apply(const Primitive& fine, const BtMesh& bt) {
     bool by_part =
         bt.fine_vertex_part.size() == fine.positions.size() && bt.triangle_part.size() == bt.triangle_count();
     if (by_part) {
@@ -174,26 +224,82 @@ Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
         for (int32_t p : bt.fine_vertex_part)
             by_part &= p < 0 || (size_t(p) < has_triangles.size() && has_triangles[size_t(p)]);
     }
-    const VertexTriangles rings(bt);
-    FineToBtMap map;
-    map.vertices.resize(fine.positions.size());
+    return by_part;
+}
+
+BtLocation search_from_nearest(const Primitive& fine, const BtMesh& bt, const TriangleGrid& grid,
+                               const VertexTriangles& rings, bool by_part, size_t v) {
+    // The shell projection lands close to the closest point: search the triangles around the
+    // nearest one, widening while the best is still outside its triangle.
+    uint32_t centre =
+        grid.nearest(fine.positions[v], &bt.triangle_part, by_part ? bt.fine_vertex_part[v] : -1).triangle;
+    BtLocation best;
     std::vector<uint32_t> near;
+    for (int widen = 0; widen < 3; ++widen) {
+        near.clear();
+        rings.around(bt, centre, near);
+        sort_unique(near);
+        const BtLocation l = pick(bt, near.data(), near.size(), fine.positions[v]);
+        if (best.triangle < 0 || better(l, best)) best = l;
+        if (outside(best) <= 1e-6f || uint32_t(best.triangle) == centre) break;
+        centre = uint32_t(best.triangle);
+    }
+    return best;
+}
+}  // namespace
+
+Status follow_fine_to_bt(const Primitive& fine, const BtMesh& bt, FineToBtMap& map) {
+    if (map.vertices.size() != fine.positions.size() || map.candidate_offset.size() != fine.triangle_count() + 1)
+        return Error::invalid("follow_fine_to_bt: the map was made for another fine mesh (" +
+                              std::to_string(map.vertices.size()) + " vertices, the mesh has " +
+                              std::to_string(fine.positions.size()) + ")");
+    if (bt.triangle_count() == 0) return Error::invalid("follow_fine_to_bt: the BT mesh has no triangles");
+    const VertexTriangles rings(bt);
+    std::vector<uint32_t> near, lost;
     for (size_t v = 0; v < fine.positions.size(); ++v) {
-        // The shell projection lands close to the closest point: search the triangles around the
-        // nearest one, widening while the best is still outside its triangle.
-        uint32_t centre = grid.nearest(fine.positions[v], &bt.triangle_part, by_part ? bt.fine_vertex_part[v] : -1).triangle;
-        BtLocation best;
-        for (int widen = 0; widen < 3; ++widen) {
+        // Where the vertex was: its triangle and the ring around it, walking on while the best lies outside.
+        int32_t start = map.vertices[v].triangle;
+        if (start < 0 || size_t(start) >= bt.triangle_count())
+            return Error::invalid("follow_fine_to_bt: fine vertex " + std::to_string(v) + " has no BT triangle");
+        uint32_t centre = uint32_t(start);
+        // Most vertices stay inside the triangle they were on: one projection, when no neighbour's shell can reach
+        // the point (else the neighbourhood decides by the rule, smallest |height|).
+        BtLocation best = project_to_bt_triangle(bt, centre, fine.positions[v]);
+        // Inside a triangle, or the best of its own neighbourhood (a boundary).
+        bool settled = outside(best) <= 1e-6f && beyond_neighbours(bt, centre, best);
+        for (int walk = 0; walk < 8 && !settled; ++walk) {
             near.clear();
             rings.around(bt, centre, near);
             sort_unique(near);
             const BtLocation l = pick(bt, near.data(), near.size(), fine.positions[v]);
             if (best.triangle < 0 || better(l, best)) best = l;
-            if (outside(best) <= 1e-6f || uint32_t(best.triangle) == centre) break;
+            settled = outside(best) <= 1e-6f || uint32_t(best.triangle) == centre;
             centre = uint32_t(best.triangle);
         }
-        map.vertices[v] = clamped(best);
+        // Outside every triangle of its neighbourhood: moved further than the walk reaches, or onto a part of the
+        // shell the walk cannot see from where it was (or off a boundary); searched again from scratch below.
+        if (!settled || outside(best) > 1e-4f) lost.push_back(uint32_t(v));
+        map.vertices[v] = best;
     }
+    if (!lost.empty()) {
+        const TriangleGrid grid(bt.positions, bt.indices, fine.positions);
+        const bool by_part = parts_apply(fine, bt);
+        for (uint32_t v : lost) {
+            const BtLocation l = search_from_nearest(fine, bt, grid, rings, by_part, v);
+            if (better(l, map.vertices[v])) map.vertices[v] = l;
+        }
+    }
+    for (BtLocation& l : map.vertices) l = clamped(l);
+    map.research_vertices = lost.size();
+    build_candidates(fine, bt, rings, map);
+    return ok();
+}
+
+namespace {
+void build_candidates(const Primitive& fine, const BtMesh& bt, const VertexTriangles& rings, FineToBtMap& map) {
+    map.candidate_offset.clear();
+    map.candidates.clear();
+    map.straddling_triangles = 0;
     map.candidate_offset.push_back(0);
     std::vector<uint32_t> list;
     for (size_t t = 0; t < fine.triangle_count(); ++t) {
@@ -210,7 +316,7 @@ Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt) {
         map.candidates.insert(map.candidates.end(), list.begin(), list.end());
         map.candidate_offset.push_back(uint32_t(map.candidates.size()));
     }
-    return map;
 }
+}  // namespace
 
 }  // namespace nlbt

@@ -47,6 +47,7 @@ struct FineToBtMap {
                                              // candidates[candidate_offset[t] .. candidate_offset[t + 1])
     std::vector<uint32_t> candidates;        // BT triangle indices
     size_t straddling_triangles = 0;         // fine triangles with more than one candidate
+    size_t research_vertices = 0;            // follow_fine_to_bt: vertices it searched for again from scratch
 
     size_t candidate_count(size_t fine_triangle) const {
         return candidate_offset[fine_triangle + 1] - candidate_offset[fine_triangle];
@@ -69,5 +70,12 @@ glm::vec3 bt_surface_point(const BtMesh& bt, const BtLocation& where);
 // Maps every fine vertex (object space of both meshes) and builds the candidate lists. Errors: an
 // empty BT mesh, a fine mesh with no vertices.
 Result<FineToBtMap> map_fine_to_bt(const Primitive& fine, const BtMesh& bt);
+// The map of a fine surface that moved, with its BT mesh re-posed (repose_bt_mesh): each fine vertex is
+// searched for from where it was last (its triangle's neighbourhood, walking towards where it lands), the
+// candidate lists rebuilt — the same rule as map_fine_to_bt without its search structure, which a frame's small
+// motion does not need. A vertex the walk cannot place inside a triangle is searched for again by map_fine_to_bt's
+// rule (research_vertices counts them) and keeps the better of the two. Errors: a map of another mesh (vertex or
+// triangle counts differ), an empty BT mesh.
+Status follow_fine_to_bt(const Primitive& fine, const BtMesh& bt, FineToBtMap& map);
 
 }  // namespace nlbt

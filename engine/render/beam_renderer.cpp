@@ -35,7 +35,8 @@ struct MirrorPrimitive {
     int mesh = -1, primitive = -1;
     BtMesh bt;
     FineToBtMap map;
-    uint32_t fine_base = 0;  // its offset table in the candidate buffer
+    size_t fine_vertices = 0, fine_indices = 0;  // the fine mesh's counts when built: a re-pose keeps them
+    uint32_t fine_base = 0;                      // its offset table in the candidate buffer
     uint32_t bt_triangle_base = 0;
     // A normal-mapped mirror: corner frames and δ per BT triangle (empty vectors: smooth), its map and scale.
     BtBump bump;
@@ -119,6 +120,11 @@ struct BeamRenderer::Impl {
     std::vector<uint32_t> sub_first, sub_count;
 
     Status build_mirrors();
+    // Packs every mirror's BT mesh and candidate lists into the composite's buffers (fine, bt_vertices,
+    // bt_triangles) and sets their offsets.
+    Status upload_mirrors();
+    // A deforming mirror: its BT mesh and fine map follow the fine surface (repose_bt_mesh, follow_fine_to_bt).
+    Status repose_mirror(size_t index);
     // Per beam of the tree, the triangles of each object its culling kept: the object's LOD level chosen for that
     // beam (options.lod), else its full mesh. Mirrors are always drawn in full: a hit on one finds its child beam
     // through the fine triangle's BT candidates.
@@ -164,9 +170,6 @@ Status BeamRenderer::Impl::build_mirrors() {
     mirrors.clear();
     mirror_of.clear();
     bt_infos.clear();
-    std::vector<uint32_t> fine_data;
-    std::vector<glm::vec4> vertices;
-    std::vector<glm::uvec4> triangles;
     for (size_t m = 0; m < scene->meshes.size(); ++m) {
         const Mesh& mesh = scene->meshes[m];
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -186,7 +189,20 @@ Status BeamRenderer::Impl::build_mirrors() {
             info.mesh = int(m);
             info.primitive = int(p);
             info.fine_triangles = fine_triangles;
-            if (!options.bt_triangles) {
+            mp.fine_vertices = prim.positions.size();
+            mp.fine_indices = prim.indices.size();
+            if (!prim.bt_indices.empty()) {
+                mp.bt = bt_mesh_over(prim, prim.bt_indices);
+                if (mp.bt.triangle_count() == 0)
+                    return failed(Error::invalid("bt_indices: every BT triangle collapses (welded corners)"));
+                auto map = map_fine_to_bt(prim, mp.bt);
+                if (!map) return failed(map.error());
+                mp.map = std::move(map).value();
+                const BtMeshError error = measure_bt_error(prim, mp.bt, mp.map);
+                info.given = true;
+                info.error_degrees = error.reflection.quantile_degrees;
+                info.mean_error_degrees = error.reflection.mean_degrees;
+            } else if (!options.bt_triangles) {
                 BtResolutionOptions ro;
                 ro.max_error_degrees = options.bt_error_degrees;
                 ro.max_triangles = options.bt_max_triangles;
@@ -228,6 +244,19 @@ Status BeamRenderer::Impl::build_mirrors() {
                 info.bump_flat_triangles = mp.bump.flat_triangles;
             }
             bt_infos.push_back(info);
+            mirror_of[{mp.mesh, mp.primitive}] = mirrors.size();
+            mirrors.push_back(std::move(mp));
+        }
+    }
+    return upload_mirrors();
+}
+
+Status BeamRenderer::Impl::upload_mirrors() {
+    std::vector<uint32_t> fine_data;
+    std::vector<glm::vec4> vertices;
+    std::vector<glm::uvec4> triangles;
+    for (MirrorPrimitive& mp : mirrors) {
+        {
             // Candidate buffer: the offset table (absolute indices), then the candidates.
             mp.fine_base = uint32_t(fine_data.size());
             const uint32_t list_base = mp.fine_base + uint32_t(mp.map.candidate_offset.size());
@@ -242,8 +271,6 @@ Status BeamRenderer::Impl::build_mirrors() {
             for (size_t t = 0; t < mp.bt.triangle_count(); ++t)
                 triangles.emplace_back(vbase + mp.bt.indices[3 * t], vbase + mp.bt.indices[3 * t + 1],
                                        vbase + mp.bt.indices[3 * t + 2], 0u);
-            mirror_of[{mp.mesh, mp.primitive}] = mirrors.size();
-            mirrors.push_back(std::move(mp));
         }
     }
     NLBT_TRY(upload(fine, fine_data.data(), fine_data.size() * sizeof(uint32_t), "fine-to-BT candidates"));
@@ -547,9 +574,39 @@ Status BeamRenderer::update_meshes(std::span<const int> meshes) {
         NLBT_TRY(s.eye->update_mesh(m));
         for (const MirrorPrimitive& mp : s.mirrors) mirror_changed |= mp.mesh == m;
     }
-    // A deforming mirror: its BT mesh and fine map follow it (a full rebuild; the paper's water instead
-    // moves a procedural base mesh, which is its own BT mesh).
-    if (mirror_changed) NLBT_TRY(s.build_mirrors());
+    // A deforming mirror: its BT mesh keeps its topology and moves with the fine surface (§4.4's animation
+    // coherence; the paper's water moves its base mesh the same way), and its fine map follows.
+    if (!mirror_changed) return ok();
+    for (size_t i = 0; i < s.mirrors.size(); ++i)
+        if (std::find(meshes.begin(), meshes.end(), s.mirrors[i].mesh) != meshes.end()) NLBT_TRY(s.repose_mirror(i));
+    return s.upload_mirrors();
+}
+
+Status BeamRenderer::Impl::repose_mirror(size_t index) {
+    MirrorPrimitive& mp = mirrors[index];
+    const Mesh& mesh = scene->meshes[size_t(mp.mesh)];
+    const Primitive& prim = mesh.primitives[size_t(mp.primitive)];
+    const std::string where =
+        "update_meshes: mirror mesh '" + mesh.name + "' primitive " + std::to_string(mp.primitive);
+    if (prim.positions.size() != mp.fine_vertices || prim.indices.size() != mp.fine_indices)
+        return Error::invalid(where + " has " + std::to_string(prim.positions.size()) + " vertices and " +
+                              std::to_string(prim.indices.size()) + " indices, built with " +
+                              std::to_string(mp.fine_vertices) + " and " + std::to_string(mp.fine_indices) +
+                              ": a deforming mesh keeps its counts");
+    for (size_t v = 0; v < prim.positions.size(); ++v)
+        if (!std::isfinite(prim.positions[v].x) || !std::isfinite(prim.positions[v].y) ||
+            !std::isfinite(prim.positions[v].z))
+            return Error::invalid(where + ": position " + std::to_string(v) + " is not finite");
+    const auto failed = [&](const Error& e) { return Error{e.kind, where + ": " + e.message}; };
+    if (Status st = repose_bt_mesh(prim, mp.bt); !st) return failed(st.error());
+    if (Status st = follow_fine_to_bt(prim, mp.bt, mp.map); !st) return failed(st.error());
+    if (mp.normal_texture >= 0) {
+        const SceneTexture& tex = scene->textures[size_t(mp.normal_texture)];
+        auto bump = build_bt_bump(prim, mp.bt, scene->images[size_t(tex.image)], tex, mp.normal_scale);
+        if (!bump) return failed(bump.error());
+        mp.bump = std::move(bump).value();
+    }
+    ++bt_infos[index].reposes;
     return ok();
 }
 

@@ -168,6 +168,15 @@ private:
                                     " is out of range (" + std::to_string(n) + " vertices)");
                 if (p.material != -1 && !in_range(p.material, s_.materials.size()))
                     return fail(name + ": material " + std::to_string(p.material) + " does not exist");
+                if (!p.bt_indices.empty()) {
+                    if (p.bt_indices.size() % 3 != 0)
+                        return fail(name + ": " + std::to_string(p.bt_indices.size()) +
+                                    " BT indices (bt_indices), not a multiple of 3");
+                    for (size_t i = 0; i < p.bt_indices.size(); ++i)
+                        if (p.bt_indices[i] >= n)
+                            return fail(name + ": BT index " + std::to_string(p.bt_indices[i]) + " at " +
+                                        std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+                }
             }
         }
         return ok();

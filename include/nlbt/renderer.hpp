@@ -175,9 +175,11 @@ public:
     std::vector<FrameStats> take_stats(bool wait = false);
 
     // The vertex data (positions, normals) of these meshes changed in the Scene since the last call (deforming
-    // objects): re-uploads them. Meshes keep their vertex and index counts. When one of them is a mirror or a
-    // refractor, every BT mesh and fine→BT map is built again from the new vertices (correct, but a full rebuild:
-    // seconds for large mirrors, not a per-frame operation).
+    // objects): re-uploads them. Meshes keep their vertex and index counts (a mirror or refractor that does not is
+    // an error naming it). A mirror's or refractor's BT mesh keeps its topology and moves with its vertices, and its
+    // fine→BT map follows them from the last pose (no decimation: a per-frame operation; BtMeshInfo::reposes counts
+    // them). A BT mesh built for one pose only approximates another as well as its triangles allow: a surface whose
+    // curvature travels (waves) wants a BT mesh of its own (Primitive::bt_indices, e.g. the base grid).
     Status update_meshes(std::span<const int> meshes);
 
     // The BT mesh chosen for each mirror/refractor primitive (empty for a scene without any).

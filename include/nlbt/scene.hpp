@@ -93,8 +93,13 @@ struct Primitive {
     // convention). Empty when absent: primitive_tangents generates them where a normal map needs them.
     std::vector<glm::vec4> tangents;
     std::vector<uint32_t> indices;  // 3 per triangle
-    int material = -1;              // -1: the glTF default material
-    Aabb bounds;                    // object space
+    // A mirror's or refractor's own BT mesh (§4.4), optional: a coarse triangulation over this primitive's vertices
+    // (3 indices per triangle into positions), e.g. the base grid of a subdivided water surface, as the paper's
+    // procedural interfaces do. Empty: the beam renderer decimates the primitive once. Either way a primitive whose
+    // vertices move (SceneRenderer::update_meshes) moves its BT mesh with it, topology kept. Not read from glTF.
+    std::vector<uint32_t> bt_indices;
+    int material = -1;  // -1: the glTF default material
+    Aabb bounds;        // object space
 
     size_t triangle_count() const { return indices.size() / 3; }
 };

@@ -12,6 +12,8 @@ struct BtMeshInfo {
     int mesh = -1, primitive = -1;
     size_t fine_triangles = 0, bt_triangles = 0;
     bool chosen = false;           // by the error bound (BeamOptions::bt_triangles unset)
+    bool given = false;            // the primitive's own (Primitive::bt_indices)
+    size_t reposes = 0;            // times it followed its deforming fine surface (update_meshes), topology kept
     bool bound_met = true;         // chosen: the bound was met within bt_max_triangles
     float error_degrees = 0;       // the reflection error's 95 % quantile , any choice
     float mean_error_degrees = 0;  // its area-weighted mean

@@ -2,6 +2,7 @@
 #include "bt/bt_mesh.hpp"
 #include "bt/fine_mapping.hpp"
 #include "mesh_checks.hpp"
+#include "scenes/creature.hpp"
 #include "scenes/teapot.hpp"
 #include "shared/bt_locate.glsl"
 
@@ -342,6 +343,117 @@ TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locat
     // Ties between triangles (a point on a BT edge) may go either way; the located point is the same then.
     CHECK(double(close) / double(samples) > 0.999);
     CHECK(worst < 1e-3f);
+}
+
+// A deforming surface keeps its BT mesh's topology: re-posed, the BT mesh and the followed map are what building
+// them afresh at the new pose gives.
+void check_same_map(const Primitive& fine, const BtMesh& bt, const FineToBtMap& followed) {
+    auto fresh = map_fine_to_bt(fine, bt);
+    REQUIRE(fresh.has_value());
+    REQUIRE(followed.vertices.size() == fresh->vertices.size());
+    float worst = 0.0f;
+    for (size_t v = 0; v < fine.positions.size(); ++v) {
+        // Two triangles may both hold a vertex on their shared edge: compare the located points.
+        worst = std::max(
+            worst, glm::distance(bt_surface_point(bt, followed.vertices[v]), bt_surface_point(bt, fresh->vertices[v])));
+    }
+    CHECK(worst < 1e-4f);
+    // Every fine triangle's candidates hold the BT triangles its corners land on.
+    for (size_t t = 0; t < fine.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const int32_t tri = followed.vertices[fine.indices[3 * t + size_t(k)]].triangle;
+            const uint32_t* c = followed.candidates_of(t);
+            CHECK(std::find(c, c + followed.candidate_count(t), uint32_t(tri)) != c + followed.candidate_count(t));
+        }
+}
+
+TEST_CASE("bt mesh: re-posed at the pose it was built at, a BT mesh is the one built") {
+    const Primitive& fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 600);
+    REQUIRE(bt.has_value());
+    BtMesh again = *bt;
+    for (glm::vec3& p : again.positions) p = glm::vec3(0.0f);
+    for (glm::vec3& n : again.normals) n = glm::vec3(0.0f);
+    REQUIRE(repose_bt_mesh(fine, again).has_value());
+    REQUIRE(again.positions.size() == bt->positions.size());
+    for (size_t v = 0; v < again.positions.size(); ++v) {
+        CHECK(again.positions[v] == bt->positions[v]);
+        CHECK(glm::distance(again.normals[v], bt->normals[v]) < 1e-6f);
+    }
+    CHECK(again.indices == bt->indices);
+}
+
+TEST_CASE("bt mesh: a deforming water grid moves its base grid, and its fine map follows") {
+    samples::WaterRig rig;
+    rig.cells = 24;
+    rig.base_every = 3;
+    rig.half = 5.0f;
+    rig.waves = {{glm::normalize(glm::vec2(1.0f, 0.4f)), 3.0f, 0.08f, 1.0f, 0.0f},
+                 {glm::normalize(glm::vec2(-0.3f, 1.0f)), 2.2f, 0.05f, 0.8f, 1.0f}};
+    Primitive water = samples::make_water(rig);
+    REQUIRE(water.bt_indices.size() == size_t(8 * 8 * 6));
+    BtMesh bt = bt_mesh_over(water, water.bt_indices);
+    CHECK(bt.triangle_count() == 128u);
+    CHECK(bt.positions.size() == 81u);
+    auto map = map_fine_to_bt(water, bt);
+    REQUIRE(map.has_value());
+    for (float t : {0.05f, 0.4f, 1.7f}) {
+        CAPTURE(t);
+        samples::pose_water(water, rig, t);
+        REQUIRE(repose_bt_mesh(water, bt).has_value());
+        // Every BT vertex sits on the moved fine vertex it is, with the fine normal there (a grid vertex's normal
+        // sums the same analytic normal once per corner).
+        for (size_t v = 0; v < bt.positions.size(); ++v) {
+            CHECK(bt.positions[v] == water.positions[bt.source_vertex[v]]);
+            CHECK(glm::distance(bt.normals[v], water.normals[bt.source_vertex[v]]) < 1e-5f);
+        }
+        const BtMesh fresh = bt_mesh_over(water, water.bt_indices);
+        CHECK(fresh.indices == bt.indices);
+        const auto t0 = std::chrono::steady_clock::now();
+        REQUIRE(follow_fine_to_bt(water, bt, *map).has_value());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("[timing] follow (water %zu vertices onto %zu): %.2f ms, %zu searched again\n",
+                    water.positions.size(), bt.triangle_count(), ms, map->research_vertices);
+        check_same_map(water, bt, *map);
+    }
+    // A map of another mesh is refused, naming the counts.
+    FineToBtMap other;
+    other.vertices.resize(3);
+    other.candidate_offset.resize(2);
+    auto refused = follow_fine_to_bt(water, bt, other);
+    REQUIRE_FALSE(refused.has_value());
+    CHECK(refused.error().message.find("3 vertices") != std::string::npos);
+}
+
+TEST_CASE("bt mesh: a decimated mirror that deforms keeps its BT topology and its map follows") {
+    Primitive fine = fine_teapot();
+    auto bt = build_bt_mesh(fine, 500);
+    REQUIRE(bt.has_value());
+    auto map = map_fine_to_bt(fine, *bt);
+    REQUIRE(map.has_value());
+    const Primitive rest = fine;
+    for (float t : {0.3f, 0.6f}) {
+        CAPTURE(t);
+        // A squash and a twist about the vertical axis, growing with t.
+        for (size_t v = 0; v < fine.positions.size(); ++v) {
+            const glm::vec3 p = rest.positions[v];
+            const float a = 0.15f * t * p.y;
+            const glm::vec3 q(std::cos(a) * p.x - std::sin(a) * p.z, p.y * (1.0f - 0.1f * t),
+                              std::sin(a) * p.x + std::cos(a) * p.z);
+            fine.positions[v] = q;
+            const glm::vec3 n = rest.normals[v];
+            fine.normals[v] = glm::normalize(glm::vec3(std::cos(a) * n.x - std::sin(a) * n.z, n.y / (1.0f - 0.1f * t),
+                                                       std::sin(a) * n.x + std::cos(a) * n.z));
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        REQUIRE(repose_bt_mesh(fine, *bt).has_value());
+        REQUIRE(follow_fine_to_bt(fine, *bt, *map).has_value());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("[timing] repose + follow (teapot %zu vertices onto 500): %.1f ms\n", fine.positions.size(), ms);
+        for (size_t v = 0; v < bt->positions.size(); ++v)
+            CHECK(bt->positions[v] == fine.positions[bt->source_vertex[v]]);
+        check_same_map(fine, *bt, *map);
+    }
 }
 
 }  // namespace
