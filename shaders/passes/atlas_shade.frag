@@ -76,19 +76,22 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, vec3 n, bool inside, 
     if (range.y == 0u) return false;
     const vec3 object = vec3(dot(md.to_object[0], vec4(p, 1.0)), dot(md.to_object[1], vec4(p, 1.0)),
                              dot(md.to_object[2], vec4(p, 1.0)));
-    vec2 at;
-    BeamRegion r;
-    if (!mirror_locate(md, uvec4(draw, range.x, range.y, 0u), fine_triangle, object, at, r)) return false;
+    vec2 at, at_r;
+    BeamRegion r, rr;
+    const uvec4 refracted = uvec4(draw, range.x, range.y, 0u), reflected = uvec4(draw, range.x, range.y, 1u);
+    const bool both = md.fresnel.x != 0u && (push.group.w & NLBT_SHADE_FRESNEL) != 0u;
+    const bvec2 found = both ? mirror_locate_both(md, refracted, reflected, fine_triangle, object, at, r, at_r, rr)
+                             : bvec2(mirror_locate(md, refracted, fine_triangle, object, at, r), false);
+    if (!found.x) return false;
     color = mirror_read_region(child_atlas, at, r);
-    if (md.fresnel.x != 0u && (push.group.w & NLBT_SHADE_FRESNEL) != 0u &&
-        mirror_locate(md, uvec4(draw, range.x, range.y, 1u), fine_triangle, object, at, r)) {
+    if (found.y) {
         // The Fresnel reflection beside the refraction, by Schlick's term at this texel's ray.
         const BeamRegion own = regions[region];
         const vec3 w = beam_omega_2d(vec2(gl_FragCoord.xy), own.p12.xy, own.p12.zw, own.p3.xy);
         const vec3 d = normalize(beam_direction(beams[region], w));
         const float ior = uintBitsToFloat(md.fresnel.y);
         const float f = fresnel_schlick(-dot(d, n), inside ? ior : 1.0, inside ? 1.0 : ior);
-        color = mix(color, mirror_read_region(child_atlas, at, r), f);
+        color = mix(color, mirror_read_region(child_atlas, at_r, rr), f);
     }
     return true;
 }

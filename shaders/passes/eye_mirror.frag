@@ -32,27 +32,25 @@ BeamRegion mirror_region_of(uvec4 info, uint bt) {
 
 void main() {
     const MirrorDrawData md = mirrors[push.draw.x];
-    vec2 at;
-    BeamRegion r;
-    if (!mirror_locate(md, md.info, v_triangle, v_object, at, r)) {
+    // A refractor with Fresnel also reads its reflection's picture (regions after the refractions').
+    const uvec4 reflections = uvec4(md.info.x, md.info.y, md.info.z + md.fresnel.x, md.info.w);
+    vec2 at, at_r;
+    BeamRegion r, rr;
+    const bvec2 found = md.fresnel.x != 0u ? mirror_locate_both(md, md.info, reflections, v_triangle, v_object, at, r, at_r, rr)
+                                            : bvec2(mirror_locate(md, md.info, v_triangle, v_object, at, r), false);
+    if (!found.x) {
         atomicAdd(counters[0], 1u);  // a visible mirror point whose BT triangle has no beam
         out_color = vec4(placeholder_color(NLBT_KIND_MIRROR), NLBT_EYE_ALPHA_MIRROR);
         return;
     }
     vec3 color = mirror_read_region(atlas, at, r);
-    if (md.fresnel.x != 0u) {
-        // A refractor with Fresnel: its reflection's picture beside the refraction's, weighted by Schlick's term at the
-        // eye ray's incidence (the eye is outside every refractor).
-        const uvec4 reflections = uvec4(md.info.x, md.info.y, md.info.z + md.fresnel.x, md.info.w);
-        vec2 at_r;
-        BeamRegion rr;
-        if (mirror_locate(md, reflections, v_triangle, v_object, at_r, rr)) {
-            const vec3 d = normalize(v_world - frame.camera_position.xyz);
-            vec3 n = normalize(v_normal);
-            if (dot(n, d) > 0.0) n = -n;
-            const float f = fresnel_schlick(-dot(d, n), 1.0, uintBitsToFloat(md.fresnel.y));
-            color = mix(color, mirror_read_region(atlas, at_r, rr), f);
-        }
+    if (found.y) {
+        // Weighted by Schlick's term at the eye ray's incidence (the eye is outside every refractor).
+        const vec3 d = normalize(v_world - frame.camera_position.xyz);
+        vec3 n = normalize(v_normal);
+        if (dot(n, d) > 0.0) n = -n;
+        const float f = fresnel_schlick(-dot(d, n), 1.0, uintBitsToFloat(md.fresnel.y));
+        color = mix(color, mirror_read_region(atlas, at_r, rr), f);
     }
     // Alpha marks a mirror or refractor pixel in the eye pass's own target (eye_output.frag's reflection mask).
     out_color = vec4(color, NLBT_EYE_ALPHA_MIRROR);

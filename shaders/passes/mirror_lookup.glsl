@@ -37,29 +37,45 @@ BtTriangle mirror_bt_triangle(uint t) {
 // pixel position of its picture in the atlas (`at`) and the region holding it. False when no candidate BT triangle
 // has a beam (candidates without one — facing away at a silhouette — are passed over while another has one: a
 // visible point then reads the nearest picture rather than none).
-bool mirror_locate(MirrorDrawData md, uvec4 where, uint fine_triangle, vec3 object, out vec2 at, out BeamRegion r) {
+bool mirror_locate(MirrorDrawData md, uvec4 where, uint fine_triangle, vec3 object, out vec2 at, out BeamRegion r);
+// The same for two sets of regions at once (a Fresnel refractor's refractions in `a`, its reflections in `b`): one
+// projection per candidate serves both; x and y of the result say which was found.
+bvec2 mirror_locate_both(MirrorDrawData md, uvec4 where_a, uvec4 where_b, uint fine_triangle, vec3 object,
+                         out vec2 at_a, out BeamRegion r_a, out vec2 at_b, out BeamRegion r_b);
+
+bvec2 mirror_locate_both(MirrorDrawData md, uvec4 where_a, uvec4 where_b, uint fine_triangle, vec3 object,
+                         out vec2 at_a, out BeamRegion r_a, out vec2 at_b, out BeamRegion r_b) {
     const uint table = md.info.x + fine_triangle;
     const uint first = fine[table], last = fine[table + 1u];
-    vec4 best = vec4(-1.0, -1.0, -1.0, 0.0);
-    bool found = false;
+    vec4 best_a = vec4(-1.0, -1.0, -1.0, 0.0), best_b = best_a;
+    bvec2 found = bvec2(false);
     for (uint c = first; c < last; ++c) {
         const uint t = fine[c];
-        const BeamRegion candidate = mirror_region_of(where, t);
-        if (candidate.p3.w < 0.0) continue;
+        const BeamRegion candidate_a = mirror_region_of(where_a, t), candidate_b = mirror_region_of(where_b, t);
+        if (candidate_a.p3.w < 0.0 && candidate_b.p3.w < 0.0) continue;
         const vec4 l = bt_project(mirror_bt_triangle(md.info.y + t), object);
-        if (!found || bt_better(l, best)) {
-            best = l;
-            r = candidate;
+        if (candidate_a.p3.w >= 0.0 && (!found.x || bt_better(l, best_a))) {
+            best_a = l;
+            r_a = candidate_a;
+            found.x = true;
         }
-        found = true;
+        if (candidate_b.p3.w >= 0.0 && (!found.y || bt_better(l, best_b))) {
+            best_b = l;
+            r_b = candidate_b;
+            found.y = true;
+        }
     }
-    if (!found) {
-        at = vec2(0.0);
-        return false;
-    }
-    best = bt_clamped(best);
-    at = best.x * r.p12.xy + best.y * r.p12.zw + best.z * r.p3.xy;
-    return true;
+    best_a = bt_clamped(best_a);
+    best_b = bt_clamped(best_b);
+    at_a = found.x ? best_a.x * r_a.p12.xy + best_a.y * r_a.p12.zw + best_a.z * r_a.p3.xy : vec2(0.0);
+    at_b = found.y ? best_b.x * r_b.p12.xy + best_b.y * r_b.p12.zw + best_b.z * r_b.p3.xy : vec2(0.0);
+    return found;
+}
+
+bool mirror_locate(MirrorDrawData md, uvec4 where, uint fine_triangle, vec3 object, out vec2 at, out BeamRegion r) {
+    vec2 unused_at;
+    BeamRegion unused_r;
+    return mirror_locate_both(md, where, where, fine_triangle, object, at, r, unused_at, unused_r).x;
 }
 
 bool mirror_owned(ivec2 texel, BeamRegion r) {

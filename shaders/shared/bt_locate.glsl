@@ -105,14 +105,28 @@ NLBT_FN vec4 bt_project(BtTriangle t, vec3 p) {
         const float flo = bt_cubic(k, lo), fhi = bt_cubic(k, hi);
         if (flo != 0.0f && fhi != 0.0f && (flo > 0.0f) == (fhi > 0.0f)) continue;
         const bool rising = flo < fhi;
-        for (int it = 0; it < 40; ++it) {
+        // The bracket narrowed by bisection until the cubic is about its tangent there, then safeguarded Newton
+        // steps (kept inside the bracket, which each step also narrows): float precision in 8 + 8 evaluations where
+        // bisection alone takes 24 (and took 40), the same root.
+        for (int it = 0; it < 8; ++it) {
             const float mid = 0.5f * (lo + hi);
             if ((bt_cubic(k, mid) < 0.0f) == rising)
                 lo = mid;
             else
                 hi = mid;
         }
-        const vec4 l = bt_at_height(t, p, 0.5f * (lo + hi), min_det);
+        float h = 0.5f * (lo + hi);
+        for (int it = 0; it < 8; ++it) {
+            const float f = bt_cubic(k, h);
+            if ((f < 0.0f) == rising)
+                lo = h;
+            else
+                hi = h;
+            const float df = (3.0f * k.w * h + 2.0f * k.z) * h + k.y;
+            const float next = df != 0.0f ? h - f / df : 0.5f * (lo + hi);
+            h = next > lo && next < hi ? next : 0.5f * (lo + hi);
+        }
+        const vec4 l = bt_at_height(t, p, h, min_det);
         if (!found || bt_better(l, best)) best = l;
         found = true;
     }
