@@ -31,7 +31,7 @@ const std::string kBenchHelp =
     std::string(
         "usage: nlbt bench SCENE.gltf|SCENE.glb --backend vulkan|gl|embree [--frames N] [--width W]\n"
         "                  [--height H] [--json] [options]\n"
-        "       nlbt bench --scene teapot [--scale small|paper] --backend vulkan|gl [--frames N] [--json]\n"
+        "       nlbt bench --scene NAME [--scale small|paper] --backend vulkan|gl [--frames N] [--json]\n"
         "                  [options]\n"
         "\n"
         "Renders N frames (default 30) with one device and one upload of the scene, the scene advancing\n"
@@ -48,7 +48,10 @@ const std::string kBenchHelp =
         "                     fig8b, a glass sphere refracting the same scene (samples/refraction), or\n"
         "                     fig7, a bump-mapped mirror sphere in it (samples/bump_mirror; depth 1, --bt-error 1; "
         "also timed\n"
-        "                     without its normal map in the same run: without_normal_map, ratio_bump_over_smooth)\n"
+        "                     without its normal map in the same run: without_normal_map, ratio_bump_over_smooth),\n"
+        "                     or fig9a / fig9b, the waving lake seen low over the water (reflections) or looking\n"
+        "                     down into it (refraction) (samples/lake; Fresnel, depth 1; paper_table3: the paper's\n"
+        "                     row for the view)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
         "  --width W, --height H  image size (default: the scale's, or 1280x1024 for a file)\n"
@@ -114,12 +117,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(
-            Error::invalid("bench needs exactly one scene file or --scene teapot|fig7|fig8a|fig8b (see --help)"));
-    if (scene_name && *scene_name != "teapot" && *scene_name != "fig7" && *scene_name != "fig8a" &&
-        *scene_name != "fig8b")
-        return fail(
-            Error::invalid("--scene " + *scene_name + ": unknown scene (expected teapot, fig7, fig8a or fig8b)"));
+        return fail(Error::invalid("bench needs exactly one scene file or --scene NAME (" +
+                                   std::string(samples::kBuiltInSceneNames) + "; see --help)"));
+    const std::string known[] = {"teapot", "fig7", "fig8a", "fig8b", "fig9a", "fig9b"};
+    if (scene_name && std::find(std::begin(known), std::end(known), *scene_name) == std::end(known))
+        return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected " +
+                                   std::string(samples::kBuiltInSceneNames) + ")"));
     if (!scene_name && args.has("--scale")) return fail(Error::invalid("--scale applies to --scene only"));
     auto backend = args.get("--backend");
     if (!backend) return fail(Error::invalid("bench needs --backend vulkan|gl|embree"));
@@ -143,6 +146,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!warmup) return fail(warmup.error());
     const bool fig8a = scene_name && *scene_name == "fig8a", fig8b = scene_name && *scene_name == "fig8b";
     const bool fig7 = scene_name && *scene_name == "fig7";
+    const bool fig9 = scene_name && (*scene_name == "fig9a" || *scene_name == "fig9b");
+    if (fig9) {  // the lake sample's defaults (samples/lake/main.cpp)
+        preset->beam.fresnel = true;
+        preset->beam.max_depth = 1;
+        if (preset->paper) preset->beam.atlas_size = 1024;  // the paper's Table 3 for Fig. 9
+    }
     if (fig7) {  // the bump_mirror sample's defaults (samples/bump_mirror/main.cpp)
         preset->beam.max_depth = 1;
         preset->beam.bt_error_degrees = 1.0f;
@@ -185,12 +194,14 @@ int cmd_bench(const std::vector<std::string>& argv) {
     auto built = samples::build_named_scene(*scene_name, scene_options);
     if (!built) return fail(built.error());
     samples::MirrorTeapotScene s = std::move(built).value();
-    environment->apply(s.scene);
+    if (args.get("--environment")) environment->apply(s.scene);  // else the scene's own (the lake's sky)
     const std::vector<int> deforming = s.deforming_meshes();
-    request.scene_name = std::string(fig8a   ? "fig8a: two teapots"
-                                     : fig8b ? "fig8b: glass sphere"
-                                     : fig7  ? "fig7: bump-mapped mirror sphere"
-                                             : "teapot") +
+    request.scene_name = std::string(fig8a                    ? "fig8a: two teapots"
+                                     : fig8b                  ? "fig8b: glass sphere"
+                                     : fig7                   ? "fig7: bump-mapped mirror sphere"
+                                     : *scene_name == "fig9a" ? "fig9a: the lake, reflections"
+                                     : *scene_name == "fig9b" ? "fig9b: the lake, refraction"
+                                                              : "teapot") +
                          (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
         s.scene,
@@ -206,7 +217,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
         auto smooth_built = samples::build_named_scene(*scene_name, scene_options);
         if (!smooth_built) return fail(smooth_built.error());
         samples::MirrorTeapotScene smooth = std::move(smooth_built).value();
-        environment->apply(smooth.scene);
+        if (args.get("--environment")) environment->apply(smooth.scene);
         MirrorBenchRequest smooth_request = request;
         smooth_request.scene_name = "fig7 without its normal map";
         auto plain = run_mirror_bench(
@@ -221,6 +232,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
         const double smooth_fps = (*plain)["modes"]["tight"]["fps"].get<double>();
         (*report)["without_normal_map"] = *plain;
         (*report)["ratio_bump_over_smooth"] = bump_fps > 0.0 ? smooth_fps / bump_fps : 0.0;  // tight's frame times
+    }
+    if (fig9) {
+        // The paper's Table 3 row for the view (NVIDIA GeForce 8800 GTX, 1280 x 1024), beside the measured figures.
+        const bool a = *scene_name == "fig9a";
+        (*report)["paper_table3"] = {
+            {"scene_triangles", a ? 4300 : 14300}, {"beams", 450}, {"atlas", 1024}, {"fps", a ? 21.0 : 17.0}};
     }
     std::cout << report->dump() << "\n";
     return 0;

@@ -21,6 +21,10 @@ target_link_libraries(refraction PRIVATE nlbt_sample_app nlbt_warnings)
 add_executable(bump_mirror bump_mirror/main.cpp)
 target_link_libraries(bump_mirror PRIVATE nlbt_sample_app nlbt_warnings)
 
+# The Fig. 9 program: a waving lake that reflects and refracts, its BT mesh moving with the water.
+add_executable(lake lake/main.cpp)
+target_link_libraries(lake PRIVATE nlbt_sample_app nlbt_warnings)
+
 # The embedding sample: a minimal GL "engine" that draws its own scene and calls nlbt (public API only) for its mirror.
 if(TARGET nlbt_gl)
   add_executable(embed_gl embed_gl/main.cpp)

@@ -3,6 +3,7 @@
 
 #include "scenes/bump_mirror.hpp"
 #include "scenes/glass_sphere.hpp"
+#include "scenes/lake.hpp"
 #include "scenes/two_teapots.hpp"
 
 namespace nlbt::samples {
@@ -12,7 +13,12 @@ Result<MirrorTeapotScene> build_named_scene(const std::string& name, const Teapo
     if (name == "fig8a") return build_two_teapots_scene(options);
     if (name == "fig8b") return build_glass_sphere_scene(options);
     if (name == "fig7") return build_bump_mirror_scene(options);
-    return Error::invalid("--scene " + name + ": unknown scene (expected teapot, fig7, fig8a or fig8b)");
+    if (name == "fig9a" || name == "fig9b") {
+        TeapotSceneOptions lake = options;
+        lake.view = name.back();
+        return build_lake_scene(lake);
+    }
+    return Error::invalid("--scene " + name + ": unknown scene (expected " + std::string(kBuiltInSceneNames) + ")");
 }
 
 }  // namespace nlbt::samples

@@ -207,4 +207,85 @@ void pose_butterfly(Primitive& mesh, const ButterflyRig& rig, float t) {
     for (const glm::vec3& p : mesh.positions) mesh.bounds.extend(p);
 }
 
+Primitive make_water(const WaterRig& rig) {
+    Primitive p;
+    const int n = rig.cells;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const float u = float(i) / float(n), v = float(j) / float(n);
+            p.positions.push_back({-rig.half + 2.0f * rig.half * u, 0.0f, -rig.half + 2.0f * rig.half * v});
+            p.normals.push_back({0.0f, 1.0f, 0.0f});
+            p.texcoords.push_back({u, v});
+        }
+    const auto at = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
+    // Counter-clockwise seen from above (+y): x then -z; the base grid the same over every base_every-th line.
+    const auto quad = [&](std::vector<uint32_t>& out, int i, int j, int step) {
+        out.insert(out.end(), {at(i, j + step), at(i + step, j + step), at(i + step, j), at(i, j + step),
+                               at(i + step, j), at(i, j)});
+    };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) quad(p.indices, i, j, 1);
+    const int step = std::max(1, rig.base_every);
+    for (int j = 0; j + step <= n; j += step)
+        for (int i = 0; i + step <= n; i += step) quad(p.bt_indices, i, j, step);
+    pose_water(p, rig, 0.0f);
+    return p;
+}
+
+float water_height(const WaterRig& rig, float x, float z, float t) {
+    float h = 0.0f;
+    for (const WaterWave& w : rig.waves) {
+        const float k = 2.0f * kPi / w.wavelength;
+        h += w.amplitude * std::sin(k * (w.direction.x * x + w.direction.y * z - w.speed * t) + w.phase);
+    }
+    return h;
+}
+
+void pose_water(Primitive& mesh, const WaterRig& rig, float t) {
+    mesh.bounds = Aabb{};
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        glm::vec3& p = mesh.positions[v];
+        float dx = 0.0f, dz = 0.0f;  // the height's gradient
+        p.y = 0.0f;
+        for (const WaterWave& w : rig.waves) {
+            const float k = 2.0f * kPi / w.wavelength;
+            const float arg = k * (w.direction.x * p.x + w.direction.y * p.z - w.speed * t) + w.phase;
+            p.y += w.amplitude * std::sin(arg);
+            const float slope = w.amplitude * k * std::cos(arg);
+            dx += slope * w.direction.x;
+            dz += slope * w.direction.y;
+        }
+        mesh.normals[v] = glm::normalize(glm::vec3(-dx, 1.0f, -dz));
+        mesh.bounds.extend(p);
+    }
+}
+
+Primitive make_fish(int detail, float length, FishRig& rig) {
+    Primitive mesh;
+    rig.length = length;
+    rig.body = append_tube(mesh, 10 * std::max(1, detail), 8 * std::max(1, detail), {0, 1, 0});
+    pose_fish(mesh, rig, 0.0f);
+    return mesh;
+}
+
+void pose_fish(Primitive& mesh, const FishRig& rig, float t) {
+    // s = 0 at the tail, 1 at the head: the wag grows towards the tail and travels back along the body.
+    const float beat = 2.0f * kPi * rig.rate * t + rig.phase;
+    const float L = rig.length;
+    pose_tube(
+        mesh, rig.body,
+        [&](float s) {
+            const float tail = (1.0f - s) * (1.0f - s);
+            return glm::vec3((s - 0.5f) * L, 0.0f, 0.12f * L * tail * std::sin(beat + 3.0f * s));
+        },
+        [&](float s) {
+            // A spindle, fullest a third from the head, with a flared tail fin at the end.
+            const float body = 0.16f * L * std::pow(std::max(0.0f, std::sin(kPi * (0.1f + 0.88f * s))), 0.7f);
+            const float fin = 0.09f * L * std::max(0.0f, 1.0f - s / 0.12f);
+            return std::max(body, fin) + 0.01f * L;
+        });
+    mesh.bounds = Aabb{};
+    for (const glm::vec3& p : mesh.positions) mesh.bounds.extend(p);
+}
+
 }  // namespace nlbt::samples

@@ -48,4 +48,35 @@ Primitive make_butterfly(int detail, ButterflyRig& rig);
 // Flaps both wings (rotating about the body and bending along the span) and breathes the body.
 void pose_butterfly(Primitive& mesh, const ButterflyRig& rig, float t);
 
+// A water surface (the paper's Fig. 9): a square grid on y = 0 displaced by a sum of travelling sine waves, the
+// paper's "planar base mesh with procedural, sinusoidal-like vertex motions plus further mesh subdivision".
+struct WaterWave {
+    glm::vec2 direction{1.0f, 0.0f};  // on the xz plane, unit
+    float wavelength = 4.0f, amplitude = 0.05f;
+    float speed = 1.0f;  // phase speed, units a second
+    float phase = 0.0f;
+};
+struct WaterRig {
+    int cells = 48;      // fine grid cells per side
+    int base_every = 3;  // the base grid (the BT mesh, Primitive::bt_indices) takes every base_every-th line
+    float half = 10.0f;  // the square spans [-half, half] in x and z
+    std::vector<WaterWave> waves;
+};
+// The grid at rest with texcoords (0..1) and its base grid as bt_indices (cells must be a multiple of base_every);
+// counter-clockwise seen from above.
+Primitive make_water(const WaterRig& rig);
+// Heights and analytic normals at time t; bounds recomputed.
+void pose_water(Primitive& mesh, const WaterRig& rig, float t);
+// The height of the rig's surface at (x, z) and time t (pose_water's function).
+float water_height(const WaterRig& rig, float x, float z, float t);
+
+// A fish: one tube with a tapering body that wags side to side, +x forward, about `length` long.
+struct FishRig {
+    Tube body;
+    float length = 1.0f;
+    float phase = 0.0f, rate = 1.5f;  // tail beats a second
+};
+Primitive make_fish(int detail, float length, FishRig& rig);
+void pose_fish(Primitive& mesh, const FishRig& rig, float t);
+
 }  // namespace nlbt::samples

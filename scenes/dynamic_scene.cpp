@@ -1,6 +1,7 @@
 // The Fig. 1 scene (mirror teapot, walking creature, butterflies) as a function of time.
 #include "scenes/dynamic_scene.hpp"
 
+#include "scenes/scene_parts.hpp"
 #include "scenes/teapot.hpp"
 
 #include <glm/gtc/quaternion.hpp>
@@ -27,24 +28,6 @@ ScaleSettings settings_for(SceneScale scale) {
     return {4, 4, 0.6f, 1, 5};
 }
 
-SceneImage checker_image(int size, int squares) {
-    SceneImage image;
-    image.name = "checker";
-    image.width = image.height = size;
-    image.rgba.resize(size_t(size) * size_t(size) * 4);
-    const int square = size / squares;
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x) {
-            const bool light = ((x / square) + (y / square)) % 2 == 0;
-            uint8_t* p = &image.rgba[(size_t(y) * size_t(size) + size_t(x)) * 4];
-            p[0] = light ? 230 : 40;
-            p[1] = light ? 225 : 60;
-            p[2] = light ? 210 : 110;
-            p[3] = 255;
-        }
-    return image;
-}
-
 Primitive floor_grid(int cells, float half, float repeats) {
     Primitive p;
     for (int j = 0; j <= cells; ++j)
@@ -64,38 +47,6 @@ Primitive floor_grid(int cells, float half, float repeats) {
     return p;
 }
 
-int add_material(Scene& s, const std::string& name, glm::vec4 color, float metallic, float roughness) {
-    Material m;
-    m.name = name;
-    m.base_color = color;
-    m.metallic = metallic;
-    m.roughness = roughness;
-    s.materials.push_back(m);
-    return int(s.materials.size()) - 1;
-}
-
-int add_node(Scene& s, const std::string& name, int mesh) {
-    Node n;
-    n.name = name;
-    n.mesh = mesh;
-    s.nodes.push_back(n);
-    s.roots.push_back(int(s.nodes.size()) - 1);
-    return int(s.nodes.size()) - 1;
-}
-
-int add_mesh(Scene& s, const std::string& name, Primitive p) {
-    Mesh m;
-    m.name = name;
-    m.primitives.push_back(std::move(p));
-    s.meshes.push_back(std::move(m));
-    return int(s.meshes.size()) - 1;
-}
-
-// Heading that turns +x (the models' forward) into the direction of travel on the xz plane.
-glm::quat heading(glm::vec3 velocity) {
-    return glm::angleAxis(std::atan2(-velocity.z, velocity.x), glm::vec3(0.0f, 1.0f, 0.0f));
-}
-
 }  // namespace
 
 size_t MirrorTeapotScene::triangle_count() const {
@@ -106,8 +57,11 @@ size_t MirrorTeapotScene::triangle_count() const {
 }
 
 std::vector<int> MirrorTeapotScene::deforming_meshes() const {
-    std::vector<int> meshes = {creature_mesh};
+    std::vector<int> meshes;
+    if (creature_mesh >= 0) meshes.push_back(creature_mesh);
     meshes.insert(meshes.end(), butterfly_meshes.begin(), butterfly_meshes.end());
+    if (water_mesh >= 0) meshes.push_back(water_mesh);
+    meshes.insert(meshes.end(), fish_meshes.begin(), fish_meshes.end());
     return meshes;
 }
 
@@ -198,12 +152,28 @@ MirrorTeapotScene build_mirror_teapot_scene(const TeapotSceneOptions& options) {
 
 void update_mirror_teapot_scene(MirrorTeapotScene& out, float t) {
     Scene& s = out.scene;
-    pose_creature(s.meshes[size_t(out.creature_mesh)].primitives[0], out.creature, t);
-    // The creature walks a circle around the teapot, counter-clockwise seen from above.
-    const float walk = 0.3f * t, radius = 7.5f;
-    Node& creature = s.nodes[size_t(out.creature_node)];
-    creature.translation = {radius * std::cos(walk), 0.0f, -radius * std::sin(walk)};
-    creature.rotation = heading({-std::sin(walk), 0.0f, -std::cos(walk)});
+    if (out.creature_mesh >= 0) {
+        pose_creature(s.meshes[size_t(out.creature_mesh)].primitives[0], out.creature, t);
+        // The creature walks a circle around the teapot, counter-clockwise seen from above.
+        const float walk = 0.3f * t, radius = 7.5f;
+        Node& creature = s.nodes[size_t(out.creature_node)];
+        creature.translation = {radius * std::cos(walk), 0.0f, -radius * std::sin(walk)};
+        creature.rotation = heading({-std::sin(walk), 0.0f, -std::cos(walk)});
+    }
+    if (out.water_mesh >= 0) pose_water(s.meshes[size_t(out.water_mesh)].primitives[0], out.water, t);
+    for (size_t f = 0; f < out.fish.size(); ++f) {
+        const FishRig& rig = out.fish[f];
+        pose_fish(s.meshes[size_t(out.fish_meshes[f])].primitives[0], rig, t);
+        // A school circling under the water, each fish on its own radius and depth.
+        const float k = float(f);
+        const float loop_radius = 2.0f + 4.5f * std::fmod(0.7548777f * k + 0.1f, 1.0f);
+        const float speed = (0.22f + 0.12f * std::fmod(0.5698403f * k, 1.0f)) * (f % 3 == 2 ? -1.0f : 1.0f);
+        const float angle = speed * t + 2.0f * kPi * std::fmod(0.618034f * k, 1.0f);
+        const float depth = -0.7f - 0.9f * std::fmod(0.4142136f * k, 1.0f) + 0.08f * std::sin(0.9f * t + k);
+        Node& node = s.nodes[size_t(out.fish_nodes[f])];
+        node.translation = {loop_radius * std::cos(angle), depth, -loop_radius * std::sin(angle)};
+        node.rotation = heading(speed * glm::vec3(-std::sin(angle), 0.0f, -std::cos(angle)));
+    }
 
     for (size_t b = 0; b < out.butterflies.size(); ++b) {
         const ButterflyRig& rig = out.butterflies[b];
@@ -217,8 +187,9 @@ void update_mirror_teapot_scene(MirrorTeapotScene& out, float t) {
         const glm::vec3 position(loop_radius * std::cos(angle), height, -loop_radius * std::sin(angle));
         const glm::vec3 velocity = speed * glm::vec3(-std::sin(angle), 0.0f, -std::cos(angle));
         Node& node = s.nodes[size_t(out.butterfly_nodes[b])];
-        node.translation = position;
+        node.translation = out.bird_offset + glm::vec3(position.x, out.bird_height * position.y, position.z);
         node.rotation = heading(velocity);
+        node.scale = glm::vec3(out.bird_scale);
     }
 }
 

@@ -19,6 +19,9 @@ struct TeapotSceneOptions {
     // Scenes with a bump-mapped mirror (Fig. 7): its procedural bump; angle_degrees 0 leaves the mirror smooth
     // (no normal map at all).
     BumpField bump{6.0f, 8.0f, 0};
+    // The lake (Fig. 9, build_lake_scene): which of the paper's views its camera takes, 'a' (the water reflecting
+    // the birds, at a grazing angle) or 'b' (looking down through it at the fish).
+    char view = 'a';
 };
 
 // The scene and what update_mirror_teapot_scene needs to find its moving parts again.
@@ -29,9 +32,19 @@ struct MirrorTeapotScene {
     CreatureRig creature;
     std::vector<int> butterfly_meshes, butterfly_nodes;
     std::vector<ButterflyRig> butterflies;
+    // The lake's (build_lake_scene; -1 and empty elsewhere): the water surface and the fish under it.
+    int water_mesh = -1;
+    WaterRig water;
+    std::vector<int> fish_meshes, fish_nodes;
+    std::vector<FishRig> fish;
+    // The butterflies' loops moved by bird_offset with their heights scaled by bird_height, and their meshes by
+    // bird_scale (the lake's gulls are the butterflies' rig, larger and lower).
+    glm::vec3 bird_offset{0.0f};
+    float bird_height = 1.0f, bird_scale = 1.0f;
 
     size_t triangle_count() const;
-    // The meshes whose vertices update_mirror_teapot_scene rewrites (the creature's and the butterflies'):
+    // The meshes whose vertices update_mirror_teapot_scene rewrites (the creature's, the butterflies', the water's
+    // and the fish's):
     // what a renderer must re-upload after each pose (BeamRenderer::update_meshes).
     std::vector<int> deforming_meshes() const;
 };

@@ -42,7 +42,7 @@ namespace {
 
 const std::string kHelp =
     std::string(
-        "usage: nlbt view SCENE.gltf|--scene teapot|fig7|fig8a|fig8b [--backend vulkan|gl] [options]\n"
+        "usage: nlbt view SCENE.gltf|--scene NAME [--backend vulkan|gl] [options]\n"
         "\n"
         "Opens a window onto the scene, beam traced every frame (mirrors and refractors) on the backend, with its\n"
         "animations playing. Mouse: left drag orbits, right drag pans, wheel zooms. Keys: W A S D Q E fly, B next\n"
@@ -50,7 +50,8 @@ const std::string kHelp =
         "error bound, F Fresnel, Space pause, R reset the camera, H overlay, Esc quit.\n"
         "  --backend NAME     vulkan (the default) or gl\n"
         "  --scene NAME       a built-in scene instead of a file: teapot (Fig. 1), fig8a (two mirror teapots),\n"
-        "                     fig8b (a glass sphere), fig7 (a bump-mapped mirror sphere)\n"
+        "                     fig8b (a glass sphere), fig7 (a bump-mapped mirror sphere), fig9a / fig9b (the\n"
+        "                     waving lake, low over it or looking down into it; press F for its Fresnel)\n"
         "  --width W, --height H   the window's size (default 960 x 540)\n"
         "  --time SECONDS     where the animation starts (default 0)\n"
         "  --environment black|sky|FILE   what rays leaving the scene see (built-in scenes: sky)\n"

@@ -30,6 +30,7 @@ const char* g_name = "sample";
 std::function<MirrorTeapotScene(const TeapotSceneOptions&)> g_build;
 std::function<void(BeamOptions&)> g_beam_defaults;
 bool g_bump_options = false;
+bool g_view_option = false;
 
 std::string usage(const SampleProgram& p) {
     return std::string("usage: ") + p.name +
@@ -64,6 +65,11 @@ std::string usage(const SampleProgram& p) {
                              "                     0: no normal map at all, a smooth mirror)\n"
                              "  --bump-frequency F bumps per unit of its texture coordinates (default 6)\n"
                            : "") +
+           (p.view_option ? "  --view a|b         the paper's view: a (default) low over the water, its reflections of "
+                            "the\n"
+                            "                     sky, hills and gulls; b looking down through it at the fish and "
+                            "the bed\n"
+                          : "") +
            cli::kBeamOptionsHelp +
            "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
 }
@@ -86,6 +92,7 @@ struct SampleOptions {
     std::string gltf;
     BeamOptions beam;
     BumpField bump = TeapotSceneOptions{}.bump;
+    char view = 'a';
 };
 
 // Every argument checked before anything is built, so a typo costs nothing.
@@ -94,6 +101,7 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
                                            "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
     if (g_bump_options) value_options.insert({"--bump-angle", "--bump-frequency"});
+    if (g_view_option) value_options.insert("--view");
     auto parsed =
         cli::parse_args(argv, value_options, {"--help", "--compare", "--validation", "--placeholders", "--fresnel"});
     if (!parsed) return parsed.error();
@@ -125,6 +133,11 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
     if (!butterflies) return butterflies.error();
     o.butterflies = *butterflies;
+    if (g_view_option) {
+        const std::string view = args.get("--view").value_or("a");
+        if (view != "a" && view != "b") return Error::invalid("--view " + view + ": unknown view (expected a or b)");
+        o.view = view[0];
+    }
     if (g_bump_options) {
         auto angle = args.get_double("--bump-angle", o.bump.angle_degrees, 0.0, 60.0);
         if (!angle) return angle.error();
@@ -166,6 +179,7 @@ int run(const SampleOptions& o) {
     scene_options.scale = o.paper ? SceneScale::Paper : SceneScale::Small;
     scene_options.butterflies = o.butterflies;
     scene_options.bump = o.bump;
+    scene_options.view = o.view;
     MirrorTeapotScene teapot = g_build(scene_options);
     o.environment.apply(teapot.scene);
     update_mirror_teapot_scene(teapot, o.time);
@@ -264,6 +278,7 @@ int sample_main(const SampleProgram& program, int argc, char** argv) {
     g_build = program.build;
     g_beam_defaults = program.beam_defaults;
     g_bump_options = program.bump_options;
+    g_view_option = program.view_option;
     try {
         bool help = false;
         auto options = parse_options(std::vector<std::string>(argv + 1, argv + argc), &help);

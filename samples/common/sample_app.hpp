@@ -19,6 +19,8 @@ struct SampleProgram {
     std::function<void(BeamOptions&)> beam_defaults;
     // The scene has a bump-mapped mirror: --bump-angle and --bump-frequency set TeapotSceneOptions::bump.
     bool bump_options = false;
+    // The scene has several of the paper's views: --view a|b sets TeapotSceneOptions::view.
+    bool view_option = false;
 };
 
 // Parses argv (the usage text with --help), runs the frames, returns the exit code: 0 success, 1 runtime failure,

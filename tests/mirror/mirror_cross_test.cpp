@@ -6,6 +6,7 @@
 #include <nlbt/scene.hpp>
 #include "render/beam_renderer.hpp"
 #include "scenes/dynamic_scene.hpp"
+#include "scenes/lake.hpp"
 
 #include <doctest/doctest.h>
 
@@ -86,5 +87,31 @@ TEST_CASE("GL and Vulkan render the same bump-mapped mirror sphere") {
         images.push_back(encode_srgb(*image));
     }
     CHECK(test::expect_images_close("bump_sphere_cross", images[0], images[1], 2, 0.005));
+    test::check_no_messages();
+}
+
+// The lake (Fig. 9a): a moving water surface with Fresnel, its BT mesh re-posed before the frame.
+TEST_CASE("GL and Vulkan render the same moving lake") {
+    samples::MirrorTeapotScene lake = samples::build_lake_scene();
+    std::vector<Image8> images;
+    for (gpu::BackendType type : {gpu::BackendType::OpenGL, gpu::BackendType::Vulkan}) {
+        auto device = gpu::create_device(type, test::test_device_options());
+        REQUIRE_MESSAGE(device.has_value(), (device ? std::string() : device.error().message));
+        samples::update_mirror_teapot_scene(lake, 0.0f);
+        BeamOptions o;
+        o.fresnel = true;
+        o.max_depth = 1;
+        auto r = BeamRenderer::create(**device, lake.scene, o);
+        REQUIRE_MESSAGE(r.has_value(), (r ? std::string() : r.error().message));
+        samples::update_mirror_teapot_scene(lake, 2.0f);
+        REQUIRE((*r)->update_meshes(lake.deforming_meshes()).has_value());
+        EvaluateOptions eo;
+        eo.time = 2.0f;
+        eo.aspect = 4.0f / 3.0f;
+        auto image = (*r)->render(evaluate_scene(lake.scene, eo), 256, 192);
+        REQUIRE_MESSAGE(image.has_value(), (image ? std::string() : image.error().message));
+        images.push_back(encode_srgb(*image));
+    }
+    CHECK(test::expect_images_close("lake_cross", images[0], images[1], 2, 0.005));
     test::check_no_messages();
 }
