@@ -171,6 +171,7 @@ Result<std::unique_ptr<SceneRenderer>> Context::create_renderer(const Scene& sce
         auto eye = EyePass::create(*impl_->device, scene);
         if (!eye) return eye.error();
         impl->eye = std::move(eye).value();
+        impl->eye->set_shadows(options.shadows ? options.shadow_map_size : 0);
     }
     return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
 }
@@ -191,6 +192,7 @@ Result<FrameResult> SceneRenderer::render(const FrameDesc& desc) {
         out.beam_traced = true;
     } else {
         EyePassStats eye;
+        NLBT_TRY(impl_->eye->draw_shadow_map(*frame));
         auto image = impl_->eye->render(*frame, desc.width, desc.height, &eye);
         if (!image) return image.error();
         out.image = std::move(image).value();
@@ -221,7 +223,8 @@ Result<FrameResult> SceneRenderer::render_to(const FrameDesc& desc, const FrameT
         drawn = impl_->beams->render_to(*frame, desc.width, desc.height, output, pending.stats, pending.readbacks);
         out.beam_traced = true;
     } else {
-        drawn = impl_->eye->draw(*frame, desc.width, desc.height);
+        drawn = impl_->eye->draw_shadow_map(*frame);
+        if (drawn) drawn = impl_->eye->draw(*frame, desc.width, desc.height);
         // No mirror in the scene: the reflections alone are nothing (every pixel 0, 0, 0, 0).
         if (drawn)
             drawn = impl_->eye->output(*app->color, app->depth.get(), reverse,

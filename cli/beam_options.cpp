@@ -11,8 +11,9 @@ namespace nlbt::cli {
 
 const std::set<std::string>& beam_option_names() {
     static const std::set<std::string> names = {
-        "--param",  "--bounding", "--bt-triangles", "--bt-error",  "--bt-max",     "--atlas",           "--max-beams",
-        "--raster", "--lod",      "--lod-error",    "--max-depth", "--bump-split", "--bump-split-error"};
+        "--param",     "--bounding",   "--bt-triangles",     "--bt-error", "--bt-max",
+        "--atlas",     "--max-beams",  "--raster",           "--lod",      "--lod-error",
+        "--max-depth", "--bump-split", "--bump-split-error", "--shadows"};
     return names;
 }
 
@@ -33,6 +34,8 @@ const char* const kBeamOptionsHelp =
     "  --placeholders     mirrors beyond the last level in magenta instead of their base colour (debugging)\n"
     "  --fresnel          refractors also reflect, by Schlick's Fresnel term (two beams per refractor BT\n"
     "                     triangle; the Embree reference alike); default: pure refractors\n"
+    "  --shadows on|off   shadows of the first directional light (a 2048-texel shadow map; the Embree reference's\n"
+    "                     shadow rays alike); default off\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
@@ -105,6 +108,10 @@ Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defa
         } else {
             return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
         }
+    }
+    if (auto sh = args.get("--shadows")) {
+        if (*sh != "on" && *sh != "off") return Error::invalid("--shadows " + *sh + ": expected on or off");
+        o.shadows = *sh == "on";
     }
     if (auto l = args.get("--lod")) {
         if (*l != "on" && *l != "off") return Error::invalid("--lod " + *l + ": expected on or off");

@@ -23,7 +23,8 @@ int largest_channel_diff(const uint8_t* a, const uint8_t* b) {
 }  // namespace
 
 Error no_reference_error(const std::string& what) {
-    return Error::runtime(what + " needs the Embree reference, and this nlbt was built without it (NLBT_WITH_EMBREE=OFF)");
+    return Error::runtime(what +
+                          " needs the Embree reference, and this nlbt was built without it (NLBT_WITH_EMBREE=OFF)");
 }
 
 #ifdef NLBT_HAVE_EMBREE
@@ -37,6 +38,8 @@ reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int 
     options.exceeded =
         rules.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
     options.fresnel = rules.fresnel;
+    options.shadows = rules.shadows;
+    options.shadows_first_directional_only = true;  // the GPU's shadow map
     return options;
 }
 

@@ -121,6 +121,8 @@ Result<RenderResult> RenderSession::render(float time) {
     options.exceeded =
         request.beam.placeholders ? reference::ExceededShading::Placeholder : reference::ExceededShading::BaseColor;
     options.fresnel = request.beam.fresnel;
+    options.shadows = request.beam.shadows;
+    options.shadows_first_directional_only = true;  // as the GPU renderers
     auto image = reference::render_reference(scene, frame, options);
     if (!image) return image.error();
     out.render_ms = ms_since(t0);

@@ -82,6 +82,17 @@ Status validate_frame(const Scene& scene, const SceneFrame& frame, const Referen
     if (options.width <= 0 || options.height <= 0 || options.width > kMaxSize || options.height > kMaxSize)
         return Error::invalid("reference: image size " + std::to_string(options.width) + "x" +
                               std::to_string(options.height) + " is not within 1.." + std::to_string(kMaxSize));
+    if (options.caustics && !options.shadows)
+        return Error::invalid(
+            "reference: caustics need shadows (the refractors must block the light's straight path, "
+            "or what lies behind them is lit twice)");
+    if (options.caustics &&
+        (options.caustic_map_side < 16 || options.caustic_map_side > 4096 || options.caustic_slabs < 1 ||
+         options.caustic_slabs > 256 || options.caustic_photons < 1 || options.caustic_photons > 16))
+        return Error::invalid("reference: caustic map " + std::to_string(options.caustic_map_side) + " texels, " +
+                              std::to_string(options.caustic_slabs) + " slabs, " +
+                              std::to_string(options.caustic_photons) +
+                              " photons a texel side: expected 16..4096, 1..256 and 1..16");
     if (options.max_depth < 0 || options.max_depth > 1000)
         return Error::invalid("reference: max_depth " + std::to_string(options.max_depth) + " is not within 0..1000");
     if (Status s = validate_camera(frame.camera); !s) return Error::invalid("reference: " + s.error().message);

@@ -5,7 +5,7 @@
 //  - back faces of single-sided, non-refractor materials are invisible (back-face culling), winding flipped for
 //    mirrored draws; double-sided back faces shade with the negated normal (the eye pass's !gl_FrontFacing);
 //  - shading is shaders/shared/shading.glsl compiled as C++, texture lookups follow the GPU's sampling rules;
-//  - no shadows unless ReferenceOptions::shadows.
+//  - no shadows unless ReferenceOptions::shadows; no light through refractors unless ReferenceOptions::caustics.
 // Beyond the eye pass: Mirror surfaces reflect and Refractor surfaces refract (Snell, total internal reflection,
 // no Fresnel, untinted) about the interpolated normal, up to max_depth bounces; a path that needs more ends as
 // ReferenceOptions::exceeded says (by default the surface it reached, shaded as a diffuse one of its base colour:
@@ -20,6 +20,7 @@
 #include <nlbt/scene.hpp>
 #include "core/error.hpp"
 #include "core/image.hpp"
+#include "shared/caustics.glsl"
 #include "shared/scene_data.h"
 
 #include <glm/glm.hpp>
@@ -43,9 +44,22 @@ struct ReferenceOptions {
     int width = 0;
     int height = 0;
     int max_depth = 8;  // mirror/refractor bounces after the primary hit; a path needing more ends as `exceeded`
-    // Shadow rays towards every light (the eye pass has no shadows yet). Every surface occludes, from either side,
-    // mirrors and refractors included (no light through glass).
+    // Shadow rays towards every light (or only the first directional one: the GPU renderer's shadow map,
+    // BeamOptions::shadows). Every surface occludes, from either side, mirrors and refractors included (no light
+    // through glass).
     bool shadows = false;
+    bool shadows_first_directional_only = false;
+    // Light through refractors (caustics and the shadows cast through them, the paper's Fig. 9c/d): photons of the
+    // first directional light traced through one refractor (the Fresnel share if `fresnel`) onto the first surface
+    // behind it and splatted into a caustic map (shared/caustics.glsl: caustic_map_side² texels over the
+    // refractors seen along the light, caustic_slabs slabs, caustic_photons² photons a texel on a jittered grid),
+    // which the diffuse shading gathers for that light. Needs `shadows`: the refractor then blocks the light's
+    // straight path, so what lies behind it is lit by the photons alone. Photons meeting a mirror or a second
+    // refractor behind the first are dropped (one interface deep).
+    bool caustics = false;
+    int caustic_map_side = 512;
+    int caustic_slabs = 64;  // at most (fit_caustic_view)
+    int caustic_photons = 2;
     // Radiance (rgb) and alpha of rays that hit nothing where the frame's environment is Black (as the eye pass
     // clears); with Environment::Sky they see shared/environment.glsl's sky, opaque.
     glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
@@ -98,6 +112,19 @@ struct TraceResult {
     std::vector<PathVertex> path;  // filled when asked for
 };
 
+// The photon reference's caustic map (ReferenceOptions::caustics).
+struct CausticMap {
+    glsl::CausticView view{};      // view.light.w == 0: no map (no directional light or no refractor)
+    std::vector<uint32_t> values;  // fixed point (NLBT_CAUSTIC_SCALE), shared/caustics.glsl's layout
+    uint64_t photons = 0;          // traced
+    uint64_t refracted = 0;        // of those, through a refractor
+    uint64_t landed = 0;           // of those, splatted on a surface behind it inside the map
+    double splatted = 0.0;         // the photons' power summed (units of e)
+    double seconds = 0.0;
+};
+// The gathered power at p (shared/caustics.glsl's kernel): E × this × |n · l| is the irradiance there.
+float caustic_gather(const CausticMap& map, glm::vec3 p);
+
 struct RenderStats {
     uint64_t rays = 0;     // all rays cast
     double seconds = 0.0;  // wall time of tracing (scene build excluded)
@@ -123,6 +150,8 @@ public:
     TraceResult trace(const Ray& ray, bool record_path = false) const;
     // The whole picture: linear RGBA, row 0 = top.
     ImageF render(RenderStats* stats = nullptr) const;
+    // The caustic map traced at create() (ReferenceOptions::caustics; empty otherwise).
+    const CausticMap& caustic_map() const;
 
 private:
     // trace() from a ray at `depth` bounces, skipping one triangle (the surface the ray leaves).

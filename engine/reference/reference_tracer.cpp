@@ -18,12 +18,6 @@ namespace {
 
 constexpr unsigned kNoGeometry = RTC_INVALID_GEOMETRY_ID;
 
-struct Bounce {
-    glm::vec3 direction{0.0f};
-    bool total_internal_reflection = false;
-    bool valid = false;  // on the side of the surface's plane where it belongs
-};
-
 // One perfect specular bounce of unit direction d about normal n (facing the incoming side). eta = 0: mirror;
 // otherwise refraction with the ratio of indices (incoming over outgoing), reflecting on total internal reflection.
 // ng (unit geometric normal, incoming side) judges which side of the plane the result lies on.
@@ -45,6 +39,8 @@ Bounce scatter(glm::vec3 d, glm::vec3 n, glm::vec3 ng, float eta) {
     return b;
 }
 
+}  // namespace
+
 // The bounce about the shading normal, or, where that leaves on the wrong side of the triangle (interpolated
 // normals can tilt far enough), the bounce about the geometric normal, which always leaves on the right side.
 Bounce specular_bounce(const RayHit& hit, glm::vec3 d, float ior) {
@@ -60,8 +56,6 @@ Bounce specular_bounce(const RayHit& hit, glm::vec3 d, float ior) {
     return flat;
 }
 
-}  // namespace
-
 ReferenceTracer::ReferenceTracer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ReferenceTracer::~ReferenceTracer() = default;
 
@@ -75,8 +69,11 @@ Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& sc
     impl->inverse_projection = glm::inverse(frame.camera.projection(float(options.width) / float(options.height)));
     impl->environment = frame.environment;
     impl->world_lights = frame.lights;
+    for (size_t k = 0; k < frame.lights.size() && impl->first_directional < 0; ++k)
+        if (frame.lights[k].type == LightType::Directional) impl->first_directional = int(k);
     for (const WorldLight& light : frame.lights) impl->lights.push_back(to_shading_light(light));
     NLBT_TRY(impl->build(frame));
+    if (options.caustics) impl->trace_caustics(frame);
     return std::unique_ptr<ReferenceTracer>(new ReferenceTracer(std::move(impl)));
 }
 
@@ -199,8 +196,15 @@ TraceResult ReferenceTracer::trace_from(const Ray& start, int first_depth, unsig
             for (size_t k = 0; k < im.lights.size(); ++k) {
                 glm::vec3 l;
                 const glm::vec3 incident = glsl::light_incident(im.lights[k], hit->position, l);
-                if (im.options.shadows && glm::dot(hit->shading_normal, l) > 0.0f) {
-                    const WorldLight& wl = im.world_lights[k];
+                const WorldLight& wl = im.world_lights[k];
+                const bool casts = !im.options.shadows_first_directional_only || int(k) == im.first_directional;
+                if (im.options.caustics && int(k) + 1 == int(im.caustics.view.light.w)) {
+                    // Light through the refractors: the photons gathered here (the straight path is the shadow
+                    // ray's, below).
+                    const float e = caustic_gather(im.caustics, hit->position);
+                    if (e > 0.0f) color += glsl::lambert(albedo, hit->shading_normal, l, incident * e);
+                }
+                if (im.options.shadows && casts && glm::dot(hit->shading_normal, l) > 0.0f) {
                     const float distance = wl.type == LightType::Directional
                                                ? std::numeric_limits<float>::infinity()
                                                : glm::length(wl.position - hit->position) * (1.0f - 1e-5f);

@@ -49,6 +49,7 @@ struct ReferenceTracer::Impl {
     glm::mat4 inverse_projection{1.0f};  // of camera.projection at the image's aspect: camera rays unproject through it
     Environment environment = Environment::Black;  // the frame's: what rays that hit nothing see
     std::vector<WorldLight> world_lights;
+    int first_directional = -1;  // index into world_lights, -1: none
     std::vector<glsl::ShadingLight> lights;
     std::vector<GeometryRecord> geometries;  // index = Embree geometry id
     std::vector<unsigned> geometry_of_draw;  // RTC_INVALID_GEOMETRY_ID for draws without triangles
@@ -58,7 +59,11 @@ struct ReferenceTracer::Impl {
     RTCScene rtc_scene = nullptr;
     std::string device_error;  // the last message of Embree's error callback
 
+    CausticMap caustics;  // ReferenceOptions::caustics
+
     ~Impl();
+    // Traces the caustic map's photons (after build).
+    void trace_caustics(const SceneFrame& frame);
     // Fills `geometries` from the frame (already validated) and commits the Embree scene.
     Status build(const SceneFrame& frame);
     // Nearest accepted hit; skip names the triangle a secondary ray starts on (or none).
@@ -66,6 +71,15 @@ struct ReferenceTracer::Impl {
     // Whether anything at all (both sides of every surface) lies on the ray.
     bool occluded(const Ray& ray, unsigned skip_geometry, unsigned skip_triangle) const;
 };
+
+// One perfect specular bounce off a hit (reference_tracer.cpp): about the shading normal, or the geometric one where
+// the shading normal's would leave on the wrong side.
+struct Bounce {
+    glm::vec3 direction{0.0f};
+    bool total_internal_reflection = false;
+    bool valid = false;  // on the side of the surface's plane where it belongs
+};
+Bounce specular_bounce(const RayHit& hit, glm::vec3 d, float ior);
 
 // Checks everything create() promises to check; the frame may then be used without further checks.
 Status validate_frame(const Scene& scene, const SceneFrame& frame, const ReferenceOptions& options);

@@ -83,7 +83,8 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
                      {NLBT_SLOT_CHILD_BEAMS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_CHILD_ATLAS, gpu::BindingType::SampledTexture},
                      {NLBT_SLOT_SHADE_BEAMS, gpu::BindingType::StorageBuffer},
-                     {NLBT_SLOT_SHADE_REGIONS, gpu::BindingType::StorageBuffer}};
+                     {NLBT_SLOT_SHADE_REGIONS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_SHADE_SHADOW_MAP, gpu::BindingType::SampledTexture}};
     desc.push_constant_bytes = sizeof(glm::uvec4);
     desc.cull = gpu::CullMode::None;
     desc.color_formats = {gpu::Format::RGBA32Float};
@@ -152,7 +153,8 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
         return Error::invalid("atlas shading: the depth target must be D32Float of the hit target's size");
     NLBT_TRY(s.ensure_triangles(triangles.size_bytes()));
     if (!triangles.empty()) s.device->write_buffer(*s.triangles, 0, triangles.data(), triangles.size_bytes());
-    const glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
+    glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
+    set_shadow(fd, eye.shadow_view());
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
 
     if (s.shaded >= kMaxLevels)
@@ -204,6 +206,7 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
     cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.beams));
     cmd->bind_buffer(NLBT_SLOT_SHADE_REGIONS, buffer_or_empty(m.regions));
+    cmd->bind_texture(NLBT_SLOT_SHADE_SHADOW_MAP, eye.shadow_map(), eye.shadow_sampler());
     const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
                           m.child_beams && m.child_atlas && m.cell > 0 && m.columns > 0;
     const bool fresnel = children && m.fresnel && m.beams && m.regions && m.beam_count > 0;

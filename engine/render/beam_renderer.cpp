@@ -64,6 +64,9 @@ Status validate(const BeamOptions& o) {
         return Error::invalid("atlas_size " + std::to_string(o.atlas_size) +
                               ": the atlas side must be within 16..16384");
     if (o.max_beams < 1) return Error::invalid("max_beams 0: at least one beam must be allowed");
+    if (o.shadows && (o.shadow_map_size < 16 || o.shadow_map_size > 16384))
+        return Error::invalid("shadow_map_size " + std::to_string(o.shadow_map_size) +
+                              ": the shadow map's side must be within 16..16384");
     if (o.max_depth < 1 || o.max_depth > BeamOptions::kMaxDepth)
         return Error::invalid("max_depth " + std::to_string(o.max_depth) +
                               ": the beam tree's depth must be within 1.." + std::to_string(BeamOptions::kMaxDepth));
@@ -513,6 +516,7 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
     auto eye = EyePass::create(device, scene);
     if (!eye) return eye.error();
     im->eye = std::move(eye).value();
+    im->eye->set_shadows(options.shadows ? options.shadow_map_size : 0);
     NLBT_TRY(im->build_mirrors());
     im->timer = gpu::GpuTimer::create(device, Impl::kTimedStages);
     if (options.lod)
@@ -819,6 +823,8 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         st.scene_triangles += p.triangle_count();
     }
 
+    // The shadow map first: every level's shading and the composite read it.
+    NLBT_TRY(s.eye->draw_shadow_map(frame));
     auto interfaces = find_beam_interfaces(*s.scene, frame, [&](int mesh, int primitive) -> const BtMesh* {
         const auto it = s.mirror_of.find({mesh, primitive});
         return it == s.mirror_of.end() ? nullptr : &s.mirrors[it->second].bt;

@@ -59,6 +59,17 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Shader> sky_shaders[2];
     std::unique_ptr<gpu::Pipeline> sky_pipeline;
     std::unique_ptr<gpu::Texture> color, depth;
+    // The directional light's shadow map (BeamOptions::shadows): depth only, drawn with eye.vert over a frame
+    // record whose view_projection is the light's.
+    int shadow_size = 0;
+    ShadowView shadow;
+    std::unique_ptr<gpu::Texture> shadow_map;
+    std::unique_ptr<gpu::Shader> shadow_shaders[2];
+    std::unique_ptr<gpu::Pipeline> shadow_pipeline;
+    std::unique_ptr<gpu::Buffer> shadow_ubo;
+    std::unique_ptr<gpu::Sampler> shadow_nearest;  // depth formats have no linear filtering: texel fetches
+    Status create_shadow_pipeline();
+    Status upload_draws(const SceneFrame& frame);
     // The copy into an application's targets (passes/eye_output.frag), per colour format and depth; made on use.
     struct OutputPipeline {
         gpu::Format format;
@@ -256,8 +267,134 @@ Status EyePass::Impl::create_pipelines() {
                            {NLBT_SLOT_TEXCOORDS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
-                           {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture}},
+                           {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture},
+                           {NLBT_SLOT_EYE_SHADOW_MAP, gpu::BindingType::SampledTexture}},
                           "eye pass", shaders, pipelines);
+}
+
+Status EyePass::Impl::create_shadow_pipeline() {
+    if (shadow_pipeline) return ok();
+    auto v = device->create_shader({gpu::ShaderStage::Vertex, "passes/eye.vert", ""});
+    if (!v) return v.error();
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, "passes/shadow_depth.frag", ""});
+    if (!f) return f.error();
+    shadow_shaders[0] = std::move(v).value();
+    shadow_shaders[1] = std::move(f).value();
+    gpu::GraphicsPipelineDesc desc;
+    desc.vertex = shadow_shaders[0].get();
+    desc.fragment = shadow_shaders[1].get();
+    desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
+                     {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_TEXCOORDS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer}};
+    desc.push_constant_bytes = sizeof(PushData);
+    desc.cull = gpu::CullMode::None;  // every surface occludes from either side, as the reference's shadow rays
+    desc.depth_test = true;
+    desc.depth_write = true;
+    desc.depth_compare = gpu::CompareOp::Less;
+    desc.has_depth = true;
+    desc.depth_format = gpu::Format::D32Float;
+    desc.debug_name = "shadow map";
+    auto p = device->create_pipeline(desc);
+    if (!p) return p.error();
+    shadow_pipeline = std::move(p).value();
+    auto ubo = check(device->create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "shadow frame"}),
+                     "shadow frame");
+    if (!ubo) return ubo.error();
+    shadow_ubo = std::move(ubo).value();
+    auto n = check(device->create_sampler({gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge,
+                                           gpu::AddressMode::ClampToEdge}),
+                   "shadow sampler");
+    if (!n) return n.error();
+    shadow_nearest = std::move(n).value();
+    return ok();
+}
+
+Status EyePass::Impl::upload_draws(const SceneFrame& frame) {
+    // One DrawData per draw item.
+    std::vector<glsl::DrawData> records;
+    records.reserve(frame.draws.size());
+    for (const DrawItem& d : frame.draws) {
+        glsl::DrawData g{};
+        g.world = d.world;
+        g.normal_matrix = glm::mat4(d.normal_matrix);
+        const int material = scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].material;
+        g.info = glm::uvec4(material < 0 ? uint32_t(scene->materials.size()) : uint32_t(material), 0, 0, 0);
+        records.push_back(g);
+    }
+    if (records.empty()) records.emplace_back();
+    if (records.size() > draws_capacity) {
+        auto b =
+            check(device->create_buffer({records.size() * sizeof(glsl::DrawData), gpu::BufferUsageStorage, "draws"}),
+                  "draw records");
+        if (!b) return b.error();
+        draws = std::move(b).value();
+        draws_capacity = records.size();
+    }
+    device->write_buffer(*draws, 0, records.data(), records.size() * sizeof(glsl::DrawData));
+    return ok();
+}
+
+void EyePass::set_shadows(int size) {
+    impl_->shadow_size = std::max(0, size);
+    if (size <= 0) impl_->shadow = ShadowView{};
+}
+
+const ShadowView& EyePass::shadow_view() const {
+    return impl_->shadow;
+}
+
+const gpu::Texture& EyePass::shadow_map() const {
+    return impl_->shadow.light >= 0 && impl_->shadow_map ? *impl_->shadow_map : *impl_->white;
+}
+
+const gpu::Sampler& EyePass::shadow_sampler() const {
+    return impl_->shadow.light >= 0 && impl_->shadow_map ? *impl_->shadow_nearest : *impl_->white_sampler;
+}
+
+Status EyePass::draw_shadow_map(const SceneFrame& frame) {
+    Impl& s = *impl_;
+    s.shadow = fit_shadow_view(frame, s.shadow_size);
+    if (s.shadow.light < 0) return ok();
+    NLBT_TRY(s.create_shadow_pipeline());
+    const uint32_t size = uint32_t(s.shadow_size);
+    if (!s.shadow_map || s.shadow_map->desc().width != size) {
+        auto t =
+            check(s.device->create_texture({size, size, gpu::Format::D32Float,
+                                            gpu::TextureUsageDepthTarget | gpu::TextureUsageSampled, "shadow map"}),
+                  "shadow map");
+        if (!t) return t.error();
+        s.shadow_map = std::move(t).value();
+    }
+    NLBT_TRY(s.upload_draws(frame));
+    glsl::FrameData fd = make_frame_data(frame, 1.0f);
+    fd.view_projection = s.shadow.matrix;
+    s.device->write_buffer(*s.shadow_ubo, 0, &fd, sizeof(fd));
+    auto cmd = s.device->create_command_list();
+    gpu::RenderPassDesc pass;
+    pass.depth = s.shadow_map.get();
+    pass.depth_load = gpu::LoadOp::Clear;
+    pass.clear_depth = 1.0f;
+    cmd->begin_render_pass(pass);
+    cmd->bind_pipeline(*s.shadow_pipeline);
+    cmd->bind_buffer(NLBT_SLOT_FRAME, *s.shadow_ubo);
+    cmd->bind_buffer(NLBT_SLOT_POSITIONS, *s.positions);
+    cmd->bind_buffer(NLBT_SLOT_NORMALS, *s.normals);
+    cmd->bind_buffer(NLBT_SLOT_TEXCOORDS, *s.texcoords);
+    cmd->bind_buffer(NLBT_SLOT_DRAWS, *s.draws);
+    cmd->bind_index_buffer(*s.indices);
+    for (size_t i = 0; i < frame.draws.size(); ++i) {
+        const DrawItem& d = frame.draws[i];
+        const auto& r = s.ranges[size_t(d.mesh)][size_t(d.primitive)];
+        if (r.index_count == 0) continue;
+        PushData push{glm::uvec4(uint32_t(i), 0u, 0u, 0u)};
+        cmd->push_constants(&push, sizeof(push));
+        cmd->draw_indexed(r.index_count, 1, r.first_index, r.vertex_offset);
+    }
+    cmd->end_render_pass();
+    s.device->submit(*cmd);
+    return ok();
 }
 
 Status EyePass::Impl::create_mirror_pipelines() {
@@ -457,29 +594,10 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
     EyePassStats& st = stats ? *stats : local;
 
     auto t0 = Clock::now();
-    // Per-frame records: one DrawData per draw item, the camera and the lights.
-    std::vector<glsl::DrawData> draws;
-    draws.reserve(frame.draws.size());
-    for (const DrawItem& d : frame.draws) {
-        glsl::DrawData g{};
-        g.world = d.world;
-        g.normal_matrix = glm::mat4(d.normal_matrix);
-        const int material = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)].material;
-        g.info = glm::uvec4(material < 0 ? uint32_t(s.scene->materials.size()) : uint32_t(material), 0, 0, 0);
-        draws.push_back(g);
-    }
-    if (draws.empty()) draws.emplace_back();
-    if (draws.size() > s.draws_capacity) {
-        auto b =
-            check(s.device->create_buffer({draws.size() * sizeof(glsl::DrawData), gpu::BufferUsageStorage, "draws"}),
-                  "draw records");
-        if (!b) return b.error();
-        s.draws = std::move(b).value();
-        s.draws_capacity = draws.size();
-    }
-    s.device->write_buffer(*s.draws, 0, draws.data(), draws.size() * sizeof(glsl::DrawData));
-
-    const glsl::FrameData fd = make_frame_data(frame, float(width) / float(height));
+    // Per-frame records: one DrawData per draw item, the camera and the lights (and the shadow map's view).
+    NLBT_TRY(s.upload_draws(frame));
+    glsl::FrameData fd = make_frame_data(frame, float(width) / float(height));
+    set_shadow(fd, s.shadow);
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
     st.upload_ms = ms_since(t0);
 
@@ -539,6 +657,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
             cmd->bind_index_buffer(*s.indices);
             bound_pipeline = int(cull);
         }
+        cmd->bind_texture(NLBT_SLOT_EYE_SHADOW_MAP, EyePass::shadow_map(), shadow_sampler());
         if (m.base_color_texture >= 0)
             cmd->bind_texture(NLBT_SLOT_BASE_COLOR, *s.textures[size_t(m.base_color_texture)],
                               *s.samplers[size_t(m.base_color_texture)]);

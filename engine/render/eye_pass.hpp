@@ -6,6 +6,7 @@
 #include "core/image.hpp"
 #include "device/device.hpp"
 #include "device/gpu_timer.hpp"
+#include "render/shading_data.hpp"
 
 #include <memory>
 #include <vector>
@@ -56,6 +57,16 @@ public:
     // reverse-Z projection, drawn as its forward twin). reflections_only: the colour of mirror and refractor pixels
     // with alpha 1, (0, 0, 0, 0) elsewhere. Submitted, no wait.
     Status output(gpu::Texture& color, gpu::Texture* depth, bool reverse_depth, bool reflections_only = false);
+
+    // Shadows of the frame's first directional light (BeamOptions::shadows): `size` texels a side, 0 for none.
+    void set_shadows(int size);
+    // Renders the frame's shadow map (nothing without shadows or a directional light); every pass that shades this
+    // frame (draw, the atlas shading) then reads it. Call once a frame, before them. Submitted, no wait.
+    Status draw_shadow_map(const SceneFrame& frame);
+    // The view draw_shadow_map fitted (light < 0: no shadows this frame) and its map (a white texel without one).
+    const ShadowView& shadow_view() const;
+    const gpu::Texture& shadow_map() const;
+    const gpu::Sampler& shadow_sampler() const;
 
     // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
     // them. Vertex and index counts must not change.

@@ -5,6 +5,7 @@
 #include "shared/shading.glsl"
 
 #include <algorithm>
+#include <cmath>
 
 namespace nlbt {
 
@@ -34,6 +35,99 @@ glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect) {
                            0, 0);
     for (size_t i = 0; i < nl; ++i) fd.lights[i] = to_shading_light(frame.lights[i]);
     return fd;
+}
+
+namespace {
+// A unit light direction's frame: u and v across it, w = the direction itself.
+void light_frame(glm::vec3 w, glm::vec3& u, glm::vec3& v) {
+    const glm::vec3 helper = std::abs(w.y) < 0.9f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+    u = glm::normalize(glm::cross(helper, w));
+    v = glm::cross(w, u);
+}
+}  // namespace
+
+ShadowView fit_shadow_view(const SceneFrame& frame, int size) {
+    ShadowView v;
+    for (size_t i = 0; i < frame.lights.size() && i < NLBT_MAX_LIGHTS; ++i)
+        if (frame.lights[i].type == LightType::Directional) {
+            v.light = int(i);
+            break;
+        }
+    if (v.light < 0 || size <= 0) return ShadowView{};
+    // The light's frame: w along its travel, u and v across.
+    const glm::vec3 w = glm::normalize(frame.lights[size_t(v.light)].direction);
+    glm::vec3 u, vv;
+    light_frame(w, u, vv);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const DrawItem& d : frame.draws) {
+        if (d.world_bounds.empty()) continue;
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec3 p((c & 1) ? d.world_bounds.max.x : d.world_bounds.min.x,
+                              (c & 2) ? d.world_bounds.max.y : d.world_bounds.min.y,
+                              (c & 4) ? d.world_bounds.max.z : d.world_bounds.min.z);
+            const glm::vec3 q(glm::dot(p, u), glm::dot(p, vv), glm::dot(p, w));
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    }
+    if (!(lo.x <= hi.x)) return ShadowView{};
+    // Square texels, a margin of two texels, depth 0 on the light's side.
+    const float side = std::max({hi.x - lo.x, hi.y - lo.y, 1e-3f});
+    const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y));
+    v.size = size;
+    v.texel = side / float(size - 4);
+    const float half = 0.5f * side + 2.0f * v.texel;
+    const float z0 = lo.z - 2.0f * v.texel, z1 = hi.z + 2.0f * v.texel;
+    v.depth_range = z1 - z0;
+    glm::mat4 m(0.0f);  // rows: clip x, y, z, w
+    const glm::vec4 rx(u / half, -centre.x / half), ry(vv / half, -centre.y / half),
+        rz(w / v.depth_range, -z0 / v.depth_range), rw(0.0f, 0.0f, 0.0f, 1.0f);
+    m = glm::transpose(glm::mat4(rx, ry, rz, rw));
+    v.matrix = m;
+    return v;
+}
+
+glsl::CausticView fit_caustic_view(const SceneFrame& frame, int light, std::span<const Aabb> interfaces, int side,
+                                   int slabs) {
+    glsl::CausticView view{};
+    view.matrix = glm::mat4(1.0f);
+    if (light < 0 || size_t(light) >= frame.lights.size() ||
+        frame.lights[size_t(light)].type != LightType::Directional || side < 2 || slabs < 1)
+        return view;
+    const glm::vec3 w = glm::normalize(frame.lights[size_t(light)].direction);
+    glm::vec3 u, v;
+    light_frame(w, u, v);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const Aabb& b : interfaces) {
+        if (b.empty()) continue;
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec3 p((c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z);
+            const glm::vec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    }
+    if (!(lo.x <= hi.x)) return view;
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, 1e-3f});
+    // Widened by an eighth on every side: refraction moves light sideways on its way down.
+    const float texel = 1.25f * extent / float(side);
+    const float half = 0.5f * float(side) * texel;
+    const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y));
+    // Slabs 1/64 of the window deep, as many as reach from the interfaces' top past their bottom by a quarter of the
+    // window (what lies further below is out of the map), at most `slabs`.
+    const float slab = 2.0f * half / 64.0f;
+    slabs = std::min(slabs, int(std::ceil((hi.z - lo.z + 0.5f * half) / slab)) + 1);
+    const glm::vec4 rx(u / half, -centre.x / half), ry(v / half, -centre.y / half), rz(w / slab, -lo.z / slab),
+        rw(0.0f, 0.0f, 0.0f, 1.0f);
+    view.matrix = glm::transpose(glm::mat4(rx, ry, rz, rw));
+    view.params = glm::vec4(float(side), float(slabs), slab, texel * texel);
+    view.light = glm::vec4(w, float(light + 1));
+    return view;
+}
+
+void set_shadow(glsl::FrameData& fd, const ShadowView& view) {
+    fd.shadow_matrix = view.matrix;
+    fd.shadow = glm::vec4(float(view.light + 1), view.texel, float(view.size), view.depth_range);
 }
 
 uint32_t surface_kind_code(SurfaceKind kind) {

@@ -53,6 +53,12 @@ struct BeamOptions {
     // Refractors both reflect and refract, blended per pixel by Schlick's Fresnel term (the Embree reference alike,
     // ReferenceOptions::fresnel): each refractor BT triangle spawns two beams. Off: pure refractors.
     bool fresnel = false;
+    // Shadows of the frame's first directional light on every diffuse surface, in the eye pass and in every beam
+    // level's shading alike: a shadow map of shadow_map_size texels a side fitted to the frame's draws, every
+    // surface occluding from either side (mirrors and refractors too, as the reference's shadow rays:
+    // ReferenceOptions::shadows). Point and spot lights cast no shadows yet.
+    bool shadows = false;
+    int shadow_map_size = 2048;
     // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
     // vertex stage runs on one thread and is ~10x slower per pair than a CPU core, drawn as one enclosing
     // triangle a pair (CpuTriangle: 3 vertices instead of 21); else the GPU pre-pass (BeamPass's default).

@@ -223,7 +223,10 @@ int run(const SampleOptions& o) {
     for (int k = 0; k < o.frames; ++k) {
         eval.time = o.time + float(k) / 30.0f;
         if (k > 0) update_mirror_teapot_scene(teapot, eval.time);
+        const auto t_update = std::chrono::steady_clock::now();
         if (auto st = (*renderer)->update_meshes(deforming); !st) return fail(st.error());
+        const double update_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_update).count();
         const SceneFrame frame = evaluate_scene(teapot.scene, eval);
         BeamFrameStats stats;
         const auto t0 = std::chrono::steady_clock::now();
@@ -234,6 +237,7 @@ int run(const SampleOptions& o) {
         nlohmann::json entry = cli::beam_stats_json(stats);
         entry["time"] = eval.time;
         entry["ms"]["wall"] = wall_ms;
+        entry["ms"]["update_meshes"] = update_ms;  // re-uploads, and deforming mirrors' BT meshes and maps
         entry["file"] = frame_name(o, k, ".png");
         // Everything of a frame is computed before any of its files is written.
         Image8 reference_image, strip;

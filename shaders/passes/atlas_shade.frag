@@ -34,6 +34,8 @@ layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
 // The level's own beams (NLBT_SHADE_FRESNEL): the ray that reached a refractor, for its Fresnel weight.
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
+layout(NLBT_SET_BINDING(NLBT_SLOT_SHADE_SHADOW_MAP)) uniform sampler2D shadow_map;
+#include "passes/shadow_lookup.glsl"
 #include "shared/atlas_region.glsl"
 #include "passes/mirror_lookup.glsl"
 
@@ -128,7 +130,7 @@ void main() {
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], p, l);
-            color += lambert(base.rgb, n, l, e);
+            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n));
         }
     }
     out_color = vec4(color, 1.0);

@@ -6,6 +6,8 @@
 #include "shared/shading.glsl"
 
 layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
+layout(NLBT_SET_BINDING(NLBT_SLOT_EYE_SHADOW_MAP)) uniform sampler2D shadow_map;
+#include "passes/shadow_lookup.glsl"
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_DRAWS)) readonly buffer Draws { DrawData draws[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials { MaterialData materials[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_BASE_COLOR)) uniform sampler2D base_color_texture;
@@ -36,7 +38,7 @@ void main() {
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], v_world, l);
-            color += lambert(base.rgb, n, l, e);
+            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, v_world, n));
         }
     }
     out_color = vec4(color, 1.0);

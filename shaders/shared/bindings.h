@@ -12,6 +12,7 @@
 #define NLBT_SLOT_DRAWS 4       // storage: DrawData per draw item
 #define NLBT_SLOT_MATERIALS 5   // storage: MaterialData per material
 #define NLBT_SLOT_BASE_COLOR 6  // sampled texture: the draw's base colour texture (sRGB)
+#define NLBT_SLOT_EYE_SHADOW_MAP 7  // sampled texture: the directional light's shadow map (D32Float; eye.frag)
 // The environment passes (eye_sky.frag, atlas_sky.frag), which draw no material: the equirectangular environment
 // map (RGBA16Float, linear; a black texel when the frame has none), u repeating, v clamped.
 #define NLBT_SLOT_ENVIRONMENT 6
@@ -60,6 +61,7 @@
 // Atlas shading (passes/atlas_shade.*): the beam pass's hits → colours (with FRAME, MATERIALS, BASE_COLOR).
 #define NLBT_SLOT_SHADE_TRIANGLES 7  // storage: ShadeTriangle per scene triangle of the frame
 #define NLBT_SLOT_ATLAS_HITS 13      // sampled texture: the hit target (RGBA32Uint)
+#define NLBT_SLOT_SHADE_SHADOW_MAP 4  // sampled texture: the shadow map (as NLBT_SLOT_EYE_SHADOW_MAP)
 // ... and of a level with a child level (with MIRROR_DRAWS, FINE_CANDIDATES, BT_VERTICES, BT_TRIANGLES):
 #define NLBT_SLOT_CHILD_RANGES 12  // storage: ChildRange per beam of the level shaded
 #define NLBT_SLOT_SHADE_BEAMS 1    // storage: BeamInfo per beam of the level shaded (the rays' incidence: Fresnel)

@@ -13,6 +13,11 @@ struct FrameData {
     vec4 ambient;                  // rgb ambient radiance factor (multiplies albedo)
     uvec4 counts;                  // x = number of lights, y = environment (NLBT_ENV_*, shared/environment.glsl)
     ShadingLight lights[NLBT_MAX_LIGHTS];
+    // Shadow map of one directional light (passes/shadow_lookup.glsl): world → the map's clip space (x, y in
+    // [-1, 1], depth in [0, 1] from the side the light comes from).
+    mat4 shadow_matrix;
+    vec4 shadow;  // x = the shadowed light's index + 1 (0: no shadows), y = a map texel in world units, z = the map's
+                  // side in texels, w = the depth range in world units
 };
 
 NLBT_GLSL_NAMESPACE_END

@@ -8,6 +8,10 @@ target_include_directories(test_multi_bounce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 nlbt_add_test(test_bump_mirror SOURCES bump_mirror_test.cpp multi_bounce_scenes.cpp ../reference/test_scenes.cpp
   LIBS nlbt_reference PER_BACKEND)
 target_include_directories(test_bump_mirror PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
+# Shadows of a directional light: the shadow map against the reference's shadow rays.
+nlbt_add_test(test_shadows SOURCES shadow_test.cpp multi_bounce_scenes.cpp ../reference/test_scenes.cpp
+  LIBS nlbt_reference PER_BACKEND)
+target_include_directories(test_shadows PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 # The dynamic interface (Fig. 9): the lake's moving water against Embree.
 nlbt_add_test(test_lake SOURCES lake_test.cpp LIBS nlbt_scenes nlbt_reference PER_BACKEND)
 if(TARGET nlbt_gl AND TARGET nlbt_vulkan)

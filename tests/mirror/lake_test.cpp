@@ -10,6 +10,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
+
 using namespace nlbt;
 using test::fraction_within;
 
@@ -150,4 +153,49 @@ TEST_CASE("a water surface re-posed frame by frame renders as one built at that 
     CHECK(refused.error().message.find("keeps its counts") != std::string::npos);
     water.positions.push_back(last);
     test::check_no_messages();
+}
+
+// The photon reference of the lake's light (ReferenceOptions::caustics, CPU): the waves focus the sun into caustics on
+// the bed, and the light that enters the water is all there.
+TEST_CASE("the lake's photon reference: the waves focus sunlight into caustics on the bed") {
+    samples::TeapotSceneOptions so;
+    so.view = 'b';  // looking down at the bed
+    samples::MirrorTeapotScene lake = samples::build_lake_scene(so);
+    const SceneFrame frame = frame_at(lake, 1.0f);
+    reference::ReferenceOptions o;
+    o.width = kWidth;
+    o.height = kHeight;
+    o.max_depth = 1;
+    o.shadows = true;
+    o.caustics = true;
+    o.fresnel = true;
+    o.caustic_map_side = 256;
+    auto tracer = reference::ReferenceTracer::create(lake.scene, frame, o);
+    REQUIRE_MESSAGE(tracer.has_value(), (tracer ? std::string() : tracer.error().message));
+    const reference::CausticMap& map = (*tracer)->caustic_map();
+    REQUIRE(map.view.light.w == 1.0f);
+    // The bed's flat middle (2.5 deep): the gathered power's mean and spread.
+    double sum = 0.0, sum2 = 0.0, lo = 1e9, hi = 0.0;
+    int n = 0;
+    for (float x = -6.0f; x <= 6.0f; x += 0.05f)
+        for (float z = -6.0f; z <= 6.0f; z += 0.05f, ++n) {
+            const double e = reference::caustic_gather(map, {x, -2.5f, z});
+            sum += e;
+            sum2 += e * e;
+            lo = std::min(lo, e);
+            hi = std::max(hi, e);
+        }
+    const double mean = sum / n, spread = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+    MESSAGE("lake bed: gathered power mean " << mean << ", spread " << spread << ", range " << lo << " .. " << hi
+                                             << "; " << map.photons << " photons, " << map.landed << " landed, "
+                                             << map.seconds << " s");
+    // About what enters the water (the sun ~57° high: 1 - F ≈ 0.97), redistributed by the waves into bright lines
+    // and dark gaps; fish shadows darken a little of it.
+    CHECK(mean > 0.85);
+    CHECK(mean < 1.02);
+    CHECK(hi > 1.3 * mean);
+    CHECK(lo < 0.7 * mean);
+    CHECK(spread > 0.05);
+    // Its picture (the ground truth the GPU's light beams are to meet).
+    CHECK(write_png(test::artifact_dir() + "/lake_caustics.embree.png", encode_srgb((*tracer)->render())).has_value());
 }

@@ -99,4 +99,14 @@ TestScene two_spheres_under_map() {
     return t;
 }
 
+TestScene shadowed_room() {
+    TestScene t;
+    t.add(sphere({1.3f, 0, -0.4f}, 1.0f, 64, 32, t.add_material(mirror())));
+    t.add(sphere({-1.4f, 0.3f, 0.9f}, 0.6f, 48, 24, t.add_material(diffuse({0.9f, 0.5f, 0.15f}))));
+    add_room(t);
+    t.frame.camera = look_at({0.0f, 1.4f, 4.6f}, {0, -0.3f, 0}, {0, 1, 0}, 0.8f);
+    finish(t);
+    return t;
+}
+
 }  // namespace nlbt::test

@@ -17,5 +17,8 @@ TestScene two_spheres_under_map();
 // One mirror sphere in the lit room under the sky, bumped by add_procedural_bump(frequency, angle_degrees):
 // bump-mapped reflection.
 TestScene bump_sphere(float frequency, float angle_degrees);
+// A mirror sphere beside a diffuse ball in the lit room: the ball's shadow on the floor and the wall, seen directly
+// and in the mirror (shadows of the directional light).
+TestScene shadowed_room();
 
 }  // namespace nlbt::test
