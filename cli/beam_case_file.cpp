@@ -72,7 +72,8 @@ Result<BeamCaseSpec> parse_beam_case(const std::string& text, const std::string&
     if (!j.is_object()) return Error::invalid(source + ": expected a JSON object");
     static const std::set<std::string> known = {"resolution", "param", "delta_deg", "modes", "beam", "triangles"};
     for (const auto& [key, value] : j.items())
-        if (!known.count(key)) return r.error(key, "unknown key (expected resolution, param, delta_deg, modes, beam, triangles)");
+        if (!known.count(key))
+            return r.error(key, "unknown key (expected resolution, param, delta_deg, modes, beam, triangles)");
 
     BeamCaseSpec spec;
     if (j.contains("resolution")) {
@@ -86,10 +87,14 @@ Result<BeamCaseSpec> parse_beam_case(const std::string& text, const std::string&
         spec.param = j["param"].get<std::string>();
     }
     uint32_t kind = NLBT_BEAM_C0;
-    if (spec.param == "C0" || spec.param == "c0") kind = NLBT_BEAM_C0, spec.param = "C0";
-    else if (spec.param == "S3" || spec.param == "s3") kind = NLBT_BEAM_S3, spec.param = "S3";
-    else if (spec.param == "bump") kind = NLBT_BEAM_BUMP;
-    else return r.error("param", "'" + spec.param + "' is not C0, S3 or bump");
+    if (spec.param == "C0" || spec.param == "c0")
+        kind = NLBT_BEAM_C0, spec.param = "C0";
+    else if (spec.param == "S3" || spec.param == "s3")
+        kind = NLBT_BEAM_S3, spec.param = "S3";
+    else if (spec.param == "bump")
+        kind = NLBT_BEAM_BUMP;
+    else
+        return r.error("param", "'" + spec.param + "' is not C0, S3 or bump");
     if (j.contains("delta_deg")) {
         const json& v = j["delta_deg"];
         if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0 || v.get<double>() > kMaxDeltaDeg)
@@ -110,7 +115,8 @@ Result<BeamCaseSpec> parse_beam_case(const std::string& text, const std::string&
         for (const BoundMode& m : bound_modes()) spec.modes.push_back(m.code);
     }
 
-    if (!j.contains("beam") || !j["beam"].is_object()) return r.error("beam", "missing (an object with base, dirs, normals)");
+    if (!j.contains("beam") || !j["beam"].is_object())
+        return r.error("beam", "missing (an object with base, dirs, normals)");
     const json& beam = j["beam"];
     for (const auto& [key, value] : beam.items())
         if (key != "base" && key != "dirs" && key != "normals") return r.error("beam." + key, "unknown key");
@@ -148,7 +154,8 @@ Result<BeamCaseSpec> parse_beam_case(const std::string& text, const std::string&
     spec.beam.bump = glm::vec4(glm::radians(spec.delta_deg), 3.0f, 0.37f, 0.0f);
     spec.beam.kind = glm::uvec4(kind, 0u, 0u, 0u);
 
-    if (!j.contains("triangles") || !j["triangles"].is_array()) return r.error("triangles", "missing (a list of triangles)");
+    if (!j.contains("triangles") || !j["triangles"].is_array())
+        return r.error("triangles", "missing (a list of triangles)");
     const json& tris = j["triangles"];
     if (tris.size() > kMaxTriangles) return r.error("triangles", "more than " + std::to_string(kMaxTriangles));
     for (size_t i = 0; i < tris.size(); ++i) {

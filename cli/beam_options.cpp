@@ -13,7 +13,7 @@ const std::set<std::string>& beam_option_names() {
     static const std::set<std::string> names = {
         "--param",     "--bounding",   "--bt-triangles",     "--bt-error", "--bt-max",
         "--atlas",     "--max-beams",  "--raster",           "--lod",      "--lod-error",
-        "--max-depth", "--bump-split", "--bump-split-error", "--shadows"};
+        "--max-depth", "--bump-split", "--bump-split-error", "--shadows",  "--caustics"};
     return names;
 }
 
@@ -36,6 +36,9 @@ const char* const kBeamOptionsHelp =
     "                     triangle; the Embree reference alike); default: pure refractors\n"
     "  --shadows on|off   shadows of the first directional light (a 2048-texel shadow map; the Embree reference's\n"
     "                     shadow rays alike); default off\n"
+    "  --caustics on|off  light through refractors: beams from the first directional light through them, their\n"
+    "                     photons gathered on what lies behind (caustics, shadows cast through the water; the\n"
+    "                     Embree reference's photons alike); needs --shadows on; default off\n"
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
@@ -112,6 +115,10 @@ Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defa
     if (auto sh = args.get("--shadows")) {
         if (*sh != "on" && *sh != "off") return Error::invalid("--shadows " + *sh + ": expected on or off");
         o.shadows = *sh == "on";
+    }
+    if (auto c = args.get("--caustics")) {
+        if (*c != "on" && *c != "off") return Error::invalid("--caustics " + *c + ": expected on or off");
+        o.caustics = *c == "on";
     }
     if (auto l = args.get("--lod")) {
         if (*l != "on" && *l != "off") return Error::invalid("--lod " + *l + ": expected on or off");

@@ -27,6 +27,7 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
             {"beams", s.beams},
             {"bump_beams", s.bump_beams},
             {"bump_sub_beams", s.bump_sub_beams},
+            {"light_beams", s.light_beams},
             {"beams_per_level", s.beams_per_level},
             {"fragments_per_level", s.fragments_per_level},
             {"pairs_per_level", s.pairs_per_level},

@@ -117,8 +117,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(Error::invalid("bench needs exactly one scene file or --scene NAME (" +
-                                   std::string(samples::kBuiltInSceneNames) + "; see --help)"));
+        return fail(Error::invalid(
+            "bench needs exactly one scene file or --scene teapot|fig7|fig8a|fig8b|fig9a|fig9b (see --help)"));
     const std::string known[] = {"teapot", "fig7", "fig8a", "fig8b", "fig9a", "fig9b"};
     if (scene_name && std::find(std::begin(known), std::end(known), *scene_name) == std::end(known))
         return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected " +

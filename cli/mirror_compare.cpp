@@ -40,6 +40,8 @@ reference::ReferenceOptions reference_options_for(const BeamOptions& rules, int 
     options.fresnel = rules.fresnel;
     options.shadows = rules.shadows;
     options.shadows_first_directional_only = true;  // the GPU's shadow map
+    options.caustics = rules.caustics;
+    options.caustic_map_side = rules.caustic_map_size;
     return options;
 }
 

@@ -88,8 +88,10 @@ struct Canvas {
                 for (int r = 0; r < 7; ++r)
                     for (int k = 0; k < 5; ++k)
                         if (g.rows[r][k] == '#') {
-                            if (vertical) set(x + r, y - pen - k, rgb);
-                            else set(x + pen + k, y + r, rgb);
+                            if (vertical)
+                                set(x + r, y - pen - k, rgb);
+                            else
+                                set(x + pen + k, y + r, rgb);
                         }
             }
             pen += 6;

@@ -123,6 +123,8 @@ Result<RenderResult> RenderSession::render(float time) {
     options.fresnel = request.beam.fresnel;
     options.shadows = request.beam.shadows;
     options.shadows_first_directional_only = true;  // as the GPU renderers
+    options.caustics = request.beam.caustics;
+    options.caustic_map_side = request.beam.caustic_map_size;
     auto image = reference::render_reference(scene, frame, options);
     if (!image) return image.error();
     out.render_ms = ms_since(t0);

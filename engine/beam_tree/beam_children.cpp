@@ -308,8 +308,8 @@ std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldI
         for (size_t v = 0; v < wi.positions.size(); ++v) {
             clip[v] = eye.view_projection * glm::vec4(wi.positions[v], 1.0f);
             const glm::vec3 to = wi.positions[v] - eye.eye;
-            const float len = glm::length(to);
-            const glm::vec3 unit = len > 0.0f ? to / len : -wi.normals[v];
+            const float len = eye.parallel ? glm::dot(to, eye.direction) : glm::length(to);
+            const glm::vec3 unit = eye.parallel ? eye.direction : len > 0.0f ? to / len : -wi.normals[v];
             dirs[v] = scatter_vertex(wi, uint32_t(v), unit, len, false);  // the eye is outside every refractor
         }
         for (size_t t = 0; t < wi.triangle_count(); ++t) {
@@ -321,7 +321,7 @@ std::vector<Candidate> eye_children(const EyeBeam& eye, const std::vector<WorldI
             glm::vec3 u[3];
             glm::vec4 c[3];
             for (int k = 0; k < 3; ++k) {
-                u[k] = glm::normalize(wi.corner(t, k) - eye.eye);
+                u[k] = eye.parallel ? eye.direction : glm::normalize(wi.corner(t, k) - eye.eye);
                 c[k] = clip[wi.vertex(t, k)];
             }
             if (!faces(wi, t, u, false)) {

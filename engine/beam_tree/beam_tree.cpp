@@ -4,6 +4,8 @@
 
 #include "shared/beam_prepare.glsl"
 
+#include <glm/gtc/matrix_access.hpp>
+
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -243,6 +245,18 @@ Result<BeamTree> build_beam_tree(const Scene& scene, const SceneFrame& frame, st
     eye.view_projection = frame.camera.projection(options.aspect) * frame.camera.view();
     // An application's projection may be infinite or reverse-Z: culling by its far plane is left out (conservative).
     eye.far_plane = frame.camera.zfar.has_value() && !frame.camera.projection_matrix;
+    if (options.light) {
+        // The light's window as an orthographic frustum: x, y as the caustic map's, depth from a slab above the top.
+        const glsl::CausticView& v = *options.light;
+        eye.parallel = true;
+        eye.direction = glm::normalize(glm::vec3(v.light));
+        glm::mat4 clip = v.matrix;
+        clip = glm::row(clip, 2, glm::row(v.matrix, 2) + glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        eye.view_projection = clip;
+        eye.far_plane = false;
+        const glm::vec4 origin = glm::inverse(v.matrix) * glm::vec4(0.0f, 0.0f, -1.0f, 1.0f);
+        eye.eye = glm::vec3(origin) / origin.w;
+    }
     tree.eye = eye.eye;
     double cull_ms = 0.0;
     int next_group = 0;

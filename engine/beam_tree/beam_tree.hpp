@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 
 #include "shared/beam_types.h"
+#include "shared/caustics.glsl"
 
 #include <nlbt/options.hpp>
 
@@ -70,7 +71,10 @@ struct BeamTreeOptions {
     float bump_phase = 0.0f;
     // More beams than this in one level is an error (the count can grow exponentially with depth, §4.6).
     size_t max_beams_per_level = 4096;
-    AtlasOptions atlas;   // one atlas of this size per level, one region per beam of the level
+    AtlasOptions atlas;  // one atlas of this size per level, one region per beam of the level
+    // A tree of light beams (caustics): level 1 from this directional light's view (shared/caustics.glsl: its
+    // window is the frustum, rays along its direction) instead of the camera. Null: the camera's eye beam.
+    const glsl::CausticView* light = nullptr;
     float aspect = 1.0f;  // width / height of the output: the eye beam's frustum
 };
 

@@ -29,6 +29,10 @@ struct EyeBeam {
     glm::vec3 eye{0.0f};
     glm::mat4 view_projection{1.0f};
     bool far_plane = false;  // the projection has a finite far plane
+    // A directional light instead of a pinhole (BeamTreeOptions::light): rays along `direction` everywhere, the
+    // view_projection orthographic; path lengths from the plane through `eye` across the direction.
+    bool parallel = false;
+    glm::vec3 direction{0.0f};
 };
 
 // The vertex directions a parent gives one BT vertex (§4.5), before blending.

@@ -83,7 +83,7 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
                      {NLBT_SLOT_CHILD_BEAMS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_CHILD_ATLAS, gpu::BindingType::SampledTexture},
                      {NLBT_SLOT_SHADE_BEAMS, gpu::BindingType::StorageBuffer},
-                     {NLBT_SLOT_SHADE_REGIONS, gpu::BindingType::StorageBuffer},
+                     {NLBT_SLOT_SHADE_CAUSTICS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_SHADE_SHADOW_MAP, gpu::BindingType::SampledTexture}};
     desc.push_constant_bytes = sizeof(glm::uvec4);
     desc.cull = gpu::CullMode::None;
@@ -155,6 +155,7 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     if (!triangles.empty()) s.device->write_buffer(*s.triangles, 0, triangles.data(), triangles.size_bytes());
     glsl::FrameData fd = make_frame_data(frame, 1.0f);  // the camera is not used here
     set_shadow(fd, eye.shadow_view());
+    fd.caustic = eye.caustic_view();
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
 
     if (s.shaded >= kMaxLevels)
@@ -204,12 +205,12 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
     cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
     cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
-    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.beams));
-    cmd->bind_buffer(NLBT_SLOT_SHADE_REGIONS, buffer_or_empty(m.regions));
+    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.shade_beams));
+    cmd->bind_buffer(NLBT_SLOT_SHADE_CAUSTICS, eye.caustic_map());
     cmd->bind_texture(NLBT_SLOT_SHADE_SHADOW_MAP, eye.shadow_map(), eye.shadow_sampler());
     const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
                           m.child_beams && m.child_atlas && m.cell > 0 && m.columns > 0;
-    const bool fresnel = children && m.fresnel && m.beams && m.regions && m.beam_count > 0;
+    const bool fresnel = children && m.fresnel && m.shade_beams && m.beam_count > 0;
     const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u) |
                            (fresnel ? NLBT_SHADE_FRESNEL : 0u);
     for (size_t g = 0; g < s.groups.size(); ++g) {

@@ -17,8 +17,9 @@ namespace nlbt {
 // mirrors seen in it show (§4.6): the pictures of the level below, found through the composite's lookup
 // (passes/mirror_lookup.glsl). Buffers are the beam renderer's; null child buffers: no level below.
 struct AtlasLevel {
-    const gpu::Buffer* beams = nullptr;    // BeamInfo per beam (region) of the level
-    const gpu::Buffer* regions = nullptr;  // BeamRegion per beam
+    const gpu::Buffer* beams = nullptr;        // BeamInfo per beam (region) of the level
+    const gpu::Buffer* regions = nullptr;      // BeamRegion per beam
+    const gpu::Buffer* shade_beams = nullptr;  // ShadeBeam per beam (the two above in one record, for Fresnel)
     uint32_t beam_count = 0;
     const gpu::Buffer* mirror_draws = nullptr;     // MirrorDrawData per frame draw
     const gpu::Buffer* fine_candidates = nullptr;  // the fine→BT candidate lists
@@ -34,7 +35,7 @@ struct AtlasLevel {
     // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).
     bool placeholders = false;
     // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamOptions::fresnel);
-    // needs beams and regions.
+    // needs shade_beams.
     bool fresnel = false;
 };
 

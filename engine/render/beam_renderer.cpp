@@ -10,11 +10,15 @@
 #include "render/atlas_shade.hpp"
 #include "render/bump_beams.hpp"
 #include "render/bump_directions.hpp"
+#include "render/caustic_pass.hpp"
 #include "render/eye_pass.hpp"
 #include "render/frame_geometry.hpp"
+#include "render/shading_data.hpp"
 
 #include "shared/beam_bounds.glsl"
+#include "shared/beam_ray.glsl"
 #include "shared/composite_data.h"
+#include "shared/shading.glsl"
 
 #include <algorithm>
 #include <array>
@@ -64,6 +68,13 @@ Status validate(const BeamOptions& o) {
         return Error::invalid("atlas_size " + std::to_string(o.atlas_size) +
                               ": the atlas side must be within 16..16384");
     if (o.max_beams < 1) return Error::invalid("max_beams 0: at least one beam must be allowed");
+    if (o.caustics && !o.shadows)
+        return Error::invalid(
+            "caustics: light through refractors needs shadows (the refractor must block the light's "
+            "straight path, or what lies behind it is lit twice)");
+    if (o.caustics && (o.caustic_map_size < 16 || o.caustic_map_size > 4096))
+        return Error::invalid("caustic_map_size " + std::to_string(o.caustic_map_size) +
+                              ": the caustic map's side must be within 16..4096");
     if (o.shadows && (o.shadow_map_size < 16 || o.shadow_map_size > 16384))
         return Error::invalid("shadow_map_size " + std::to_string(o.shadow_map_size) +
                               ": the shadow map's side must be within 16..16384");
@@ -112,9 +123,18 @@ struct BeamRenderer::Impl {
     // Per level below the first: its beams as their parents' shading finds them ([k]: level k + 2).
     std::vector<std::unique_ptr<gpu::Buffer>> child_ranges, child_beams;
     // Per level ([k]: level k + 1): its beams and regions, for the shading's environment along their rays.
-    std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions;
+    std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions, level_shade_beams;
     std::unique_ptr<gpu::Sampler> nearest;
     BeamTargets targets;
+    // Caustics (options.caustics): the light beams' targets, their per-beam records, the splat.
+    BeamTargets light_targets;
+    std::unique_ptr<gpu::Texture> light_scratch;
+    std::unique_ptr<gpu::Buffer> light_beams, light_regions, light_shares;
+    std::unique_ptr<CausticPass> caustic_pass;
+    Status light_through_refractors(const SceneFrame& frame, const std::vector<BeamInterface>& interfaces,
+                                    FrameGeometry& geometry, const std::vector<uint8_t>& mirror_draw,
+                                    const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
+                                    BeamFrameStats& st, FrameReadbacks& pending);
     // Normal-mapped mirrors: the pass that writes their beams' rays, and the level's direction atlas it writes.
     std::unique_ptr<BumpDirectionPass> bump_pass;
     std::unique_ptr<gpu::Texture> directions;
@@ -144,7 +164,7 @@ struct BeamRenderer::Impl {
     // Renders one level's beams into targets (hits, depth).
     Status render_level(const BeamTree& tree, int level, const SceneFrame& frame, FrameGeometry& geometry,
                         const ObjectRanges& objects, const std::vector<glsl::ShadeTriangle>& shade_triangles,
-                        BeamBatch& batch, BeamFrameStats& st, FrameReadbacks& pending);
+                        BeamBatch& batch, BeamFrameStats& st, FrameReadbacks& pending, BeamTargets& into);
     // Everything of a frame but its picture's way out: the tree, the levels, the eye pass with the composite,
     // submitted without a wait; what the GPU counts goes to `pending`.
     Status draw_frame(const SceneFrame& frame, int width, int height, BeamFrameStats& st, FrameReadbacks& pending);
@@ -498,6 +518,16 @@ const BeamOptions& BeamRenderer::options() const {
     return impl_->options;
 }
 
+Result<std::vector<uint32_t>> BeamRenderer::read_caustic_map(glsl::CausticView& view) const {
+    const Impl& s = *impl_;
+    view = s.eye->caustic_view();
+    if (view.light.w == 0.0f || !s.caustic_pass || !s.caustic_pass->map()) return std::vector<uint32_t>{};
+    const size_t entries = size_t(view.params.x) * size_t(view.params.x) * size_t(view.params.y);
+    std::vector<uint32_t> values(entries);
+    s.device->read_buffer(*s.caustic_pass->map(), 0, entries * sizeof(uint32_t), values.data());
+    return values;
+}
+
 std::span<const BtMeshInfo> BeamRenderer::bt_meshes() const {
     return impl_->bt_infos;
 }
@@ -552,6 +582,14 @@ Result<std::unique_ptr<BeamRenderer>> BeamRenderer::create(gpu::Device& device, 
             {gpu::Filter::Nearest, gpu::Filter::Nearest, gpu::AddressMode::ClampToEdge, gpu::AddressMode::ClampToEdge});
         if (!s) return s.error();
         im->nearest = std::move(s).value();
+        if (options.caustics) {
+            auto lt = BeamTargets::create(device, a, a, false);
+            if (!lt) return lt.error();
+            im->light_targets = std::move(lt).value();
+            auto cp = CausticPass::create(device);
+            if (!cp) return cp.error();
+            im->caustic_pass = std::move(cp).value();
+        }
         if (std::any_of(im->mirrors.begin(), im->mirrors.end(),
                         [](const MirrorPrimitive& m) { return m.normal_texture >= 0; })) {
             if (pair_pipeline)
@@ -617,7 +655,7 @@ Status BeamRenderer::Impl::repose_mirror(size_t index) {
 Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const SceneFrame& frame,
                                         FrameGeometry& geometry, const ObjectRanges& objects,
                                         const std::vector<glsl::ShadeTriangle>& shade_triangles, BeamBatch& batch,
-                                        BeamFrameStats& st, FrameReadbacks& pending) {
+                                        BeamFrameStats& st, FrameReadbacks& pending, BeamTargets& into) {
     // The level's beams, one region each (a beam's region index is its index in the level), and their culled draws
     // in the tree's depth-first order.
     const BeamLevel& lv = tree.levels.at(size_t(level - 1));
@@ -650,7 +688,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         draw.timer = beams_timer;
         draw.mode = unsigned(options.bounding);
         draw.quick = options.quick_bound;
-        auto rendered = pairs->render(batch, fine.get(), draw, targets);
+        auto rendered = pairs->render(batch, fine.get(), draw, into);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
         st.pairs_drawn += rendered->pairs;  // after the GPU's culling
@@ -669,7 +707,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         draw.timer = beams_timer;
         draw.defer_counters = true;
         draw.directions = directions.get();
-        auto rendered = beams->render(draw, targets);
+        auto rendered = beams->render(draw, into);
         if (!rendered) return rendered.error();
         for (uint64_t px : rendered->bounding_px) st.fragments += px;
         if (rendered->counters) {
@@ -690,6 +728,92 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
     }
     st.ms.beams += ms_since(t_beams);
     return ok();
+}
+
+Status BeamRenderer::Impl::light_through_refractors(const SceneFrame& frame,
+                                                    const std::vector<BeamInterface>& interfaces,
+                                                    FrameGeometry& geometry, const std::vector<uint8_t>& mirror_draw,
+                                                    const std::vector<glsl::ShadeTriangle>& shade_triangles,
+                                                    BeamBatch& batch, BeamFrameStats& st, FrameReadbacks& pending) {
+    eye->set_caustics({}, nullptr);
+    if (!caustic_pass) return ok();
+    int light = -1;
+    for (size_t k = 0; k < frame.lights.size() && k < NLBT_MAX_LIGHTS && light < 0; ++k)
+        if (frame.lights[k].type == LightType::Directional) light = int(k);
+    std::vector<BeamInterface> refractors;
+    std::vector<Aabb> bounds;
+    for (const BeamInterface& in : interfaces)
+        if (in.kind == SurfaceKind::Refractor) {
+            refractors.push_back(in);
+            bounds.push_back(frame.draws[size_t(in.draw)].world_bounds);
+        }
+    if (light < 0 || refractors.empty()) return ok();
+    const glsl::CausticView view = fit_caustic_view(frame, light, bounds, options.caustic_map_size, 64);
+    if (view.light.w == 0.0f) return ok();
+    // Level 1 of a tree rooted at the light: each refractor BT triangle facing it refracts the light into a beam.
+    BeamTreeOptions topt;
+    topt.max_depth = 1;
+    topt.parameterization = Parameterization::C0;
+    topt.max_beams_per_level = options.max_beams;
+    topt.atlas.width = topt.atlas.height = options.atlas_size;
+    topt.light = &view;
+    auto tree = build_beam_tree(*scene, frame, refractors, topt);
+    if (!tree) return Error{tree.error().kind, "caustics: the light's beams: " + tree.error().message};
+    LightBeams lb;
+    if (!tree->levels.empty() && tree->levels[0].count > 0) {
+        const BeamLevel& lv = tree->levels[0];
+        const ObjectRanges objects = object_ranges(*tree, frame, geometry, mirror_draw, st);
+        NLBT_TRY(render_level(*tree, 1, frame, geometry, objects, shade_triangles, batch, st, pending, light_targets));
+        // Per beam: the transmitted share at its base corners (Fresnel) and its base's area across the light.
+        const glm::vec3 l(view.light);
+        std::vector<glm::vec4> shares(size_t(lv.count));
+        for (int k = 0; k < lv.count; ++k) {
+            const TreeBeam& tb = tree->beams[size_t(lv.first + k)];
+            const glm::vec3 b0 = glsl::beam_xyz(tb.beam.base[0]), b1 = glsl::beam_xyz(tb.beam.base[1]),
+                            b2 = glsl::beam_xyz(tb.beam.base[2]);
+            const float ior = refractors[size_t(tb.interface)].ior;
+            glm::vec4 share(1.0f, 1.0f, 1.0f, 0.5f * std::abs(glm::dot(glm::cross(b1 - b0, b2 - b0), l)));
+            if (options.fresnel)
+                for (int c = 0; c < 3; ++c)
+                    share[c] = 1.0f - glsl::fresnel_schlick(std::abs(glm::dot(glsl::beam_xyz(tb.beam.normals[c]), l)),
+                                                            1.0f, ior);
+            shares[size_t(tb.region)] = share;
+        }
+        NLBT_TRY(upload(light_beams, batch.beams.data(), size_t(lv.count) * sizeof(glsl::BeamInfo), "light beams"));
+        NLBT_TRY(upload(light_regions, batch.regions.data(), size_t(lv.count) * sizeof(glsl::BeamRegion),
+                        "light beam regions"));
+        NLBT_TRY(upload(light_shares, shares.data(), shares.size() * sizeof(glm::vec4), "light beam shares"));
+        // The texels a region owns (the beam pass's rule: centre inside the base), the same for every region above
+        // (below) its cell's diagonal: the layout repeats them by translation.
+        const AtlasLayout& layout = lv.atlas;
+        for (int parity = 0; parity < 2; ++parity) {
+            const AtlasRegion& region = layout.regions[size_t(std::min(parity, lv.count - 1))];
+            const glsl::BeamRegion r = beam_region(region);
+            const glm::vec2 lo =
+                glm::min(glm::min(glm::vec2(r.p12.x, r.p12.y), glm::vec2(r.p12.z, r.p12.w)), glm::vec2(r.p3.x, r.p3.y));
+            const glm::vec2 hi =
+                glm::max(glm::max(glm::vec2(r.p12.x, r.p12.y), glm::vec2(r.p12.z, r.p12.w)), glm::vec2(r.p3.x, r.p3.y));
+            uint32_t owned = 0;
+            for (int y = int(std::floor(lo.y)) - 1; y <= int(std::ceil(hi.y)); ++y)
+                for (int x = int(std::floor(lo.x)) - 1; x <= int(std::ceil(hi.x)); ++x) {
+                    const glm::vec3 w =
+                        glsl::beam_omega_2d(glm::vec2(float(x), float(y)) + 0.5f, glm::vec2(r.p12.x, r.p12.y),
+                                            glm::vec2(r.p12.z, r.p12.w), glm::vec2(r.p3.x, r.p3.y));
+                    owned += w.x >= 0.0f && w.y >= 0.0f && w.z >= 0.0f ? 1u : 0u;
+                }
+            lb.owned[parity] = owned;
+        }
+        lb.hits = light_targets.hits.get();
+        lb.beams = light_beams.get();
+        lb.regions = light_regions.get();
+        lb.shares = light_shares.get();
+        lb.count = uint32_t(lv.count);
+        lb.cell = uint32_t(layout.cell);
+        lb.columns = uint32_t(layout.cell > 0 ? layout.width / layout.cell : 0);
+        st.light_beams = size_t(lv.count);
+    }
+    lb.scratch = atlas_colors[0].get();  // overwritten by the shading of the eye's levels afterwards
+    return caustic_pass->splat(*eye, frame, view, shade_triangles, lb);
 }
 
 Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, const SceneFrame& frame, BeamBatch& batch,
@@ -915,6 +1039,9 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     // 3. The levels from the deepest up: beams into the atlas, then its shading, which reads the level below.
     if (s.timer) s.timer->begin_frame();
     s.shade->begin_frame();
+    // Light through refractors first (caustics): every level's shading gathers its photons.
+    NLBT_TRY(
+        s.light_through_refractors(frame, *interfaces, geometry, mirror_draw, shade_triangles, batch, st, pending));
     const int depth = int(tree->levels.size());
     const auto shaded = [&](int level) { return s.atlas_colors[s.atlas_colors[1] ? size_t(level) % 2 : 0].get(); };
     st.fragments_per_level.assign(size_t(depth), 0);
@@ -922,7 +1049,8 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     for (int level = depth; level >= 1; --level) {
         const uint64_t fragments_before = st.fragments;
         const size_t pairs_before = st.pairs_drawn;
-        NLBT_TRY(s.render_level(*tree, level, frame, geometry, objects, shade_triangles, batch, st, pending));
+        NLBT_TRY(
+            s.render_level(*tree, level, frame, geometry, objects, shade_triangles, batch, st, pending, s.targets));
         st.fragments_per_level[size_t(level - 1)] = st.fragments - fragments_before;
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
@@ -932,7 +1060,13 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
             if (s.level_beams.size() < size_t(level)) {
                 s.level_beams.resize(size_t(level));
                 s.level_regions.resize(size_t(level));
+                s.level_shade_beams.resize(size_t(level));
             }
+            std::vector<glsl::ShadeBeam> shade_beams(batch.beams.size());
+            for (size_t k = 0; k < shade_beams.size(); ++k) shade_beams[k] = {batch.beams[k], batch.regions[k]};
+            NLBT_TRY(s.upload(s.level_shade_beams[size_t(level - 1)], shade_beams.data(),
+                              shade_beams.size() * sizeof(glsl::ShadeBeam), "level shade beams"));
+            m.shade_beams = s.level_shade_beams[size_t(level - 1)].get();
             NLBT_TRY(s.upload(s.level_beams[size_t(level - 1)], batch.beams.data(),
                               batch.beams.size() * sizeof(glsl::BeamInfo), "level beams"));
             NLBT_TRY(s.upload(s.level_regions[size_t(level - 1)], batch.regions.data(),

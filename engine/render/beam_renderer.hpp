@@ -27,6 +27,7 @@
 #include "device/device.hpp"
 #include "render/frame_readbacks.hpp"
 #include "scene/lod.hpp"
+#include "shared/caustics.glsl"
 
 #include <cstdint>
 #include <memory>
@@ -62,6 +63,10 @@ public:
 
     // The BT mesh of each mirror/refractor primitive, as built by create (in scene order).
     std::span<const BtMeshInfo> bt_meshes() const;
+
+    // The last frame's caustic map (BeamOptions::caustics) and its view (light.w = 0: none), read back — a wait for
+    // the GPU, for tests and tools comparing it with the photon reference's.
+    Result<std::vector<uint32_t>> read_caustic_map(glsl::CausticView& view) const;
 
     // Renders `frame` (an evaluation of the scene given to create) as linear RGBA, row 0 at the top.
     // Errors (InvalidInput): a size the device cannot render; more beams than max_beams; an atlas

@@ -68,6 +68,9 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Pipeline> shadow_pipeline;
     std::unique_ptr<gpu::Buffer> shadow_ubo;
     std::unique_ptr<gpu::Sampler> shadow_nearest;  // depth formats have no linear filtering: texel fetches
+    glsl::CausticView caustic{};
+    const gpu::Buffer* caustic_buffer = nullptr;
+    std::unique_ptr<gpu::Buffer> no_caustics;  // 16 zero bytes
     Status create_shadow_pipeline();
     Status upload_draws(const SceneFrame& frame);
     // The copy into an application's targets (passes/eye_output.frag), per colour format and depth; made on use.
@@ -268,7 +271,8 @@ Status EyePass::Impl::create_pipelines() {
                            {NLBT_SLOT_DRAWS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture},
-                           {NLBT_SLOT_EYE_SHADOW_MAP, gpu::BindingType::SampledTexture}},
+                           {NLBT_SLOT_EYE_SHADOW_MAP, gpu::BindingType::SampledTexture},
+                           {NLBT_SLOT_EYE_CAUSTICS, gpu::BindingType::StorageBuffer}},
                           "eye pass", shaders, pipelines);
 }
 
@@ -334,6 +338,19 @@ Status EyePass::Impl::upload_draws(const SceneFrame& frame) {
     }
     device->write_buffer(*draws, 0, records.data(), records.size() * sizeof(glsl::DrawData));
     return ok();
+}
+
+void EyePass::set_caustics(const glsl::CausticView& view, const gpu::Buffer* map) {
+    impl_->caustic = map ? view : glsl::CausticView{};
+    impl_->caustic_buffer = map;
+}
+
+const glsl::CausticView& EyePass::caustic_view() const {
+    return impl_->caustic;
+}
+
+const gpu::Buffer& EyePass::caustic_map() const {
+    return impl_->caustic_buffer ? *impl_->caustic_buffer : *impl_->no_caustics;
 }
 
 void EyePass::set_shadows(int size) {
@@ -443,6 +460,11 @@ Result<std::unique_ptr<EyePass>> EyePass::create(gpu::Device& device, const Scen
     auto ubo = check(device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "frame"}), "frame");
     if (!ubo) return ubo.error();
     impl->frame_ubo = std::move(ubo).value();
+    auto none = check(device.create_buffer({16, gpu::BufferUsageStorage, "no caustic map"}), "caustic map");
+    if (!none) return none.error();
+    impl->no_caustics = std::move(none).value();
+    const uint32_t zeros[4] = {0, 0, 0, 0};
+    device.write_buffer(*impl->no_caustics, 0, zeros, sizeof zeros);
     return std::unique_ptr<EyePass>(new EyePass(std::move(impl)));
 }
 
@@ -598,6 +620,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
     NLBT_TRY(s.upload_draws(frame));
     glsl::FrameData fd = make_frame_data(frame, float(width) / float(height));
     set_shadow(fd, s.shadow);
+    fd.caustic = s.caustic;
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
     st.upload_ms = ms_since(t0);
 
@@ -658,6 +681,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
             bound_pipeline = int(cull);
         }
         cmd->bind_texture(NLBT_SLOT_EYE_SHADOW_MAP, EyePass::shadow_map(), shadow_sampler());
+        cmd->bind_buffer(NLBT_SLOT_EYE_CAUSTICS, caustic_map());
         if (m.base_color_texture >= 0)
             cmd->bind_texture(NLBT_SLOT_BASE_COLOR, *s.textures[size_t(m.base_color_texture)],
                               *s.samplers[size_t(m.base_color_texture)]);

@@ -67,6 +67,12 @@ public:
     const ShadowView& shadow_view() const;
     const gpu::Texture& shadow_map() const;
     const gpu::Sampler& shadow_sampler() const;
+    // The caustic map of this frame (BeamOptions::caustics: light beams' photons, engine/render/caustic_pass), read
+    // by every pass that shades it; a view without a light (light.w = 0) and null: none. The buffer must outlive the
+    // frames drawn with it. caustic_map() is a zero buffer without one.
+    void set_caustics(const glsl::CausticView& view, const gpu::Buffer* map);
+    const glsl::CausticView& caustic_view() const;
+    const gpu::Buffer& caustic_map() const;
 
     // The vertex positions and normals of this mesh changed in the Scene (a deforming object): re-uploads
     // them. Vertex and index counts must not change.

@@ -59,6 +59,13 @@ struct BeamOptions {
     // ReferenceOptions::shadows). Point and spot lights cast no shadows yet.
     bool shadows = false;
     int shadow_map_size = 2048;
+    // Light through refractors (caustics, and the shadows cast through them: the paper's Fig. 9c/d): beams from the
+    // first directional light through every refractor's BT mesh, rendered by the same nonlinear rasterizer, their
+    // hits splatted as photons into a caustic map of caustic_map_size texels a side over the refractors seen along
+    // the light, which every diffuse surface gathers (the Embree reference's photons alike, ReferenceOptions::
+    // caustics). Needs shadows (the refractor blocks the light's straight path). One interface deep.
+    bool caustics = false;
+    int caustic_map_size = 512;
     // Where the bounding polygons are computed. Unset: on the CPU (all cores) for software rasterizers, whose
     // vertex stage runs on one thread and is ~10x slower per pair than a CPU core, drawn as one enclosing
     // triangle a pair (CpuTriangle: 3 vertices instead of 21); else the GPU pre-pass (BeamPass's default).

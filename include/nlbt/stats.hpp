@@ -25,10 +25,11 @@ struct BtMeshInfo {
 };
 
 struct BeamFrameStats {
-    std::vector<BtMeshInfo> bt_meshes;          // the renderer's BT meshes (also SceneRenderer::bt_meshes)
-    size_t beams = 0;                           // beams rendered, all levels
-    size_t bump_beams = 0;                      // of those, perturbed by a normal map (bump beams)
-    size_t bump_sub_beams = 0;                  // the sub-beams those were cut into (BeamOptions::bump_split)
+    std::vector<BtMeshInfo> bt_meshes;  // the renderer's BT meshes (also SceneRenderer::bt_meshes)
+    size_t beams = 0;                   // beams rendered, all levels
+    size_t bump_beams = 0;              // of those, perturbed by a normal map (bump beams)
+    size_t bump_sub_beams = 0;          // the sub-beams those were cut into (BeamOptions::bump_split)
+    size_t light_beams = 0;  // beams from the light through refractors (BeamOptions::caustics), not in `beams`
     std::vector<int> beams_per_level;           // [k]: level k + 1
     std::vector<uint64_t> fragments_per_level;  // [k]: level k + 1's share of fragments
     std::vector<size_t> pairs_per_level;        // [k]: level k + 1's share of pairs_drawn

@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
         "Beam traces a waving lake (the paper's Fig. 9a/b): water (ior 1.33) whose grid moves with travelling\n"
         "sine waves every frame, its BT mesh the grid's coarse base moving along (no rebuild); eye rays both\n"
         "reflect (sky, hills, gulls) and refract (fish, the checkered bed), blended by Fresnel (always on\n"
-        "here), one level deep by default. Caustics and nonlinear shadows are not built yet.",
+        "here), one level deep by default. --shadows on --caustics on adds the sun's light through the water:\n"
+        "beams from the sun through the same BT mesh, whose photons draw the caustics on the bed and the fish\n"
+        "and the shadows that fish and gulls cast through the water (the paper's Fig. 9c/d).",
         [](const nlbt::samples::TeapotSceneOptions& o) { return nlbt::samples::build_lake_scene(o); },
         // The water's rays reflect or refract once and meet no further interface: one level holds them all.
         [](nlbt::BeamOptions& b) {

@@ -32,9 +32,10 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRa
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
 // The level's own beams (NLBT_SHADE_FRESNEL): the ray that reached a refractor, for its Fresnel weight.
-layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer Beams { BeamInfo beams[]; };
-layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_REGIONS)) readonly buffer Regions { BeamRegion regions[]; };
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer Beams { ShadeBeam beams[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_SHADE_SHADOW_MAP)) uniform sampler2D shadow_map;
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_CAUSTICS)) readonly buffer Caustics { uint caustic_map[]; };
+#include "passes/caustic_lookup.glsl"
 #include "passes/shadow_lookup.glsl"
 #include "shared/atlas_region.glsl"
 #include "passes/mirror_lookup.glsl"
@@ -88,9 +89,9 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, vec3 n, bool inside, 
     color = mirror_read_region(child_atlas, at, r);
     if (found.y) {
         // The Fresnel reflection beside the refraction, by Schlick's term at this texel's ray.
-        const BeamRegion own = regions[region];
+        const BeamRegion own = beams[region].region;
         const vec3 w = beam_omega_2d(vec2(gl_FragCoord.xy), own.p12.xy, own.p12.zw, own.p3.xy);
-        const vec3 d = normalize(beam_direction(beams[region], w));
+        const vec3 d = normalize(beam_direction(beams[region].info, w));
         const float ior = uintBitsToFloat(md.fresnel.y);
         const float f = fresnel_schlick(-dot(d, n), inside ? ior : 1.0, inside ? 1.0 : ior);
         color = mix(color, mirror_read_region(child_atlas, at_r, rr), f);
@@ -130,7 +131,7 @@ void main() {
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], p, l);
-            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n));
+            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n) + caustic_light(k, e, p));
         }
     }
     out_color = vec4(color, 1.0);

@@ -7,6 +7,8 @@
 
 layout(std140, NLBT_SET_BINDING(NLBT_SLOT_FRAME)) uniform Frame { FrameData frame; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_EYE_SHADOW_MAP)) uniform sampler2D shadow_map;
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_EYE_CAUSTICS)) readonly buffer Caustics { uint caustic_map[]; };
+#include "passes/caustic_lookup.glsl"
 #include "passes/shadow_lookup.glsl"
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_DRAWS)) readonly buffer Draws { DrawData draws[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials { MaterialData materials[]; };
@@ -38,7 +40,7 @@ void main() {
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], v_world, l);
-            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, v_world, n));
+            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, v_world, n) + caustic_light(k, e, v_world));
         }
     }
     out_color = vec4(color, 1.0);

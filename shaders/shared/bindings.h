@@ -13,6 +13,7 @@
 #define NLBT_SLOT_MATERIALS 5   // storage: MaterialData per material
 #define NLBT_SLOT_BASE_COLOR 6  // sampled texture: the draw's base colour texture (sRGB)
 #define NLBT_SLOT_EYE_SHADOW_MAP 7  // sampled texture: the directional light's shadow map (D32Float; eye.frag)
+#define NLBT_SLOT_EYE_CAUSTICS 8    // storage: uint caustic map (shared/caustics.glsl; eye.frag)
 // The environment passes (eye_sky.frag, atlas_sky.frag), which draw no material: the equirectangular environment
 // map (RGBA16Float, linear; a black texel when the frame has none), u repeating, v clamped.
 #define NLBT_SLOT_ENVIRONMENT 6
@@ -64,13 +65,21 @@
 #define NLBT_SLOT_SHADE_SHADOW_MAP 4  // sampled texture: the shadow map (as NLBT_SLOT_EYE_SHADOW_MAP)
 // ... and of a level with a child level (with MIRROR_DRAWS, FINE_CANDIDATES, BT_VERTICES, BT_TRIANGLES):
 #define NLBT_SLOT_CHILD_RANGES 12  // storage: ChildRange per beam of the level shaded
-#define NLBT_SLOT_SHADE_BEAMS 1    // storage: BeamInfo per beam of the level shaded (the rays' incidence: Fresnel)
-#define NLBT_SLOT_SHADE_REGIONS 2  // storage: BeamRegion per beam of the level shaded
+#define NLBT_SLOT_SHADE_BEAMS 1     // storage: ShadeBeam per beam of the level shaded (the rays' incidence: Fresnel)
+#define NLBT_SLOT_SHADE_CAUSTICS 2  // storage: uint caustic map (shared/caustics.glsl)
 #define NLBT_SLOT_CHILD_BEAMS 3    // storage: ChildBeam, per parent sorted by (draw, BT triangle)
 #define NLBT_SLOT_CHILD_ATLAS \
     14  // sampled texture: the child level's shaded atlas (the one sampled use of 14;
         // GL's texture units and Vulkan's per-pipeline layouts keep it apart from
         // PAIR_DEPTH's storage)
+
+// Caustic splat (passes/caustic_splat.frag): light beams' hits → photons in the caustic map (with FRAME, MATERIALS,
+// SHADE_TRIANGLES, ATLAS_HITS).
+#define NLBT_SLOT_CAUSTIC_BEAMS 1    // storage: BeamInfo per light beam
+#define NLBT_SLOT_CAUSTIC_REGIONS 2  // storage: BeamRegion per light beam
+#define NLBT_SLOT_CAUSTIC_MAP 3      // storage: uint caustic map, atomically added to
+#define NLBT_SLOT_CAUSTIC_SHADOW 4   // sampled texture: the shadow map (what the light reaches before the water)
+#define NLBT_SLOT_CAUSTIC_SHARES 8   // storage: vec4 per light beam: transmitted share at its corners, base area
 
 // The eye pass's output into an application's targets (passes/eye_output.frag).
 #define NLBT_SLOT_OUTPUT_COLOR 0  // sampled texture: the eye pass's picture (RGBA32Float)

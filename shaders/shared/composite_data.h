@@ -3,9 +3,16 @@
 #ifndef NLBT_COMPOSITE_DATA_H
 #define NLBT_COMPOSITE_DATA_H
 
+#include "shared/beam_pass.h"
 #include "shared/glsl_cpp.h"
 
 NLBT_GLSL_NAMESPACE_BEGIN
+
+// A beam of the level being shaded with its region (the atlas shading's Fresnel weights need both).
+struct ShadeBeam {
+    BeamInfo info;
+    BeamRegion region;
+};
 
 // A scene triangle of the frame as the atlas shading reads it: world corners and normals, texture coordinates.
 struct ShadeTriangle {

@@ -2,6 +2,7 @@
 #ifndef NLBT_FRAME_DATA_H
 #define NLBT_FRAME_DATA_H
 
+#include "shared/caustics.glsl"
 #include "shared/scene_data.h"
 
 NLBT_GLSL_NAMESPACE_BEGIN
@@ -18,6 +19,9 @@ struct FrameData {
     mat4 shadow_matrix;
     vec4 shadow;  // x = the shadowed light's index + 1 (0: no shadows), y = a map texel in world units, z = the map's
                   // side in texels, w = the depth range in world units
+    // The caustic map that light beams through refractors filled this frame (BeamOptions::caustics; light.w = 0:
+    // none), gathered by passes/caustic_lookup.glsl.
+    CausticView caustic;
 };
 
 NLBT_GLSL_NAMESPACE_END

@@ -367,10 +367,11 @@ TEST_CASE("gl: the built-in eye shaders link with the eye pass's bindings on bot
         gpu::GraphicsPipelineDesc desc;
         desc.vertex = v.get();
         desc.fragment = f.get();
-        desc.bindings = {{0, gpu::BindingType::UniformBuffer}, {1, gpu::BindingType::StorageBuffer},
-                         {2, gpu::BindingType::StorageBuffer}, {3, gpu::BindingType::StorageBuffer},
-                         {4, gpu::BindingType::StorageBuffer}, {5, gpu::BindingType::StorageBuffer},
-                         {6, gpu::BindingType::SampledTexture}};
+        desc.bindings = {{0, gpu::BindingType::UniformBuffer},  {1, gpu::BindingType::StorageBuffer},
+                         {2, gpu::BindingType::StorageBuffer},  {3, gpu::BindingType::StorageBuffer},
+                         {4, gpu::BindingType::StorageBuffer},  {5, gpu::BindingType::StorageBuffer},
+                         {6, gpu::BindingType::SampledTexture}, {7, gpu::BindingType::SampledTexture},
+                         {8, gpu::BindingType::StorageBuffer}};
         desc.push_constant_bytes = 16;
         desc.has_depth = desc.depth_test = desc.depth_write = true;
         desc.color_formats = {gpu::Format::RGBA32Float};

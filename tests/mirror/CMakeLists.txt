@@ -12,6 +12,10 @@ target_include_directories(test_bump_mirror PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 nlbt_add_test(test_shadows SOURCES shadow_test.cpp multi_bounce_scenes.cpp ../reference/test_scenes.cpp
   LIBS nlbt_reference PER_BACKEND)
 target_include_directories(test_shadows PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
+# Caustics and shadows through refractors: light beams' photons against the reference's.
+nlbt_add_test(test_caustics SOURCES caustics_test.cpp ../reference/test_scenes.cpp
+  LIBS nlbt_scenes nlbt_reference PER_BACKEND)
+target_include_directories(test_caustics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../reference)
 # The dynamic interface (Fig. 9): the lake's moving water against Embree.
 nlbt_add_test(test_lake SOURCES lake_test.cpp LIBS nlbt_scenes nlbt_reference PER_BACKEND)
 if(TARGET nlbt_gl AND TARGET nlbt_vulkan)

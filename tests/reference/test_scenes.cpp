@@ -189,4 +189,23 @@ reference::ReferenceOptions options(int width, int height) {
     return o;
 }
 
+// A flat square of water (y = 0, 4 across) over a diffuse bed 1 below it (8 across), the light travelling along
+// `light`; optionally an opaque square (0.6 across) 1 above the water's centre.
+TestScene flat_pond(glm::vec3 light, bool occluder) {
+    TestScene s;
+    Material water = refractor(1.33f);
+    s.add(quad({-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, s.add_material(water)));
+    s.add(quad({-4, -1, 4}, {8, 0, 0}, {0, 0, -8}, s.add_material(diffuse({0.8f, 0.8f, 0.8f}))));
+    if (occluder)
+        s.add(quad({-0.3f, 1, 0.3f}, {0.6f, 0, 0}, {0, 0, -0.6f}, s.add_material(diffuse({0.2f, 0.2f, 0.2f}, true))));
+    s.frame.lights = {directional(glm::normalize(light), {1, 1, 1}, 3.0f)};
+    s.frame.camera = look_at({0.0f, 6.0f, 0.01f}, {0, 0, 0}, {0, 0, -1}, 1.2f);
+    for (DrawItem& d : s.frame.draws) {
+        for (const glm::vec3& p : s.scene.meshes[size_t(d.mesh)].primitives[0].positions)
+            d.world_bounds.extend(glm::vec3(d.world * glm::vec4(p, 1.0f)));
+        s.frame.bounds.extend(d.world_bounds);
+    }
+    return s;
+}
+
 }  // namespace nlbt::test

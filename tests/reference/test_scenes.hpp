@@ -48,4 +48,9 @@ CameraView look_at(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float yfov, fl
 
 reference::ReferenceOptions options(int width, int height);
 
+// A flat square of water (ior 1.33; y = 0, 4 across) over a diffuse bed 1 below it (8 across), one directional light
+// travelling along `light`, a camera 7 above the bed looking down; optionally an opaque square (0.6 across) 1 above
+// the water's centre. World bounds filled.
+TestScene flat_pond(glm::vec3 light, bool occluder);
+
 }  // namespace nlbt::test
