@@ -117,34 +117,8 @@ MirrorTeapotScene build_mirror_teapot_scene(const TeapotSceneOptions& options) {
         out.butterflies.push_back(rig);
     }
 
-    Camera camera;
-    camera.name = "camera";
-    camera.yfov = 0.75f;
-    camera.znear = 0.1f;
-    camera.zfar = 200.0f;
-    s.cameras.push_back(camera);
-    Node camera_node;
-    camera_node.name = "camera";
-    camera_node.camera = 0;
-    camera_node.translation = {0.0f, 4.5f, 15.0f};
-    camera_node.rotation = glm::angleAxis(-0.2f, glm::vec3(1.0f, 0.0f, 0.0f));  // looks down a little
-    s.nodes.push_back(camera_node);
-    s.roots.push_back(int(s.nodes.size()) - 1);
-
-    Light sun;
-    sun.name = "sun";
-    sun.type = LightType::Directional;
-    sun.intensity = 3.0f;
-    sun.color = {1.0f, 0.96f, 0.9f};
-    s.lights.push_back(sun);
-    Node light_node;
-    light_node.name = "sun";
-    light_node.light = 0;
-    // Directional lights shine down their node's -z: tilt it to come from above and the side.
-    light_node.rotation =
-        glm::angleAxis(0.5f, glm::vec3(0.0f, 1.0f, 0.0f)) * glm::angleAxis(-1.0f, glm::vec3(1.0f, 0.0f, 0.0f));
-    s.nodes.push_back(light_node);
-    s.roots.push_back(int(s.nodes.size()) - 1);
+    add_camera(s, {0.0f, 4.5f, 15.0f}, -0.2f);  // looks down a little
+    add_sun(s);
 
     update_mirror_teapot_scene(out, 0.0f);
     return out;

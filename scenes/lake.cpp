@@ -138,38 +138,11 @@ MirrorTeapotScene build_lake_scene(const TeapotSceneOptions& options) {
         out.butterflies.push_back(rig);
     }
 
-    Camera camera;
-    camera.name = "camera";
-    camera.yfov = 0.75f;
-    camera.znear = 0.1f;
-    camera.zfar = 200.0f;
-    s.cameras.push_back(camera);
-    Node camera_node;
-    camera_node.name = "camera";
-    camera_node.camera = 0;
-    if (options.view == 'b') {
-        camera_node.translation = {0.0f, 6.5f, 7.0f};
-        camera_node.rotation = glm::angleAxis(-0.95f, glm::vec3(1.0f, 0.0f, 0.0f));
-    } else {
-        camera_node.translation = {0.0f, 1.5f, 12.0f};
-        camera_node.rotation = glm::angleAxis(-0.1f, glm::vec3(1.0f, 0.0f, 0.0f));
-    }
-    s.nodes.push_back(camera_node);
-    s.roots.push_back(int(s.nodes.size()) - 1);
-
-    Light sun;
-    sun.name = "sun";
-    sun.type = LightType::Directional;
-    sun.intensity = 3.0f;
-    sun.color = {1.0f, 0.96f, 0.9f};
-    s.lights.push_back(sun);
-    Node light_node;
-    light_node.name = "sun";
-    light_node.light = 0;
-    light_node.rotation =
-        glm::angleAxis(0.5f, glm::vec3(0.0f, 1.0f, 0.0f)) * glm::angleAxis(-1.0f, glm::vec3(1.0f, 0.0f, 0.0f));
-    s.nodes.push_back(light_node);
-    s.roots.push_back(int(s.nodes.size()) - 1);
+    if (options.view == 'b')
+        add_camera(s, {0.0f, 6.5f, 7.0f}, -0.95f);
+    else
+        add_camera(s, {0.0f, 1.5f, 12.0f}, -0.1f);
+    add_sun(s);
 
     update_mirror_teapot_scene(out, 0.0f);
     return out;

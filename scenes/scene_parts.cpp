@@ -57,6 +57,39 @@ int add_mesh(Scene& s, const std::string& name, Primitive p) {
     return int(s.meshes.size()) - 1;
 }
 
+void add_camera(Scene& s, glm::vec3 position, float pitch) {
+    Camera camera;
+    camera.name = "camera";
+    camera.yfov = 0.75f;
+    camera.znear = 0.1f;
+    camera.zfar = 200.0f;
+    s.cameras.push_back(camera);
+    Node node;
+    node.name = "camera";
+    node.camera = int(s.cameras.size()) - 1;
+    node.translation = position;
+    node.rotation = glm::angleAxis(pitch, glm::vec3(1.0f, 0.0f, 0.0f));
+    s.nodes.push_back(node);
+    s.roots.push_back(int(s.nodes.size()) - 1);
+}
+
+void add_sun(Scene& s) {
+    Light sun;
+    sun.name = "sun";
+    sun.type = LightType::Directional;
+    sun.intensity = 3.0f;
+    sun.color = {1.0f, 0.96f, 0.9f};
+    s.lights.push_back(sun);
+    Node node;
+    node.name = "sun";
+    node.light = int(s.lights.size()) - 1;
+    // Directional lights shine down their node's -z: tilt it to come from above and the side.
+    node.rotation =
+        glm::angleAxis(0.5f, glm::vec3(0.0f, 1.0f, 0.0f)) * glm::angleAxis(-1.0f, glm::vec3(1.0f, 0.0f, 0.0f));
+    s.nodes.push_back(node);
+    s.roots.push_back(int(s.nodes.size()) - 1);
+}
+
 // Heading that turns +x (the models' forward) into the direction of travel on the xz plane.
 glm::quat heading(glm::vec3 velocity) {
     return glm::angleAxis(std::atan2(-velocity.z, velocity.x), glm::vec3(0.0f, 1.0f, 0.0f));

@@ -16,6 +16,11 @@ int add_material(Scene& s, const std::string& name, glm::vec4 color, float metal
 int add_mesh(Scene& s, const std::string& name, Primitive p);
 // A root node showing `mesh` (-1: none).
 int add_node(Scene& s, const std::string& name, int mesh);
+// The scene's camera (yfov 0.75, near 0.1, far 200) on a root node at `position`, looking down -z pitched by `pitch`
+// radians about x (negative: down).
+void add_camera(Scene& s, glm::vec3 position, float pitch);
+// The built-in scenes' sun: a directional light (3 lux, warm white) from above and the side, on a root node.
+void add_sun(Scene& s);
 // The rotation that turns +x (the models' forward) into the direction of travel on the xz plane.
 glm::quat heading(glm::vec3 velocity);
 
