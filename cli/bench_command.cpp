@@ -49,8 +49,8 @@ const std::string kBenchHelp =
         "                     fig7, a bump-mapped mirror sphere in it (samples/bump_mirror; depth 1, --bt-error 1; "
         "also timed\n"
         "                     without its normal map in the same run: without_normal_map, ratio_bump_over_smooth),\n"
-        "                     or fig9a / fig9b, the waving lake seen low over the water (reflections) or looking\n"
-        "                     down into it (refraction) (samples/lake; Fresnel, depth 1; paper_table3: the paper's\n"
+        "                     or fig9a / fig9b / fig9c / fig9d, the waving lake's four views (samples/lake --view;\n"
+        "                     Fresnel, depth 1; c and d with --shadows on --caustics on; paper_table3: the paper's\n"
         "                     row for the view)\n"
         "  --scale S          small (about 2.4K triangles, 320x240) or paper (about 78K triangles,\n"
         "                     1280x1024, 2000 BT triangles, a 2048 atlas); default small\n"
@@ -117,9 +117,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (scene_name && !args.positional.empty())
         return fail(Error::invalid("bench takes a scene file or --scene, not both (see --help)"));
     if (!scene_name && args.positional.size() != 1)
-        return fail(Error::invalid(
-            "bench needs exactly one scene file or --scene teapot|fig7|fig8a|fig8b|fig9a|fig9b (see --help)"));
-    const std::string known[] = {"teapot", "fig7", "fig8a", "fig8b", "fig9a", "fig9b"};
+        return fail(
+            Error::invalid("bench needs exactly one scene file or --scene "
+                           "teapot|fig7|fig8a|fig8b|fig9a|fig9b|fig9c|fig9d (see --help)"));
+    const std::string known[] = {"teapot", "fig7", "fig8a", "fig8b", "fig9a", "fig9b", "fig9c", "fig9d"};
     if (scene_name && std::find(std::begin(known), std::end(known), *scene_name) == std::end(known))
         return fail(Error::invalid("--scene " + *scene_name + ": unknown scene (expected " +
                                    std::string(samples::kBuiltInSceneNames) + ")"));
@@ -146,10 +147,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (!warmup) return fail(warmup.error());
     const bool fig8a = scene_name && *scene_name == "fig8a", fig8b = scene_name && *scene_name == "fig8b";
     const bool fig7 = scene_name && *scene_name == "fig7";
-    const bool fig9 = scene_name && (*scene_name == "fig9a" || *scene_name == "fig9b");
+    const bool fig9 = scene_name && scene_name->rfind("fig9", 0) == 0;
     if (fig9) {  // the lake sample's defaults (samples/lake/main.cpp)
         preset->beam.fresnel = true;
         preset->beam.max_depth = 1;
+        // Views c and d: the light through the water (caustics, shadows cast through it).
+        if (*scene_name == "fig9c" || *scene_name == "fig9d") preset->beam.shadows = preset->beam.caustics = true;
         if (preset->paper) preset->beam.atlas_size = 1024;  // the paper's Table 3 for Fig. 9
     }
     if (fig7) {  // the bump_mirror sample's defaults (samples/bump_mirror/main.cpp)
@@ -201,6 +204,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
                                      : fig7                   ? "fig7: bump-mapped mirror sphere"
                                      : *scene_name == "fig9a" ? "fig9a: the lake, reflections"
                                      : *scene_name == "fig9b" ? "fig9b: the lake, refraction"
+                                     : *scene_name == "fig9c" ? "fig9c: the lake, caustics on the whale and the bed"
+                                     : *scene_name == "fig9d" ? "fig9d: the lake, gulls' shadows through the water"
                                                               : "teapot") +
                          (preset->paper ? " (paper scale)" : " (small scale)");
     auto report = run_mirror_bench(
@@ -235,9 +240,12 @@ int cmd_bench(const std::vector<std::string>& argv) {
     }
     if (fig9) {
         // The paper's Table 3 row for the view (NVIDIA GeForce 8800 GTX, 1280 x 1024), beside the measured figures.
-        const bool a = *scene_name == "fig9a";
+        // Table 3: Fig. 9 (a) 4.3K, 450 beams, 21 fps; (b) 14.3K, 450, 17; (c) 10.2K, 1922, 16; (d) 28K, 800, 29.
+        const int k = (*scene_name)[4] - 'a';
+        const int triangles[4] = {4300, 14300, 10200, 28000}, beams[4] = {450, 450, 1922, 800};
+        const double fps[4] = {21.0, 17.0, 16.0, 29.0};
         (*report)["paper_table3"] = {
-            {"scene_triangles", a ? 4300 : 14300}, {"beams", 450}, {"atlas", 1024}, {"fps", a ? 21.0 : 17.0}};
+            {"scene_triangles", triangles[k]}, {"beams", beams[k]}, {"atlas", 1024}, {"fps", fps[k]}};
     }
     std::cout << report->dump() << "\n";
     return 0;

@@ -13,7 +13,7 @@ Result<MirrorTeapotScene> build_named_scene(const std::string& name, const Teapo
     if (name == "fig8a") return build_two_teapots_scene(options);
     if (name == "fig8b") return build_glass_sphere_scene(options);
     if (name == "fig7") return build_bump_mirror_scene(options);
-    if (name == "fig9a" || name == "fig9b") {
+    if (name == "fig9a" || name == "fig9b" || name == "fig9c" || name == "fig9d") {
         TeapotSceneOptions lake = options;
         lake.view = name.back();
         return build_lake_scene(lake);

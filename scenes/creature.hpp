@@ -75,6 +75,8 @@ struct FishRig {
     Tube body;
     float length = 1.0f;
     float phase = 0.0f, rate = 1.5f;  // tail beats a second
+    // Its loop under the water (update_mirror_teapot_scene); 0: spread by the fish's index.
+    float loop_radius = 0.0f, depth = 0.0f, speed = 0.0f;
 };
 Primitive make_fish(int detail, float length, FishRig& rig);
 void pose_fish(Primitive& mesh, const FishRig& rig, float t);

@@ -140,10 +140,14 @@ void update_mirror_teapot_scene(MirrorTeapotScene& out, float t) {
         pose_fish(s.meshes[size_t(out.fish_meshes[f])].primitives[0], rig, t);
         // A school circling under the water, each fish on its own radius and depth.
         const float k = float(f);
-        const float loop_radius = 2.0f + 4.5f * std::fmod(0.7548777f * k + 0.1f, 1.0f);
-        const float speed = (0.22f + 0.12f * std::fmod(0.5698403f * k, 1.0f)) * (f % 3 == 2 ? -1.0f : 1.0f);
+        const float loop_radius =
+            rig.loop_radius > 0.0f ? rig.loop_radius : 2.0f + 4.5f * std::fmod(0.7548777f * k + 0.1f, 1.0f);
+        const float speed = rig.speed != 0.0f
+                                ? rig.speed
+                                : (0.22f + 0.12f * std::fmod(0.5698403f * k, 1.0f)) * (f % 3 == 2 ? -1.0f : 1.0f);
         const float angle = speed * t + 2.0f * kPi * std::fmod(0.618034f * k, 1.0f);
-        const float depth = -0.7f - 0.9f * std::fmod(0.4142136f * k, 1.0f) + 0.08f * std::sin(0.9f * t + k);
+        const float depth = (rig.depth < 0.0f ? rig.depth : -0.7f - 0.9f * std::fmod(0.4142136f * k, 1.0f)) +
+                            0.08f * std::sin(0.9f * t + k);
         Node& node = s.nodes[size_t(out.fish_nodes[f])];
         node.translation = {loop_radius * std::cos(angle), depth, -loop_radius * std::sin(angle)};
         node.rotation = heading(speed * glm::vec3(-std::sin(angle), 0.0f, -std::cos(angle)));

@@ -20,7 +20,8 @@ struct TeapotSceneOptions {
     // (no normal map at all).
     BumpField bump{6.0f, 8.0f, 0};
     // The lake (Fig. 9, build_lake_scene): which of the paper's views its camera takes, 'a' (the water reflecting
-    // the birds, at a grazing angle) or 'b' (looking down through it at the fish).
+    // the birds, at a grazing angle), 'b' (looking down through it at the fish), 'c' (the whale and the bed: caustics)
+    // or 'd' (the bed under the gulls: their shadows through the water).
     char view = 'a';
 };
 

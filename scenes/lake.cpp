@@ -120,6 +120,21 @@ MirrorTeapotScene build_lake_scene(const TeapotSceneOptions& options) {
         out.fish.push_back(rig);
     }
 
+    // A whale (Fig. 9c): a fish 3.5 long, slow, near the bed, grey.
+    {
+        FishRig rig;
+        Primitive mesh = make_fish(paper ? 4 : 2, 3.5f, rig);
+        rig.rate = 0.5f;
+        rig.loop_radius = 3.0f;
+        rig.depth = -1.6f;
+        rig.speed = 0.08f;
+        mesh.material = add_material(s, "whale", glm::vec4(0.45f, 0.5f, 0.58f, 1.0f), 0.0f, 0.8f);
+        const int mesh_index = add_mesh(s, "whale", std::move(mesh));
+        out.fish_meshes.push_back(mesh_index);
+        out.fish_nodes.push_back(add_node(s, "whale", mesh_index));
+        out.fish.push_back(rig);
+    }
+
     // Gulls low over the far half of the lake, where the camera of view a sees their reflections.
     out.bird_scale = 1.6f;
     out.bird_height = 0.5f;
@@ -138,10 +153,12 @@ MirrorTeapotScene build_lake_scene(const TeapotSceneOptions& options) {
         out.butterflies.push_back(rig);
     }
 
-    if (options.view == 'b')
-        add_camera(s, {0.0f, 6.5f, 7.0f}, -0.95f);
-    else
-        add_camera(s, {0.0f, 1.5f, 12.0f}, -0.1f);
+    switch (options.view) {
+        case 'b': add_camera(s, {0.0f, 6.5f, 7.0f}, -0.95f); break;   // down into the water: the fish
+        case 'c': add_camera(s, {-0.8f, 3.4f, 6.6f}, -0.95f); break;  // the whale and the bed: caustics
+        case 'd': add_camera(s, {-1.0f, 7.5f, 2.5f}, -1.25f); break;  // the bed under the gulls: their shadows
+        default: add_camera(s, {0.0f, 1.5f, 12.0f}, -0.1f); break;    // low over the water: reflections
+    }
     add_sun(s);
 
     update_mirror_teapot_scene(out, 0.0f);

@@ -65,10 +65,14 @@ std::string usage(const SampleProgram& p) {
                              "                     0: no normal map at all, a smooth mirror)\n"
                              "  --bump-frequency F bumps per unit of its texture coordinates (default 6)\n"
                            : "") +
-           (p.view_option ? "  --view a|b         the paper's view: a (default) low over the water, its reflections of "
+           (p.view_option ? "  --view a|b|c|d     the paper's view: a (default) low over the water, its reflections of "
                             "the\n"
                             "                     sky, hills and gulls; b looking down through it at the fish and "
-                            "the bed\n"
+                            "the bed;\n"
+                            "                     c the whale and the bed, d the bed under the gulls (c and d with "
+                            "--shadows on\n"
+                            "                     --caustics on: the caustics and the shadows cast through the "
+                            "water)\n"
                           : "") +
            cli::kBeamOptionsHelp +
            "Exit codes: 0 success, 1 runtime failure (no driver, cannot write), 2 bad arguments.\n";
@@ -135,7 +139,8 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     o.butterflies = *butterflies;
     if (g_view_option) {
         const std::string view = args.get("--view").value_or("a");
-        if (view != "a" && view != "b") return Error::invalid("--view " + view + ": unknown view (expected a or b)");
+        if (view != "a" && view != "b" && view != "c" && view != "d")
+            return Error::invalid("--view " + view + ": unknown view (expected a, b, c or d)");
         o.view = view[0];
     }
     if (g_bump_options) {
@@ -150,6 +155,8 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     if (!environment) return environment.error();
     o.environment = *environment;
     if (g_beam_defaults) g_beam_defaults(preset->beam);
+    // The lake's views c and d show the light through the water (Fig. 9c/d): caustics on unless asked otherwise.
+    if (g_view_option && (o.view == 'c' || o.view == 'd')) preset->beam.shadows = preset->beam.caustics = true;
     auto beam = cli::parse_beam_options(args, preset->beam);
     if (!beam) return beam.error();
     o.width = *width, o.height = *height, o.frames = *frames, o.time = float(*time), o.beam = *beam;

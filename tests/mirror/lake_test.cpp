@@ -75,7 +75,7 @@ Image8 render(BeamRenderer& r, const SceneFrame& frame, BeamFrameStats* st = nul
 }  // namespace
 
 TEST_CASE("the lake: a moving water surface reflects and refracts as Embree's does, frame after frame") {
-    for (const char* view : {"a", "b"}) {
+    for (const std::string view : {"a", "b"}) {
         CAPTURE(view);
         samples::TeapotSceneOptions so;
         so.view = view[0];
