@@ -27,13 +27,9 @@ float jitter(uint32_t a, uint32_t b) {
 }
 
 void splat(const glsl::CausticView& v, std::vector<float>& map, glm::vec3 p, float e) {
-    const glm::vec3 c = glsl::caustic_coord(v, p);
-    const int s = glsl::caustic_slab(c);
-    const glsl::CausticCorners k = glsl::caustic_corners(c);
-    for (int i = 0; i < 4; ++i) {
-        const int index = glsl::caustic_index(v, k.x[i], k.y[i], s);
-        if (index >= 0) map[size_t(index)] += e * k.w[i];
-    }
+    const glsl::CausticTaps t = glsl::caustic_taps(v, p, 0);
+    for (int i = 0; i < 4; ++i)
+        if (t.index[i] >= 0) map[size_t(t.index[i])] += e * t.weight[i];
 }
 
 }  // namespace
@@ -41,15 +37,12 @@ void splat(const glsl::CausticView& v, std::vector<float>& map, glm::vec3 p, flo
 float caustic_gather(const CausticMap& map, glm::vec3 p) {
     const glsl::CausticView& v = map.view;
     if (v.light.w == 0.0f || map.values.empty()) return 0.0f;
-    const glm::vec3 c = glsl::caustic_coord(v, p);
-    const int s = glsl::caustic_slab(c);
-    const glsl::CausticCorners k = glsl::caustic_corners(c);
     float sum = 0.0f;
-    for (int ds = -1; ds <= 1; ++ds)
-        for (int i = 0; i < 4; ++i) {
-            const int index = glsl::caustic_index(v, k.x[i], k.y[i], s + ds);
-            if (index >= 0) sum += k.w[i] * float(map.values[size_t(index)]);
-        }
+    for (int ds = -1; ds <= 1; ++ds) {
+        const glsl::CausticTaps t = glsl::caustic_taps(v, p, ds);
+        for (int i = 0; i < 4; ++i)
+            if (t.index[i] >= 0) sum += t.weight[i] * float(map.values[size_t(t.index[i])]);
+    }
     return sum / NLBT_CAUSTIC_SCALE;
 }
 
@@ -76,12 +69,7 @@ void ReferenceTracer::Impl::trace_caustics(const SceneFrame& frame) {
     const glm::vec3 w(view.light);
     // Photons start above everything the light can meet: before the frame's bounds along the light.
     float start = 0.0f;
-    for (int c = 0; c < 8; ++c) {
-        const glm::vec3 p((c & 1) ? frame.bounds.max.x : frame.bounds.min.x,
-                          (c & 2) ? frame.bounds.max.y : frame.bounds.min.y,
-                          (c & 4) ? frame.bounds.max.z : frame.bounds.min.z);
-        start = std::min(start, glsl::caustic_coord(view, p).z);
-    }
+    for (int c = 0; c < 8; ++c) start = std::min(start, glsl::caustic_coord(view, frame.bounds.corner(c)).z);
     start -= 1.0f;
     const float photon_power = 1.0f / float(per * per);  // of a texel's light-plane area
     const int n = side * per;

@@ -69,8 +69,7 @@ Result<std::unique_ptr<ReferenceTracer>> ReferenceTracer::create(const Scene& sc
     impl->inverse_projection = glm::inverse(frame.camera.projection(float(options.width) / float(options.height)));
     impl->environment = frame.environment;
     impl->world_lights = frame.lights;
-    for (size_t k = 0; k < frame.lights.size() && impl->first_directional < 0; ++k)
-        if (frame.lights[k].type == LightType::Directional) impl->first_directional = int(k);
+    impl->first_directional = first_directional_light(frame);  // the GPU's rule
     for (const WorldLight& light : frame.lights) impl->lights.push_back(to_shading_light(light));
     NLBT_TRY(impl->build(frame));
     if (options.caustics) impl->trace_caustics(frame);

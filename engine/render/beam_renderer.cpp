@@ -128,7 +128,6 @@ struct BeamRenderer::Impl {
     BeamTargets targets;
     // Caustics (options.caustics): the light beams' targets, their per-beam records, the splat.
     BeamTargets light_targets;
-    std::unique_ptr<gpu::Texture> light_scratch;
     std::unique_ptr<gpu::Buffer> light_beams, light_regions, light_shares;
     std::unique_ptr<CausticPass> caustic_pass;
     Status light_through_refractors(const SceneFrame& frame, const std::vector<BeamInterface>& interfaces,
@@ -737,9 +736,7 @@ Status BeamRenderer::Impl::light_through_refractors(const SceneFrame& frame,
                                                     BeamBatch& batch, BeamFrameStats& st, FrameReadbacks& pending) {
     eye->set_caustics({}, nullptr);
     if (!caustic_pass) return ok();
-    int light = -1;
-    for (size_t k = 0; k < frame.lights.size() && k < NLBT_MAX_LIGHTS && light < 0; ++k)
-        if (frame.lights[k].type == LightType::Directional) light = int(k);
+    const int light = first_directional_light(frame);
     std::vector<BeamInterface> refractors;
     std::vector<Aabb> bounds;
     for (const BeamInterface& in : interfaces)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace nlbt {
 
@@ -37,6 +38,12 @@ glsl::FrameData make_frame_data(const SceneFrame& frame, float aspect) {
     return fd;
 }
 
+int first_directional_light(const SceneFrame& frame) {
+    for (size_t i = 0; i < frame.lights.size() && i < NLBT_MAX_LIGHTS; ++i)
+        if (frame.lights[i].type == LightType::Directional) return int(i);
+    return -1;
+}
+
 namespace {
 // A unit light direction's frame: u and v across it, w = the direction itself.
 void light_frame(glm::vec3 w, glm::vec3& u, glm::vec3& v) {
@@ -44,32 +51,37 @@ void light_frame(glm::vec3 w, glm::vec3& u, glm::vec3& v) {
     u = glm::normalize(glm::cross(helper, w));
     v = glm::cross(w, u);
 }
+
+// The boxes' corners in the light's frame (u, v, w): their bounds in lo, hi (lo.x > hi.x: no box).
+void bounds_in_light_frame(glm::vec3 u, glm::vec3 v, glm::vec3 w, std::span<const Aabb> boxes, glm::vec3& lo,
+                           glm::vec3& hi) {
+    lo = glm::vec3(INFINITY);
+    hi = glm::vec3(-INFINITY);
+    for (const Aabb& b : boxes) {
+        if (b.empty()) continue;
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec3 p = b.corner(c);
+            const glm::vec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    }
+}
 }  // namespace
 
 ShadowView fit_shadow_view(const SceneFrame& frame, int size) {
     ShadowView v;
-    for (size_t i = 0; i < frame.lights.size() && i < NLBT_MAX_LIGHTS; ++i)
-        if (frame.lights[i].type == LightType::Directional) {
-            v.light = int(i);
-            break;
-        }
+    v.light = first_directional_light(frame);
     if (v.light < 0 || size <= 0) return ShadowView{};
     // The light's frame: w along its travel, u and v across.
     const glm::vec3 w = glm::normalize(frame.lights[size_t(v.light)].direction);
     glm::vec3 u, vv;
     light_frame(w, u, vv);
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (const DrawItem& d : frame.draws) {
-        if (d.world_bounds.empty()) continue;
-        for (int c = 0; c < 8; ++c) {
-            const glm::vec3 p((c & 1) ? d.world_bounds.max.x : d.world_bounds.min.x,
-                              (c & 2) ? d.world_bounds.max.y : d.world_bounds.min.y,
-                              (c & 4) ? d.world_bounds.max.z : d.world_bounds.min.z);
-            const glm::vec3 q(glm::dot(p, u), glm::dot(p, vv), glm::dot(p, w));
-            lo = glm::min(lo, q);
-            hi = glm::max(hi, q);
-        }
-    }
+    std::vector<Aabb> boxes;
+    boxes.reserve(frame.draws.size());
+    for (const DrawItem& d : frame.draws) boxes.push_back(d.world_bounds);
+    glm::vec3 lo, hi;
+    bounds_in_light_frame(u, vv, w, boxes, lo, hi);
     if (!(lo.x <= hi.x)) return ShadowView{};
     // Square texels, a margin of two texels, depth 0 on the light's side.
     const float side = std::max({hi.x - lo.x, hi.y - lo.y, 1e-3f});
@@ -97,16 +109,8 @@ glsl::CausticView fit_caustic_view(const SceneFrame& frame, int light, std::span
     const glm::vec3 w = glm::normalize(frame.lights[size_t(light)].direction);
     glm::vec3 u, v;
     light_frame(w, u, v);
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (const Aabb& b : interfaces) {
-        if (b.empty()) continue;
-        for (int c = 0; c < 8; ++c) {
-            const glm::vec3 p((c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z);
-            const glm::vec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
-            lo = glm::min(lo, q);
-            hi = glm::max(hi, q);
-        }
-    }
+    glm::vec3 lo, hi;
+    bounds_in_light_frame(u, v, w, interfaces, lo, hi);
     if (!(lo.x <= hi.x)) return view;
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, 1e-3f});
     // Widened by an eighth on every side: refraction moves light sideways on its way down.

@@ -27,6 +27,9 @@ struct ShadowView {
     int size = 0;
 };
 ShadowView fit_shadow_view(const SceneFrame& frame, int size);
+// The light that casts shadows and caustics: the frame's first directional light among those the passes shade with
+// (NLBT_MAX_LIGHTS), or -1.
+int first_directional_light(const SceneFrame& frame);
 
 // The caustic map's view (shared/caustics.glsl) of directional light `light` over the interfaces whose world bounds
 // are given: the window their bounds cover seen along the light, widened by an eighth of its side on every side (light

@@ -72,6 +72,10 @@ struct Aabb {
     glm::vec3 min{std::numeric_limits<float>::max()};
     glm::vec3 max{-std::numeric_limits<float>::max()};
     bool empty() const { return min.x > max.x; }
+    // Corner c (0..7): bit 0 picks max.x, bit 1 max.y, bit 2 max.z.
+    glm::vec3 corner(int c) const {
+        return {(c & 1) ? max.x : min.x, (c & 2) ? max.y : min.y, (c & 4) ? max.z : min.z};
+    }
     void extend(const glm::vec3& p) {
         min = glm::min(min, p);
         max = glm::max(max, p);

@@ -5,15 +5,12 @@
 #define NLBT_CAUSTIC_LOOKUP_GLSL
 
 float caustic_power(vec3 p) {
-    const vec3 c = caustic_coord(frame.caustic, p);
-    const int s = caustic_slab(c);
-    const CausticCorners k = caustic_corners(c);
     float sum = 0.0;
-    for (int ds = -1; ds <= 1; ++ds)
-        for (int i = 0; i < 4; ++i) {
-            const int index = caustic_index(frame.caustic, k.x[i], k.y[i], s + ds);
-            if (index >= 0) sum += k.w[i] * float(caustic_map[index]);
-        }
+    for (int ds = -1; ds <= 1; ++ds) {
+        const CausticTaps t = caustic_taps(frame.caustic, p, ds);
+        for (int i = 0; i < 4; ++i)
+            if (t.index[i] >= 0) sum += t.weight[i] * float(caustic_map[t.index[i]]);
+    }
     return sum / NLBT_CAUSTIC_SCALE;
 }
 

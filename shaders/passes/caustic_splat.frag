@@ -57,11 +57,7 @@ void main() {
     const float power = (lx + ly >= cell ? push.power.y : push.power.x) * share.w * dot(w, share.xyz) *
                         shadow_visibility(shadow_map, base, -frame.caustic.light.xyz);
     if (!(power > 0.0)) return;
-    const vec3 c = caustic_coord(frame.caustic, p);
-    const int s = caustic_slab(c);
-    const CausticCorners k = caustic_corners(c);
-    for (int i = 0; i < 4; ++i) {
-        const int index = caustic_index(frame.caustic, k.x[i], k.y[i], s);
-        if (index >= 0) atomicAdd(caustic_map[index], uint(power * k.w[i] * NLBT_CAUSTIC_SCALE + 0.5));
-    }
+    const CausticTaps t = caustic_taps(frame.caustic, p, 0);
+    for (int i = 0; i < 4; ++i)
+        if (t.index[i] >= 0) atomicAdd(caustic_map[t.index[i]], uint(power * t.weight[i] * NLBT_CAUSTIC_SCALE + 0.5));
 }

@@ -61,6 +61,24 @@ NLBT_FN int caustic_slab(vec3 c) {
     return int(floor(c.z));
 }
 
+// What a point splats into (slab `s` of its corners, ds = 0) or gathers from (ds = -1, 0, 1): the four elements of
+// slab caustic_slab + ds (-1 outside the map) and their weights.
+struct CausticTaps {
+    ivec4 index;
+    vec4 weight;
+};
+
+NLBT_FN CausticTaps caustic_taps(CausticView v, vec3 p, int ds) {
+    const vec3 c = caustic_coord(v, p);
+    const CausticCorners k = caustic_corners(c);
+    const int s = caustic_slab(c) + ds;
+    CausticTaps t;
+    t.weight = k.w;
+    t.index = ivec4(caustic_index(v, k.x.x, k.y.x, s), caustic_index(v, k.x.y, k.y.y, s),
+                    caustic_index(v, k.x.z, k.y.z, s), caustic_index(v, k.x.w, k.y.w, s));
+    return t;
+}
+
 NLBT_GLSL_NAMESPACE_END
 
 #endif
