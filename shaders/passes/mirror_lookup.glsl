@@ -49,9 +49,11 @@ bvec2 mirror_locate_both(MirrorDrawData md, uvec4 where_a, uvec4 where_b, uint f
     const uint first = fine[table], last = fine[table + 1u];
     vec4 best_a = vec4(-1.0, -1.0, -1.0, 0.0), best_b = best_a;
     bvec2 found = bvec2(false);
+    const bool two = any(notEqual(where_a, where_b));  // mirror_locate asks for one set: read it once
     for (uint c = first; c < last; ++c) {
         const uint t = fine[c];
-        const BeamRegion candidate_a = mirror_region_of(where_a, t), candidate_b = mirror_region_of(where_b, t);
+        const BeamRegion candidate_a = mirror_region_of(where_a, t);
+        const BeamRegion candidate_b = two ? mirror_region_of(where_b, t) : candidate_a;
         if (candidate_a.p3.w < 0.0 && candidate_b.p3.w < 0.0) continue;
         const vec4 l = bt_project(mirror_bt_triangle(md.info.y + t), object);
         if (candidate_a.p3.w >= 0.0 && (!found.x || bt_better(l, best_a))) {
