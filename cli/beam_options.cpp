@@ -13,7 +13,8 @@ const std::set<std::string>& beam_option_names() {
     static const std::set<std::string> names = {
         "--param",     "--bounding",   "--bt-triangles",     "--bt-error", "--bt-max",
         "--atlas",     "--max-beams",  "--raster",           "--lod",      "--lod-error",
-        "--max-depth", "--bump-split", "--bump-split-error", "--shadows",  "--caustics"};
+        "--max-depth", "--bump-split", "--bump-split-error", "--shadows",  "--caustics",
+        "--lookup"};
     return names;
 }
 
@@ -31,6 +32,10 @@ const char* const kBeamOptionsHelp =
     "                     beams is an error that names the size needed\n"
     "  --max-depth N      levels of the beam tree, 1..8: 1 is one bounce, 2 shows a mirror in a mirror (default 2)\n"
     "  --max-beams N      the beam budget per tree level: a level needing more beams is an error (default 16384)\n"
+    "  --lookup matched|paper\n"
+    "                     how a mirror point reads its beam's picture: where the beam's ray sees what the exact\n"
+    "                     reflected or refracted ray sees (default), or at the point's own place on its BT\n"
+    "                     triangle, as the paper\n"
     "  --placeholders     mirrors beyond the last level in magenta instead of their base colour (debugging)\n"
     "  --fresnel          refractors also reflect, by Schlick's Fresnel term (two beams per refractor BT\n"
     "                     triangle; the Embree reference alike); default: pure refractors\n"
@@ -111,6 +116,10 @@ Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defa
         } else {
             return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
         }
+    }
+    if (auto l = args.get("--lookup")) {
+        if (*l != "matched" && *l != "paper") return Error::invalid("--lookup " + *l + ": expected matched or paper");
+        o.ray_matched = *l == "matched";
     }
     if (auto sh = args.get("--shadows")) {
         if (*sh != "on" && *sh != "off") return Error::invalid("--shadows " + *sh + ": expected on or off");

@@ -343,7 +343,9 @@ Status BeamPass::upload(const BeamBatch& batch) {
             const uint32_t count = uint32_t(std::min<size_t>(r.count - done, s.max_pairs));
             if (chunks.empty() || chunks.back().pairs + count > s.max_pairs)
                 chunks.push_back({stored.draws.size(), 0, pairs, 0});
-            stored.draws.push_back({r.beam, r.first + done, count});
+            BeamBatch::Draw part{r.beam, r.first + done, count};
+            part.sides = r.sides;
+            stored.draws.push_back(part);
             offsets.push_back(uint32_t(pairs - chunks.back().first_pair));
             chunks.back().draws++;
             chunks.back().pairs += count;
@@ -439,7 +441,10 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         const uint32_t source = st.source == BoundSource::PerVertex ? NLBT_BEAM_SOURCE_INLINE : NLBT_BEAM_SOURCE_BUFFER;
         // CpuTriangle: the draw's first kept pair within its chunk's upload.
         const uint32_t offset = triangles ? cpu_bounds.draw_first[d] - chunk_base : s.pair_offset[d];
-        push.select = glm::uvec4(r.beam, source, offset, draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER);
+        const uint32_t sides = r.sides == BeamBatch::Draw::Sides::CounterClockwise ? NLBT_BEAM_DRAW_CCW_ONLY
+                               : r.sides == BeamBatch::Draw::Sides::Clockwise      ? NLBT_BEAM_DRAW_CW_ONLY
+                                                                                   : 0u;
+        push.select = glm::uvec4(r.beam, source, offset, (draw.rasterize ? 0u : NLBT_BEAM_DRAW_NO_RASTER) | sides);
         push.raster = glm::vec4(draw.margin_px, draw.shrink, 2.0f / w, 2.0f / h);
         return push;
     };

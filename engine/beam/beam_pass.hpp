@@ -47,6 +47,10 @@ struct BeamBatch {
         bool cull = false;
         uint32_t exclude_bt = kNoExclusion;
         uint32_t exclude_lists = 0;
+        // Which sides of the draw's triangles rays may hit, beyond the triangles' own rule (their first corner's w):
+        // both, or only the one their counter-clockwise winding faces, or only the other.
+        enum class Sides : uint8_t { Both, CounterClockwise, Clockwise };
+        Sides sides = Sides::Both;
     };
     std::vector<glsl::BeamInfo> beams;      // from glsl::beam_prepare
     std::vector<glsl::BeamRegion> regions;  // per beam

@@ -133,6 +133,9 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
                 return Error::invalid("pair pipeline: region of beam " + std::to_string(b) + " leaves the " +
                                       std::to_string(width) + "x" + std::to_string(height) + " atlas");
     }
+    if (batch.triangle_ids.size() > size_t(NLBT_PAIR_TRIANGLE_MASK))
+        return Error::invalid("pair pipeline: " + std::to_string(batch.triangle_ids.size()) +
+                              " scene triangles; at most " + std::to_string(NLBT_PAIR_TRIANGLE_MASK));
     PairRenderStats st;
     const auto t_record = Clock::now();
 
@@ -144,7 +147,9 @@ Result<PairRenderStats> PairPipeline::render(const BeamBatch& batch, const gpu::
                                   " but no exclusion lists were given");
         st.candidates += d.count;
         const uint32_t flags = (d.cull ? NLBT_PAIR_CHUNK_CULL : 0u) |
-                               (d.exclude_bt != BeamBatch::kNoExclusion ? NLBT_PAIR_CHUNK_EXCLUDE : 0u);
+                               (d.exclude_bt != BeamBatch::kNoExclusion ? NLBT_PAIR_CHUNK_EXCLUDE : 0u) |
+                               (d.sides == BeamBatch::Draw::Sides::CounterClockwise ? NLBT_PAIR_CHUNK_CCW_ONLY : 0u) |
+                               (d.sides == BeamBatch::Draw::Sides::Clockwise ? NLBT_PAIR_CHUNK_CW_ONLY : 0u);
         for (uint32_t done = 0; done < d.count; done += NLBT_PAIR_GROUP) {
             glsl::PairChunk c;
             c.draw = glm::uvec4(d.beam, d.first + done, std::min<uint32_t>(NLBT_PAIR_GROUP, d.count - done), flags);

@@ -6,6 +6,7 @@
 #include "scene/environment_map.hpp"
 #include "shared/environment.glsl"
 #include "shared/glsl_cpp.h"
+#include "shared/ray_match.glsl"
 #include "shared/shading.glsl"
 
 #include <atomic>
@@ -20,22 +21,16 @@ constexpr unsigned kNoGeometry = RTC_INVALID_GEOMETRY_ID;
 
 // One perfect specular bounce of unit direction d about normal n (facing the incoming side). eta = 0: mirror;
 // otherwise refraction with the ratio of indices (incoming over outgoing), reflecting on total internal reflection.
-// ng (unit geometric normal, incoming side) judges which side of the plane the result lies on.
+// ng (unit geometric normal, incoming side) judges which side of the plane the result lies on. The direction is the
+// GPU's (shared/ray_match.glsl: the exact secondary ray of the ray-matched lookup).
 Bounce scatter(glm::vec3 d, glm::vec3 n, glm::vec3 ng, float eta) {
     Bounce b;
     const float cos_in = glm::dot(d, n);
     if (!(cos_in < 0.0f)) return b;  // the normal does not face the ray: no meaningful bounce about it
-    if (eta > 0.0f) {
-        const float k = 1.0f - eta * eta * (1.0f - cos_in * cos_in);
-        if (k >= 0.0f) {
-            b.direction = glm::normalize(eta * d - (eta * cos_in + std::sqrt(k)) * n);
-            b.valid = glm::dot(b.direction, ng) < 0.0f;
-            return b;
-        }
-        b.total_internal_reflection = true;
-    }
-    b.direction = glm::normalize(d - 2.0f * cos_in * n);
-    b.valid = glm::dot(b.direction, ng) > 0.0f;
+    const bool refracts = eta > 0.0f && 1.0f - eta * eta * (1.0f - cos_in * cos_in) >= 0.0f;
+    b.total_internal_reflection = eta > 0.0f && !refracts;
+    b.direction = glsl::specular_direction(d, n, refracts ? eta : 0.0f);
+    b.valid = refracts ? glm::dot(b.direction, ng) < 0.0f : glm::dot(b.direction, ng) > 0.0f;
     return b;
 }
 

@@ -184,7 +184,8 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     gpu::ColorAttachment c;
     c.texture = &color;
     c.load = gpu::LoadOp::Clear;
-    c.clear_color[3] = 1.0f;  // background: opaque black
+    // Background: black, alpha 0 (no hit: the depth the ray-matched lookup reads; the shading writes each hit's ray
+    // parameter there).
     pass.colors = {c};
     pass.depth = &depth;
     pass.depth_load = gpu::LoadOp::Load;
@@ -205,14 +206,14 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
     cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
     cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
-    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.shade_beams));
+    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.tree_beams));
     cmd->bind_buffer(NLBT_SLOT_SHADE_CAUSTICS, eye.caustic_map());
     cmd->bind_texture(NLBT_SLOT_SHADE_SHADOW_MAP, eye.shadow_map(), eye.shadow_sampler());
     const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
-                          m.child_beams && m.child_atlas && m.cell > 0 && m.columns > 0;
-    const bool fresnel = children && m.fresnel && m.shade_beams && m.beam_count > 0;
+                          m.child_beams && m.child_atlas && m.tree_beams && m.cell > 0 && m.columns > 0;
     const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u) |
-                           (fresnel ? NLBT_SHADE_FRESNEL : 0u);
+                           (children && m.fresnel ? NLBT_SHADE_FRESNEL : 0u) |
+                           (children && m.ray_matched ? NLBT_SHADE_MATCHED : 0u);
     for (size_t g = 0; g < s.groups.size(); ++g) {
         const int group = s.groups[g];
         cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));

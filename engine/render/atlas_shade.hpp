@@ -17,10 +17,12 @@ namespace nlbt {
 // mirrors seen in it show (§4.6): the pictures of the level below, found through the composite's lookup
 // (passes/mirror_lookup.glsl). Buffers are the beam renderer's; null child buffers: no level below.
 struct AtlasLevel {
-    const gpu::Buffer* beams = nullptr;        // BeamInfo per beam (region) of the level
-    const gpu::Buffer* regions = nullptr;      // BeamRegion per beam
-    const gpu::Buffer* shade_beams = nullptr;  // ShadeBeam per beam (the two above in one record, for Fresnel)
+    const gpu::Buffer* beams = nullptr;    // BeamInfo per beam (region) of the level
+    const gpu::Buffer* regions = nullptr;  // BeamRegion per beam
     uint32_t beam_count = 0;
+    // ShadeBeam per beam of the frame's tree (ChildRange::range.z and ChildBeam::p3.z index it): the rays of this
+    // level and of the next, for Fresnel weights and the ray-matched lookup.
+    const gpu::Buffer* tree_beams = nullptr;
     const gpu::Buffer* mirror_draws = nullptr;     // MirrorDrawData per frame draw
     const gpu::Buffer* fine_candidates = nullptr;  // the fine→BT candidate lists
     const gpu::Buffer* bt_vertices = nullptr;
@@ -34,9 +36,10 @@ struct AtlasLevel {
     uint32_t cell = 0, columns = 0;
     // Mirror hits without a picture show placeholder_color instead of the diffuse fallback (debugging).
     bool placeholders = false;
-    // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamOptions::fresnel);
-    // needs shade_beams.
+    // Refractor hits blend their Fresnel reflection's picture with their refraction's (BeamOptions::fresnel).
     bool fresnel = false;
+    // Mirror hits read the child's picture by the ray-matched lookup (BeamOptions::ray_matched).
+    bool ray_matched = false;
 };
 
 // Deferred: one full-atlas draw per base-colour texture of the scene (and one for untextured materials),

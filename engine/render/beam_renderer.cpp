@@ -123,7 +123,12 @@ struct BeamRenderer::Impl {
     // Per level below the first: its beams as their parents' shading finds them ([k]: level k + 2).
     std::vector<std::unique_ptr<gpu::Buffer>> child_ranges, child_beams;
     // Per level ([k]: level k + 1): its beams and regions, for the shading's environment along their rays.
-    std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions, level_shade_beams;
+    std::vector<std::unique_ptr<gpu::Buffer>> level_beams, level_regions;
+    // Every beam of the frame's tree with its region, by tree index: the rays the shading and the composite look
+    // pictures up along (Fresnel weights, the ray-matched lookup).
+    std::unique_ptr<gpu::Buffer> tree_beams;
+    std::vector<uint8_t> refractor_draw;  // per frame draw: 1 for a refractor (this frame's interfaces)
+    BeamBatch::Draw::Sides own_sides(const TreeBeam& tb, const SceneFrame& frame) const;
     std::unique_ptr<gpu::Sampler> nearest;
     BeamTargets targets;
     // Caustics (options.caustics): the light beams' targets, their per-beam records, the splat.
@@ -330,6 +335,19 @@ BeamRenderer::Impl::ObjectRanges BeamRenderer::Impl::object_ranges(const BeamTre
     return out;
 }
 
+// The sides of its own refractor a beam's rays may hit: those facing the medium they travel in. Its rays start on the
+// BT triangle, a chord under the fine surface, so they cross that surface near their base from the other side (an
+// exit beam leaving a glass sphere meets its outer skin from inside at once); those crossings are not hits. (A
+// mirror is one-sided already, and any of its sides may face another part of it.)
+BeamBatch::Draw::Sides BeamRenderer::Impl::own_sides(const TreeBeam& tb, const SceneFrame& frame) const {
+    if (size_t(tb.draw) >= refractor_draw.size() || !refractor_draw[size_t(tb.draw)])
+        return BeamBatch::Draw::Sides::Both;
+    const bool inside = tb.medium == tb.interface;
+    const bool mirrored = glm::determinant(glm::mat3(frame.draws[size_t(tb.draw)].world)) < 0.0f;
+    // The outside is the side the counter-clockwise winding faces, unless the transform mirrors.
+    return inside == mirrored ? BeamBatch::Draw::Sides::CounterClockwise : BeamBatch::Draw::Sides::Clockwise;
+}
+
 void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, int level, const SceneFrame& frame,
                                             FrameGeometry& geometry, const ObjectRanges& objects, BeamBatch& batch,
                                             BeamFrameStats& st) const {
@@ -351,6 +369,7 @@ void BeamRenderer::Impl::whole_object_draws(const BeamTree& tree, int level, con
         draw.cull = true;
         draw.exclude_bt = uint32_t(tb.bt_triangle);
         draw.exclude_lists = mp.fine_base;
+        draw.sides = own_sides(tb, frame);
         st.pairs_after_object_cull += draw.count;
         batch.draws.push_back(draw);
     }
@@ -412,13 +431,18 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     constexpr uint32_t kGap = 4;
     // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
     auto emit_runs = [](std::vector<BeamBatch::Draw>& draws, uint32_t region, uint32_t first, uint32_t end,
-                        auto&& keep) {
+                        BeamBatch::Draw::Sides sides, auto&& keep) {
+        const auto emit = [&](uint32_t from, uint32_t to) {
+            BeamBatch::Draw d{region, from, to - from};
+            d.sides = sides;
+            draws.push_back(d);
+        };
         uint32_t run = 0, run_end = 0;
         bool open = false;
         for (uint32_t t = first; t < end; ++t) {
             const int k = keep(t);
             if (k == 2 && open) {
-                draws.push_back({region, run, run_end - run});
+                emit(run, run_end);
                 open = false;
             }
             if (k != 1) continue;
@@ -426,12 +450,12 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
                 run_end = t + 1;
                 continue;
             }
-            if (open) draws.push_back({region, run, run_end - run});
+            if (open) emit(run, run_end);
             run = t;
             run_end = t + 1;
             open = true;
         }
-        if (open) draws.push_back({region, run, run_end - run});
+        if (open) emit(run, run_end);
     };
     struct Job {
         const TreeBeam* beam;
@@ -452,7 +476,8 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         };
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
             after_object_cull += r.count();
-            emit_runs(draws, region, r.first, r.end, [&](uint32_t t) { return reachable(t) ? 1 : 0; });
+            emit_runs(draws, region, r.first, r.end, BeamBatch::Draw::Sides::Both,
+                      [&](uint32_t t) { return reachable(t) ? 1 : 0; });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
         // lid): a mirror in a mirror, shown by the next level's beams (or the fallback beyond the last level). Rays
@@ -469,7 +494,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         // Of the rest, only what reaches into the half-space the rays leave into (SelfReach: the tree's rule
         // for the child beams on the beam's own reflector).
         const SelfReach self = self_reach(tb);
-        emit_runs(draws, region, own_first, own_range.end, [&](uint32_t t) {
+        emit_runs(draws, region, own_first, own_range.end, own_sides(tb, frame), [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
@@ -871,12 +896,14 @@ Status BeamRenderer::Impl::upload_children(const BeamTree& tree, int level) {
                 glm::uvec4(uint32_t(child.draw), uint32_t(child.bt_triangle), child.fresnel_reflection ? 1u : 0u, 0u);
             cb.p12 = r.p12;
             cb.p3 = r.p3;
+            cb.p3.z = float(c + 1);  // its ShadeBeam (tree_beams) + 1
             list.push_back(cb);
         }
         std::sort(list.begin() + first, list.end(), [](const glsl::ChildBeam& a, const glsl::ChildBeam& b) {
             return a.key.x != b.key.x ? a.key.x < b.key.x : a.key.y != b.key.y ? a.key.y < b.key.y : a.key.z < b.key.z;
         });
-        ranges[size_t(parent.region)].range = glm::uvec4(first, uint32_t(list.size()) - first, 0u, 0u);
+        ranges[size_t(parent.region)].range =
+            glm::uvec4(first, uint32_t(list.size()) - first, uint32_t(lv.first + k + 1), 0u);
     }
     if (child_ranges.size() < size_t(level)) {
         child_ranges.resize(size_t(level));
@@ -965,6 +992,9 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     }
     std::vector<uint8_t> mirror_draw(frame.draws.size(), 0);
     for (const BeamInterface& in : *interfaces) mirror_draw[size_t(in.draw)] = 1;
+    s.refractor_draw.assign(frame.draws.size(), 0);
+    for (const BeamInterface& in : *interfaces)
+        if (in.kind == SurfaceKind::Refractor) s.refractor_draw[size_t(in.draw)] = 1;
 
     // 1. The beam tree (CPU), with the culling of whole objects.
     BeamTreeOptions topt;
@@ -988,6 +1018,15 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     st.beams_per_level = tree->stats.beams_per_level;
     st.beams = tree->beams.size();
     st.pairs_before_cull = tree->stats.triangle_pairs;
+    {
+        std::vector<glsl::ShadeBeam> records(std::max<size_t>(tree->beams.size(), 1));
+        for (const BeamLevel& lv : tree->levels)
+            for (int k = 0; k < lv.count; ++k) {
+                const TreeBeam& tb = tree->beams[size_t(lv.first + k)];
+                records[size_t(lv.first + k)] = {tb.info, beam_region(lv.atlas.regions[size_t(tb.region)])};
+            }
+        NLBT_TRY(s.upload(s.tree_beams, records.data(), records.size() * sizeof(glsl::ShadeBeam), "tree beams"));
+    }
 
     // 2. The frame's scene triangles in world space, per draw, for the beam passes and the shading; the LOD levels
     // the beams choose are added as they are asked for.
@@ -1024,8 +1063,10 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         regions.insert(regions.end(), mp.bt.triangle_count() * (fresnel ? 2 : 1), none);
         glsl::MirrorDrawData& md = mirror_draws[size_t(in.draw)];
         md.info = glm::uvec4(mp.fine_base, mp.bt_triangle_base, region_base[size_t(in.draw)], 1u);
-        md.fresnel = fresnel ? glm::uvec4(uint32_t(mp.bt.triangle_count()), glm::floatBitsToUint(in.ior), 0u, 0u)
-                             : glm::uvec4(0u);
+        const bool refracts = in.kind == SurfaceKind::Refractor;
+        md.optics = glm::uvec4(
+            fresnel ? uint32_t(mp.bt.triangle_count()) : 0u, refracts ? glm::floatBitsToUint(in.ior) : 0u,
+            (refracts ? NLBT_OPTICS_REFRACTOR : 0u) | (s.options.ray_matched ? NLBT_OPTICS_MATCHED : 0u), 0u);
         const glm::mat4 to_object = glm::inverse(d.world);
         for (int r = 0; r < 3; ++r) md.to_object[r] = glm::row(to_object, r);
         comp.composited[size_t(in.draw)] = 1;
@@ -1052,18 +1093,14 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
         st.pairs_per_level[size_t(level - 1)] = st.pairs_drawn - pairs_before;
         const auto t_shade = Clock::now();
         AtlasLevel m;
-        // The environment's draw and the Fresnel weights read them.
-        if (frame.environment != Environment::Black || s.options.fresnel) {
+        m.tree_beams = s.tree_beams.get();
+        m.ray_matched = s.options.ray_matched;
+        // The environment's draw reads them.
+        if (frame.environment != Environment::Black) {
             if (s.level_beams.size() < size_t(level)) {
                 s.level_beams.resize(size_t(level));
                 s.level_regions.resize(size_t(level));
-                s.level_shade_beams.resize(size_t(level));
             }
-            std::vector<glsl::ShadeBeam> shade_beams(batch.beams.size());
-            for (size_t k = 0; k < shade_beams.size(); ++k) shade_beams[k] = {batch.beams[k], batch.regions[k]};
-            NLBT_TRY(s.upload(s.level_shade_beams[size_t(level - 1)], shade_beams.data(),
-                              shade_beams.size() * sizeof(glsl::ShadeBeam), "level shade beams"));
-            m.shade_beams = s.level_shade_beams[size_t(level - 1)].get();
             NLBT_TRY(s.upload(s.level_beams[size_t(level - 1)], batch.beams.data(),
                               batch.beams.size() * sizeof(glsl::BeamInfo), "level beams"));
             NLBT_TRY(s.upload(s.level_regions[size_t(level - 1)], batch.regions.data(),
@@ -1099,9 +1136,10 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     const BeamLevel& top = tree->levels.at(0);
     for (int k = 0; k < top.count; ++k) {
         const TreeBeam& tb = tree->beams[size_t(top.first + k)];
-        const size_t reflections = tb.fresnel_reflection ? size_t(mirror_draws[size_t(tb.draw)].fresnel.x) : 0;
-        regions[region_base[size_t(tb.draw)] + reflections + size_t(tb.bt_triangle)] =
-            beam_region(top.atlas.regions[size_t(tb.region)]);
+        const size_t reflections = tb.fresnel_reflection ? size_t(mirror_draws[size_t(tb.draw)].optics.x) : 0;
+        glsl::BeamRegion& r = regions[region_base[size_t(tb.draw)] + reflections + size_t(tb.bt_triangle)];
+        r = beam_region(top.atlas.regions[size_t(tb.region)]);
+        r.p3.z = float(top.first + k + 1);  // its ShadeBeam (tree_beams) + 1
     }
     NLBT_TRY(s.upload(s.bt_regions, regions.data(), regions.size() * sizeof(glsl::BeamRegion), "BT regions"));
     const uint32_t zeros[4] = {0, 0, 0, 0};
@@ -1111,6 +1149,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     comp.bt_vertices = s.bt_vertices.get();
     comp.bt_triangles = s.bt_triangles.get();
     comp.bt_regions = s.bt_regions.get();
+    comp.tree_beams = s.tree_beams.get();
     comp.counters = s.eye_counters.get();
     comp.atlas = shaded(1);
     comp.atlas_sampler = s.nearest.get();

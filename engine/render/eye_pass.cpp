@@ -427,6 +427,7 @@ Status EyePass::Impl::create_mirror_pipelines() {
                            {NLBT_SLOT_BT_VERTICES, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_BT_TRIANGLES, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_BT_REGIONS, gpu::BindingType::StorageBuffer},
+                           {NLBT_SLOT_COMPOSITE_BEAMS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_COMPOSITE_COUNTERS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_ATLAS, gpu::BindingType::SampledTexture}},
                           "eye pass, mirrors from the atlas", mirror_shaders, mirror_pipelines);
@@ -659,6 +660,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
             cmd->bind_buffer(NLBT_SLOT_BT_VERTICES, *composite->bt_vertices);
             cmd->bind_buffer(NLBT_SLOT_BT_TRIANGLES, *composite->bt_triangles);
             cmd->bind_buffer(NLBT_SLOT_BT_REGIONS, *composite->bt_regions);
+            cmd->bind_buffer(NLBT_SLOT_COMPOSITE_BEAMS, *composite->tree_beams);
             cmd->bind_buffer(NLBT_SLOT_COMPOSITE_COUNTERS, *composite->counters);
             cmd->bind_texture(NLBT_SLOT_ATLAS, *composite->atlas, *composite->atlas_sampler);
             bound_pipeline = -1;

@@ -29,6 +29,7 @@ struct EyeComposite {
     const gpu::Buffer* bt_vertices = nullptr;
     const gpu::Buffer* bt_triangles = nullptr;
     const gpu::Buffer* bt_regions = nullptr;
+    const gpu::Buffer* tree_beams = nullptr;  // ShadeBeam per beam of the frame's tree (BeamRegion::p3.z - 1)
     const gpu::Buffer* counters = nullptr;
     const gpu::Texture* atlas = nullptr;  // RGBA32Float, shaded
     const gpu::Sampler* atlas_sampler = nullptr;

@@ -48,6 +48,12 @@ struct BeamOptions {
     static constexpr int kMaxDepth = 8;
     // More beams than this in one level of the tree is an error (the count can grow exponentially with depth).
     size_t max_beams = 16384;
+    // How a mirror or refractor point reads the picture of the beam that carries it (the composite, and every level's
+    // shading of the mirrors it sees). On (the default): where that beam's ray sees what the exact secondary ray
+    // (reflected or refracted about the fine surface's normal) sees, found from the picture's own depth — the BT
+    // mesh's interpolated directions then cost parallax instead of an angular error. Off: at the point's own
+    // barycentrics on its BT triangle, as the paper does (§4.4).
+    bool ray_matched = true;
     // Mirrors beyond the last level show placeholder_color instead of their base colour (debugging).
     bool placeholders = false;
     // Refractors both reflect and refract, blended per pixel by Schlick's Fresnel term (the Embree reference alike,

@@ -31,8 +31,9 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTrian
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_RANGES)) readonly buffer ChildRanges { ChildRange child_ranges[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_CHILD_BEAMS)) readonly buffer ChildBeams { ChildBeam children[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_CHILD_ATLAS)) uniform sampler2D child_atlas;
-// The level's own beams (NLBT_SHADE_FRESNEL): the ray that reached a refractor, for its Fresnel weight.
-layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer Beams { ShadeBeam beams[]; };
+// Every beam of the frame's tree (NLBT_SHADE_CHILDREN): this level's rays that reach a mirror or refractor (their
+// incidence for the Fresnel weight and the exact secondary ray) and the children's rays (the ray-matched lookup).
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_BEAMS)) readonly buffer TreeBeams { ShadeBeam tree_beams[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_SHADE_SHADOW_MAP)) uniform sampler2D shadow_map;
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_CAUSTICS)) readonly buffer Caustics { uint caustic_map[]; };
 #include "passes/caustic_lookup.glsl"
@@ -61,7 +62,7 @@ BeamRegion mirror_region_of(uvec4 where, uint bt) {
     r.p3 = vec4(0.0, 0.0, 0.0, -1.0);
     if (lo < where.y + where.z && children[lo].key.xyz == want) {
         r.p12 = children[lo].p12;
-        r.p3 = vec4(children[lo].p3.xy, 0.0, 0.0);
+        r.p3 = vec4(children[lo].p3.xyz, 0.0);
     }
     return r;
 }
@@ -82,18 +83,32 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, vec3 n, bool inside, 
     vec2 at, at_r;
     BeamRegion r, rr;
     const uvec4 refracted = uvec4(draw, range.x, range.y, 0u), reflected = uvec4(draw, range.x, range.y, 1u);
-    const bool both = md.fresnel.x != 0u && (push.group.w & NLBT_SHADE_FRESNEL) != 0u;
+    const bool both = md.optics.x != 0u && (push.group.w & NLBT_SHADE_FRESNEL) != 0u;
     const bvec2 found = both ? mirror_locate_both(md, refracted, reflected, fine_triangle, object, at, r, at_r, rr)
                              : bvec2(mirror_locate(md, refracted, fine_triangle, object, at, r), false);
     if (!found.x) return false;
+    const bool matched = (push.group.w & NLBT_SHADE_MATCHED) != 0u;
+    if (!found.y && !matched) {
+        color = mirror_read_region(child_atlas, at, r);
+        return true;
+    }
+    // This texel's ray (the beam pass's, at the texel's centre) and the exact ray it continues as.
+    const ShadeBeam own = tree_beams[range.z - 1u];
+    const vec3 w = beam_omega_2d(vec2(gl_FragCoord.xy), own.region.p12.xy, own.region.p12.zw, own.region.p3.xy);
+    const vec3 d = normalize(beam_direction(own.info, w));
+    const float ior = uintBitsToFloat(md.optics.y);
+    const float n1 = inside ? ior : 1.0, n2 = inside ? 1.0 : ior;
+    const bool refracts = (md.optics.z & NLBT_OPTICS_REFRACTOR) != 0u;
+    // A bump beam's rays are per texel (the direction atlas, not bound here): its pictures are read as the paper reads
+    // them.
+    if (matched && own.info.info.x != NLBT_BEAM_BUMP) {
+        at = mirror_match(child_atlas, r, at, p, specular_direction(d, n, refracts ? n1 / n2 : 0.0), refracts);
+        if (found.y) at_r = mirror_match(child_atlas, rr, at_r, p, specular_direction(d, n, 0.0), false);
+    }
     color = mirror_read_region(child_atlas, at, r);
     if (found.y) {
         // The Fresnel reflection beside the refraction, by Schlick's term at this texel's ray.
-        const BeamRegion own = beams[region].region;
-        const vec3 w = beam_omega_2d(vec2(gl_FragCoord.xy), own.p12.xy, own.p12.zw, own.p3.xy);
-        const vec3 d = normalize(beam_direction(beams[region].info, w));
-        const float ior = uintBitsToFloat(md.fresnel.y);
-        const float f = fresnel_schlick(-dot(d, n), inside ? ior : 1.0, inside ? 1.0 : ior);
+        const float f = fresnel_schlick(-dot(d, n), n1, n2);
         color = mix(color, mirror_read_region(child_atlas, at_r, rr), f);
     }
     return true;
@@ -120,10 +135,13 @@ void main() {
     const uint kind = m.flags.x;
     const bool specular = kind == NLBT_KIND_MIRROR || kind == NLBT_KIND_REFRACTOR;
     vec3 color;
+    // Alpha keeps the hit's ray parameter, for the ray-matched lookup of the level above: negative where the picture
+    // shows what a mirror or refractor continues the ray into.
+    float depth = abs(t);
     if (kind == NLBT_KIND_UNLIT) {
         color = base.rgb;
     } else if (specular && mirror_picture(tri.info.y, tri.info.w, p, n, (t < 0.0) != (tri.info.z != 0u), color)) {
-        // the child beam's picture
+        depth = -depth;  // the child beam's picture
     } else if (specular && (push.group.w & NLBT_SHADE_PLACEHOLDER) != 0u) {
         color = placeholder_color(kind);
     } else {  // diffuse, and the fallback of mirrors and refractors
@@ -134,5 +152,5 @@ void main() {
             color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n) + caustic_light(k, e, p));
         }
     }
-    out_color = vec4(color, 1.0);
+    out_color = vec4(color, depth);
 }

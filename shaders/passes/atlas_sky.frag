@@ -40,5 +40,5 @@ void main() {
         const vec4 given = texelFetch(directions, texel, 0);
         if (given.w >= 0.0 && dot(given.xyz, given.xyz) > 0.0) dir = given.xyz;
     }
-    out_color = vec4(environment(dir), 1.0);
+    out_color = vec4(environment(dir), 0.0);  // alpha: no hit (the depth the ray-matched lookup reads)
 }

@@ -92,6 +92,9 @@ void main() {
     // The first corner's w says which sides can be hit: ≥ 0 both, -1 the counter-clockwise side only,
     // -2 the clockwise side only (a single-sided surface under a mirroring transform).
     if ((sides == -1.0 && back) || (sides == -2.0 && !back)) discard;
+    if (((push.p.select.w & NLBT_BEAM_DRAW_CCW_ONLY) != 0u && back) ||
+        ((push.p.select.w & NLBT_BEAM_DRAW_CW_ONLY) != 0u && !back))
+        discard;
     out_hit = uvec4(id + 1u, floatBitsToUint(back ? -h.t : h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
 #ifdef NLBT_BEAM_COLOR_TARGET
     // Until the shading lands: the triangle's id as a colour, modulated by the hit barycentrics.

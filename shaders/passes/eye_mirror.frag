@@ -16,6 +16,7 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_TRIANGLES)) readonly buffer BtTrian
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BT_REGIONS)) readonly buffer BtRegions { BeamRegion bt_regions[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_COMPOSITE_COUNTERS)) buffer Counters { uint counters[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_ATLAS)) uniform sampler2D atlas;
+layout(std430, NLBT_SET_BINDING(NLBT_SLOT_COMPOSITE_BEAMS)) readonly buffer TreeBeams { ShadeBeam tree_beams[]; };
 #include "passes/mirror_lookup.glsl"
 
 NLBT_PUSH_CONSTANTS Push { uvec4 draw; } push;
@@ -33,23 +34,30 @@ BeamRegion mirror_region_of(uvec4 info, uint bt) {
 void main() {
     const MirrorDrawData md = mirrors[push.draw.x];
     // A refractor with Fresnel also reads its reflection's picture (regions after the refractions').
-    const uvec4 reflections = uvec4(md.info.x, md.info.y, md.info.z + md.fresnel.x, md.info.w);
+    const uvec4 reflections = uvec4(md.info.x, md.info.y, md.info.z + md.optics.x, md.info.w);
     vec2 at, at_r;
     BeamRegion r, rr;
-    const bvec2 found = md.fresnel.x != 0u ? mirror_locate_both(md, md.info, reflections, v_triangle, v_object, at, r, at_r, rr)
-                                            : bvec2(mirror_locate(md, md.info, v_triangle, v_object, at, r), false);
+    const bvec2 found = md.optics.x != 0u ? mirror_locate_both(md, md.info, reflections, v_triangle, v_object, at, r, at_r, rr)
+                                           : bvec2(mirror_locate(md, md.info, v_triangle, v_object, at, r), false);
     if (!found.x) {
         atomicAdd(counters[0], 1u);  // a visible mirror point whose BT triangle has no beam
         out_color = vec4(placeholder_color(NLBT_KIND_MIRROR), NLBT_EYE_ALPHA_MIRROR);
         return;
     }
+    // The eye ray and the fine surface's normal facing it (the eye is outside every refractor).
+    const vec3 d = normalize(v_world - frame.camera_position.xyz);
+    vec3 n = normalize(v_normal);
+    if (dot(n, d) > 0.0) n = -n;
+    const float ior = uintBitsToFloat(md.optics.y);
+    if ((md.optics.z & NLBT_OPTICS_MATCHED) != 0u) {
+        const bool refracts = (md.optics.z & NLBT_OPTICS_REFRACTOR) != 0u;
+        at = mirror_match(atlas, r, at, v_world, specular_direction(d, n, refracts ? 1.0 / ior : 0.0), refracts);
+        if (found.y) at_r = mirror_match(atlas, rr, at_r, v_world, specular_direction(d, n, 0.0), false);
+    }
     vec3 color = mirror_read_region(atlas, at, r);
     if (found.y) {
-        // Weighted by Schlick's term at the eye ray's incidence (the eye is outside every refractor).
-        const vec3 d = normalize(v_world - frame.camera_position.xyz);
-        vec3 n = normalize(v_normal);
-        if (dot(n, d) > 0.0) n = -n;
-        const float f = fresnel_schlick(-dot(d, n), 1.0, uintBitsToFloat(md.fresnel.y));
+        // Weighted by Schlick's term at the eye ray's incidence.
+        const float f = fresnel_schlick(-dot(d, n), 1.0, ior);
         color = mix(color, mirror_read_region(atlas, at_r, rr), f);
     }
     // Alpha marks a mirror or refractor pixel in the eye pass's own target (eye_output.frag's reflection mask).

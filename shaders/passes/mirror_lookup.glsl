@@ -6,9 +6,13 @@
 // (centres inside its base triangle, the beam pass's rule), so no texel of a neighbouring region or of the gap leaks
 // in.
 //
-// The including shader declares the buffers `fine` (NLBT_SLOT_FINE_CANDIDATES), `bt_vertices` and `bt_triangles`,
-// and defines where a BT triangle's picture is:
-//     BeamRegion mirror_region_of(uvec4 where, uint bt);  // p3.w < 0: no beam carries BT triangle bt
+// The picture is then read where the beam's ray sees what the exact secondary ray sees (shared/ray_match.glsl;
+// BeamOptions::ray_matched), or, as the paper reads it, at the point's own barycentrics.
+//
+// The including shader declares the buffers `fine` (NLBT_SLOT_FINE_CANDIDATES), `bt_vertices`, `bt_triangles` and
+// `tree_beams` (ShadeBeam per beam of the frame's tree), and defines where a BT triangle's picture is:
+//     BeamRegion mirror_region_of(uvec4 where, uint bt);  // p3.w < 0: no beam carries BT triangle bt; p3.z: its
+//                                                          // tree_beams index + 1 (0: none given)
 // `where` is the caller's context (the composite: the draw's MirrorDrawData info; the shading: the parent's
 // children).
 #ifndef NLBT_MIRROR_LOOKUP_GLSL
@@ -18,6 +22,7 @@
 #include "shared/beam_ray.glsl"
 #include "shared/bt_locate.glsl"
 #include "shared/composite_data.h"
+#include "shared/ray_match.glsl"
 
 BeamRegion mirror_region_of(uvec4 where, uint bt);
 
@@ -109,6 +114,65 @@ vec3 mirror_read_region(sampler2D atlas, vec2 p, BeamRegion r) {
         if (mirror_owned(texel, r)) return texelFetch(atlas, texel, 0).rgb;
     }
     return texelFetch(atlas, ivec2(floor(middle)), 0).rgb;
+}
+
+vec2 mirror_at(BeamRegion r, vec3 w) {
+    return w.x * r.p12.xy + w.y * r.p12.zw + w.z * r.p3.xy;
+}
+
+// The owned texel of region r at pixel position `at` (or the nearest owned one towards the region's centroid): its
+// ω (centre) and the hit parameter the shading kept in its alpha (0: no hit, the environment; negative: a mirror or
+// refractor, whose picture continues the ray).
+float mirror_read_depth(sampler2D atlas, vec2 at, BeamRegion r, out vec3 w) {
+    ivec2 texel = ivec2(floor(at));
+    if (!mirror_owned(texel, r)) {
+        const vec2 middle = (r.p12.xy + r.p12.zw + r.p3.xy) / 3.0;
+        const vec2 step = normalize(middle - at) * 0.5;
+        texel = ivec2(floor(middle));
+        for (int k = 1; k <= 16; ++k) {
+            const ivec2 next = ivec2(floor(at + float(k) * step));
+            if (mirror_owned(next, r)) {
+                texel = next;
+                break;
+            }
+        }
+    }
+    w = beam_omega_2d(vec2(texel) + 0.5, r.p12.xy, r.p12.zw, r.p3.xy);
+    return texelFetch(atlas, texel, 0).a;
+}
+
+// The ray-matched lookup (shared/ray_match.glsl): the pixel position in region r whose beam ray sees what the exact
+// ray (p, unit t; world space) sees, starting from the point's own position `at`. Two rounds: the depth the picture
+// shows at the current estimate gives the target point, Gauss–Newton steps move towards the ray through it. The
+// result stays inside the region's triangle, and is never farther from the target than `at` itself (by the residual
+// the steps minimise). `at` is kept for bump beams (per-texel directions), regions without their beam, and a
+// refracted ray whose picture continues through another specular surface (a lens's far side, negative depth):
+// there the way out depends on where the ray entered as much as on its direction, and the beam's ray through the
+// point's own place does better than one moved towards the exact ray (docs/PERFORMANCE.md, the ray-matched lookup).
+vec2 mirror_match(sampler2D atlas, BeamRegion r, vec2 at, vec3 p, vec3 t, bool refracted) {
+    const uint index = uint(r.p3.z + 0.5);
+    if (index == 0u) return at;
+    const BeamInfo b = tree_beams[index - 1u].info;
+    const uint kind = b.info.x;
+    if (kind == NLBT_BEAM_BUMP) return at;
+    const vec3 w0 = bt_clamped(vec4(beam_omega_2d(at, r.p12.xy, r.p12.zw, r.p3.xy), 0.0)).xyz;
+    vec3 w = w0;
+    float s = -1.0;
+    for (int k = 0; k < 2; ++k) {
+        vec3 wc;
+        const float depth = mirror_read_depth(atlas, mirror_at(r, bt_clamped(vec4(w, 0.0)).xyz), r, wc);
+        if (refracted && depth < 0.0) return at;
+        s = -1.0;
+        if (depth != 0.0) {
+            const vec3 x = beam_origin_as(b, wc, kind) + abs(depth) * beam_smooth_direction_as(b, wc, kind);
+            s = dot(x - p, t);
+            if (!(s > 0.0)) s = -1.0;
+        }
+        w = ray_match(b, kind, w, p, t, s);
+    }
+    const vec3 wm = bt_clamped(vec4(w, 0.0)).xyz;
+    const vec3 rm = ray_match_residual(b, kind, wm, p, t, s), r0 = ray_match_residual(b, kind, w0, p, t, s);
+    return dot(rm, rm) <= dot(r0, r0) ? mirror_at(r, wm) : at;
 }
 
 #endif

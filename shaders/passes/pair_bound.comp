@@ -24,7 +24,7 @@ NLBT_PUSH_CONSTANTS Push { PairPush p; } push;
 void main() {
     const uint index = pair_group() * NLBT_PAIR_GROUP + gl_LocalInvocationIndex;
     if (index >= min(counts[NLBT_PAIR_COUNT_LARGE], push.p.sizes.w)) return;
-    const uint beam = large[index].x, tri = large[index].y;
+    const uint beam = large[index].x, tri = large[index].y & NLBT_PAIR_TRIANGLE_MASK;
     BeamPoly poly;
     if (large[index].z == NLBT_PAIR_POLY_READY) {
         poly = beam_pair_poly_read(polys[index]);

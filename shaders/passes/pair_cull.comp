@@ -48,6 +48,8 @@ void main() {
     }
     if (excluded(c, tri)) return;
     const uint at = atomicAdd(counts[NLBT_PAIR_COUNT_PAIRS], 1u);
-    if (at < push.p.sizes.y) pairs[at] = uvec2(c.draw.x, tri);
+    const uint sides = ((c.draw.w & NLBT_PAIR_CHUNK_CCW_ONLY) != 0u ? NLBT_PAIR_TRIANGLE_CCW_ONLY : 0u) |
+                       ((c.draw.w & NLBT_PAIR_CHUNK_CW_ONLY) != 0u ? NLBT_PAIR_TRIANGLE_CW_ONLY : 0u);
+    if (at < push.p.sizes.y) pairs[at] = uvec2(c.draw.x, tri | sides);
     PAIR_GROW_ARGS(counts, NLBT_PAIR_ARGS_PAIRS, min(at + 1u, push.p.sizes.y) / NLBT_PAIR_GROUP + 1u)
 }

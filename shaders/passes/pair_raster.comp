@@ -62,8 +62,9 @@ void main() {
             to_large(beam, tri, beam_poly_empty());
             return;
         }
-        const BeamQuick q = beam_bound_quick(beams[beam], corners[3u * tri].xyz, corners[3u * tri + 1u].xyz,
-                                             corners[3u * tri + 2u].xyz);
+        const uint t = tri & NLBT_PAIR_TRIANGLE_MASK;
+        const BeamQuick q = beam_bound_quick(beams[beam], corners[3u * t].xyz, corners[3u * t + 1u].xyz,
+                                             corners[3u * t + 2u].xyz);
         if (q.state == NLBT_QUICK_EMPTY) return;
         if (q.state == NLBT_QUICK_UNKNOWN) {
             to_large(beam, tri, beam_poly_empty());
@@ -136,7 +137,7 @@ void main() {
                 atomicMin(depth[texel], bits);
                 if (word == 0u) hits.x |= m; else hits.y |= m;
             } else if (depth[texel] == bits) {
-                atomicMin(winner[texel], tri);
+                atomicMin(winner[texel], tri & NLBT_PAIR_TRIANGLE_MASK);
                 owner[texel] = beam;
             }
         }

@@ -15,6 +15,10 @@
 
 // BeamPush.select.w flags.
 #define NLBT_BEAM_DRAW_NO_RASTER 1u  // the vertex stage runs in full, then puts every vertex outside the clip volume
+// Hits only on the side of the draw's triangles that their counter-clockwise winding faces, or only on the other
+// (BeamBatch::Draw::sides: a refractor's own triangles seen from the medium a beam's rays travel in).
+#define NLBT_BEAM_DRAW_CCW_ONLY 2u
+#define NLBT_BEAM_DRAW_CW_ONLY 4u
 
 // Depth written for a hit at ray parameter t: t · 2^-64. Scaling by a power of two is exact, so the
 // depth buffer orders hits by their exact float t for 2^-62 ≤ t < 2^64 (outside: 0 or clamped to 1).

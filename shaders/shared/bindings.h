@@ -58,6 +58,7 @@
 #define NLBT_SLOT_BT_TRIANGLES 11       // storage: uvec4 BT triangle (absolute vertex indices)
 #define NLBT_SLOT_BT_REGIONS 12         // storage: BeamRegion per (mirror draw, BT triangle); p3.w < 0: no beam
 #define NLBT_SLOT_ATLAS 13              // sampled texture: the shaded atlas (RGBA32Float, read by texelFetch)
+#define NLBT_SLOT_COMPOSITE_BEAMS 14    // storage: ShadeBeam per beam of the frame's tree (the ray-matched lookup)
 
 // Atlas shading (passes/atlas_shade.*): the beam pass's hits → colours (with FRAME, MATERIALS, BASE_COLOR).
 #define NLBT_SLOT_SHADE_TRIANGLES 7  // storage: ShadeTriangle per scene triangle of the frame
@@ -65,7 +66,9 @@
 #define NLBT_SLOT_SHADE_SHADOW_MAP 4  // sampled texture: the shadow map (as NLBT_SLOT_EYE_SHADOW_MAP)
 // ... and of a level with a child level (with MIRROR_DRAWS, FINE_CANDIDATES, BT_VERTICES, BT_TRIANGLES):
 #define NLBT_SLOT_CHILD_RANGES 12  // storage: ChildRange per beam of the level shaded
-#define NLBT_SLOT_SHADE_BEAMS 1     // storage: ShadeBeam per beam of the level shaded (the rays' incidence: Fresnel)
+// storage: ShadeBeam per beam of the frame's tree (the rays of the level shaded and of its children: Fresnel weights,
+// the ray-matched lookup)
+#define NLBT_SLOT_SHADE_BEAMS 1
 #define NLBT_SLOT_SHADE_CAUSTICS 2  // storage: uint caustic map (shared/caustics.glsl)
 #define NLBT_SLOT_CHILD_BEAMS 3    // storage: ChildBeam, per parent sorted by (draw, BT triangle)
 #define NLBT_SLOT_CHILD_ATLAS \

@@ -37,27 +37,30 @@ struct MirrorDrawData {
     uvec4 info;  // x: first entry of the draw's fine-triangle offset table in the candidate buffer,
                  // y: first BT triangle (NLBT_SLOT_BT_TRIANGLES), z: first region (NLBT_SLOT_BT_REGIONS), w: 1 = mirror
     vec4 to_object[3];  // rows of the world → object affine map (the BT mesh lives in object space)
-    // A refractor with Fresnel on (x != 0): its level-1 Fresnel reflections' regions follow its refractions' in
-    // NLBT_SLOT_BT_REGIONS, x entries on (x: its BT triangle count); y: its ior's bits. 0 otherwise.
-    uvec4 fresnel;
+    // x: a refractor with Fresnel on (x != 0): its level-1 Fresnel reflections' regions follow its refractions' in
+    // NLBT_SLOT_BT_REGIONS, x entries on (x: its BT triangle count), else 0; y: a refractor's ior's bits (0 for a
+    // mirror); z: NLBT_OPTICS_* flags.
+    uvec4 optics;
 };
+#define NLBT_OPTICS_REFRACTOR 1u  // the draw refracts (its level-1 beams enter it)
+#define NLBT_OPTICS_MATCHED 2u    // the composite reads pictures by the ray-matched lookup (BeamOptions::ray_matched)
 
 // The child beams of one tree level as the atlas shading of the level above finds them (§4.6): per parent beam
 // (the region index of the level being shaded) the range of its children in the ChildBeam list, sorted by
 // (draw, BT triangle) so that a hit on a mirror finds the child beam that carries the picture by binary search.
 struct ChildRange {
-    uvec4 range;  // x: first ChildBeam, y: count
+    uvec4 range;  // x: first ChildBeam, y: count, z: the parent's own index in the frame's ShadeBeams + 1
 };
 struct ChildBeam {
     uvec4 key;  // x: the draw of the child's reflector, y: its BT triangle (within the draw's primitive), z: 1 for a
                 // refractor's Fresnel reflection (TreeBeam::fresnel_reflection), 0 for its refraction or a mirror
-    vec4 p12;   // the child's region in the child level's atlas (BeamRegion's fields)
-    vec4 p3;
+    vec4 p12;   // the child's region in the child level's atlas (BeamRegion's fields; p3.z: the child's index in the
+    vec4 p3;    // frame's ShadeBeams + 1)
 };
 
 // AtlasShadePush.group.w flags.
-#define NLBT_SHADE_FRESNEL 4u      // the level's beams and regions are bound (NLBT_SLOT_SHADE_BEAMS, _REGIONS): a hit
-                                   // on a refractor with Fresnel blends its two children by the ray's incidence
+#define NLBT_SHADE_FRESNEL 4u      // a hit on a refractor with Fresnel blends its two children by the ray's incidence
+#define NLBT_SHADE_MATCHED 8u      // children's pictures are read by the ray-matched lookup (passes/mirror_lookup.glsl)
 #define NLBT_SHADE_CHILDREN 1u     // a child level exists: mirror hits read its shaded atlas
 #define NLBT_SHADE_PLACEHOLDER 2u  // mirror hits without a child show placeholder_color (debug) instead of the fallback
 

@@ -44,6 +44,14 @@ struct PairChunk {
 };
 #define NLBT_PAIR_CHUNK_CULL 1u     // cone-cull each triangle (beam_may_reach on its bounding sphere)
 #define NLBT_PAIR_CHUNK_EXCLUDE 2u  // leave out triangles whose candidate list holds exclude.x (own base)
+// Hits only on the side the triangles' counter-clockwise winding faces, or only on the other (BeamBatch::Draw::sides).
+#define NLBT_PAIR_CHUNK_CCW_ONLY 4u
+#define NLBT_PAIR_CHUNK_CW_ONLY 8u
+// A kept pair's triangle in the pair list and the large list: the scene triangle in the low 30 bits, the chunk's
+// side rule above (bit 30: counter-clockwise side only, bit 31: the other).
+#define NLBT_PAIR_TRIANGLE_MASK 0x3fffffffu
+#define NLBT_PAIR_TRIANGLE_CCW_ONLY 0x40000000u
+#define NLBT_PAIR_TRIANGLE_CW_ONLY 0x80000000u
 
 // A tile (a small pair's box, or a tile of a large pair's) that hit something: the box, and which of its
 // pixels hold one of the pair's hits.

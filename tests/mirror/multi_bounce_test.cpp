@@ -62,9 +62,10 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders, b
     return r;
 }
 
-// The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics.
+// The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics. ray_matched off:
+// pictures read at each point's own barycentrics, as the paper.
 Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels,
-                    bool fresnel = false, int bt_triangles = 300, int atlas = 1024) {
+                    bool fresnel = false, int bt_triangles = 300, int atlas = 1024, bool ray_matched = true) {
     BeamOptions o;
     o.parameterization = Parameterization::S3;
     o.bt_triangles = bt_triangles;
@@ -72,6 +73,7 @@ Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st,
     o.atlas_size = atlas;
     o.max_depth = depth;
     o.fresnel = fresnel;
+    o.ray_matched = ray_matched;
     auto renderer = BeamRenderer::create(device(), scene.scene, o);
     REQUIRE_MESSAGE(renderer.has_value(), (renderer ? std::string() : renderer.error().message));
     auto image = (*renderer)->render(scene.frame, kWidth, kHeight, &st);
@@ -106,21 +108,34 @@ TEST_CASE("two mirror spheres that see each other, depth 1 to 3, against Embree 
         CHECK(mirror_px > 8000u);
         CHECK(st.unmapped_mirror_px == 0u);
         CHECK(int(st.beams_per_level.size()) == depth);
-        CHECK(within16 >= 0.95);
-        // The pixels that bounce twice see a minified room in a strongly curved field: today 86 % (84.5 % at depth
-        // 3) within 16/255 at 300 BT triangles, 89 % at 800 (the 95 % goal is not met yet; docs/PERFORMANCE.md).
+        CHECK(within16 >= 0.965);  // 97.8 / 97.5 / 97.4 % at depth 1 / 2 / 3 (95.8 / 95.3 / 95.1 % read as the paper)
+        // The pixels that bounce twice see a minified room in a strongly curved field: 92.8 % (90.1 % at depth 3)
+        // within 16/255 at 300 BT triangles (the 95 % goal is not met yet; docs/PERFORMANCE.md).
         if (depth >= 2) {
             CHECK(deep_px > 1000u);
-            CHECK(deep16 >= 0.82);
+            CHECK(deep16 >= 0.89);
         }
         write_pair("two_spheres_depth" + std::to_string(depth), actual, ref.image);
+        if (depth == 2) {
+            // The paper's lookup (each point's own barycentrics) for comparison: the beams' interpolated directions
+            // show as an angular error there.
+            BeamFrameStats paper_st;
+            const Image8 paper = render_beams(scene, depth, paper_st, levels, false, 300, 1024, false);
+            const double paper16 = fraction_within(paper, ref.image, ref.mirror, 16);
+            const double paper_deep16 = fraction_within(paper, ref.image, ref.deep, 16);
+            MESSAGE("depth 2 read as the paper: " << 100.0 * paper16 << " % of mirror px, " << 100.0 * paper_deep16
+                                                  << " % of those that bounce twice");
+            CHECK(paper16 >= 0.94);
+            CHECK(within16 > paper16 + 0.01);
+            CHECK(deep16 > paper_deep16 + 0.03);
+        }
     }
     test::check_no_messages();
 }
 
-// Refraction is approximate today: the exit beams' directions are 13.5 deg off on average (the direction test below),
-// so the refracted picture is recognisable but its shapes wander: 64 % of the refractor's pixels within 16/255 at
-// depth 2 (the goal is 95 %; docs/PERFORMANCE.md).
+// Refraction: the exit beams' directions are 3.6 deg off on average (the direction test below); the ray-matched lookup
+// reads the exit pictures along the exact refracted rays (the entry keeps the paper's lookup, mirror_lookup.glsl).
+// 93.1 % of the refractor's pixels within 16/255 at depth 2 (the goal is 95 %; docs/PERFORMANCE.md).
 TEST_CASE("a glass sphere refracts the room through its near and far sides (depth 2) against Embree") {
     const test::TestScene scene = glass_sphere();
     for (int depth : {2}) {
@@ -135,7 +150,7 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
                                << " % within 16/255; beams " << levels << ", overdraw " << st.overdraw);
         CHECK(glass_px > 8000u);
         CHECK(st.unmapped_mirror_px == 0u);
-        CHECK(within16 >= 0.85);  // 87.4 % with the fitted exit directions (63.9 % before), target 95 %
+        CHECK(within16 >= 0.92);  // 93.1 % (90.5 % read as the paper), target 95 %
         write_pair("glass_sphere_depth" + std::to_string(depth), actual, ref.image);
     }
     test::check_no_messages();
@@ -169,7 +184,7 @@ void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within) 
 }  // namespace
 
 TEST_CASE("a glass sphere with Fresnel: reflection and refraction blended, depth 2, against Embree") {
-    check_fresnel_glass(2, 300, 1024, 0.83);  // 84.9 % measured; target 95 %
+    check_fresnel_glass(2, 300, 1024, 0.89);  // 90.5 % measured (87.7 % read as the paper); target 95 %
 }
 
 // Depth 3 with Fresnel: every refractor BT triangle spawns two beams a level and inside the glass the reflections
@@ -265,7 +280,7 @@ TEST_CASE("under the procedural sky: the eye pass's background and the mirrors' 
     CHECK(f.miss_px > 2000u);
     CHECK(f.mirror_px > 2000u);
     CHECK(f.rest2 >= 0.995);
-    CHECK(f.mirror16 >= 0.93);
+    CHECK(f.mirror16 >= 0.965);  // 97.6 % (95.0 % read as the paper)
     write_pair("two_spheres_sky", f.actual, f.expected);
     test::check_no_messages();
 }
@@ -278,7 +293,7 @@ TEST_CASE("under an equirectangular environment map: background and reflections 
     CHECK(f.miss_px > 2000u);
     CHECK(f.mirror_px > 2000u);
     CHECK(f.rest2 >= 0.99);
-    CHECK(f.mirror16 >= 0.9);
+    CHECK(f.mirror16 >= 0.965);  // 97.8 % (95.6 % read as the paper)
     write_pair("two_spheres_map", f.actual, f.expected);
 
     // Environment::Map without an image is an error, not a black sky.
