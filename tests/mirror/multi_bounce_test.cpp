@@ -156,6 +156,39 @@ TEST_CASE("a glass sphere refracts the room through its near and far sides (dept
     test::check_no_messages();
 }
 
+// The accuracy targets at finer settings than the default tests' (docs/PERFORMANCE.md, "The ray-matched lookup"): two
+// mirror spheres of 800 BT triangles each in a 4096 atlas at depth 2 and 3, all mirror pixels and the twice-bounced
+// ones; the glass sphere at 600 BT triangles in a 2048 atlas (45 s a backend on lavapipe).
+TEST_CASE("targets at finer BT meshes and atlases: two mirror spheres and the glass sphere") {
+    {
+        const test::TestScene scene = two_spheres();
+        for (int depth : {2, 3}) {
+            CAPTURE(depth);
+            const Reference ref = reference_of(scene, depth, false);
+            BeamFrameStats st;
+            std::string levels;
+            const Image8 actual = render_beams(scene, depth, st, levels, false, 800, 4096);
+            const double within16 = fraction_within(actual, ref.image, ref.mirror, 16);
+            const double deep16 = fraction_within(actual, ref.image, ref.deep, 16);
+            MESSAGE("two spheres, 800 BT triangles, 4096 atlas, depth "
+                    << depth << ": " << 100.0 * within16 << " % of mirror px, " << 100.0 * deep16
+                    << " % of those that bounce twice; beams " << levels);
+            CHECK(within16 >= 0.95);  // 99.2 % at both depths
+            CHECK(deep16 >= 0.95);    // 97.8 % / 97.1 %
+        }
+    }
+    const test::TestScene scene = glass_sphere();
+    const Reference ref = reference_of(scene, 2, false);
+    BeamFrameStats st;
+    std::string levels;
+    const Image8 actual = render_beams(scene, 2, st, levels, false, 600, 2048);
+    const double within16 = fraction_within(actual, ref.image, ref.mirror, 16);
+    MESSAGE("glass sphere, 600 BT triangles, 2048 atlas, depth 2: " << 100.0 * within16 << " % of refractor px; beams "
+                                                                    << levels);
+    CHECK(within16 >= 0.95);  // 96.3 %
+    test::check_no_messages();
+}
+
 // Fresnel (--fresnel): every refractor BT triangle spawns its refraction and a reflection; the atlas shading and the
 // composite blend them by Schlick's term at each pixel's ray, as the reference splits its paths.
 namespace {
