@@ -224,7 +224,7 @@ TEST_CASE("a glass sphere with Fresnel: reflection and refraction blended, depth
 // bounce on — 66,120 third-level beams at 300 BT triangles, 29,008 at 100 — and on lavapipe the frame takes over a
 // minute: skipped by default, run as its own ctest entries labelled slow (ctest -L slow).
 TEST_CASE("a glass sphere with Fresnel: depth 3 against Embree" * doctest::skip()) {
-    check_fresnel_glass(3, 100, 2048, 0.72);  // 75.9 % measured; target 95 %
+    check_fresnel_glass(3, 100, 2048, 0.79);  // 81.9 % measured (75.9 % read as the paper); target 95 %
 }
 
 TEST_CASE("Fresnel beams: a refraction and a reflection per refractor BT triangle, same parent, own media") {
