@@ -140,6 +140,7 @@ Result<nlohmann::json> run_mirror_bench(const Scene& scene, const PoseScene& pos
     j["param"] = parameterization_name(request.beam.parameterization);
     j["raster"] = request.beam.raster == BeamOptions::Raster::PairPipeline ? "pair" : "hardware";
     j["lod"] = request.beam.lod;
+    j["lookup"] = request.beam.ray_matched ? "matched" : "paper";
     j["bt_triangles"] = bt_triangles_json(request.beam);
     j["atlas"] = request.beam.atlas_size;
     for (size_t m = 0; m < std::size(kModes); ++m) j["modes"][bound_mode_name(kModes[m])] = modes[m].json();

@@ -220,6 +220,7 @@ int run(const SampleOptions& o) {
     report["height"] = o.height;
     report["param"] = cli::parameterization_name(o.beam.parameterization);
     report["bounding"] = cli::bound_mode_name(unsigned(o.beam.bounding));
+    report["lookup"] = o.beam.ray_matched ? "matched" : "paper";
     report["bt_triangles"] = cli::bt_triangles_json(o.beam);
     report["atlas"] = o.beam.atlas_size;
     report["frames"] = nlohmann::json::array();
