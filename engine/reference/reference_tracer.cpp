@@ -27,7 +27,7 @@ Bounce scatter(glm::vec3 d, glm::vec3 n, glm::vec3 ng, float eta) {
     Bounce b;
     const float cos_in = glm::dot(d, n);
     if (!(cos_in < 0.0f)) return b;  // the normal does not face the ray: no meaningful bounce about it
-    const bool refracts = eta > 0.0f && 1.0f - eta * eta * (1.0f - cos_in * cos_in) >= 0.0f;
+    const bool refracts = eta > 0.0f && glsl::specular_refracted_cos2(d, n, eta) >= 0.0f;
     b.total_internal_reflection = eta > 0.0f && !refracts;
     b.direction = glsl::specular_direction(d, n, refracts ? eta : 0.0f);
     b.valid = refracts ? glm::dot(b.direction, ng) < 0.0f : glm::dot(b.direction, ng) > 0.0f;

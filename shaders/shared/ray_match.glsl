@@ -17,13 +17,20 @@
 
 NLBT_GLSL_NAMESPACE_BEGIN
 
+// The squared cosine of the refracted angle for a ray of unit direction d meeting unit normal n (eta > 0: incoming
+// over outgoing index): negative where it reflects totally instead.
+NLBT_FN float specular_refracted_cos2(vec3 d, vec3 n, float eta) {
+    const float cos_in = dot(d, n);
+    return 1.0f - eta * eta * (1.0f - cos_in * cos_in);
+}
+
 // The exact direction leaving a surface of unit normal n (facing the ray: dot(n, d) < 0) hit along unit d: the
 // mirror reflection (eta = 0), or the refraction with eta = incoming over outgoing index, which reflects on total
 // internal reflection. The Embree reference scatters by the same function (reference_tracer.cpp).
 NLBT_FN vec3 specular_direction(vec3 d, vec3 n, float eta) {
     const float cos_in = dot(d, n);
     if (eta > 0.0f) {
-        const float k = 1.0f - eta * eta * (1.0f - cos_in * cos_in);
+        const float k = specular_refracted_cos2(d, n, eta);
         if (k >= 0.0f) return normalize(eta * d - (eta * cos_in + sqrt(k)) * n);
     }
     return normalize(d - 2.0f * cos_in * n);
