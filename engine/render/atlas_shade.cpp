@@ -1,4 +1,4 @@
-// Atlas shading: buffers, the pipeline and one draw per texture group.
+// Atlas shading: buffers, the pipelines and one draw per shading group.
 #include "render/atlas_shade.hpp"
 
 #include "render/shading_data.hpp"
@@ -12,9 +12,14 @@ namespace nlbt {
 struct AtlasShadePass::Impl {
     gpu::Device* device = nullptr;
     const Scene* scene = nullptr;
-    std::unique_ptr<gpu::Shader> vert, classify_frag, frag, sky_frag;
-    // classify: each hit texel's texture group as depth; shade: one draw per group, depth test EQUAL.
-    std::unique_ptr<gpu::Pipeline> classify, pipeline;
+    std::unique_ptr<gpu::Shader> vert, classify_frag, sky_frag;
+    // classify: each hit texel's shading group as depth; shade: one draw per group, depth test EQUAL, by the
+    // variant of atlas_shade.glsl the group needs (index: NLBT_SHADE_SPECULAR + 2 NLBT_SHADE_LIGHT_MAPS), made on
+    // first use.
+    std::unique_ptr<gpu::Pipeline> classify;
+    gpu::GraphicsPipelineDesc shade_desc;
+    std::unique_ptr<gpu::Shader> frags[4];
+    std::unique_ptr<gpu::Pipeline> pipelines[4];
     std::unique_ptr<gpu::Pipeline> sky;  // the texels without a hit: the environment along their rays
     std::unique_ptr<gpu::Buffer> triangles, frame_ubo;
     std::unique_ptr<gpu::QueryPool> texels;  // one occlusion query per group draw: the texels it shaded
@@ -23,7 +28,33 @@ struct AtlasShadePass::Impl {
     std::unique_ptr<gpu::Buffer> empty;
     std::unique_ptr<gpu::Texture> empty_atlas;
     std::vector<int> groups;  // texture groups in use: 0 = untextured, k + 1 = scene texture k
-    uint32_t shaded = 0;      // shade() calls since begin_frame(): each uses the next set of queries
+    // Per group: whether a mirror or refractor material uses it (a draw of the specular variant when pictures are
+    // read).
+    std::vector<bool> specular_groups;
+    // Draws per shade() call, each with its occlusion query: every group's diffuse draw and its specular one.
+    uint32_t draws_per_level() const { return uint32_t(groups.size()) * 2u; }
+    uint32_t shaded = 0;   // shade() calls since begin_frame()
+    uint32_t queries = 0;  // occlusion queries those calls issued (each call resets draws_per_level() from here on)
+
+    Result<gpu::Pipeline*> pipeline(bool specular, bool light_maps) {
+        const int v = (specular ? 1 : 0) + (light_maps ? 2 : 0);
+        if (pipelines[v]) return pipelines[v].get();
+        const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
+                                   (specular ? "#define NLBT_SHADE_SPECULAR 1\n" : "") +
+                                   (light_maps ? "#define NLBT_SHADE_LIGHT_MAPS 1\n" : "") +
+                                   "#include \"passes/atlas_shade.glsl\"\n";
+        const std::string name = std::string("passes/atlas_shade") + (specular ? "_specular" : "") +
+                                 (light_maps ? "_light_maps" : "") + ".frag";
+        auto f = device->create_shader({gpu::ShaderStage::Fragment, name, source});
+        if (!f) return f.error();
+        frags[v] = std::move(f).value();
+        gpu::GraphicsPipelineDesc desc = shade_desc;
+        desc.fragment = frags[v].get();
+        auto p = device->create_pipeline(desc);
+        if (!p) return p.error();
+        pipelines[v] = std::move(p).value();
+        return pipelines[v].get();
+    }
 
     Status ensure_triangles(size_t bytes) {
         bytes = std::max<size_t>(bytes, 16);
@@ -46,11 +77,8 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     if (!v) return v.error();
     auto c = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_classify.frag", ""});
     if (!c) return c.error();
-    auto f = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_shade.frag", ""});
-    if (!f) return f.error();
     im->vert = std::move(v).value();
     im->classify_frag = std::move(c).value();
-    im->frag = std::move(f).value();
     gpu::GraphicsPipelineDesc cd;
     cd.vertex = im->vert.get();
     cd.fragment = im->classify_frag.get();
@@ -69,7 +97,6 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     im->classify = std::move(cp).value();
     gpu::GraphicsPipelineDesc desc;
     desc.vertex = im->vert.get();
-    desc.fragment = im->frag.get();
     desc.bindings = {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                      {NLBT_SLOT_MATERIALS, gpu::BindingType::StorageBuffer},
                      {NLBT_SLOT_SHADE_TRIANGLES, gpu::BindingType::StorageBuffer},
@@ -93,9 +120,9 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
     desc.depth_write = false;
     desc.depth_compare = gpu::CompareOp::Equal;
     desc.debug_name = "atlas shading";
-    auto p = device.create_pipeline(desc);
-    if (!p) return p.error();
-    im->pipeline = std::move(p).value();
+    im->shade_desc = desc;
+    // The variant every frame uses, made here so that a shader error shows at creation.
+    if (auto p = im->pipeline(false, false); !p) return p.error();
     auto sf = device.create_shader({gpu::ShaderStage::Fragment, "passes/atlas_sky.frag", ""});
     if (!sf) return sf.error();
     im->sky_frag = std::move(sf).value();
@@ -134,9 +161,15 @@ Result<std::unique_ptr<AtlasShadePass>> AtlasShadePass::create(gpu::Device& devi
         if (m.base_color_texture >= 0 &&
             std::find(im->groups.begin(), im->groups.end(), m.base_color_texture + 1) == im->groups.end())
             im->groups.push_back(m.base_color_texture + 1);
+    im->specular_groups.assign(im->groups.size(), false);
+    for (const Material& m : scene.materials) {
+        if (m.kind() != SurfaceKind::Mirror && m.kind() != SurfaceKind::Refractor) continue;
+        const auto g = std::find(im->groups.begin(), im->groups.end(), std::max(m.base_color_texture + 1, 0));
+        if (g != im->groups.end()) im->specular_groups[size_t(g - im->groups.begin())] = true;
+    }
     // Exact occlusion counts are optional (Vulkan's occlusionQueryPrecise): without them the covered texels are
     // not counted.
-    if (auto q = device.create_query_pool({gpu::QueryType::Occlusion, uint32_t(im->groups.size()) * kMaxLevels}))
+    if (auto q = device.create_query_pool({gpu::QueryType::Occlusion, im->draws_per_level() * kMaxLevels}))
         im->texels = std::move(q).value();
     return std::unique_ptr<AtlasShadePass>(new AtlasShadePass(std::move(im)));
 }
@@ -160,10 +193,26 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
 
     if (s.shaded >= kMaxLevels)
         return Error::invalid("atlas shading: more than " + std::to_string(kMaxLevels) + " levels in one frame");
-    const uint32_t first_query = s.shaded * uint32_t(s.groups.size());
+    const AtlasLevel none_given;
+    const AtlasLevel& m = mirrors ? *mirrors : none_given;
+    const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
+                          m.child_beams && m.child_atlas && m.tree_beams && m.cell > 0 && m.columns > 0;
+    const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u) |
+                           (children && m.fresnel ? NLBT_SHADE_FRESNEL : 0u) |
+                           (children && m.ray_matched ? NLBT_SHADE_MATCHED : 0u);
+    // Mirror and refractor hits get their own groups (the variant with the picture lookup) where they read pictures.
+    const bool specular_draws = (flags & (NLBT_SHADE_CHILDREN | NLBT_SHADE_PLACEHOLDER)) != 0u;
+    const bool light_maps = fd.shadow.x != 0.0f || fd.caustic.light.w != 0.0f;
+    gpu::Pipeline* variants[2] = {nullptr, nullptr};
+    for (int specular = 0; specular < (specular_draws ? 2 : 1); ++specular) {
+        auto p = s.pipeline(specular != 0, light_maps);
+        if (!p) return p.error();
+        variants[specular] = p.value();
+    }
+
     auto cmd = s.device->create_command_list();
     timer.begin(*cmd);
-    if (s.texels) cmd->reset_queries(*s.texels, first_query, uint32_t(s.groups.size()));
+    if (s.texels) cmd->reset_queries(*s.texels, s.queries, s.draws_per_level());
     const gpu::Viewport viewport{0.0f, 0.0f, float(color.desc().width), float(color.desc().height), 0.0f, 1.0f};
     gpu::RenderPassDesc classify;
     classify.depth = &depth;
@@ -175,8 +224,8 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
     cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
     cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
-    const glm::uvec4 none(0u);
-    cmd->push_constants(&none, sizeof(none));
+    const glm::uvec4 classify_push(0u, 0u, 0u, flags);
+    cmd->push_constants(&classify_push, sizeof(classify_push));
     cmd->draw(3);
     cmd->end_render_pass();
 
@@ -191,37 +240,35 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     pass.depth_load = gpu::LoadOp::Load;
     cmd->begin_render_pass(pass);
     cmd->set_viewport(viewport);
-    cmd->bind_pipeline(*s.pipeline);
-    cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
-    cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
-    cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
-    cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
-    const AtlasLevel none_given;
-    const AtlasLevel& m = mirrors ? *mirrors : none_given;
     const auto buffer_or_empty = [&](const gpu::Buffer* b) -> const gpu::Buffer& { return b ? *b : *s.empty; };
-    cmd->bind_buffer(NLBT_SLOT_MIRROR_DRAWS, buffer_or_empty(m.mirror_draws));
-    cmd->bind_buffer(NLBT_SLOT_FINE_CANDIDATES, buffer_or_empty(m.fine_candidates));
-    cmd->bind_buffer(NLBT_SLOT_BT_VERTICES, buffer_or_empty(m.bt_vertices));
-    cmd->bind_buffer(NLBT_SLOT_BT_TRIANGLES, buffer_or_empty(m.bt_triangles));
-    cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
-    cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
-    cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
-    cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.tree_beams));
-    cmd->bind_buffer(NLBT_SLOT_SHADE_CAUSTICS, eye.caustic_map());
-    cmd->bind_texture(NLBT_SLOT_SHADE_SHADOW_MAP, eye.shadow_map(), eye.shadow_sampler());
-    const bool children = m.mirror_draws && m.fine_candidates && m.bt_vertices && m.bt_triangles && m.child_ranges &&
-                          m.child_beams && m.child_atlas && m.tree_beams && m.cell > 0 && m.columns > 0;
-    const uint32_t flags = (children ? NLBT_SHADE_CHILDREN : 0u) | (m.placeholders ? NLBT_SHADE_PLACEHOLDER : 0u) |
-                           (children && m.fresnel ? NLBT_SHADE_FRESNEL : 0u) |
-                           (children && m.ray_matched ? NLBT_SHADE_MATCHED : 0u);
-    for (size_t g = 0; g < s.groups.size(); ++g) {
-        const int group = s.groups[g];
-        cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));
-        const glm::uvec4 push(uint32_t(group), m.cell, m.columns, flags);
-        cmd->push_constants(&push, sizeof(push));
-        if (s.texels) cmd->begin_query(*s.texels, first_query + uint32_t(g));
-        cmd->draw(3);
-        if (s.texels) cmd->end_query(*s.texels, first_query + uint32_t(g));
+    uint32_t queries = 0;
+    for (int specular = 0; specular < 2 && variants[specular]; ++specular) {
+        cmd->bind_pipeline(*variants[specular]);
+        cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
+        cmd->bind_buffer(NLBT_SLOT_MATERIALS, eye.materials());
+        cmd->bind_buffer(NLBT_SLOT_SHADE_TRIANGLES, *s.triangles);
+        cmd->bind_texture(NLBT_SLOT_ATLAS_HITS, hits, *s.nearest);
+        cmd->bind_buffer(NLBT_SLOT_MIRROR_DRAWS, buffer_or_empty(m.mirror_draws));
+        cmd->bind_buffer(NLBT_SLOT_FINE_CANDIDATES, buffer_or_empty(m.fine_candidates));
+        cmd->bind_buffer(NLBT_SLOT_BT_VERTICES, buffer_or_empty(m.bt_vertices));
+        cmd->bind_buffer(NLBT_SLOT_BT_TRIANGLES, buffer_or_empty(m.bt_triangles));
+        cmd->bind_buffer(NLBT_SLOT_CHILD_RANGES, buffer_or_empty(m.child_ranges));
+        cmd->bind_buffer(NLBT_SLOT_CHILD_BEAMS, buffer_or_empty(m.child_beams));
+        cmd->bind_texture(NLBT_SLOT_CHILD_ATLAS, m.child_atlas ? *m.child_atlas : *s.empty_atlas, *s.nearest);
+        cmd->bind_buffer(NLBT_SLOT_SHADE_BEAMS, buffer_or_empty(m.tree_beams));
+        cmd->bind_buffer(NLBT_SLOT_SHADE_CAUSTICS, eye.caustic_map());
+        cmd->bind_texture(NLBT_SLOT_SHADE_SHADOW_MAP, eye.shadow_map(), eye.shadow_sampler());
+        for (size_t g = 0; g < s.groups.size(); ++g) {
+            if (specular && !s.specular_groups[g]) continue;  // no mirror or refractor material has this texture
+            const int group = s.groups[g];
+            cmd->bind_texture(NLBT_SLOT_BASE_COLOR, eye.texture(group - 1), eye.sampler(group - 1));
+            const glm::uvec4 push(NLBT_SHADE_GROUP(uint32_t(group), specular != 0), m.cell, m.columns, flags);
+            cmd->push_constants(&push, sizeof(push));
+            if (s.texels) cmd->begin_query(*s.texels, s.queries + queries);
+            cmd->draw(3);
+            if (s.texels) cmd->end_query(*s.texels, s.queries + queries);
+            ++queries;
+        }
     }
     if (frame.environment != Environment::Black && m.beams && m.regions && m.beam_count > 0 && m.cell > 0) {
         cmd->bind_pipeline(*s.sky);
@@ -238,16 +285,18 @@ Status AtlasShadePass::shade(const EyePass& eye, const SceneFrame& frame,
     timer.end(*cmd);
     s.device->submit(*cmd);
     ++s.shaded;
+    s.queries += queries;
     return ok();
 }
 
 void AtlasShadePass::begin_frame() {
     impl_->shaded = 0;
+    impl_->queries = 0;
 }
 
 gpu::Readback AtlasShadePass::covered_texels_later(uint32_t& count) {
     Impl& s = *impl_;
-    count = s.texels ? uint32_t(s.groups.size() * s.shaded) : 0u;
+    count = s.texels ? s.queries : 0u;
     if (count == 0) return 0;
     return s.device->read_queries_later(*s.texels, 0, count);
 }

@@ -24,10 +24,12 @@ struct ShadeTriangle {
                  // the index list it came from (of a mirror or refractor: its fine triangle, level 0 always)
 };
 
-// Atlas shading classifies every texel with a hit by the texture group of its material (0: untextured, k + 1:
-// scene texture k) as this depth, then draws each group with the depth test EQUAL, so each texel is shaded once,
-// by its group's draw, and texels of other groups never reach the fragment shader. Exact in D32 for any group
-// below 2^24.
+// Atlas shading classifies every texel with a hit by its shading group as this depth, then draws each group with
+// the depth test EQUAL, so each texel is shaded once, by its group's draw, and texels of other groups never reach
+// the fragment shader. A group is the texture group of the hit's material (0: untextured, k + 1: scene texture k)
+// and whether the hit reads a mirror's or refractor's picture (the shader variant with the lookup). Exact in D32
+// for any group below 2^24.
+#define NLBT_SHADE_GROUP(texture_group, specular) ((texture_group) * 2u + ((specular) ? 1u : 0u))
 #define NLBT_SHADE_GROUP_DEPTH(group) (float((group) + 1u) * (1.0f / 16777216.0f))
 // The group whose depth is the cleared 1.0: the texels without a hit (the environment's draw).
 #define NLBT_SHADE_NO_HIT_GROUP 16777215u

@@ -1,10 +1,14 @@
-#version 450
-#extension GL_GOOGLE_include_directive : require
 // Atlas shading (deferred, §4.2's "shade from the hit"): each texel's hit record → the shared shading model at
-// the hit point. One draw per base-colour texture (push.group: 0 = untextured materials, k + 1 = texture k),
-// after atlas_classify.frag wrote each texel's group as depth: the depth test EQUAL runs before this shader, so
-// it sees only texels with a hit of its own group (no per-texel branch on the material, no counter: the
-// occlusion query counts the texels).
+// the hit point. One draw per shading group (push.group.x: the texture group, 0 = untextured materials, k + 1 =
+// texture k, times two, plus one for the mirror and refractor hits that read a picture), after
+// atlas_classify.frag wrote each texel's group as depth: the depth test EQUAL runs before this shader, so it sees
+// only texels with a hit of its own group (no counter: the occlusion query counts the texels).
+//
+// Compiled in variants (AtlasShadePass): llvmpipe runs every branch of a fragment shader, taken or not, so code a
+// group never needs costs its texels all the same — the picture lookup of mirrors cost diffuse texels 4x their
+// shading. NLBT_SHADE_SPECULAR: the mirror and refractor group's variant (the picture lookup); without it a hit is
+// shaded as a diffuse surface (a mirror's too: the fallback). NLBT_SHADE_LIGHT_MAPS: the frame has a shadow map or a
+// caustic map.
 //
 // A hit on a mirror is what that mirror shows there: the picture of the child beam that the hit's parent beam (the
 // region this texel lies in) spawned on the mirror's BT triangle, read from the child level's shaded atlas by the
@@ -39,10 +43,12 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_CAUSTICS)) readonly buffer Caust
 #include "passes/caustic_lookup.glsl"
 #include "passes/shadow_lookup.glsl"
 #include "shared/atlas_region.glsl"
-#include "passes/mirror_lookup.glsl"
-
-// x: texture group; y: the atlas layout's cell side, z: its columns (texel → region); w: NLBT_SHADE_* flags
+// x: the shading group (atlas_shade.vert's depth); y: the atlas layout's cell side, z: its columns (texel →
+// region); w: NLBT_SHADE_* flags
 NLBT_PUSH_CONSTANTS Push { uvec4 group; } push;
+
+#ifdef NLBT_SHADE_SPECULAR
+#include "passes/mirror_lookup.glsl"
 
 // where: x the mirror's draw, y the parent's first ChildBeam, z their count, w the kind (ChildBeam::key.z). Binary
 // search by (draw, BT triangle, kind).
@@ -114,6 +120,8 @@ bool mirror_picture(uint draw, uint fine_triangle, vec3 p, vec3 n, bool inside, 
     return true;
 }
 
+#endif  // NLBT_SHADE_SPECULAR
+
 layout(early_fragment_tests) in;
 layout(location = 0) out vec4 out_color;
 
@@ -140,16 +148,22 @@ void main() {
     float depth = abs(t);
     if (kind == NLBT_KIND_UNLIT) {
         color = base.rgb;
+#ifdef NLBT_SHADE_SPECULAR
     } else if (specular && mirror_picture(tri.info.y, tri.info.w, p, n, (t < 0.0) != (tri.info.z != 0u), color)) {
         depth = -depth;  // the child beam's picture
     } else if (specular && (push.group.w & NLBT_SHADE_PLACEHOLDER) != 0u) {
         color = placeholder_color(kind);
+#endif
     } else {  // diffuse, and the fallback of mirrors and refractors
         color = base.rgb * frame.ambient.rgb;
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], p, l);
+#ifdef NLBT_SHADE_LIGHT_MAPS
             color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n) + caustic_light(k, e, p));
+#else
+            color += lambert(base.rgb, n, l, e);
+#endif
         }
     }
     out_color = vec4(color, depth);
