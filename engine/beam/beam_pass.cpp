@@ -416,9 +416,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         st.source == BoundSource::Cpu || (draw.read_polygons && (st.source == BoundSource::GpuPrepass || triangles));
     if (keep_polygons) st.polygons.resize(s.pairs);
     CpuBounds cpu_bounds;
+    CpuBoundJob job;
     if (cpu) {
         const auto tb = Clock::now();
-        CpuBoundJob job;
         job.mode = draw.mode;
         job.quick = draw.quick;
         job.margin_px = draw.margin_px;
@@ -428,12 +428,17 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         job.count_pixels = triangles && draw.rasterize;
         job.width = targets.width();
         job.height = targets.height();
-        cpu_bounds = compute_cpu_bounds(batch, job);
-        if (keep_polygons) st.polygons = std::move(cpu_bounds.polygons);
-        st.quick = cpu_bounds.quick;
-        st.quick_empty = cpu_bounds.quick_empty;
-        st.bound_ms = ms_since(tb);
+        // Enclosing triangles are bounded a part at a time, each submitted as soon as it is ready (below), so that
+        // the GPU rasterizes a part while the CPU bounds the next.
+        if (!triangles) {
+            cpu_bounds = compute_cpu_bounds(batch, job);
+            if (keep_polygons) st.polygons = std::move(cpu_bounds.polygons);
+            st.quick = cpu_bounds.quick;
+            st.quick_empty = cpu_bounds.quick_empty;
+            st.bound_ms = ms_since(tb);
+        }
     }
+    std::vector<uint64_t> triangle_pixels;  // CpuTriangle: per beam, summed over the parts
     auto push_for = [&](size_t d, uint32_t chunk_base) {
         glsl::BeamPush push{};
         const BeamBatch::Draw r = batch.draws[d];
@@ -450,13 +455,43 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     };
     // An empty batch still clears the targets.
     const std::vector<Impl::Chunk> no_work{{0, 0, 0, 0}};
-    const std::vector<Impl::Chunk>& chunks = s.chunks.empty() ? no_work : s.chunks;
-    for (size_t c = 0; c < chunks.size(); ++c) {
-        const Impl::Chunk& chunk = chunks[c];
+    std::vector<Impl::Chunk> parts;
+    if (triangles) {
+        // Each chunk cut between draws into parts of about kCpuPartPairs pairs.
+        for (const Impl::Chunk& chunk : s.chunks)
+            for (size_t d = chunk.first_draw, pair = chunk.first_pair; d < chunk.first_draw + chunk.draws; ++d) {
+                if (parts.empty() || parts.back().first_draw < chunk.first_draw ||
+                    parts.back().pairs + batch.draws[d].count > kCpuPartPairs)
+                    parts.push_back({d, 0, pair, 0});
+                parts.back().draws++;
+                parts.back().pairs += batch.draws[d].count;
+                pair += batch.draws[d].count;
+            }
+    }
+    const std::vector<Impl::Chunk>& chunks = triangles ? parts : s.chunks;
+    const std::vector<Impl::Chunk>& submissions = chunks.empty() ? no_work : chunks;
+    for (size_t c = 0; c < submissions.size(); ++c) {
+        const Impl::Chunk& chunk = submissions[c];
         if (st.source == BoundSource::Cpu && chunk.pairs > 0)
             s.device->write_buffer(*s.polys, 0, &st.polygons[chunk.first_pair],
                                    chunk.pairs * sizeof(glsl::BeamPairPoly));
-        // CpuTriangle: the chunk's kept pairs, CpuBounds::kTriangleVec4s vec4 each.
+        if (triangles && chunk.draws > 0) {
+            const auto tb = Clock::now();
+            job.first_draw = chunk.first_draw;
+            job.draws = chunk.draws;
+            cpu_bounds = compute_cpu_bounds(batch, job);
+            if (keep_polygons)
+                std::copy(cpu_bounds.polygons.begin(), cpu_bounds.polygons.end(),
+                          st.polygons.begin() + ptrdiff_t(chunk.first_pair));
+            st.quick += cpu_bounds.quick;
+            st.quick_empty += cpu_bounds.quick_empty;
+            if (job.count_pixels) {
+                triangle_pixels.resize(cpu_bounds.pixels.size(), 0);
+                for (size_t b = 0; b < cpu_bounds.pixels.size(); ++b) triangle_pixels[b] += cpu_bounds.pixels[b];
+            }
+            st.bound_ms += ms_since(tb);
+        }
+        // CpuTriangle: the part's kept pairs, CpuBounds::kTriangleVec4s vec4 each.
         uint32_t chunk_base = 0, chunk_kept = 0;
         if (triangles && chunk.draws > 0) {
             const size_t last = chunk.first_draw + chunk.draws - 1;
@@ -543,8 +578,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         }
     }
     st.bounding_px = beam_fragments(counts.data(), batch.beams.size());
-    if (triangles)
-        for (size_t b = 0; b < cpu_bounds.pixels.size(); ++b) st.bounding_px[b] += cpu_bounds.pixels[b];
+    for (size_t b = 0; b < triangle_pixels.size(); ++b) st.bounding_px[b] += triangle_pixels[b];
     st.counters_ms += ms_since(tc);
     return st;
 }

@@ -126,6 +126,9 @@ std::vector<uint64_t> beam_fragments(const uint32_t* counters, size_t beams);
 class BeamPass {
 public:
     static constexpr size_t kMaxPairsPerSubmission = size_t(1) << 20;  // 96 MiB of polygons
+    // BoundSource::CpuTriangle bounds and submits a submission's draws in parts of about this many pairs (cut
+    // between draws), so that the GPU rasterizes one part while the CPU bounds the next.
+    static constexpr size_t kCpuPartPairs = size_t(1) << 17;
 
     // Compiles the shaders and pipelines once per device (the prepass only where the device lets the
     // vertex stage write storage buffers).

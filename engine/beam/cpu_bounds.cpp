@@ -149,15 +149,18 @@ uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width,
 
 CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
     CpuBounds out;
+    const size_t draw_begin = std::min(job.first_draw, batch.draws.size());
+    const size_t draw_end = draw_begin + std::min(job.draws, batch.draws.size() - draw_begin);
+    // Per draw of the range: its first pair within the range.
     std::vector<size_t> first_pair(batch.draws.size() + 1, 0);
-    for (size_t d = 0; d < batch.draws.size(); ++d) first_pair[d + 1] = first_pair[d] + batch.draws[d].count;
-    const size_t pairs = first_pair.back();
+    for (size_t d = draw_begin; d < draw_end; ++d) first_pair[d + 1] = first_pair[d] + batch.draws[d].count;
+    const size_t pairs = first_pair[draw_end];
     if (job.polygons) out.polygons.resize(pairs);
     // Blocks of at most kBlock pairs, never across draws: a tight pair costs ~100 times an empty one, so an even
     // split of the pairs left one core idle for seconds at the paper scale.
     constexpr uint32_t kBlock = 2048;
     std::vector<WorkItem> items;
-    for (size_t d = 0; d < batch.draws.size(); ++d)
+    for (size_t d = draw_begin; d < draw_end; ++d)
         for (uint32_t k = 0; k < batch.draws[d].count; k += kBlock)
             items.push_back({d, k, std::min(batch.draws[d].count, k + kBlock), {}});
     struct ThreadState {
@@ -209,7 +212,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
         for (const WorkItem& item : items) total += item.triangles.size();
         out.triangles.reserve(total);
         size_t item = 0;
-        for (size_t d = 0; d < batch.draws.size(); ++d) {
+        for (size_t d = draw_begin; d < draw_end; ++d) {
             out.draw_first[d] = uint32_t(out.triangles.size() / CpuBounds::kTriangleVec4s);
             for (; item < items.size() && items[item].draw == d; ++item)
                 out.triangles.insert(out.triangles.end(), items[item].triangles.begin(), items[item].triangles.end());

@@ -31,16 +31,19 @@ struct CpuBoundJob {
     bool triangles = false;      // enclosing triangles (CpuTriangle)
     bool count_pixels = false;   // triangles: count their fragments per beam
     uint32_t width = 0, height = 0;  // the target, for the pixel counts
+    // The draws bounded: `draws` of them from `first_draw` (the default: all).
+    size_t first_draw = 0, draws = SIZE_MAX;
 };
 
 struct CpuBounds {
-    std::vector<glsl::BeamPairPoly> polygons;  // job.polygons: per pair of the batch, in draw order
+    std::vector<glsl::BeamPairPoly> polygons;  // job.polygons: per pair of the job's draws, in draw order
     // job.triangles: kTriangleVec4s vec4 per pair with a non-empty polygon, in draw order: (corner 0, corner 1),
     // (corner 2, the scene triangle's index as float bits, 0), the polygon's grown pixel box (lo, hi): the
     // fragment stage discards what lies outside the box before any ray math. Pairs no ray can hit are left out.
     static constexpr size_t kTriangleVec4s = 3;
     std::vector<glm::vec4> triangles;
-    std::vector<uint32_t> draw_first, draw_count;  // per draw: its first entry of `triangles` (pairs) and count
+    // Per draw of the batch: its first entry of `triangles` (pairs) and their count (0 outside the job's draws).
+    std::vector<uint32_t> draw_first, draw_count;
     std::vector<uint64_t> pixels;                  // per beam: the fragments of its triangles (count_pixels)
     size_t quick = 0, quick_empty = 0;             // pairs decided by the quick bound: drawn from it, or not drawn
 };
