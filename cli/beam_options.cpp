@@ -14,7 +14,7 @@ const std::set<std::string>& beam_option_names() {
         "--param",     "--bounding",   "--bt-triangles",     "--bt-error", "--bt-max",
         "--atlas",     "--max-beams",  "--raster",           "--lod",      "--lod-error",
         "--max-depth", "--bump-split", "--bump-split-error", "--shadows",  "--caustics",
-        "--lookup"};
+        "--lookup",    "--small-raster"};
     return names;
 }
 
@@ -47,6 +47,9 @@ const char* const kBeamOptionsHelp =
     "  --raster hardware|pair\n"
     "                     how beams are rasterized: fan polygons through the hardware rasterizer (default),\n"
     "                     or the GPU-driven pair pipeline (culling, bounds and small projections in compute)\n"
+    "  --small-raster compute|triangles\n"
+    "                     software devices' hardware path: pairs whose bound spans a few pixels rasterized in\n"
+    "                     compute (default), or each as one triangle through the rasterizer\n"
     "  --lod on|off       geometry LOD per (beam, object) from the object's box projected on the beam (default off,\n"
     "                     as the paper's timings)\n"
     "  --lod-error PX     with --lod on: the largest geometric error of a chosen level, in atlas texels (default 1)\n"
@@ -116,6 +119,11 @@ Result<BeamOptions> parse_beam_options(const Args& args, const BeamOptions& defa
         } else {
             return Error::invalid("--raster " + *r + ": unknown rasterizer (expected hardware or pair)");
         }
+    }
+    if (auto r = args.get("--small-raster")) {
+        if (*r != "compute" && *r != "triangles")
+            return Error::invalid("--small-raster " + *r + ": expected compute or triangles");
+        o.compute_small = *r == "compute";
     }
     if (auto l = args.get("--lookup")) {
         if (*l != "matched" && *l != "paper") return Error::invalid("--lookup " + *l + ": expected matched or paper");

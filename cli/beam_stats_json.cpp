@@ -40,6 +40,7 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
             {"pairs_cluster_empty", s.pairs_cluster_empty},
             {"pairs_quick", s.pairs_quick},
             {"pairs_quick_empty", s.pairs_quick_empty},
+            {"pairs_compute", s.pairs_compute},
             {"pairs_large", s.pairs_large},
             {"pair_resubmits", s.pair_resubmits},
             {"lod", s.lod},

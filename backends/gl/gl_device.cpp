@@ -6,6 +6,7 @@
 #include "gl/gl_objects.hpp"
 #include "gl/gl_state.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cstdio>
 #include <deque>
@@ -59,6 +60,9 @@ public:
         GLint value = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &value);
         info_.max_texture_size = uint32_t(value);
+        GLint64 block = 0;
+        glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &block);
+        info_.max_storage_buffer_range = uint64_t(std::max<GLint64>(block, 0));
         // GL 4.5 core has compute and storage writes in every stage; 64-bit atomics are an extension
         // (GL_NV_shader_atomic_int64) that Mesa's software drivers lack.
         info_.features.compute = true;

@@ -142,6 +142,7 @@ Result<std::unique_ptr<Device>> finish(std::shared_ptr<Context> ctx, bool core_1
     info.api_version = "Vulkan " + version_string(ctx->properties.apiVersion);
     info.spirv_shaders = true;
     info.max_texture_size = ctx->properties.limits.maxImageDimension2D;
+    info.max_storage_buffer_range = ctx->properties.limits.maxStorageBufferRange;
     info.owns_context = owns;
     info.features.compute = true;
     info.features.vertex_storage_writes = ctx->features.vertex_stores;

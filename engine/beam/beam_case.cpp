@@ -15,7 +15,6 @@ namespace nlbt {
 
 namespace {
 
-
 constexpr int kGuard = 1;
 constexpr int kMaxResolution = 1024;
 
@@ -143,6 +142,8 @@ Result<std::vector<BeamCaseResult>> run_beam_cases(BeamPass& pass, const std::ve
     BeamDraw draw;
     draw.source = pass.supports(options.source) ? options.source : BoundSource::PerVertex;
     draw.margin_px = options.margin_px;
+    draw.quick = options.quick;
+    draw.compute_small = options.compute_small;
     st.source = draw.source;
 
     std::vector<BeamCaseResult> results(cases.size());
@@ -190,6 +191,7 @@ Result<std::vector<BeamCaseResult>> run_beam_cases(BeamPass& pass, const std::ve
             auto rendered = pass.render(draw, *targets);
             if (!rendered) return rendered.error();
             st.render_ms[mode] += rendered->render_ms;
+            st.compute_pairs += rendered->compute_pairs;
             t0 = Clock::now();
             std::vector<glm::uvec4> hits = pass.read_hits(*targets);
             st.readback_ms += ms_since(t0) + rendered->counters_ms;

@@ -52,9 +52,11 @@ struct BeamCaseResult {
 struct BeamSweepOptions {
     BoundSource source = BoundSource::GpuPrepass;  // falls back to per-vertex where the device lacks the prepass
     float margin_px = BeamDraw{}.margin_px;
-    float shrink = 1.0f;        // test hook (BeamDraw::shrink), applied to every mode but full
-    uint32_t max_atlas = 2048;  // atlas side; larger sweeps are split into several batches
-    bool table2 = true;         // per-pair cases: from the GPU's polygons, or the CPU for per-vertex
+    float shrink = 1.0f;         // test hook (BeamDraw::shrink), applied to every mode but full
+    uint32_t max_atlas = 2048;   // atlas side; larger sweeps are split into several batches
+    bool table2 = true;          // per-pair cases: from the GPU's polygons, or the CPU for per-vertex
+    bool quick = false;          // BeamDraw::quick (tight; the CPU sources)
+    bool compute_small = false;  // BeamDraw::compute_small (CpuTriangle with quick)
 };
 
 struct BeamSweepStats {
@@ -66,7 +68,8 @@ struct BeamSweepStats {
     double prepare_ms = 0.0;   // beam_prepare, layout and upload
     double readback_ms = 0.0;  // hit targets and counters
     double compare_ms = 0.0;
-    double table2_ms = 0.0;  // CPU bounds for the per-pair cases (per-vertex source only)
+    double table2_ms = 0.0;    // CPU bounds for the per-pair cases (per-vertex source only)
+    size_t compute_pairs = 0;  // BeamSweepOptions::compute_small: pairs rasterized in compute
 };
 
 // One case on its own. The device overload creates (compiles) a BeamPass first: seconds on a software

@@ -5,8 +5,10 @@
 
 #include "shared/beam_bounds.glsl"
 #include "shared/bindings.h"
+#include "shared/pair_pass.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -107,6 +109,16 @@ struct BeamPass::Impl {
     std::unique_ptr<gpu::Texture> no_directions;
     std::unique_ptr<gpu::Sampler> nearest;
     const gpu::Texture* directions = nullptr;
+
+    // BeamDraw::compute_small, made on first use: the depth and ids passes of passes/beam_small.glsl per beam kind,
+    // the merge into the hit target, the per-texel buffers (nearest t, its triangle, its hit record), and each
+    // part's boxes and hit masks (kept for the ids pass).
+    std::unique_ptr<gpu::Shader> small_cs[3][2], merge_vs, merge_fs;
+    std::unique_ptr<gpu::ComputePipeline> small[3][2];  // [NLBT_BEAM_*][ids]
+    std::unique_ptr<gpu::Pipeline> merge;
+    std::unique_ptr<gpu::Buffer> small_depth, small_winner, small_records, small_uvs;
+    std::vector<std::unique_ptr<gpu::Buffer>> part_boxes, part_masks;
+    Status ensure_small(size_t texels);
 
     enum ShaderId { FanVert, FanInlineVert, HitFrag, ColorFrag, BoundVert, BoundFrag, TriangleVert };
     Result<gpu::Shader*> shader(ShaderId id);
@@ -215,6 +227,65 @@ Status BeamPass::Impl::ensure_prepass() {
     if (!prepass)
         return Error::runtime("beam pass: the gpu-prepass bound source is not available on this device (" +
                               prepass_error + "); use per-vertex or cpu");
+    return ok();
+}
+
+Status BeamPass::Impl::ensure_small(size_t texels) {
+    if (!merge) {
+        for (uint32_t param = 0; param < 3; ++param)
+            for (int ids = 0; ids < 2; ++ids) {
+                const std::string source =
+                    std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
+                    "#define NLBT_BEAM_PARAM " + std::to_string(param) + "u\n" +
+                    (ids ? "#define NLBT_SMALL_IDS 1\n" : "") + "#include \"passes/beam_small.glsl\"\n";
+                const std::string name =
+                    "passes/beam_small_" + std::to_string(param) + (ids ? "_ids" : "_depth") + ".comp";
+                auto cs = named(device->create_shader({gpu::ShaderStage::Compute, name, source}), name);
+                if (!cs) return cs.error();
+                small_cs[param][ids] = std::move(cs).value();
+                gpu::ComputePipelineDesc d;
+                d.compute = small_cs[param][ids].get();
+                for (uint32_t slot : {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES,
+                                      NLBT_SLOT_BEAM_TRIANGLE_IDS, NLBT_SLOT_SMALL_BOXES, NLBT_SLOT_SMALL_MASKS,
+                                      NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_SMALL_RECORDS,
+                                      NLBT_SLOT_SMALL_UVS})
+                    d.bindings.push_back({slot, gpu::BindingType::StorageBuffer});
+                d.push_constant_bytes = sizeof(glm::uvec4);
+                d.debug_name = name;
+                auto p = named(device->create_compute_pipeline(d), name);
+                if (!p) return p.error();
+                small[param][ids] = std::move(p).value();
+            }
+        auto vs = named(device->create_shader({gpu::ShaderStage::Vertex, "passes/fullscreen.vert", ""}), "merge");
+        if (!vs) return vs.error();
+        merge_vs = std::move(vs).value();
+        auto fs = named(device->create_shader({gpu::ShaderStage::Fragment, "passes/beam_small_merge.frag", ""}),
+                        "passes/beam_small_merge.frag");
+        if (!fs) return fs.error();
+        merge_fs = std::move(fs).value();
+        gpu::GraphicsPipelineDesc d;
+        d.vertex = merge_vs.get();
+        d.fragment = merge_fs.get();
+        d.bindings = {{NLBT_SLOT_PAIR_WINNER, gpu::BindingType::StorageBuffer},
+                      {NLBT_SLOT_SMALL_RECORDS, gpu::BindingType::StorageBuffer},
+                      {NLBT_SLOT_SMALL_UVS, gpu::BindingType::StorageBuffer}};
+        d.push_constant_bytes = sizeof(glm::uvec4);
+        d.cull = gpu::CullMode::None;
+        d.color_formats = {gpu::Format::RGBA32Uint};
+        d.has_depth = true;
+        d.depth_format = gpu::Format::D32Float;
+        d.depth_test = true;
+        d.depth_write = true;
+        d.depth_compare = gpu::CompareOp::Less;  // the rasterized hit stays where t is equal
+        d.debug_name = "beam pass, compute hits into the hit target";
+        auto p = named(device->create_pipeline(d), d.debug_name);
+        if (!p) return p.error();
+        merge = std::move(p).value();
+    }
+    NLBT_TRY(make_buffer(small_depth, nullptr, texels * 4, "beam pass compute depth"));
+    NLBT_TRY(make_buffer(small_winner, nullptr, texels * 4, "beam pass compute winners"));
+    NLBT_TRY(make_buffer(small_records, nullptr, texels * 8, "beam pass compute hit records"));
+    NLBT_TRY(make_buffer(small_uvs, nullptr, texels * 8, "beam pass compute hit barycentrics"));
     return ok();
 }
 
@@ -439,6 +510,42 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         }
     }
     std::vector<uint64_t> triangle_pixels;  // CpuTriangle: per beam, summed over the parts
+    // Small projections in compute (BeamDraw::compute_small): each part's boxes are rasterized after its triangles,
+    // the ids pass and the merge once every part's depth is in.
+    // Its per-texel buffers (8 bytes a texel the largest) must fit one storage binding: larger atlases go as
+    // triangles.
+    const size_t texels = size_t(targets.width()) * targets.height();
+    const uint64_t range = s.device->info().max_storage_buffer_range;
+    const bool small = triangles && draw.quick && draw.compute_small && s.device->info().features.compute &&
+                       !targets.color && draw.rasterize && (range == 0 || uint64_t(texels) * 8 <= range);
+    if (small) {
+        NLBT_TRY(s.ensure_small(texels));
+        job.small_box_px = BeamDraw::kComputeBoxPx;
+    }
+    // Per part buffer used by this render: its boxes per beam kind (first, count).
+    std::vector<std::array<glm::uvec2, 3>> part_boxes;
+    const auto dispatch_boxes = [&](gpu::CommandList& cmd, int ids, size_t part) {
+        for (uint32_t kind = 0; kind < 3; ++kind) {
+            const glm::uvec2 range = part_boxes[part][kind];
+            if (range.y == 0) continue;
+            cmd.bind_compute_pipeline(*s.small[kind][ids]);
+            cmd.bind_buffer(NLBT_SLOT_BEAMS, *s.beams);
+            cmd.bind_buffer(NLBT_SLOT_BEAM_REGIONS, *s.regions);
+            cmd.bind_buffer(NLBT_SLOT_BEAM_TRIANGLES, *s.triangles);
+            cmd.bind_buffer(NLBT_SLOT_BEAM_TRIANGLE_IDS, *s.ids);
+            cmd.bind_buffer(NLBT_SLOT_SMALL_BOXES, *s.part_boxes[part]);
+            cmd.bind_buffer(NLBT_SLOT_SMALL_MASKS, *s.part_masks[part]);
+            cmd.bind_buffer(NLBT_SLOT_PAIR_DEPTH, *s.small_depth);
+            cmd.bind_buffer(NLBT_SLOT_PAIR_WINNER, *s.small_winner);
+            cmd.bind_buffer(NLBT_SLOT_SMALL_RECORDS, *s.small_records);
+            cmd.bind_buffer(NLBT_SLOT_SMALL_UVS, *s.small_uvs);
+            const glm::uvec4 push(range.x, range.y, targets.width(), 0u);
+            cmd.push_constants(&push, sizeof(push));
+            const size_t groups = (size_t(range.y) + 63) / 64;
+            const uint32_t gx = uint32_t(std::min<size_t>(groups, NLBT_PAIR_GROUPS_X));
+            cmd.dispatch(gx, uint32_t((groups + gx - 1) / gx));
+        }
+    };
     auto push_for = [&](size_t d, uint32_t chunk_base) {
         glsl::BeamPush push{};
         const BeamBatch::Draw r = batch.draws[d];
@@ -485,6 +592,23 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
                           st.polygons.begin() + ptrdiff_t(chunk.first_pair));
             st.quick += cpu_bounds.quick;
             st.quick_empty += cpu_bounds.quick_empty;
+            st.compute_pairs += cpu_bounds.boxed;
+            if (!cpu_bounds.boxes.empty()) {
+                const size_t part = part_boxes.size();
+                if (s.part_boxes.size() <= part) {
+                    s.part_boxes.emplace_back();
+                    s.part_masks.emplace_back();
+                }
+                const size_t n = cpu_bounds.boxes.size();
+                NLBT_TRY(s.make_buffer(s.part_boxes[part], cpu_bounds.boxes.data(), n * sizeof(glm::uvec4),
+                                       "beam pass compute boxes"));
+                NLBT_TRY(s.make_buffer(s.part_masks[part], nullptr, n * sizeof(glm::uvec2), "beam pass box masks"));
+                std::array<glm::uvec2, 3> ranges;
+                for (int kind = 0; kind < 3; ++kind)
+                    ranges[size_t(kind)] = glm::uvec2(cpu_bounds.box_first[kind], cpu_bounds.box_count[kind]);
+                part_boxes.push_back(ranges);
+                st.compute_boxes += n;
+            }
             if (job.count_pixels) {
                 triangle_pixels.resize(cpu_bounds.pixels.size(), 0);
                 for (size_t b = 0; b < cpu_bounds.pixels.size(); ++b) triangle_pixels[b] += cpu_bounds.pixels[b];
@@ -503,6 +627,10 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         }
         auto cmd = s.device->create_command_list();
         draw.timer.begin(*cmd);
+        if (small && c == 0) {
+            cmd->fill_buffer(*s.small_depth, 0, texels * 4, NLBT_PAIR_NO_HIT);
+            cmd->fill_buffer(*s.small_winner, 0, texels * 4, NLBT_PAIR_NO_HIT);
+        }
         if (st.source == BoundSource::GpuPrepass && chunk.pairs > 0) {
             // A pass of its own: its storage writes must be visible to the fan's vertex stage.
             gpu::RenderPassDesc pre;
@@ -538,21 +666,52 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         cmd->begin_render_pass(pass);
         cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
         gpu::Pipeline* bound = nullptr;
-        for (size_t d = chunk.first_draw; d < chunk.first_draw + chunk.draws; ++d) {
-            const uint32_t count = triangles ? cpu_bounds.draw_count[d] : batch.draws[d].count;
+        const size_t end = chunk.first_draw + chunk.draws;
+        for (size_t d = chunk.first_draw; d < end; ++d) {
+            uint32_t count = triangles ? cpu_bounds.draw_count[d] : batch.draws[d].count;
             if (count == 0) continue;
-            auto pipeline = pipeline_of(d);
+            // CpuTriangle: the draws that follow with the same beam and side rule are one draw (their triangles
+            // follow each other in the upload; the scene triangle rides in each).
+            const size_t first = d;
+            if (triangles)
+                while (d + 1 < end && batch.draws[d + 1].beam == batch.draws[first].beam &&
+                       batch.draws[d + 1].sides == batch.draws[first].sides) {
+                    ++d;
+                    count += cpu_bounds.draw_count[d];
+                }
+            auto pipeline = pipeline_of(first);
             if (!pipeline) return pipeline.error();
             if (*pipeline != bound) {
                 bound = *pipeline;
                 cmd->bind_pipeline(*bound);
                 s.bind_all(*cmd);
             }
-            const glsl::BeamPush push = push_for(d, chunk_base);
+            const glsl::BeamPush push = push_for(first, chunk_base);
             cmd->push_constants(&push, sizeof(push));
             cmd->draw(count * (triangles ? 3u : NLBT_BEAM_FAN_VERTICES));
         }
         cmd->end_render_pass();
+        if (small && triangles && chunk.draws > 0 && !cpu_bounds.boxes.empty())
+            dispatch_boxes(*cmd, 0, part_boxes.size() - 1);
+        // The last part: the compute hits' triangles and records, then into the hit target beside the rasterized
+        // ones.
+        if (small && c + 1 == submissions.size() && !part_boxes.empty()) {
+            for (size_t part = 0; part < part_boxes.size(); ++part) dispatch_boxes(*cmd, 1, part);
+            gpu::RenderPassDesc merge;
+            merge.colors = {{targets.hits.get(), gpu::LoadOp::Load}};
+            merge.depth = targets.depth.get();
+            merge.depth_load = gpu::LoadOp::Load;
+            cmd->begin_render_pass(merge);
+            cmd->set_viewport({0.0f, 0.0f, w, h, 0.0f, 1.0f});
+            cmd->bind_pipeline(*s.merge);
+            cmd->bind_buffer(NLBT_SLOT_PAIR_WINNER, *s.small_winner);
+            cmd->bind_buffer(NLBT_SLOT_SMALL_RECORDS, *s.small_records);
+            cmd->bind_buffer(NLBT_SLOT_SMALL_UVS, *s.small_uvs);
+            const glm::uvec4 push(0u, 0u, targets.width(), 0u);
+            cmd->push_constants(&push, sizeof(push));
+            cmd->draw(3);
+            cmd->end_render_pass();
+        }
         draw.timer.end(*cmd);
         // No wait: the next chunk's uploads are ordered after this submission's reads (the backends track it), and
         // readbacks wait for what they read.

@@ -104,6 +104,13 @@ struct BeamDraw {
     // Per atlas texel, the ray direction of normal-mapped bump beams (NLBT_BEAM_FLAG_MAPPED; BumpDirectionPass):
     // RGBA32Float of the targets' size. Required when the batch has such beams.
     const gpu::Texture* directions = nullptr;
+    // CpuTriangle with `quick`, `tight`, on devices with compute, without a colour target, at atlases whose
+    // per-texel buffers fit a storage binding: pairs whose polygon's grown box holds at most kComputeBoxPx pixel
+    // centres each way are rasterized in compute (passes/beam_small.glsl, the fragment stage's very test per
+    // pixel) instead of as triangles, whose setup runs on one thread on llvmpipe; the nearer hit of the two paths
+    // stays per texel, bit for bit the image of triangles alone. Normal-mapped beams always go as triangles.
+    bool compute_small = false;
+    static constexpr uint32_t kComputeBoxPx = 24;
 };
 
 struct BeamRenderStats {
@@ -112,6 +119,7 @@ struct BeamRenderStats {
     std::vector<glsl::BeamPairPoly> polygons;     // GpuPrepass / Cpu: per pair, in draw order
     double bound_ms = 0.0;                        // Cpu: computing the polygons (included in render_ms)
     size_t quick = 0, quick_empty = 0;            // BeamDraw::quick: pairs drawn from the quick hexagon, or not drawn
+    size_t compute_pairs = 0, compute_boxes = 0;  // BeamDraw::compute_small: pairs rasterized in compute, their boxes
     double render_ms = 0.0;                       // upload of per-draw data, record, submit, wait
     double counters_ms = 0.0;                     // reading back the fragment counters (and polygons)
     // BeamDraw::defer_counters with counters on the GPU: their readback (counter_words uints; a beam's fragments

@@ -2,6 +2,7 @@
 #include "beam/cpu_bounds.hpp"
 
 #include "shared/beam_bounds.glsl"
+#include "shared/pair_pass.h"
 
 #include <algorithm>
 #include <atomic>
@@ -73,12 +74,12 @@ glsl::BeamPoly shrunk(glsl::BeamPoly poly, float factor) {
     return poly;
 }
 
-
 // A block of one draw's pairs, and what its thread made of it.
 struct WorkItem {
     size_t draw = 0;
-    uint32_t begin = 0, end = 0;    // pairs of the draw
+    uint32_t begin = 0, end = 0;       // pairs of the draw
     std::vector<glm::vec4> triangles;  // compacted, CpuBounds::kTriangleVec4s per kept pair
+    std::vector<glm::uvec4> boxes[3];  // job.small_box_px: the compute raster's boxes, per beam kind
 };
 
 }  // namespace
@@ -135,9 +136,12 @@ uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width,
             const glm::dvec2 p = corner[e], q = corner[(e + 1) % 3];
             // Inside: orient · ((q − p) × (x − p, y − p)) ≥ 0, linear in x.
             const double k = -orient * (q.y - p.y), d = orient * ((q.x - p.x) * (y - p.y) + (q.y - p.y) * p.x);
-            if (k > 0.0) lo = std::max(lo, -d / k);
-            else if (k < 0.0) hi = std::min(hi, -d / k);
-            else if (d < 0.0) hi = -1.0;
+            if (k > 0.0)
+                lo = std::max(lo, -d / k);
+            else if (k < 0.0)
+                hi = std::min(hi, -d / k);
+            else if (d < 0.0)
+                hi = -1.0;
         }
         if (hi < lo) continue;
         const int i0 = std::max(0, int(std::ceil(lo - 0.5))), i1 = std::min(int(width) - 1, int(std::floor(hi - 0.5)));
@@ -145,7 +149,6 @@ uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width,
     }
     return count;
 }
-
 
 CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
     CpuBounds out;
@@ -166,6 +169,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
     struct ThreadState {
         std::vector<uint64_t> pixels;
         size_t used[3] = {0, 0, 0};
+        size_t boxed = 0;
     };
     const size_t threads = pairs < 256 ? 1 : std::max(1u, std::thread::hardware_concurrency());
     std::vector<ThreadState> state(threads);
@@ -176,14 +180,45 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
             WorkItem& item = items[i];
             const BeamBatch::Draw& r = batch.draws[item.draw];
             const glsl::BeamRegion& region = batch.regions[r.beam];
+            const glsl::BeamInfo& beam = batch.beams[r.beam];
+            // Boxes for the compute raster: `tight` only (a box tests every pixel of the polygon's box, which would
+            // hide a bound that misses pixels, as the paper's may with bumps), not for normal-mapped beams (their
+            // rays are per texel, in the direction atlas) nor under the shrink hook.
+            const bool boxes = job.small_box_px > 0 && job.mode == NLBT_BOUND_TIGHT && job.shrink == 1.0f &&
+                               (beam.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u;
+            std::vector<glm::uvec4>& kind_boxes = item.boxes[std::min(beam.info.x, 2u)];
+            const uint32_t side_bits = r.sides == BeamBatch::Draw::Sides::CounterClockwise ? NLBT_PAIR_TRIANGLE_CCW_ONLY
+                                       : r.sides == BeamBatch::Draw::Sides::Clockwise      ? NLBT_PAIR_TRIANGLE_CW_ONLY
+                                                                                           : 0u;
             for (uint32_t k = item.begin; k < item.end; ++k) {
                 const uint32_t tri = r.first + k;
-                const glsl::BeamBound bound = cpu_bound(batch.beams[r.beam], region, &batch.triangles[3 * size_t(tri)],
-                                                        job.mode, job.quick, ts->used);
+                const glsl::BeamBound bound =
+                    cpu_bound(beam, region, &batch.triangles[3 * size_t(tri)], job.mode, job.quick, ts->used);
                 if (job.polygons) out.polygons[first_pair[item.draw] + k] = pack(bound);
                 if (!job.triangles || bound.poly.count < 3) continue;
                 glm::vec4 box;
                 const auto t = beam_enclosing_triangle(shrunk(bound.poly, job.shrink), region, job.margin_px, &box);
+                if (boxes) {
+                    // The pixels whose centres lie in the polygon's grown box (the triangle's fragment stage tests no
+                    // others: it discards outside the box).
+                    const glm::ivec2 p0 = glm::max(glm::ivec2(glm::ceil(glm::vec2(box) - 0.5f)), glm::ivec2(0));
+                    const glm::ivec2 p1 = glm::min(glm::ivec2(glm::floor(glm::vec2(box.z, box.w) - 0.5f)),
+                                                   glm::ivec2(int(job.width) - 1, int(job.height) - 1));
+                    const glm::ivec2 n = p1 - p0 + 1;
+                    if (n.x <= int(job.small_box_px) && n.y <= int(job.small_box_px)) {
+                        if (n.x <= 0 || n.y <= 0) continue;  // no pixel centre inside
+                        constexpr int kTile = int(NLBT_PAIR_SMALL_BOX);
+                        for (int y = 0; y < n.y; y += kTile)
+                            for (int x = 0; x < n.x; x += kTile) {
+                                const glm::ivec2 o = p0 + glm::ivec2(x, y), e = glm::min(n - glm::ivec2(x, y), kTile);
+                                kind_boxes.emplace_back(r.beam, tri | side_bits, uint32_t(o.x) | (uint32_t(o.y) << 16),
+                                                        uint32_t(e.x) | (uint32_t(e.y) << 8));
+                            }
+                        ++ts->boxed;
+                        if (job.count_pixels) ts->pixels[r.beam] += uint64_t(n.x) * uint64_t(n.y);
+                        continue;
+                    }
+                }
                 item.triangles.emplace_back(t[0], t[1]);
                 item.triangles.emplace_back(t[2], glm::uintBitsToFloat(tri), 0.0f);
                 item.triangles.push_back(box);
@@ -199,6 +234,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
     for (const ThreadState& t : state) {
         out.quick_empty += t.used[0];
         out.quick += t.used[1];
+        out.boxed += t.boxed;
     }
     if (job.count_pixels) {
         out.pixels.assign(batch.beams.size(), 0);
@@ -211,6 +247,12 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
         size_t total = 0;
         for (const WorkItem& item : items) total += item.triangles.size();
         out.triangles.reserve(total);
+        for (int kind = 0; kind < 3; ++kind) {
+            out.box_first[kind] = uint32_t(out.boxes.size());
+            for (const WorkItem& item : items)
+                out.boxes.insert(out.boxes.end(), item.boxes[kind].begin(), item.boxes[kind].end());
+            out.box_count[kind] = uint32_t(out.boxes.size()) - out.box_first[kind];
+        }
         size_t item = 0;
         for (size_t d = draw_begin; d < draw_end; ++d) {
             out.draw_first[d] = uint32_t(out.triangles.size() / CpuBounds::kTriangleVec4s);

@@ -24,13 +24,17 @@ uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width,
 
 struct CpuBoundJob {
     unsigned mode = NLBT_BOUND_TIGHT;
-    bool quick = false;          // BeamDraw::quick
-    float margin_px = 0.0f;      // CpuTriangle: the triangles hold the polygons grown by this
-    float shrink = 1.0f;         // BeamDraw::shrink (test hook), applied before the enclosing triangle
-    bool polygons = false;       // keep every pair's polygon
-    bool triangles = false;      // enclosing triangles (CpuTriangle)
-    bool count_pixels = false;   // triangles: count their fragments per beam
+    bool quick = false;              // BeamDraw::quick
+    float margin_px = 0.0f;          // CpuTriangle: the triangles hold the polygons grown by this
+    float shrink = 1.0f;             // BeamDraw::shrink (test hook), applied before the enclosing triangle
+    bool polygons = false;           // keep every pair's polygon
+    bool triangles = false;          // enclosing triangles (CpuTriangle)
+    bool count_pixels = false;       // triangles: count their fragments per beam
     uint32_t width = 0, height = 0;  // the target, for the pixel counts
+    // Triangles, `tight`: pairs whose polygon's grown box holds at most this many pixel centres each way become
+    // boxes of at most NLBT_PAIR_SMALL_BOX² pixels for the compute raster instead of triangles (0: none;
+    // BeamDraw::compute_small).
+    uint32_t small_box_px = 0;
     // The draws bounded: `draws` of them from `first_draw` (the default: all).
     size_t first_draw = 0, draws = SIZE_MAX;
 };
@@ -44,8 +48,14 @@ struct CpuBounds {
     std::vector<glm::vec4> triangles;
     // Per draw of the batch: its first entry of `triangles` (pairs) and their count (0 outside the job's draws).
     std::vector<uint32_t> draw_first, draw_count;
-    std::vector<uint64_t> pixels;                  // per beam: the fragments of its triangles (count_pixels)
-    size_t quick = 0, quick_empty = 0;             // pairs decided by the quick bound: drawn from it, or not drawn
+    std::vector<uint64_t> pixels;       // per beam: the fragments of its triangles and boxes (count_pixels)
+    size_t quick = 0, quick_empty = 0;  // pairs decided by the quick bound: drawn from it, or not drawn
+    // job.small_box_px: boxes (beam, triangle | NLBT_PAIR_TRIANGLE_* side rule, x0 | y0 << 16, w | h << 8) for
+    // passes/beam_small.glsl, grouped by beam kind (NLBT_BEAM_*: box_first, box_count), and how many pairs they
+    // came from.
+    std::vector<glm::uvec4> boxes;
+    uint32_t box_first[3] = {0, 0, 0}, box_count[3] = {0, 0, 0};
+    size_t boxed = 0;
 };
 
 // Bounds of every pair of the batch on all cores; work is handed out in blocks of pairs as threads free up, and

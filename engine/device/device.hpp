@@ -320,6 +320,9 @@ struct DeviceInfo {
     std::string api_version;    // e.g. "Vulkan 1.3.230" or "OpenGL 4.5 (Core Profile) Mesa 22.3.6"
     bool spirv_shaders = true;  // GL: false when the driver's own GLSL compiler is used
     uint32_t max_texture_size = 0;
+    // The largest range of one storage buffer binding a shader may see (Vulkan maxStorageBufferRange, GL
+    // GL_MAX_SHADER_STORAGE_BLOCK_SIZE); passes keep each storage buffer within it.
+    uint64_t max_storage_buffer_range = 0;
     bool owns_context = true;  // false when created over an application's own GPU objects
     DeviceFeatures features;
 };

@@ -728,6 +728,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         draw.source = resolved_bound_source(options, *device);
         draw.read_polygons = false;
         draw.quick = options.quick_bound;
+        draw.compute_small = options.compute_small;
         draw.timer = beams_timer;
         draw.defer_counters = true;
         draw.directions = directions.get();
@@ -749,6 +750,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         st.ms.bounds += rendered->bound_ms;
         st.pairs_quick += rendered->quick;
         st.pairs_quick_empty += rendered->quick_empty;
+        st.pairs_compute += rendered->compute_pairs;
     }
     st.ms.beams += ms_since(t_beams);
     return ok();

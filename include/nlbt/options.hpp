@@ -85,6 +85,10 @@ struct BeamOptions {
     Raster raster = Raster::Auto;
     // `tight` may use the quick bound for small projections (the pair pipeline, and the CPU bound sources).
     bool quick_bound = true;
+    // The hardware path with enclosing triangles (BoundSource::CpuTriangle): pairs whose quick bound spans a few
+    // pixels are rasterized in compute (each pixel's ray tested as the fragment stage tests it) instead of as one
+    // triangle each, whose setup runs on one thread on software rasterizers; off: every pair a triangle.
+    bool compute_small = true;
     // Geometry LOD (§4.7.2): every scene primitive gets a chain of simplified index buffers, and
     // each (beam, object) pair draws the coarsest level whose geometric error, scaled by the texels per world unit
     // of the object's bounding box projected onto the beam, is within lod_error_px texels of the beam's atlas

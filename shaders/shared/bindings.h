@@ -47,6 +47,14 @@
 #define NLBT_SLOT_PAIR_EXCLUDE 4  // storage: uint fine→BT candidate lists (NLBT_PAIR_CHUNK_EXCLUDE)
 #define NLBT_SLOT_PAIR_TILES 10   // storage: uvec2 (large pair, tile x0 | y0 << 16) per tile
 
+// Compute rasterization of the CPU's small boxes (passes/beam_small.glsl, beam_small_merge.frag;
+// BeamDraw::compute_small): with BEAMS, BEAM_REGIONS, BEAM_TRIANGLES, BEAM_TRIANGLE_IDS and the pair pipeline's
+// PAIR_DEPTH and PAIR_WINNER.
+#define NLBT_SLOT_SMALL_BOXES 5    // storage: uvec4 (beam, triangle | NLBT_PAIR_TRIANGLE_* rule, x0 | y0 << 16, w | h << 8)
+#define NLBT_SLOT_SMALL_MASKS 4    // storage: uvec2 per box, the pixels where its ray hit (row-major bits)
+#define NLBT_SLOT_SMALL_RECORDS 2  // storage: uvec2 per atlas texel, the nearest compute hit's id + 1 and ±t
+#define NLBT_SLOT_SMALL_UVS 3      // storage: uvec2 per atlas texel, its barycentrics' bits
+
 // The passes below reuse storage slots of passes they never share a pipeline with (slots end at 14; each
 // number keeps one resource type).
 // Mirror composite (passes/eye_mirror.*): mirrors of the eye pass textured from the shaded atlas.

@@ -209,7 +209,8 @@ TEST_CASE("the four bound sources draw the same images") {
         MESSAGE(std::string(params[p]) << ": CPU polygons rasterize " << cpu_bounding_diff
                                        << " fragments differently of " << bounding);
         CHECK(cpu_bounding_diff * 1000 <= bounding);
-        MESSAGE(std::string(params[p]) << ": enclosing triangles rasterize " << triangle_bounding << " fragments, the CPU's "
+        MESSAGE(std::string(params[p]) << ": enclosing triangles rasterize " << triangle_bounding
+                                       << " fragments, the CPU's "
                                        << "polygons " << cpu_bounding);
         // Per case a fan can rasterize more: it grows a sharp corner by its miter, up to 64 px.
         CHECK(triangle_bounding * 100 >= cpu_bounding * 99);
@@ -261,6 +262,48 @@ void vertex_cost(size_t cases_per_param, int triangles) {
 }
 
 }  // namespace
+
+TEST_CASE("small projections rasterized in compute give the enclosing triangles' image") {
+    BeamPass& pass = test::shared_pass();
+    if (!pass.device().info().features.compute) return;
+    const char* params[3] = {"C0", "S3", "bump"};
+    for (unsigned p = 0; p < 3; ++p) {
+        CAPTURE(std::string(params[p]));
+        auto cases = test::random_beam_cases(700 + p, p, 40, 48, 8);
+        // Most triangles shrunk about their centroids to a few pixels' projection: the boxes' share.
+        for (BeamCase& c : cases)
+            for (size_t t = 0; t + 3 <= c.triangles.size(); t += 3) {
+                if (t % 12 == 0) continue;  // every fourth keeps its size: the triangles' share, and the merge
+                const glm::vec3 mid = (c.triangles[t] + c.triangles[t + 1] + c.triangles[t + 2]) / 3.0f;
+                for (size_t k = t; k < t + 3; ++k) c.triangles[k] = mid + 0.06f * (c.triangles[k] - mid);
+            }
+        BeamSweepOptions o;
+        o.source = BoundSource::CpuTriangle;
+        o.quick = true;
+        BeamSweepStats triangles_st, compute_st;
+        const auto triangles = test::run_cases(pass, cases, o, &triangles_st);
+        o.compute_small = true;
+        const auto compute = test::run_cases(pass, cases, o, &compute_st);
+        CHECK(triangles_st.compute_pairs == 0u);
+        MESSAGE(std::string(params[p]) << ": " << compute_st.compute_pairs << " of " << compute_st.pairs
+                                       << " pairs rasterized in compute");
+        CHECK(compute_st.compute_pairs > 0u);
+        REQUIRE(triangles.size() == compute.size());
+        for (size_t i = 0; i < cases.size(); ++i) {
+            CAPTURE(i);
+            CHECK(triangles[i].covered_px == compute[i].covered_px);
+            REQUIRE(triangles[i].modes.size() == compute[i].modes.size());
+            for (size_t m = 0; m < compute[i].modes.size(); ++m) {
+                CAPTURE(std::string(bound_mode_name(compute[i].modes[m].mode)));
+                // The same pixels hit, with the same (triangle, t, u, v) as full's rasterized image.
+                CHECK(compute[i].modes[m].hit_px == triangles[i].modes[m].hit_px);
+                CHECK(compute[i].modes[m].missed_px == triangles[i].modes[m].missed_px);
+                if (compute[i].modes[m].mode == NLBT_BOUND_TIGHT) CHECK(compute[i].modes[m].missed_px == 0u);
+            }
+        }
+    }
+    test::check_no_messages();
+}
 
 TEST_CASE("vertex-stage cost per bound source and mode") {
     vertex_cost(30, 10);

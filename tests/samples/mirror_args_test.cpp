@@ -75,6 +75,7 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--raster software", "--raster software");
     expect_sample_refuses("--lod maybe", "--lod maybe");
     expect_sample_refuses("--lod on --lod-error 0", "--lod-error 0");
+    expect_sample_refuses("--small-raster quads", "--small-raster quads");
     expect_sample_refuses("--lod on --lod-error nan", "--lod-error nan");
     expect_sample_refuses("--lod-error 2", "--lod-error: only with --lod on");
     expect_sample_refuses("--write-gltf scene.obj", "--write-gltf scene.obj");
@@ -111,7 +112,7 @@ TEST_CASE("nlbt render: the beam options are checked, on every backend, with the
     CHECK(help.exit_code == 0);
     for (const char* option :
          {"--param", "--bounding", "--bt-triangles", "--atlas", "--max-beams", "--raster", "--lod", "--lod-error",
-          "--max-depth", "--placeholders", "--environment", "--bt-error", "--bt-max", "--fresnel"})
+          "--max-depth", "--placeholders", "--environment", "--bt-error", "--bt-max", "--fresnel", "--small-raster"})
         CHECK_MESSAGE(help.output.find(option) != std::string::npos, option);
 }
 
