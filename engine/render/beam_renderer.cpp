@@ -997,14 +997,6 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     s.refractor_draw.assign(frame.draws.size(), 0);
     for (const BeamInterface& in : *interfaces)
         if (in.kind == SurfaceKind::Refractor) s.refractor_draw[size_t(in.draw)] = 1;
-    // Everything but the mirrors and refractors goes to the GPU now, to be drawn while the CPU builds the tree and
-    // culls; the composite draws them over it. (Caustics: the eye pass gathers this frame's photons, which come
-    // later, so the frame is drawn at the end in one piece.)
-    const bool split_eye = !s.caustic_pass;
-    if (s.timer) s.timer->begin_frame();
-    if (split_eye)
-        NLBT_TRY(s.eye->draw(frame, width, height, nullptr, nullptr, {s.timer.get(), Impl::kTimedComposite},
-                             {EyeDrawSplit::Part::Unmarked, &mirror_draw}));
 
     // 1. The beam tree (CPU), with the culling of whole objects.
     BeamTreeOptions topt;
@@ -1085,6 +1077,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
                       "mirror draws"));
 
     // 3. The levels from the deepest up: beams into the atlas, then its shading, which reads the level below.
+    if (s.timer) s.timer->begin_frame();
     s.shade->begin_frame();
     // Light through refractors first (caustics): every level's shading gathers its photons.
     NLBT_TRY(
@@ -1162,8 +1155,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
     comp.counters = s.eye_counters.get();
     comp.atlas = shaded(1);
     comp.atlas_sampler = s.nearest.get();
-    NLBT_TRY(s.eye->draw(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite},
-                         {split_eye ? EyeDrawSplit::Part::Marked : EyeDrawSplit::Part::All, &mirror_draw}));
+    NLBT_TRY(s.eye->draw(frame, width, height, nullptr, &comp, {s.timer.get(), Impl::kTimedComposite}));
     // What the GPU counted comes back later, without a wait (FrameReadbacks).
     if (s.timer) {
         gpu::GpuTimer::Later later = s.timer->read_later(*s.device);

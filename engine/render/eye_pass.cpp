@@ -604,16 +604,8 @@ Status EyePass::output(gpu::Texture& color, gpu::Texture* depth, bool reverse_de
 }
 
 Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStats* stats, const EyeComposite* composite,
-                     gpu::TimerStage timer, EyeDrawSplit split) {
+                     gpu::TimerStage timer) {
     Impl& s = *impl_;
-    using Part = EyeDrawSplit::Part;
-    if (split.part != Part::All && (!split.marked || split.marked->size() != frame.draws.size()))
-        return Error::invalid("eye pass: a split frame needs one mark per draw (" + std::to_string(frame.draws.size()) +
-                              ")");
-    if (split.part == Part::Marked &&
-        (!s.color || s.color->desc().width != uint32_t(width) || s.color->desc().height != uint32_t(height)))
-        return Error::invalid("eye pass: the marked draws go over a picture of the same size drawn before");
-    const auto marked = [&](size_t i) { return split.part != Part::All && (*split.marked)[i] != 0; };
     if (composite) NLBT_TRY(s.create_mirror_pipelines());
     if (frame.environment != Environment::Black) NLBT_TRY(s.create_sky_pipeline());
     const uint32_t max_size = s.device->info().max_texture_size;
@@ -639,18 +631,17 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
     gpu::RenderPassDesc pass;
     gpu::ColorAttachment c;
     c.texture = s.color.get();
-    c.load = split.part == Part::Marked ? gpu::LoadOp::Load : gpu::LoadOp::Clear;
+    c.load = gpu::LoadOp::Clear;
     c.clear_color[3] = 1.0f;  // background: black, opaque
     pass.colors = {c};
     pass.depth = s.depth.get();
-    pass.depth_load = c.load;
+    pass.depth_load = gpu::LoadOp::Clear;
     pass.clear_depth = 1.0f;
     cmd->begin_render_pass(pass);
     int bound_pipeline = -1;
     st.draws = 0;
     st.triangles = 0;
     for (size_t i = 0; i < frame.draws.size(); ++i) {
-        if ((split.part == Part::Unmarked && marked(i)) || (split.part == Part::Marked && !marked(i))) continue;
         const DrawItem& d = frame.draws[i];
         const Primitive& prim = s.scene->meshes[size_t(d.mesh)].primitives[size_t(d.primitive)];
         const Material& m = s.scene->material(prim.material);
@@ -704,7 +695,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
         ++st.draws;
         st.triangles += r.index_count / 3;
     }
-    if (frame.environment != Environment::Black && split.part != Part::Marked) {
+    if (frame.environment != Environment::Black) {
         cmd->bind_pipeline(*s.sky_pipeline);
         cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
         cmd->bind_texture(NLBT_SLOT_ENVIRONMENT, *s.environment, *s.environment_sampler);

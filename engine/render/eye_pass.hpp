@@ -36,16 +36,6 @@ struct EyeComposite {
     std::vector<uint8_t> composited;  // per frame draw: 1 = draw it textured from the atlas
 };
 
-// Which of the frame's draws one EyePass::draw call records: all of them, or the frame in two calls — first the
-// draws not marked (and the environment), then the marked ones over that picture, depth-tested against it (the beam
-// renderer draws everything but its mirrors while the CPU builds the beam tree, and the mirrors once their atlas is
-// shaded).
-struct EyeDrawSplit {
-    enum class Part { All, Unmarked, Marked };
-    Part part = Part::All;
-    const std::vector<uint8_t>* marked = nullptr;  // per frame draw: 1 = marked
-};
-
 // Geometry, materials and textures of one Scene on one device. Static data is uploaded once; every
 // frame only the per-draw records change, so animated (dynamic) scenes cost one small upload.
 class EyePass {
@@ -61,7 +51,7 @@ public:
     // The same in two steps: draw records and submits the frame into the pass's own targets without waiting;
     // read_image then reads the picture back (a wait), or output copies it into other targets (an application's).
     Status draw(const SceneFrame& frame, int width, int height, EyePassStats* stats = nullptr,
-                const EyeComposite* composite = nullptr, gpu::TimerStage timer = {}, EyeDrawSplit split = {});
+                const EyeComposite* composite = nullptr, gpu::TimerStage timer = {});
     ImageF read_image() const;
     // The last drawn picture (linear RGBA) into `color` (any colour format: an sRGB one encodes) and its depth into
     // `depth` (D32Float; nullptr: none), both of the frame's size; reverse_depth writes 1 - depth (the picture of a
