@@ -492,14 +492,15 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         const uint32_t own_first = own_range.first;
         after_object_cull += own_range.count();
         // Of the rest, only what reaches into the half-space the rays leave into (SelfReach: the tree's rule
-        // for the child beams on the beam's own reflector).
+        // for the child beams on the beam's own reflector). A rule, not a cull: a triangle it leaves out is never
+        // drawn, not even inside a run (where it could be hit at t ≈ 0 like the base's own).
         const SelfReach self = self_reach(tb);
         emit_runs(draws, region, own_first, own_range.end, own_sides(tb, frame), [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
             const glsl::ShadeTriangle& st = shade_triangles[t];
-            if (!self.reaches(glm::vec3(st.p[0]), glm::vec3(st.p[1]), glm::vec3(st.p[2]))) return 0;
+            if (!self.reaches(glm::vec3(st.p[0]), glm::vec3(st.p[1]), glm::vec3(st.p[2]))) return 2;
             return reachable(t) ? 1 : 0;
         });
         cluster_rejected += cluster.rejected;
