@@ -51,8 +51,10 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Sampler> white_sampler;
     std::unique_ptr<gpu::Texture> environment;  // Scene::environment_map, RGBA16Float; 1x1 black without one
     std::unique_ptr<gpu::Sampler> environment_sampler;
-    std::unique_ptr<gpu::Shader> shaders[2];      // vertex, fragment
-    std::unique_ptr<gpu::Pipeline> pipelines[3];  // by gpu::CullMode
+    // Shading of everything but the composited mirrors (passes/eye.glsl), by light maps (NLBT_EYE_LIGHT_MAPS: the
+    // frame has a shadow or a caustic map; made on first use) and gpu::CullMode.
+    std::unique_ptr<gpu::Shader> shaders[2][2];  // vertex, fragment
+    std::unique_ptr<gpu::Pipeline> pipelines[2][3];
     std::unique_ptr<gpu::Shader> mirror_shaders[2];
     std::unique_ptr<gpu::Pipeline> mirror_pipelines[3];  // the composite's, by gpu::CullMode; made on first use
     // The environment behind everything (passes/eye_sky.*): where no draw wrote depth; made on first use.
@@ -86,10 +88,10 @@ struct EyePass::Impl {
 
     Status upload_geometry();
     Status upload_materials();
-    Status make_pipelines(const char* vert_name, const char* frag_name, std::vector<gpu::BindingDesc> bindings,
-                          const char* name, std::unique_ptr<gpu::Shader> (&shaders)[2],
-                          std::unique_ptr<gpu::Pipeline> (&out)[3]);
-    Status create_pipelines();
+    Status make_pipelines(const char* vert_name, const std::string& frag_name, const std::string& frag_source,
+                          std::vector<gpu::BindingDesc> bindings, const char* name,
+                          std::unique_ptr<gpu::Shader> (&shaders)[2], std::unique_ptr<gpu::Pipeline> (&out)[3]);
+    Status create_pipelines(bool light_maps);
     Status create_mirror_pipelines();
     Status create_sky_pipeline();
     Status ensure_targets(int width, int height);
@@ -203,14 +205,15 @@ Status EyePass::Impl::upload_materials() {
     return ok();
 }
 
-// The eye pass's pipelines over one shader pair: one per cull mode, depth-tested, into RGBA32F + D32.
-Status EyePass::Impl::make_pipelines(const char* vert_name, const char* frag_name,
-                                     std::vector<gpu::BindingDesc> bindings, const char* name,
-                                     std::unique_ptr<gpu::Shader> (&shaders)[2],
+// The eye pass's pipelines over one shader pair: one per cull mode, depth-tested, into RGBA32F + D32. frag_source:
+// the fragment shader's text (empty: the library's file frag_name).
+Status EyePass::Impl::make_pipelines(const char* vert_name, const std::string& frag_name,
+                                     const std::string& frag_source, std::vector<gpu::BindingDesc> bindings,
+                                     const char* name, std::unique_ptr<gpu::Shader> (&shaders)[2],
                                      std::unique_ptr<gpu::Pipeline> (&out)[3]) {
     auto v = device->create_shader({gpu::ShaderStage::Vertex, vert_name, ""});
     if (!v) return v.error();
-    auto f = device->create_shader({gpu::ShaderStage::Fragment, frag_name, ""});
+    auto f = device->create_shader({gpu::ShaderStage::Fragment, frag_name, frag_source});
     if (!f) return f.error();
     shaders[0] = std::move(v).value();
     shaders[1] = std::move(f).value();
@@ -262,8 +265,12 @@ Status EyePass::Impl::create_sky_pipeline() {
     return ok();
 }
 
-Status EyePass::Impl::create_pipelines() {
-    return make_pipelines("passes/eye.vert", "passes/eye.frag",
+Status EyePass::Impl::create_pipelines(bool light_maps) {
+    const int v = light_maps ? 1 : 0;
+    if (pipelines[v][0]) return ok();
+    const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
+                               (light_maps ? "#define NLBT_EYE_LIGHT_MAPS 1\n" : "") + "#include \"passes/eye.glsl\"\n";
+    return make_pipelines("passes/eye.vert", light_maps ? "passes/eye_light_maps.frag" : "passes/eye.frag", source,
                           {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                            {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
@@ -273,7 +280,7 @@ Status EyePass::Impl::create_pipelines() {
                            {NLBT_SLOT_BASE_COLOR, gpu::BindingType::SampledTexture},
                            {NLBT_SLOT_EYE_SHADOW_MAP, gpu::BindingType::SampledTexture},
                            {NLBT_SLOT_EYE_CAUSTICS, gpu::BindingType::StorageBuffer}},
-                          "eye pass", shaders, pipelines);
+                          light_maps ? "eye pass, light maps" : "eye pass", shaders[v], pipelines[v]);
 }
 
 Status EyePass::Impl::create_shadow_pipeline() {
@@ -416,7 +423,7 @@ Status EyePass::draw_shadow_map(const SceneFrame& frame) {
 
 Status EyePass::Impl::create_mirror_pipelines() {
     if (mirror_pipelines[0]) return ok();
-    return make_pipelines("passes/eye_mirror.vert", "passes/eye_mirror.frag",
+    return make_pipelines("passes/eye_mirror.vert", "passes/eye_mirror.frag", "",
                           {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                            {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},
                            {NLBT_SLOT_NORMALS, gpu::BindingType::StorageBuffer},
@@ -457,7 +464,7 @@ Result<std::unique_ptr<EyePass>> EyePass::create(gpu::Device& device, const Scen
     impl->scene = &scene;
     NLBT_TRY(impl->upload_geometry());
     NLBT_TRY(impl->upload_materials());
-    NLBT_TRY(impl->create_pipelines());
+    NLBT_TRY(impl->create_pipelines(false));
     auto ubo = check(device.create_buffer({sizeof(glsl::FrameData), gpu::BufferUsageUniform, "frame"}), "frame");
     if (!ubo) return ubo.error();
     impl->frame_ubo = std::move(ubo).value();
@@ -622,6 +629,8 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
     glsl::FrameData fd = make_frame_data(frame, float(width) / float(height));
     set_shadow(fd, s.shadow);
     fd.caustic = s.caustic;
+    const bool light_maps = fd.shadow.x != 0.0f || fd.caustic.light.w != 0.0f;
+    NLBT_TRY(s.create_pipelines(light_maps));
     s.device->write_buffer(*s.frame_ubo, 0, &fd, sizeof(fd));
     st.upload_ms = ms_since(t0);
 
@@ -672,7 +681,7 @@ Status EyePass::draw(const SceneFrame& frame, int width, int height, EyePassStat
             continue;
         }
         if (int(cull) != bound_pipeline) {
-            cmd->bind_pipeline(*s.pipelines[int(cull)]);
+            cmd->bind_pipeline(*s.pipelines[light_maps ? 1 : 0][int(cull)]);
             cmd->bind_buffer(NLBT_SLOT_FRAME, *s.frame_ubo);
             cmd->bind_buffer(NLBT_SLOT_POSITIONS, *s.positions);
             cmd->bind_buffer(NLBT_SLOT_NORMALS, *s.normals);

@@ -1,5 +1,5 @@
 // The light a point received through refractors (BeamOptions::caustics): the caustic map's photons gathered at p by
-// shared/caustics.glsl's kernel, for the passes that shade (eye.frag, atlas_shade.frag). The including shader
+// shared/caustics.glsl's kernel, for the passes that shade (eye.glsl, atlas_shade.glsl). The including shader
 // declares `frame` (FrameData) and the map as `caustic_map[]`.
 #ifndef NLBT_CAUSTIC_LOOKUP_GLSL
 #define NLBT_CAUSTIC_LOOKUP_GLSL

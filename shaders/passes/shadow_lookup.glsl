@@ -1,5 +1,5 @@
-// A directional light's shadow at a surface point (BeamOptions::shadows), for the passes that shade (eye.frag,
-// atlas_shade.frag): the share of a 3 x 3 texel neighbourhood of the shadow map (EyePass::draw_shadow_map, depth
+// A directional light's shadow at a surface point (BeamOptions::shadows), for the passes that shade (eye.glsl,
+// atlas_shade.glsl): the share of a 3 x 3 texel neighbourhood of the shadow map (EyePass::draw_shadow_map, depth
 // along the light, 0 on its side) that sees the point lit. The point is first moved 1.5 texels along its normal and
 // compared with a bias of 1.5 texels of depth, so a lit surface does not shadow itself. The including shader
 // declares `frame` (FrameData).

@@ -12,8 +12,8 @@
 #define NLBT_SLOT_DRAWS 4       // storage: DrawData per draw item
 #define NLBT_SLOT_MATERIALS 5   // storage: MaterialData per material
 #define NLBT_SLOT_BASE_COLOR 6  // sampled texture: the draw's base colour texture (sRGB)
-#define NLBT_SLOT_EYE_SHADOW_MAP 7  // sampled texture: the directional light's shadow map (D32Float; eye.frag)
-#define NLBT_SLOT_EYE_CAUSTICS 8    // storage: uint caustic map (shared/caustics.glsl; eye.frag)
+#define NLBT_SLOT_EYE_SHADOW_MAP 7  // sampled texture: the directional light's shadow map (D32Float; eye.glsl)
+#define NLBT_SLOT_EYE_CAUSTICS 8    // storage: uint caustic map (shared/caustics.glsl; eye.glsl)
 // The environment passes (eye_sky.frag, atlas_sky.frag), which draw no material: the equirectangular environment
 // map (RGBA16Float, linear; a black texel when the frame has none), u repeating, v clamped.
 #define NLBT_SLOT_ENVIRONMENT 6

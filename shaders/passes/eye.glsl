@@ -1,6 +1,6 @@
-#version 450
-#extension GL_GOOGLE_include_directive : require
-// Eye pass shading: the shared model of shared/shading.glsl.
+// Eye pass shading: the shared model of shared/shading.glsl. Compiled in two variants (EyePass): with
+// NLBT_EYE_LIGHT_MAPS for frames that have a shadow or caustic map, without for the rest — llvmpipe runs a
+// shader's every branch, and the maps' taps cost every pixel of a frame without them 10 % of the pass.
 #include "shared/bindings.h"
 #include "shared/frame_data.h"
 #include "shared/shading.glsl"
@@ -40,7 +40,11 @@ void main() {
         for (uint k = 0u; k < frame.counts.x; ++k) {
             vec3 l;
             const vec3 e = light_incident(frame.lights[k], v_world, l);
+#ifdef NLBT_EYE_LIGHT_MAPS
             color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, v_world, n) + caustic_light(k, e, v_world));
+#else
+            color += lambert(base.rgb, n, l, e);
+#endif
         }
     }
     out_color = vec4(color, 1.0);
