@@ -14,7 +14,7 @@ struct AtlasShadePass::Impl {
     const Scene* scene = nullptr;
     std::unique_ptr<gpu::Shader> vert, classify_frag, sky_frag;
     // classify: each hit texel's shading group as depth; shade: one draw per group, depth test EQUAL, by the
-    // variant of atlas_shade.glsl the group needs (index: NLBT_SHADE_SPECULAR + 2 NLBT_SHADE_LIGHT_MAPS), made on
+    // variant of atlas_shade.glsl the group needs (index: NLBT_SHADE_SPECULAR + 2 NLBT_LIGHT_MAPS), made on
     // first use.
     std::unique_ptr<gpu::Pipeline> classify;
     gpu::GraphicsPipelineDesc shade_desc;
@@ -41,7 +41,7 @@ struct AtlasShadePass::Impl {
         if (pipelines[v]) return pipelines[v].get();
         const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
                                    (specular ? "#define NLBT_SHADE_SPECULAR 1\n" : "") +
-                                   (light_maps ? "#define NLBT_SHADE_LIGHT_MAPS 1\n" : "") +
+                                   (light_maps ? "#define NLBT_LIGHT_MAPS 1\n" : "") +
                                    "#include \"passes/atlas_shade.glsl\"\n";
         const std::string name = std::string("passes/atlas_shade") + (specular ? "_specular" : "") +
                                  (light_maps ? "_light_maps" : "") + ".frag";

@@ -51,7 +51,7 @@ struct EyePass::Impl {
     std::unique_ptr<gpu::Sampler> white_sampler;
     std::unique_ptr<gpu::Texture> environment;  // Scene::environment_map, RGBA16Float; 1x1 black without one
     std::unique_ptr<gpu::Sampler> environment_sampler;
-    // Shading of everything but the composited mirrors (passes/eye.glsl), by light maps (NLBT_EYE_LIGHT_MAPS: the
+    // Shading of everything but the composited mirrors (passes/eye.glsl), by light maps (NLBT_LIGHT_MAPS: the
     // frame has a shadow or a caustic map; made on first use) and gpu::CullMode.
     std::unique_ptr<gpu::Shader> shaders[2][2];  // vertex, fragment
     std::unique_ptr<gpu::Pipeline> pipelines[2][3];
@@ -269,7 +269,7 @@ Status EyePass::Impl::create_pipelines(bool light_maps) {
     const int v = light_maps ? 1 : 0;
     if (pipelines[v][0]) return ok();
     const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
-                               (light_maps ? "#define NLBT_EYE_LIGHT_MAPS 1\n" : "") + "#include \"passes/eye.glsl\"\n";
+                               (light_maps ? "#define NLBT_LIGHT_MAPS 1\n" : "") + "#include \"passes/eye.glsl\"\n";
     return make_pipelines("passes/eye.vert", light_maps ? "passes/eye_light_maps.frag" : "passes/eye.frag", source,
                           {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                            {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},

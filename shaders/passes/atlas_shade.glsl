@@ -7,7 +7,7 @@
 // Compiled in variants (AtlasShadePass): llvmpipe runs every branch of a fragment shader, taken or not, so code a
 // group never needs costs its texels all the same — the picture lookup of mirrors cost diffuse texels 4x their
 // shading. NLBT_SHADE_SPECULAR: the mirror and refractor group's variant (the picture lookup); without it a hit is
-// shaded as a diffuse surface (a mirror's too: the fallback). NLBT_SHADE_LIGHT_MAPS: the frame has a shadow map or a
+// shaded as a diffuse surface (a mirror's too: the fallback). NLBT_LIGHT_MAPS: the frame has a shadow map or a
 // caustic map.
 //
 // A hit on a mirror is what that mirror shows there: the picture of the child beam that the hit's parent beam (the
@@ -42,6 +42,7 @@ layout(NLBT_SET_BINDING(NLBT_SLOT_SHADE_SHADOW_MAP)) uniform sampler2D shadow_ma
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SHADE_CAUSTICS)) readonly buffer Caustics { uint caustic_map[]; };
 #include "passes/caustic_lookup.glsl"
 #include "passes/shadow_lookup.glsl"
+#include "passes/diffuse_light.glsl"
 #include "shared/atlas_region.glsl"
 // x: the shading group (atlas_shade.vert's depth); y: the atlas layout's cell side, z: its columns (texel →
 // region); w: NLBT_SHADE_* flags
@@ -155,16 +156,7 @@ void main() {
         color = placeholder_color(kind);
 #endif
     } else {  // diffuse, and the fallback of mirrors and refractors
-        color = base.rgb * frame.ambient.rgb;
-        for (uint k = 0u; k < frame.counts.x; ++k) {
-            vec3 l;
-            const vec3 e = light_incident(frame.lights[k], p, l);
-#ifdef NLBT_SHADE_LIGHT_MAPS
-            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, p, n) + caustic_light(k, e, p));
-#else
-            color += lambert(base.rgb, n, l, e);
-#endif
-        }
+        color = diffuse_light(base.rgb, n, p);
     }
     out_color = vec4(color, depth);
 }

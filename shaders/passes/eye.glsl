@@ -1,6 +1,5 @@
 // Eye pass shading: the shared model of shared/shading.glsl. Compiled in two variants (EyePass): with
-// NLBT_EYE_LIGHT_MAPS for frames that have a shadow or caustic map, without for the rest — llvmpipe runs a
-// shader's every branch, and the maps' taps cost every pixel of a frame without them 10 % of the pass.
+// NLBT_LIGHT_MAPS for frames that have a shadow or caustic map, without for the rest (passes/diffuse_light.glsl).
 #include "shared/bindings.h"
 #include "shared/frame_data.h"
 #include "shared/shading.glsl"
@@ -10,6 +9,7 @@ layout(NLBT_SET_BINDING(NLBT_SLOT_EYE_SHADOW_MAP)) uniform sampler2D shadow_map;
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_EYE_CAUSTICS)) readonly buffer Caustics { uint caustic_map[]; };
 #include "passes/caustic_lookup.glsl"
 #include "passes/shadow_lookup.glsl"
+#include "passes/diffuse_light.glsl"
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_DRAWS)) readonly buffer Draws { DrawData draws[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_MATERIALS)) readonly buffer Materials { MaterialData materials[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_BASE_COLOR)) uniform sampler2D base_color_texture;
@@ -36,16 +36,7 @@ void main() {
         // Only double-sided materials are seen from behind; a mirroring transform flips the winding.
         const bool front = gl_FrontFacing != (push.draw.y != 0u);
         if (!front) n = -n;
-        color = base.rgb * frame.ambient.rgb;
-        for (uint k = 0u; k < frame.counts.x; ++k) {
-            vec3 l;
-            const vec3 e = light_incident(frame.lights[k], v_world, l);
-#ifdef NLBT_EYE_LIGHT_MAPS
-            color += lambert(base.rgb, n, l, shadowed(shadow_map, k, e, v_world, n) + caustic_light(k, e, v_world));
-#else
-            color += lambert(base.rgb, n, l, e);
-#endif
-        }
+        color = diffuse_light(base.rgb, n, v_world);
     }
     out_color = vec4(color, 1.0);
 }
