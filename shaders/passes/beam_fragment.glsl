@@ -85,17 +85,11 @@ void main() {
     const float sides = corners[3u * tri].w;
     const uint id = triangle_ids[tri];
 #endif
-    const BeamHit h = beam_intersect(ray, q1, q2, q3);
+    const BeamHit h = beam_pass_hit(ray, q1, q2, q3, sides, (push.p.select.w & NLBT_BEAM_DRAW_CCW_ONLY) != 0u,
+                                    (push.p.select.w & NLBT_BEAM_DRAW_CW_ONLY) != 0u);
     if (!h.hit) discard;
-    gl_FragDepth = h.t * NLBT_BEAM_DEPTH_SCALE;
-    const bool back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
-    // The first corner's w says which sides can be hit: ≥ 0 both, -1 the counter-clockwise side only,
-    // -2 the clockwise side only (a single-sided surface under a mirroring transform).
-    if ((sides == -1.0 && back) || (sides == -2.0 && !back)) discard;
-    if (((push.p.select.w & NLBT_BEAM_DRAW_CCW_ONLY) != 0u && back) ||
-        ((push.p.select.w & NLBT_BEAM_DRAW_CW_ONLY) != 0u && !back))
-        discard;
-    out_hit = uvec4(id + 1u, floatBitsToUint(back ? -h.t : h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
+    gl_FragDepth = abs(h.t) * NLBT_BEAM_DEPTH_SCALE;
+    out_hit = uvec4(id + 1u, floatBitsToUint(h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
 #ifdef NLBT_BEAM_COLOR_TARGET
     // Until the shading lands: the triangle's id as a colour, modulated by the hit barycentrics.
     out_color = vec4(id_color(id) * (0.55 + 0.45 * vec3(1.0 - h.uv.x - h.uv.y, h.uv.x, h.uv.y)), 1.0);

@@ -31,7 +31,7 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_UVS)) buffer Uvs { uvec2 uvs[]; 
 // x: first box, y: box count, z: the atlas width, w: unused.
 NLBT_PUSH_CONSTANTS Push { uvec4 p; } push;
 
-// beam_fragment.glsl's test of one pixel centre: the hit record (id + 1, t negated on the back side, u, v), x = 0
+// beam_fragment.glsl's test of one pixel centre (beam_pass_hit, the same ownership and ray): the hit record (id + 1, t negated on the back side, u, v), x = 0
 // for none.
 uvec4 small_hit(BeamInfo b, BeamRegion r, uint pair_triangle, vec2 centre) {
     const vec3 w = beam_omega_2d(centre, r.p12.xy, r.p12.zw, r.p3.xy);
@@ -40,15 +40,10 @@ uvec4 small_hit(BeamInfo b, BeamRegion r, uint pair_triangle, vec2 centre) {
     const uint tri = pair_triangle & NLBT_PAIR_TRIANGLE_MASK;
     const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
     const float sides = corners[3u * tri].w;
-    const BeamHit h = beam_intersect(ray, q1, q2, q3);
+    const BeamHit h = beam_pass_hit(ray, q1, q2, q3, sides, (pair_triangle & NLBT_PAIR_TRIANGLE_CCW_ONLY) != 0u,
+                                    (pair_triangle & NLBT_PAIR_TRIANGLE_CW_ONLY) != 0u);
     if (!h.hit) return uvec4(0u);
-    const bool back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
-    if ((sides == -1.0 && back) || (sides == -2.0 && !back)) return uvec4(0u);
-    if (((pair_triangle & NLBT_PAIR_TRIANGLE_CCW_ONLY) != 0u && back) ||
-        ((pair_triangle & NLBT_PAIR_TRIANGLE_CW_ONLY) != 0u && !back))
-        return uvec4(0u);
-    return uvec4(triangle_ids[tri] + 1u, floatBitsToUint(back ? -h.t : h.t), floatBitsToUint(h.uv.x),
-                 floatBitsToUint(h.uv.y));
+    return uvec4(triangle_ids[tri] + 1u, floatBitsToUint(h.t), floatBitsToUint(h.uv.x), floatBitsToUint(h.uv.y));
 }
 
 void main() {

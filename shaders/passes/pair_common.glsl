@@ -19,25 +19,19 @@ uint pair_group() {
     }
 
 // The pixel's ray (§4.2: ω from the pixel centre, so every stage and every mode casts the very same ray)
-// against scene triangle tri, with ownership (the centre inside the beam's base) and the side rules of the
-// triangle's first corner (w ≥ 0 both sides, -1 the counter-clockwise side only, -2 the other) and of the pair's
-// draw (`pair_triangle`: the pair list's triangle with its NLBT_PAIR_TRIANGLE_* bits).
-bool pair_hit(BeamInfo b, BeamRegion r, uint pair_triangle, uvec2 px, out BeamHit h, out bool back) {
+// against scene triangle tri, with ownership (the centre inside the beam's base) and the side rules of
+// beam_pass_hit (the triangle's, and the pair's draw's: `pair_triangle` is the pair list's triangle with its
+// NLBT_PAIR_TRIANGLE_* bits). h.t is negated on the back side.
+bool pair_hit(BeamInfo b, BeamRegion r, uint pair_triangle, uvec2 px, out BeamHit h) {
     const uint tri = pair_triangle & NLBT_PAIR_TRIANGLE_MASK;
-    back = false;
     h.hit = false;
     const vec3 w = beam_omega_2d(vec2(px) + vec2(0.5), r.p12.xy, r.p12.zw, r.p3.xy);
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) return false;
     const BeamRay ray = beam_ray(b, w);
     const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
-    h = beam_intersect(ray, q1, q2, q3);
-    if (!h.hit) return false;
-    back = dot(cross(q2 - q1, q3 - q1), ray.dir) > 0.0;
-    const float sides = corners[3u * tri].w;
-    if (((pair_triangle & NLBT_PAIR_TRIANGLE_CCW_ONLY) != 0u && back) ||
-        ((pair_triangle & NLBT_PAIR_TRIANGLE_CW_ONLY) != 0u && !back))
-        return false;
-    return !((sides == -1.0 && back) || (sides == -2.0 && !back));
+    h = beam_pass_hit(ray, q1, q2, q3, corners[3u * tri].w, (pair_triangle & NLBT_PAIR_TRIANGLE_CCW_ONLY) != 0u,
+                      (pair_triangle & NLBT_PAIR_TRIANGLE_CW_ONLY) != 0u);
+    return h.hit;
 }
 
 // The pixels of the region's triangle (centres inside it may belong to the beam): an inclusive box.

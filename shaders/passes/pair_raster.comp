@@ -129,10 +129,9 @@ void main() {
                 tested += 1u;
             }
             BeamHit h;
-            bool back;
-            if (!pair_hit(b, r, tri, px, h, back)) continue;
+            if (!pair_hit(b, r, tri, px, h)) continue;
             const uint texel = px.y * width + px.x;
-            const uint bits = floatBitsToUint(h.t);
+            const uint bits = floatBitsToUint(abs(h.t));
             if (pass != NLBT_PAIR_PASS_IDS) {
                 atomicMin(depth[texel], bits);
                 if (word == 0u) hits.x |= m; else hits.y |= m;
