@@ -46,6 +46,10 @@ std::string usage(const SampleProgram& p) {
                "  --butterflies N    butterflies (780 triangles each at the paper scale, 120 at the small one;\n"
                "                     default: the scale's, 24 or 5), the scene size for scaling sweeps\n"
                "  --frames N         N frames at 30 frames a second, one PNG each (default 1); progress on stderr\n"
+               "  --in-flight N      then N more frames as a render loop draws them: recorded back to back into\n"
+               "                     an offscreen target, no picture read back, a frame's CPU work beside the\n"
+               "                     GPU's end of the one before; the stats' \"in_flight\" holds their time per\n"
+               "                     frame, from the first's start to the last's end on the GPU (default 0)\n"
                "  --compare          also trace the Embree reference (the renderer's --max-depth and the same "
                "fallback\n"
                "                     beyond it), write GPU | Embree | error map side by side and\n"
@@ -87,7 +91,7 @@ int fail(const Error& error) {
 struct SampleOptions {
     gpu::BackendType backend = gpu::BackendType::Vulkan;
     bool paper = false;
-    int width = 0, height = 0, frames = 1;
+    int width = 0, height = 0, frames = 1, in_flight = 0;
     float time = 0.0f;
     int butterflies = -1;  // -1: the scale's
     cli::EnvironmentChoice environment;
@@ -101,8 +105,9 @@ struct SampleOptions {
 
 // Every argument checked before anything is built, so a typo costs nothing.
 Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* help) {
-    std::set<std::string> value_options = {"--backend", "--scale", "--width",      "--height",      "--time",
-                                           "--frames",  "--out",   "--write-gltf", "--butterflies", "--environment"};
+    std::set<std::string> value_options = {"--backend",     "--scale",       "--width",    "--height",
+                                           "--time",        "--frames",      "--out",      "--write-gltf",
+                                           "--butterflies", "--environment", "--in-flight"};
     value_options.insert(cli::beam_option_names().begin(), cli::beam_option_names().end());
     if (g_bump_options) value_options.insert({"--bump-angle", "--bump-frequency"});
     if (g_view_option) value_options.insert("--view");
@@ -132,6 +137,9 @@ Result<SampleOptions> parse_options(const std::vector<std::string>& argv, bool* 
     if (!height) return height.error();
     auto frames = args.get_int("--frames", 1, 1, 100000);
     if (!frames) return frames.error();
+    auto in_flight = args.get_int("--in-flight", 0, 0, 100000);
+    if (!in_flight) return in_flight.error();
+    o.in_flight = *in_flight;
     auto time = args.get_double("--time", 0.0, -1e6, 1e6);
     if (!time) return time.error();
     auto butterflies = args.get_int("--butterflies", -1, 0, 100000);
@@ -179,6 +187,45 @@ std::string frame_name(const SampleOptions& o, int k, const char* suffix) {
     char index[16] = "";
     if (o.frames > 1) std::snprintf(index, sizeof(index), "_%04d", k);
     return o.out + "/" + gpu::backend_name(o.backend) + index + suffix;
+}
+
+// --in-flight: o.in_flight frames after the main loop's, each recorded by render_to into an offscreen target with
+// no wait (the statistics' readbacks are taken at the end), timed from the first frame's start to the GPU's end of
+// the last: the interval of a render loop, where a frame's CPU work (tree, culling, bounds) runs beside the GPU's
+// end of the previous frame (its last beam part, shading, composite), not after it.
+Result<nlohmann::json> render_in_flight(const SampleOptions& o, MirrorTeapotScene& teapot,
+                                        const std::vector<int>& deforming, gpu::Device& device,
+                                        BeamRenderer& renderer) {
+    auto target = device.create_texture({uint32_t(o.width), uint32_t(o.height), gpu::Format::RGBA8Unorm,
+                                         gpu::TextureUsageColorTarget | gpu::TextureUsageSampled, "in-flight colour"});
+    if (!target) return target.error();
+    BeamOutput output;
+    output.color = target->get();
+    EvaluateOptions eval;
+    eval.aspect = float(o.width) / float(o.height);
+    std::vector<BeamFrameStats> stats(size_t(o.in_flight));
+    std::vector<FrameReadbacks> pending(size_t(o.in_flight));
+    device.wait_idle();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < o.in_flight; ++k) {
+        eval.time = o.time + float(o.frames + k) / 30.0f;
+        update_mirror_teapot_scene(teapot, eval.time);
+        NLBT_TRY(renderer.update_meshes(deforming));
+        const SceneFrame frame = evaluate_scene(teapot.scene, eval);
+        NLBT_TRY(renderer.render_to(frame, o.width, o.height, output, stats[size_t(k)], pending[size_t(k)]));
+    }
+    device.wait_idle();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json out;
+    out["frames"] = o.in_flight;
+    out["ms_per_frame"] = ms / double(o.in_flight);
+    out["cpu_ms_per_frame"] = nlohmann::json::array();  // each render_to call: recording only, no wait
+    for (int k = 0; k < o.in_flight; ++k) {
+        pending[size_t(k)].finish(device, stats[size_t(k)], true);
+        out["cpu_ms_per_frame"].push_back(stats[size_t(k)].ms.total);
+    }
+    std::printf("%s: %d frame(s) in flight: %.1f ms a frame\n", g_name, o.in_flight, ms / double(o.in_flight));
+    return out;
 }
 
 int run(const SampleOptions& o) {
@@ -275,6 +322,11 @@ int run(const SampleOptions& o) {
         }
         report["frames"].push_back(entry);
         if (o.frames > 1) progress.step(k + 1);
+    }
+    if (o.in_flight > 0) {
+        auto timed = render_in_flight(o, teapot, deforming, **device, **renderer);
+        if (!timed) return fail(timed.error());
+        report["in_flight"] = *timed;
     }
     const std::string stats_path = o.out + "/" + gpu::backend_name(o.backend) + "_stats.json";
     if (auto st = write_text_file(stats_path, report.dump(2) + "\n"); !st) return fail(st.error());
