@@ -65,11 +65,12 @@ Reference reference_of(const test::TestScene& s, int depth, bool placeholders, b
 // The beam renderer's image of the scene (S3, 300 BT triangles, `depth` levels) and its statistics. ray_matched off:
 // pictures read at each point's own barycentrics, as the paper.
 Image8 render_beams(const test::TestScene& scene, int depth, BeamFrameStats& st, std::string& levels,
-                    bool fresnel = false, int bt_triangles = 300, int atlas = 1024, bool ray_matched = true) {
+                    bool fresnel = false, int bt_triangles = 300, int atlas = 1024, bool ray_matched = true,
+                    size_t max_beams = 65536) {
     BeamOptions o;
     o.parameterization = Parameterization::S3;
     o.bt_triangles = bt_triangles;
-    o.max_beams = 65536;
+    o.max_beams = max_beams;
     o.atlas_size = atlas;
     o.max_depth = depth;
     o.fresnel = fresnel;
@@ -193,12 +194,12 @@ TEST_CASE("targets at finer BT meshes and atlases: two mirror spheres and the gl
 // composite blend them by Schlick's term at each pixel's ray, as the reference splits its paths.
 namespace {
 
-void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within) {
+void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within, size_t max_beams = 65536) {
     const test::TestScene scene = glass_sphere();
     const Reference ref = reference_of(scene, depth, false, true);
     BeamFrameStats st;
     std::string levels;
-    const Image8 actual = render_beams(scene, depth, st, levels, true, bt_triangles, atlas);
+    const Image8 actual = render_beams(scene, depth, st, levels, true, bt_triangles, atlas, true, max_beams);
     size_t glass_px = 0;
     const double within16 = fraction_within(actual, ref.image, ref.mirror, 16, &glass_px);
     MESSAGE("glass with Fresnel, depth " << depth << ", " << bt_triangles << " BT triangles: " << glass_px
@@ -207,7 +208,8 @@ void check_fresnel_glass(int depth, int bt_triangles, int atlas, double within) 
     CHECK(glass_px > 8000u);
     CHECK(st.unmapped_mirror_px == 0u);
     CHECK(within16 >= within);
-    write_pair("glass_sphere_fresnel_depth" + std::to_string(depth), actual, ref.image);
+    write_pair("glass_sphere_fresnel_depth" + std::to_string(depth) + "_bt" + std::to_string(bt_triangles), actual,
+               ref.image);
     // Not the image without Fresnel: the rim reflects the room.
     const Reference plain = reference_of(scene, depth, false, false);
     CHECK(test::fraction_within(ref.image, plain.image, ref.mirror, 16) < 0.99);
@@ -220,11 +222,18 @@ TEST_CASE("a glass sphere with Fresnel: reflection and refraction blended, depth
     check_fresnel_glass(2, 300, 1024, 0.89);  // 90.5 % measured (87.7 % read as the paper); target 95 %
 }
 
+// The target at the finer settings of "targets at finer BT meshes and atlases" (478 + 3,764 beams, 6 s a frame).
+TEST_CASE("a glass sphere with Fresnel at 600 BT triangles and a 2048 atlas: depth 2 within the target") {
+    check_fresnel_glass(2, 600, 2048, 0.95);  // 95.5 % measured
+}
+
 // Depth 3 with Fresnel: every refractor BT triangle spawns two beams a level and inside the glass the reflections
-// bounce on — 66,120 third-level beams at 300 BT triangles, 29,008 at 100 — and on lavapipe the frame takes over a
-// minute: skipped by default, run as its own ctest entries labelled slow (ctest -L slow).
+// bounce on — 29,008 third-level beams at 100 BT triangles, 66,178 at 300, 90,010 at 450 — and on lavapipe the frame
+// takes two minutes: skipped by default, run as its own ctest entries labelled slow (ctest -L slow). Refractor pixels
+// within 16/255: 81.9 % at 100 BT triangles and a 2048 atlas, 91.2 % at 200 / 4096, 93.7 % at 300 / 4096, 95.9 % at
+// 450 / 8192 (the target, 95 %).
 TEST_CASE("a glass sphere with Fresnel: depth 3 against Embree" * doctest::skip()) {
-    check_fresnel_glass(3, 100, 2048, 0.79);  // 81.9 % measured (75.9 % read as the paper); target 95 %
+    check_fresnel_glass(3, 450, 8192, 0.95, 131072);  // 95.9 % measured
 }
 
 TEST_CASE("Fresnel beams: a refraction and a reflection per refractor BT triangle, same parent, own media") {
