@@ -41,6 +41,7 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
             {"pairs_quick", s.pairs_quick},
             {"pairs_quick_empty", s.pairs_quick_empty},
             {"pairs_compute", s.pairs_compute},
+            {"compute_boxes", s.compute_boxes},
             {"pairs_large", s.pairs_large},
             {"pair_resubmits", s.pair_resubmits},
             {"lod", s.lod},

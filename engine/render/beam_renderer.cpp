@@ -752,6 +752,7 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         st.pairs_quick += rendered->quick;
         st.pairs_quick_empty += rendered->quick_empty;
         st.pairs_compute += rendered->compute_pairs;
+        st.compute_boxes += rendered->compute_boxes;
     }
     st.ms.beams += ms_since(t_beams);
     return ok();

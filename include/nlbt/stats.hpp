@@ -45,6 +45,7 @@ struct BeamFrameStats {
     size_t pairs_quick = 0;              // pairs rasterized from the quick bound (pair pipeline, CPU bound sources)
     size_t pairs_quick_empty = 0;        // CPU bound sources: pairs the quick bound showed no ray can hit
     size_t pairs_compute = 0;            // BeamOptions::compute_small: pairs rasterized in compute, not as triangles
+    size_t compute_boxes = 0;            // ... and the boxes of at most 8×8 pixels they went as
     size_t pairs_large = 0;              // pair pipeline: pairs bounded by a polygon cut into tiles
     int pair_resubmits = 0;              // pair pipeline: renders repeated because a list outgrew its buffer
     bool lod = false;                    // geometry LOD was on (BeamOptions::lod)
