@@ -2,6 +2,7 @@
 #include "beam/beam_pass.hpp"
 #include "beam/cpu_bounds.hpp"
 #include "core/clock.hpp"
+#include "shader/shader_compiler.hpp"
 
 #include "shared/beam_bounds.glsl"
 #include "shared/bindings.h"
@@ -151,10 +152,10 @@ Result<gpu::Shader*> BeamPass::Impl::triangle_frag(uint32_t param, bool color) {
     if (!slot) {
         // beam_fragment.glsl for one parameterization, the scene triangle in flat inputs (beam_tri.vert), no
         // fragment counter (the CPU counts): every branch of the shader runs on llvmpipe, taken or not.
-        const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
-                                   "#define NLBT_BEAM_FLAT_TRIANGLE 1\n#define NLBT_BEAM_PARAM " +
-                                   std::to_string(param) + "u\n" + (color ? "#define NLBT_BEAM_COLOR_TARGET 1\n" : "") +
-                                   "#include \"passes/beam_fragment.glsl\"\n";
+        std::vector<std::string> defines = {"NLBT_BEAM_FLAT_TRIANGLE 1",
+                                            "NLBT_BEAM_PARAM " + std::to_string(param) + "u"};
+        if (color) defines.push_back("NLBT_BEAM_COLOR_TARGET 1");
+        const std::string source = shader::variant_source("passes/beam_fragment.glsl", defines);
         const std::string name = "passes/beam_tri_" + std::to_string(param) + (color ? "_color" : "") + ".frag";
         auto s = named(device->create_shader({gpu::ShaderStage::Fragment, name, source}), name);
         if (!s) return s.error();
@@ -234,10 +235,9 @@ Status BeamPass::Impl::ensure_small(size_t texels) {
     if (!merge) {
         for (uint32_t param = 0; param < 3; ++param)
             for (int ids = 0; ids < 2; ++ids) {
-                const std::string source =
-                    std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
-                    "#define NLBT_BEAM_PARAM " + std::to_string(param) + "u\n" +
-                    (ids ? "#define NLBT_SMALL_IDS 1\n" : "") + "#include \"passes/beam_small.glsl\"\n";
+                std::vector<std::string> defines = {"NLBT_BEAM_PARAM " + std::to_string(param) + "u"};
+                if (ids) defines.push_back("NLBT_SMALL_IDS 1");
+                const std::string source = shader::variant_source("passes/beam_small.glsl", defines);
                 const std::string name =
                     "passes/beam_small_" + std::to_string(param) + (ids ? "_ids" : "_depth") + ".comp";
                 auto cs = named(device->create_shader({gpu::ShaderStage::Compute, name, source}), name);
@@ -245,10 +245,10 @@ Status BeamPass::Impl::ensure_small(size_t texels) {
                 small_cs[param][ids] = std::move(cs).value();
                 gpu::ComputePipelineDesc d;
                 d.compute = small_cs[param][ids].get();
-                for (uint32_t slot : {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES,
-                                      NLBT_SLOT_BEAM_TRIANGLE_IDS, NLBT_SLOT_SMALL_BOXES, NLBT_SLOT_SMALL_MASKS,
-                                      NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER, NLBT_SLOT_SMALL_RECORDS,
-                                      NLBT_SLOT_SMALL_UVS})
+                for (uint32_t slot :
+                     {NLBT_SLOT_BEAMS, NLBT_SLOT_BEAM_REGIONS, NLBT_SLOT_BEAM_TRIANGLES, NLBT_SLOT_BEAM_TRIANGLE_IDS,
+                      NLBT_SLOT_SMALL_BOXES, NLBT_SLOT_SMALL_MASKS, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
+                      NLBT_SLOT_SMALL_RECORDS, NLBT_SLOT_SMALL_UVS})
                     d.bindings.push_back({slot, gpu::BindingType::StorageBuffer});
                 d.push_constant_bytes = sizeof(glm::uvec4);
                 d.debug_name = name;

@@ -2,6 +2,7 @@
 #include "render/atlas_shade.hpp"
 
 #include "render/shading_data.hpp"
+#include "shader/shader_compiler.hpp"
 #include "shared/bindings.h"
 
 #include <algorithm>
@@ -39,10 +40,10 @@ struct AtlasShadePass::Impl {
     Result<gpu::Pipeline*> pipeline(bool specular, bool light_maps) {
         const int v = (specular ? 1 : 0) + (light_maps ? 2 : 0);
         if (pipelines[v]) return pipelines[v].get();
-        const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
-                                   (specular ? "#define NLBT_SHADE_SPECULAR 1\n" : "") +
-                                   (light_maps ? "#define NLBT_LIGHT_MAPS 1\n" : "") +
-                                   "#include \"passes/atlas_shade.glsl\"\n";
+        std::vector<std::string> defines;
+        if (specular) defines.push_back("NLBT_SHADE_SPECULAR 1");
+        if (light_maps) defines.push_back("NLBT_LIGHT_MAPS 1");
+        const std::string source = shader::variant_source("passes/atlas_shade.glsl", defines);
         const std::string name = std::string("passes/atlas_shade") + (specular ? "_specular" : "") +
                                  (light_maps ? "_light_maps" : "") + ".frag";
         auto f = device->create_shader({gpu::ShaderStage::Fragment, name, source});

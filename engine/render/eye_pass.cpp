@@ -3,6 +3,7 @@
 #include "core/clock.hpp"
 
 #include "render/shading_data.hpp"
+#include "shader/shader_compiler.hpp"
 
 #include "shared/bindings.h"
 #include "shared/frame_data.h"
@@ -268,8 +269,8 @@ Status EyePass::Impl::create_sky_pipeline() {
 Status EyePass::Impl::create_pipelines(bool light_maps) {
     const int v = light_maps ? 1 : 0;
     if (pipelines[v][0]) return ok();
-    const std::string source = std::string("#version 450\n#extension GL_GOOGLE_include_directive : require\n") +
-                               (light_maps ? "#define NLBT_LIGHT_MAPS 1\n" : "") + "#include \"passes/eye.glsl\"\n";
+    const std::string source = shader::variant_source(
+        "passes/eye.glsl", light_maps ? std::vector<std::string>{"NLBT_LIGHT_MAPS 1"} : std::vector<std::string>{});
     return make_pipelines("passes/eye.vert", light_maps ? "passes/eye_light_maps.frag" : "passes/eye.frag", source,
                           {{NLBT_SLOT_FRAME, gpu::BindingType::UniformBuffer},
                            {NLBT_SLOT_POSITIONS, gpu::BindingType::StorageBuffer},

@@ -10,6 +10,12 @@
 
 namespace nlbt::shader {
 
+std::string variant_source(const std::string& include, const std::vector<std::string>& defines) {
+    std::string s = "#version 450\n#extension GL_GOOGLE_include_directive : require\n";
+    for (const std::string& d : defines) s += "#define " + d + "\n";
+    return s + "#include \"" + include + "\"\n";
+}
+
 std::string prelude(Target target) {
     std::string p;
     if (target == Target::Vulkan) {
@@ -70,7 +76,8 @@ std::string tidy_log(const std::string& log) {
     while (std::getline(in, line)) {
         if (line.empty() || line.find("compilation terminated") != std::string::npos) continue;
         if (line.rfind("ERROR: ", 0) == 0) line = line.substr(7);
-        if (line.find("errors generated") != std::string::npos || line.find("error(s) generated") != std::string::npos) continue;
+        if (line.find("errors generated") != std::string::npos || line.find("error(s) generated") != std::string::npos)
+            continue;
         if (!out.empty()) out += "; ";
         out += line;
     }
@@ -123,8 +130,8 @@ Result<Compiled> compile(gpu::ShaderStage stage, const std::string& name, const 
         shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_0);
     }
 
-    const auto messages = EShMessages(EShMsgDefault | EShMsgSpvRules |
-                                      (target == Target::Vulkan ? EShMsgVulkanRules : EShMsgDefault));
+    const auto messages =
+        EShMessages(EShMsgDefault | EShMsgSpvRules | (target == Target::Vulkan ? EShMsgVulkanRules : EShMsgDefault));
     LibraryIncluder includer;
     const TBuiltInResource* resources = GetDefaultResources();
 
@@ -145,8 +152,7 @@ Result<Compiled> compile(gpu::ShaderStage stage, const std::string& name, const 
         return Error::invalid("shader " + tidy_log(shader.getInfoLog()));
     glslang::TProgram program;
     program.addShader(&shader);
-    if (!program.link(messages))
-        return Error::invalid("shader " + name + ": link: " + tidy_log(program.getInfoLog()));
+    if (!program.link(messages)) return Error::invalid("shader " + name + ": link: " + tidy_log(program.getInfoLog()));
     glslang::SpvOptions options;
     options.generateDebugInfo = false;
     options.validate = true;

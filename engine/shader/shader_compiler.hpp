@@ -11,9 +11,9 @@
 namespace nlbt::shader {
 
 enum class Target {
-    Vulkan,      // SPIR-V for Vulkan 1.2
-    OpenGLSpirv, // SPIR-V for OpenGL 4.5 with GL_ARB_gl_spirv
-    OpenGLGlsl,  // GLSL 450 text, preprocessed (includes resolved), for glShaderSource
+    Vulkan,       // SPIR-V for Vulkan 1.2
+    OpenGLSpirv,  // SPIR-V for OpenGL 4.5 with GL_ARB_gl_spirv
+    OpenGLGlsl,   // GLSL 450 text, preprocessed (includes resolved), for glShaderSource
 };
 
 // Built-in shader files, embedded at build time from shaders/ (path relative to shaders/).
@@ -24,6 +24,11 @@ std::vector<std::string> library_files();
 // The per-target prelude: macros that flatten API differences (NLBT_VULKAN / NLBT_OPENGL,
 // NLBT_VERTEX_INDEX, NLBT_SET_BINDING(slot), NLBT_PUSH_CONSTANTS). See docs/ARCHITECTURE.md (shaders/, under "Layers").
 std::string prelude(Target target);
+
+// The source of a variant of library file `include` (a .glsl without #version): the #version line and the include
+// extension, one #define per entry of `defines` ("NAME" or "NAME VALUE"), then the #include. Variants instead of
+// branches on uniforms: software rasterizers run every branch of a shader, taken or not.
+std::string variant_source(const std::string& include, const std::vector<std::string>& defines);
 
 struct Compiled {
     std::vector<uint32_t> spirv;  // SPIR-V targets

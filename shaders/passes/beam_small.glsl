@@ -31,8 +31,8 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_UVS)) buffer Uvs { uvec2 uvs[]; 
 // x: first box, y: box count, z: the atlas width, w: unused.
 NLBT_PUSH_CONSTANTS Push { uvec4 p; } push;
 
-// beam_fragment.glsl's test of one pixel centre (beam_pass_hit, the same ownership and ray): the hit record (id + 1, t negated on the back side, u, v), x = 0
-// for none.
+// beam_fragment.glsl's test of one pixel centre (the same ownership and ray, and beam_pass_hit): the hit record
+// (id + 1, t negated on the back side, u, v), x = 0 for none.
 uvec4 small_hit(BeamInfo b, BeamRegion r, uint pair_triangle, vec2 centre) {
     const vec3 w = beam_omega_2d(centre, r.p12.xy, r.p12.zw, r.p3.xy);
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) return uvec4(0u);

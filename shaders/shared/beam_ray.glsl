@@ -86,8 +86,9 @@ NLBT_FN BeamHit beam_intersect(BeamRay r, vec3 q1, vec3 q2, vec3 q3) {
 // so shading knows the side without the ray); no hit where none, or where a side rule excludes it — the triangle's
 // own (`sides`, its first corner's w: >= 0 both sides, -1 the counter-clockwise side only, -2 the clockwise side
 // only: a single-sided surface under a mirroring transform) or the draw's (ccw_only, cw_only: a beam's own
-// reflector or refractor, seen from its medium's side). The fragment stage (passes/beam_fragment.glsl) and the
-// compute raster of small projections (passes/beam_small.glsl) both decide by it, so their images agree bit for bit.
+// reflector or refractor, seen from its medium's side). The fragment stage (passes/beam_fragment.glsl), the compute
+// raster of small projections (passes/beam_small.glsl) and the pair pipeline (passes/pair_common.glsl) all decide by
+// it, so their images agree bit for bit.
 NLBT_FN BeamHit beam_pass_hit(BeamRay ray, vec3 q1, vec3 q2, vec3 q3, float sides, bool ccw_only, bool cw_only) {
     BeamHit h = beam_intersect(ray, q1, q2, q3);
     if (!h.hit) return h;

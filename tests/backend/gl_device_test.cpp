@@ -364,8 +364,7 @@ TEST_CASE("gl: the built-in eye shaders link with the eye pass's bindings on bot
         auto device = make_gl_device(spirv);
         auto v = must(device->create_shader({ShaderStage::Vertex, "passes/eye.vert", ""}));
         auto f = must(device->create_shader({ShaderStage::Fragment, "passes/eye_light_maps.frag",
-                                             "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
-                                             "#define NLBT_LIGHT_MAPS 1\n#include \"passes/eye.glsl\"\n"}));
+                                             shader::variant_source("passes/eye.glsl", {"NLBT_LIGHT_MAPS 1"})}));
         gpu::GraphicsPipelineDesc desc;
         desc.vertex = v.get();
         desc.fragment = f.get();
