@@ -63,6 +63,7 @@ TEST_CASE("mirror_teapot: help, and every bad argument refused with exit code 2 
     expect_sample_refuses("--width 0", "--width 0");
     expect_sample_refuses("--height abc", "--height abc");
     expect_sample_refuses("--frames 0", "--frames 0");
+    expect_sample_refuses("--in-flight -1", "--in-flight -1");
     expect_sample_refuses("--time nan", "--time nan");
     expect_sample_refuses("--butterflies -1", "--butterflies -1");
     expect_sample_refuses("--butterflies many", "--butterflies many");

@@ -92,6 +92,27 @@ TEST_CASE("mirror_teapot --compare: images, the side-by-side strip and the error
     CHECK(render_stats["beam"]["bounding"] == "tight");
 }
 
+TEST_CASE("mirror_teapot --in-flight: frames recorded back to back, their time per frame in the stats") {
+    const std::string out = artifact_dir() + "/mirror_teapot_in_flight_" + backend_label();
+    std::filesystem::remove_all(out);
+    const ProgramRun r =
+        run_program(MIRROR_TEAPOT_EXE,
+                    "--backend " + backend_label() + " --width 96 --height 64 --in-flight 3 --out " + out + kSmallBeams,
+                    log_name());
+    CAPTURE(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("3 frame(s) in flight") != std::string::npos);
+    const nlohmann::json stats = read_json(out + "/" + backend_label() + "_stats.json");
+    REQUIRE(stats.is_object());
+    CHECK(stats["frames"].size() == 1);  // the --frames loop's, as without the option
+    REQUIRE(stats.contains("in_flight"));
+    const auto& f = stats["in_flight"];
+    CHECK(f["frames"].get<int>() == 3);
+    CHECK(f["ms_per_frame"].get<double>() > 0.0);
+    REQUIRE(f["cpu_ms_per_frame"].size() == 3);
+    for (const auto& ms : f["cpu_ms_per_frame"]) CHECK(ms.get<double>() > 0.0);
+}
+
 namespace {
 
 // Runs a sample program with --compare at 128x96 (small BT meshes and atlas), checks the files it writes and returns
