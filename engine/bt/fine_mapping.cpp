@@ -3,8 +3,10 @@
 #include "core/triangle_grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace nlbt {
 namespace {
@@ -293,6 +295,106 @@ Status follow_fine_to_bt(const Primitive& fine, const BtMesh& bt, FineToBtMap& m
     map.research_vertices = lost.size();
     build_candidates(fine, bt, rings, map);
     return ok();
+}
+
+namespace {
+// Whether some (u, v) with u, v >= 0, u + v <= 1 has w0 + u wu + v wv >= -slack in every coordinate: the fine
+// triangle clipped by the three half-planes (Sutherland–Hodgman on its parameter triangle).
+bool linear_region_nonempty(glm::vec3 w0, glm::vec3 wu, glm::vec3 wv, float slack) {
+    glm::vec2 poly[8] = {glm::vec2(0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f)};
+    int n = 3;
+    for (int c = 0; c < 3 && n > 0; ++c) {
+        const auto f = [&](glm::vec2 p) { return w0[c] + p.x * wu[c] + p.y * wv[c] + slack; };
+        glm::vec2 out[8];
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const glm::vec2 p = poly[i], q = poly[(i + 1) % n];
+            const float fp = f(p), fq = f(q);
+            if (fp >= 0.0f) out[m++] = p;
+            if ((fp >= 0.0f) != (fq >= 0.0f) && m < 8) out[m++] = p + (fp / (fp - fq)) * (q - p);
+        }
+        n = m;
+        for (int i = 0; i < n; ++i) poly[i] = out[i];
+    }
+    return n > 0;
+}
+}  // namespace
+
+size_t prune_candidates(const Primitive& fine, const BtMesh& bt, FineToBtMap& map) {
+    constexpr int kSteps = 3;  // grid points (i, j, kSteps - i - j): 10
+    constexpr int kPoints = (kSteps + 1) * (kSteps + 2) / 2;
+    constexpr float kInside = 1e-6f;
+    const auto index = [](int i, int j) { return i * (2 * kSteps + 3 - i) / 2 + j; };  // row i holds kSteps-i+1
+    const auto largest_change = [](glm::vec3 p, glm::vec3 q) {
+        const glm::vec3 d = glm::abs(p - q);
+        return std::max({d.x, d.y, d.z});
+    };
+    // Per candidate entry: whether it stays. Fine triangles are independent: handed out in blocks to all cores.
+    std::vector<uint8_t> keep(map.candidates.size(), 1);
+    std::atomic<size_t> next{0};
+    constexpr size_t kBlock = 256;
+    auto work = [&] {
+        std::vector<glm::vec3> bary;  // per candidate and grid point
+        for (size_t begin = next.fetch_add(kBlock); begin < fine.triangle_count(); begin = next.fetch_add(kBlock)) {
+            for (size_t t = begin; t < std::min(begin + kBlock, fine.triangle_count()); ++t) {
+                const uint32_t* list = map.candidates_of(t);
+                const size_t count = map.candidate_count(t);
+                if (count < 2) continue;
+                const glm::vec3 a = fine.positions[fine.indices[3 * t]], b = fine.positions[fine.indices[3 * t + 1]],
+                                c = fine.positions[fine.indices[3 * t + 2]];
+                bary.assign(count * kPoints, glm::vec3(0.0f));
+                bool every_point_inside = true;
+                for (int i = 0; i <= kSteps; ++i)
+                    for (int j = 0; i + j <= kSteps; ++j) {
+                        const float u = float(i) / kSteps, v = float(j) / kSteps;
+                        const glm::vec3 x = a + u * (b - a) + v * (c - a);
+                        bool inside = false;
+                        for (size_t k = 0; k < count; ++k) {
+                            const glm::vec3 w = project_to_bt_triangle(bt, list[k], x).bary;
+                            bary[k * kPoints + size_t(index(i, j))] = w;
+                            inside |= std::min({w.x, w.y, w.z}) >= -kInside;
+                        }
+                        every_point_inside &= inside;
+                    }
+                if (!every_point_inside) continue;  // the rule's fallback may pick any candidate: keep them all
+                for (size_t k = 0; k < count; ++k) {
+                    const glm::vec3* w = &bary[k * kPoints];
+                    // The barycentrics as linear functions of (u, v) through the corners' values, and how far the
+                    // grid's values depart from them (the projection's curvature across the fine triangle).
+                    const glm::vec3 w0 = w[index(0, 0)], wu = w[index(kSteps, 0)] - w0, wv = w[index(0, kSteps)] - w0;
+                    float bend = 0.0f;
+                    for (int i = 0; i <= kSteps; ++i)
+                        for (int j = 0; i + j <= kSteps; ++j) {
+                            const glm::vec3 lin = w0 + (float(i) / kSteps) * wu + (float(j) / kSteps) * wv;
+                            bend = std::max(bend, largest_change(w[index(i, j)], lin));
+                        }
+                    keep[map.candidate_offset[t] + k] =
+                        linear_region_nonempty(w0, wu, wv, kInside + 2.0f * bend + 1e-5f);
+                }
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned k = 1; k < std::max(1u, std::thread::hardware_concurrency()); ++k) pool.emplace_back(work);
+    work();
+    for (std::thread& th : pool) th.join();
+
+    std::vector<uint32_t> offset{0}, kept;
+    offset.reserve(map.candidate_offset.size());
+    kept.reserve(map.candidates.size());
+    size_t straddling = 0;
+    for (size_t t = 0; t < fine.triangle_count(); ++t) {
+        const size_t first = kept.size();
+        for (uint32_t e = map.candidate_offset[t]; e < map.candidate_offset[t + 1]; ++e)
+            if (keep[e]) kept.push_back(map.candidates[e]);
+        straddling += kept.size() - first > 1;
+        offset.push_back(uint32_t(kept.size()));
+    }
+    const size_t removed = map.candidates.size() - kept.size();
+    map.candidates = std::move(kept);
+    map.candidate_offset = std::move(offset);
+    map.straddling_triangles = straddling;
+    return removed;
 }
 
 namespace {

@@ -257,6 +257,9 @@ Status BeamRenderer::Impl::build_mirrors() {
                 info.error_degrees = error.reflection.quantile_degrees;
                 info.mean_error_degrees = error.reflection.mean_degrees;
             }
+            // The composite's per-pixel loop runs over the candidate lists (a deforming mirror's are rebuilt each
+            // frame by follow_fine_to_bt, unpruned).
+            prune_candidates(prim, mp.bt, mp.map);
             info.bt_triangles = mp.bt.triangle_count();
             const Material& material = scene->material(prim.material);
             if (kind == SurfaceKind::Mirror && material.normal_texture >= 0) {

@@ -299,6 +299,29 @@ TEST_CASE("fine mapping: per-fragment lookups cover every fine triangle and agre
     CHECK(double(edge_agree) / double(edge_samples) > 0.995);
 }
 
+// Where the composite's float loop (eye_mirror.frag) over fine triangle t's candidates (shared/bt_locate.glsl) locates
+// x.
+BtLocation float_located(const BtMesh& bt, const FineToBtMap& map, size_t t, glm::vec3 x) {
+    glm::vec4 best(-1.0f);
+    int best_t = -1;
+    for (size_t c = 0; c < map.candidate_count(t); ++c) {
+        const uint32_t k = map.candidates_of(t)[c];
+        glsl::BtTriangle tri{bt.corner(k, 0),
+                             bt.corner(k, 1),
+                             bt.corner(k, 2),
+                             bt.normals[bt.indices[3 * k]],
+                             bt.normals[bt.indices[3 * k + 1]],
+                             bt.normals[bt.indices[3 * k + 2]]};
+        const glm::vec4 l = glsl::bt_project(tri, x);
+        if (best_t < 0 || glsl::bt_better(l, best)) best = l, best_t = int(k);
+    }
+    best = glsl::bt_clamped(best);
+    BtLocation where;
+    where.triangle = best_t;
+    where.bary = glm::vec3(best.x, best.y, best.z);
+    return where;
+}
+
 TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locate.glsl) agrees with the CPU's") {
     const Primitive& fine = fine_teapot();
     auto bt = build_bt_mesh(fine, 300);
@@ -313,26 +336,9 @@ TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locat
                                 w.y * fine.positions[fine.indices[3 * t + 1]] +
                                 w.z * fine.positions[fine.indices[3 * t + 2]];
             const BtLocation cpu = locate_on_bt(*bt, map->candidates_of(t), map->candidate_count(t), x);
-            // The fragment stage's loop (eye_mirror.frag) over the same candidates.
-            glm::vec4 best(-1.0f);
-            int best_t = -1;
-            for (size_t c = 0; c < map->candidate_count(t); ++c) {
-                const uint32_t k = map->candidates_of(t)[c];
-                glsl::BtTriangle tri{bt->corner(k, 0),
-                                     bt->corner(k, 1),
-                                     bt->corner(k, 2),
-                                     bt->normals[bt->indices[3 * k]],
-                                     bt->normals[bt->indices[3 * k + 1]],
-                                     bt->normals[bt->indices[3 * k + 2]]};
-                const glm::vec4 l = glsl::bt_project(tri, x);
-                if (best_t < 0 || glsl::bt_better(l, best)) best = l, best_t = int(k);
-            }
-            best = glsl::bt_clamped(best);
+            const BtLocation gpu = float_located(*bt, *map, t, x);
             ++samples;
-            same_triangle += best_t == cpu.triangle;
-            BtLocation gpu;
-            gpu.triangle = best_t;
-            gpu.bary = glm::vec3(best.x, best.y, best.z);
+            same_triangle += gpu.triangle == cpu.triangle;
             const float d = glm::distance(bt_surface_point(*bt, gpu), bt_surface_point(*bt, cpu));
             worst = std::max(worst, d);
             close += d < 1e-4f;
@@ -343,6 +349,52 @@ TEST_CASE("fine mapping: the composite's float shell projection (shared/bt_locat
     // Ties between triangles (a point on a BT edge) may go either way; the located point is the same then.
     CHECK(double(close) / double(samples) > 0.999);
     CHECK(worst < 1e-3f);
+}
+
+TEST_CASE("fine mapping: pruned candidate lists locate every point of a fine triangle as the full lists do") {
+    const Primitive& fine = fine_teapot();
+    for (size_t bt_triangles : {300u, 1000u}) {
+        auto bt = build_bt_mesh(fine, bt_triangles);
+        REQUIRE(bt.has_value());
+        auto full = map_fine_to_bt(fine, *bt);
+        REQUIRE(full.has_value());
+        FineToBtMap pruned = *full;
+        const size_t removed = prune_candidates(fine, *bt, pruned);
+        CHECK(removed > full->candidates.size() / 3);
+        CHECK(pruned.candidates.size() + removed == full->candidates.size());
+        // Points the pruning's 15-point grid does not hold (a finer, shifted grid), in every straddling triangle.
+        int samples = 0, same = 0, float_off_full = 0, float_off_pruned = 0;
+        float worst = 0.0f;
+        for (size_t t = 0; t < fine.triangle_count(); ++t) {
+            if (full->candidate_count(t) < 2) continue;
+            const glm::vec3 a = fine.positions[fine.indices[3 * t]], b = fine.positions[fine.indices[3 * t + 1]],
+                            c = fine.positions[fine.indices[3 * t + 2]];
+            for (int i = 0; i < 7; ++i)
+                for (int j = 0; i + j < 7; ++j) {
+                    const float u = (float(i) + 0.3f) / 7.6f, v = (float(j) + 0.3f) / 7.6f;
+                    const glm::vec3 x = a + u * (b - a) + v * (c - a);
+                    const BtLocation l0 = locate_on_bt(*bt, full->candidates_of(t), full->candidate_count(t), x);
+                    const BtLocation l1 = locate_on_bt(*bt, pruned.candidates_of(t), pruned.candidate_count(t), x);
+                    const float d = glm::distance(bt_surface_point(*bt, l0), bt_surface_point(*bt, l1));
+                    worst = std::max(worst, d);
+                    ++samples;
+                    same += d < 1e-5f;
+                    // The composite's float loop (shared/bt_locate.glsl) against the CPU's location, over each list.
+                    const glm::vec3 p0 = bt_surface_point(*bt, l0);
+                    float_off_full += glm::distance(bt_surface_point(*bt, float_located(*bt, *full, t, x)), p0) > 1e-3f;
+                    float_off_pruned +=
+                        glm::distance(bt_surface_point(*bt, float_located(*bt, pruned, t, x)), p0) > 1e-3f;
+                }
+        }
+        MESSAGE(bt_triangles << " BT triangles: " << removed << " of " << full->candidates.size()
+                             << " candidates removed; " << same << " of " << samples
+                             << " points located alike, worst distance " << worst
+                             << "; the float loop off by > 1e-3 at " << float_off_full << " (full lists) and "
+                             << float_off_pruned << " (pruned)");
+        CHECK(samples > 10000);
+        CHECK(same == samples);
+        CHECK(float_off_pruned <= float_off_full);
+    }
 }
 
 // A deforming surface keeps its BT mesh's topology: re-posed, the BT mesh and the followed map are what building
