@@ -82,7 +82,7 @@ struct BeamTri {
     float world;
 };
 
-NLBT_FN BeamTri beam_tri(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
+NLBT_FN BeamTri beam_tri(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3) {
     const vec3 pg = beam_centroid(b);
     BeamTri t;
     t.q[0] = q1 - pg;
@@ -109,7 +109,7 @@ NLBT_FN BeamBound beam_bound_of(BeamPoly poly, int table2_case, int planes, int 
 
 // Table 2 with cone directions e (d̂ for C0/S3; the di for the C0 stage of a bump beam). Returns the
 // per-coordinate minima (a triangle) and sets the case; s3 selects the ε expansion (Table 2 and App. B.4).
-NLBT_FN vec3 beam_table2(BeamInfo b, BeamTri t, vec3 e1, vec3 e2, vec3 e3, bool s3, NLBT_OUT(int) table2_case,
+NLBT_FN vec3 beam_table2(NLBT_IN(BeamInfo) b, BeamTri t, vec3 e1, vec3 e2, vec3 e3, bool s3, NLBT_OUT(int) table2_case,
                          NLBT_INOUT(int) flags) {
     const bool in1 = beam_c0_inside(b, t.q[0]), in2 = beam_c0_inside(b, t.q[1]), in3 = beam_c0_inside(b, t.q[2]);
     if (!((in1 && in2 && in3) || (!in1 && !in2 && !in3))) {
@@ -153,7 +153,7 @@ NLBT_FN vec3 beam_table2(BeamInfo b, BeamTri t, vec3 e1, vec3 e2, vec3 e3, bool 
 }
 
 // Eq. 4: how far bump perturbations can move a C0 projection on the base plane. Negative: unbounded.
-NLBT_FN float beam_eq4_push(BeamInfo b, BeamTri t, NLBT_INOUT(int) flags) {
+NLBT_FN float beam_eq4_push(NLBT_IN(BeamInfo) b, BeamTri t, NLBT_INOUT(int) flags) {
     const vec3 nb = beam_xyz(b.normal);
     const vec3 p1 = beam_xyz(b.base[0]) - beam_centroid(b);
     const float tau = b.offsets.w + b.bump.w;
@@ -191,7 +191,7 @@ NLBT_FN float beam_eq4_push(BeamInfo b, BeamTri t, NLBT_INOUT(int) flags) {
     return far_q * sin(tau) / sin(theta3 - tau);
 }
 
-NLBT_FN BeamBound beam_bound_paper(BeamInfo b, BeamTri t) {
+NLBT_FN BeamBound beam_bound_paper(NLBT_IN(BeamInfo) b, BeamTri t) {
     int table2_case = NLBT_CASE_GENERAL;
     int flags = 0;
     const bool bump = b.info.x == NLBT_BEAM_BUMP;
@@ -216,7 +216,7 @@ NLBT_FN BeamBound beam_bound_paper(BeamInfo b, BeamTri t) {
 
 // ---- hou: the general case alone ---------------------------------------------------------------------
 
-NLBT_FN BeamBound beam_bound_hou(BeamInfo b, BeamTri t) {
+NLBT_FN BeamBound beam_bound_hou(NLBT_IN(BeamInfo) b, BeamTri t) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
     const BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
@@ -232,7 +232,7 @@ NLBT_FN BeamBound beam_bound_hou(BeamInfo b, BeamTri t) {
 
 // ε on Πa(s) for the offset v(ω) = O(ω) − P + s (d(ω) − Σ ωi di) of S3 beams, transferred along a cone
 // direction: |v_t| + |v·n| cot θmin, each bounded by the largest control-point value (convex hull property).
-NLBT_FN float beam_s3_eps(BeamInfo b, BeamPlane pl) {
+NLBT_FN float beam_s3_eps(NLBT_IN(BeamInfo) b, BeamPlane pl) {
     float tangential = 0.0f, normal = 0.0f;
     for (int i = 3; i < 10; ++i) {
         const vec3 v = beam_xyz(b.ctrl_pos[i]) - beam_linear_point(i, b.base[0], b.base[1], b.base[2]) +
@@ -263,7 +263,7 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
 
 // Of the (up to three) affine planes through x (relative to the base centroid), the valid one at the steepest
 // angle to the cone e1..e3: its transfers spread least and lose least precision. Invalid when none is.
-NLBT_FN BeamPlane beam_plane_through(BeamInfo b, vec3 x, vec3 e1, vec3 e2, vec3 e3) {
+NLBT_FN BeamPlane beam_plane_through(NLBT_IN(BeamInfo) b, vec3 x, vec3 e1, vec3 e2, vec3 e3) {
     const BeamRoots r = beam_planes_through(b, x);
     BeamPlane best = beam_affine_plane(b, 0.0f, e1, e2, e3);
     best.valid = false;
@@ -280,7 +280,7 @@ NLBT_FN BeamPlane beam_plane_through(BeamInfo b, vec3 x, vec3 e1, vec3 e2, vec3 
 // vertices, 5–7: through the edge midpoints). Of a point's (up to three) planes the one at the steepest
 // angle to the cone is taken: its transfers spread least and lose least precision. Any valid plane is
 // conservative (docs/BEAM_MATH.md). `planes` counts the planes used.
-NLBT_FN BeamPoly beam_tight_round(BeamInfo b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first, int last,
+NLBT_FN BeamPoly beam_tight_round(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first, int last,
                                   NLBT_INOUT(int) planes) {
     for (int c = first; c <= last; ++c) {
         BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
@@ -310,7 +310,7 @@ struct BeamCone {
     vec3 e[3];
 };
 
-NLBT_FN BeamCone beam_sub_cone(BeamInfo b, BeamPoly poly) {
+NLBT_FN BeamCone beam_sub_cone(NLBT_IN(BeamInfo) b, BeamPoly poly) {
     vec3 m = vec3(3.0e38f);
     for (int i = 0; i < poly.count; ++i) m = min(m, vec3(poly.v[i].x, poly.v[i].y, 1.0f - poly.v[i].x - poly.v[i].y));
     BeamCone cone;
@@ -329,7 +329,7 @@ NLBT_FN BeamCone beam_sub_cone(BeamInfo b, BeamPoly poly) {
 // projections lie in their own bounds. Per sub-triangle: the plane through its centroid along poly's
 // sub-cone, then along the sub-cone of the polygon that gave; the result is the hull of the four.
 // Both the depth range and the cone width halve or better, so the spread drops to a quarter or less.
-NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
+NLBT_FN BeamPoly beam_tight_refine(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
     const BeamCone cone = beam_sub_cone(b, poly);
     const vec3 mab = 0.5f * (t.q[0] + t.q[1]), mbc = 0.5f * (t.q[1] + t.q[2]), mca = 0.5f * (t.q[2] + t.q[0]);
     BeamPoly acc = beam_poly_empty();
@@ -382,12 +382,12 @@ NLBT_FN BeamPoly beam_tight_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_IN
 #define NLBT_BEAM_S3_REFINE 0
 #endif
 #if NLBT_BEAM_S3_REFINE
-NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes);
+NLBT_FN BeamPoly beam_s3_refine(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes);
 #endif
 
 // refine_min_area: the refinement (C0 and S3) runs only for first-round polygons of at least this area (base
 // barycentric units; the base is 0.5). 0: always. Skipping it is conservative (the first round is), only looser.
-NLBT_FN BeamBound beam_bound_tight(BeamInfo b, BeamTri t, float refine_min_area) {
+NLBT_FN BeamBound beam_bound_tight(NLBT_IN(BeamInfo) b, BeamTri t, float refine_min_area) {
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const vec3 nb = beam_xyz(b.normal);
     const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
@@ -452,7 +452,7 @@ NLBT_FN BeamQuick beam_quick_of(float m[6]) {
 // through the centroid (its depth along the mean direction, without the cubic) was tried: on diverging beams
 // it lies a fraction of the depth away from far triangles, whose transfers then spread over much of the base
 // (paper-scale teapot: 126 tested pixels a pair). C0 and S3 only.
-NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
+NLBT_FN BeamQuick beam_bound_quick(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3) {
     BeamQuick r;
     r.lo = vec3(0.0f);
     r.hi = vec3(1.0f);
@@ -491,7 +491,7 @@ NLBT_FN BeamQuick beam_bound_quick(BeamInfo b, vec3 q1, vec3 q2, vec3 q3) {
 // transfer along a direction is affine in the point, so the transfers of a point in the box lie in the
 // convex hull of its eight corners' transfers, and a ray direction in the cone e1..e3 transfers into the hull
 // of the three (docs/BEAM_MATH.md §4). Conservative: false when unsure (no usable plane, bump beams).
-NLBT_FN bool beam_box_empty(BeamInfo b, vec3 lo, vec3 hi) {
+NLBT_FN bool beam_box_empty(NLBT_IN(BeamInfo) b, vec3 lo, vec3 hi) {
     if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) return true;
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u || b.info.x == NLBT_BEAM_BUMP) return false;
     const vec3 pg = beam_centroid(b);
@@ -537,7 +537,7 @@ NLBT_FN bool beam_box_empty(BeamInfo b, vec3 lo, vec3 hi) {
 
 // Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*; `tight` refines
 // polygons of at least refine_min_area (beam_bound_tight).
-NLBT_FN BeamBound beam_bound_refined(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode, float refine_min_area) {
+NLBT_FN BeamBound beam_bound_refined(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3, uint mode, float refine_min_area) {
     if ((b.info.y & NLBT_BEAM_FLAG_DEGENERATE) != 0u) return beam_bound_of(beam_poly_empty(), NLBT_CASE_EMPTY, 0, 0);
     if (mode == NLBT_BOUND_FULL) return beam_bound_of(beam_poly_base(), NLBT_CASE_FULL, 0, 0);
     const BeamTri t = beam_tri(b, q1, q2, q3);
@@ -555,7 +555,7 @@ NLBT_FN BeamBound beam_bound_refined(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint
 }
 
 // Bounding polygon of scene triangle q1 q2 q3 (world space) on beam b, for mode NLBT_BOUND_*.
-NLBT_FN BeamBound beam_bound(BeamInfo b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
+NLBT_FN BeamBound beam_bound(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3, uint mode) {
     return beam_bound_refined(b, q1, q2, q3, mode, 0.0f);
 }
 

@@ -102,7 +102,7 @@ NLBT_FN vec3 beam_linear(vec4 x1, vec4 x2, vec4 x3, vec3 w) {
 }
 
 // Ray origin O(ω) (Eq. 1; C0 and bump: O = P).
-NLBT_FN vec3 beam_origin_as(BeamInfo b, vec3 w, uint kind) {
+NLBT_FN vec3 beam_origin_as(NLBT_IN(BeamInfo) b, vec3 w, uint kind) {
     if (kind == NLBT_BEAM_S3) {
         return beam_bernstein(b.ctrl_pos[0], b.ctrl_pos[1], b.ctrl_pos[2], b.ctrl_pos[3], b.ctrl_pos[4], b.ctrl_pos[5],
                               b.ctrl_pos[6], b.ctrl_pos[7], b.ctrl_pos[8], b.ctrl_pos[9], w);
@@ -111,7 +111,7 @@ NLBT_FN vec3 beam_origin_as(BeamInfo b, vec3 w, uint kind) {
 }
 
 // Unperturbed direction: C0 (Eq. 3) or S3 (Eq. 1). Not unit length; only its direction matters.
-NLBT_FN vec3 beam_smooth_direction_as(BeamInfo b, vec3 w, uint kind) {
+NLBT_FN vec3 beam_smooth_direction_as(NLBT_IN(BeamInfo) b, vec3 w, uint kind) {
     if (kind == NLBT_BEAM_S3) {
         return beam_bernstein(b.ctrl_dir[0], b.ctrl_dir[1], b.ctrl_dir[2], b.ctrl_dir[3], b.ctrl_dir[4], b.ctrl_dir[5],
                               b.ctrl_dir[6], b.ctrl_dir[7], b.ctrl_dir[8], b.ctrl_dir[9], w);
@@ -120,7 +120,7 @@ NLBT_FN vec3 beam_smooth_direction_as(BeamInfo b, vec3 w, uint kind) {
 }
 
 // Ray direction d(ω), perturbed for bump beams.
-NLBT_FN vec3 beam_direction_as(BeamInfo b, vec3 w, uint kind) {
+NLBT_FN vec3 beam_direction_as(NLBT_IN(BeamInfo) b, vec3 w, uint kind) {
     const vec3 d = beam_smooth_direction_as(b, w, kind);
     // Mapped bump beams: the perturbed direction is the direction atlas's (the beam pass reads it); the smooth one
     // stands in wherever no atlas is at hand.
@@ -131,13 +131,13 @@ NLBT_FN vec3 beam_direction_as(BeamInfo b, vec3 w, uint kind) {
 
 // The same for the beam's own kind (b.info.x). The _as forms take the kind as an argument: a constant there folds
 // the other kinds' code away, which matters where both sides of every branch run (llvmpipe before Mesa 23).
-NLBT_FN vec3 beam_origin(BeamInfo b, vec3 w) {
+NLBT_FN vec3 beam_origin(NLBT_IN(BeamInfo) b, vec3 w) {
     return beam_origin_as(b, w, b.info.x);
 }
-NLBT_FN vec3 beam_smooth_direction(BeamInfo b, vec3 w) {
+NLBT_FN vec3 beam_smooth_direction(NLBT_IN(BeamInfo) b, vec3 w) {
     return beam_smooth_direction_as(b, w, b.info.x);
 }
-NLBT_FN vec3 beam_direction(BeamInfo b, vec3 w) {
+NLBT_FN vec3 beam_direction(NLBT_IN(BeamInfo) b, vec3 w) {
     return beam_direction_as(b, w, b.info.x);
 }
 

@@ -23,12 +23,12 @@ struct BeamPlane {
     bool valid;     // cone directions all strictly on one side, and the affine triangle not collapsed
 };
 
-NLBT_FN vec3 beam_centroid(BeamInfo b) {
+NLBT_FN vec3 beam_centroid(NLBT_IN(BeamInfo) b) {
     return (beam_xyz(b.base[0]) + beam_xyz(b.base[1]) + beam_xyz(b.base[2])) / 3.0f;
 }
 
 // e1..e3 span the direction cone that transfers are taken along (extremal directions, or the di).
-NLBT_FN BeamPlane beam_affine_plane(BeamInfo b, float s, vec3 e1, vec3 e2, vec3 e3) {
+NLBT_FN BeamPlane beam_affine_plane(NLBT_IN(BeamInfo) b, float s, vec3 e1, vec3 e2, vec3 e3) {
     const vec3 pg = beam_centroid(b);
     const vec3 p1 = beam_xyz(b.base[0]), p2 = beam_xyz(b.base[1]), p3 = beam_xyz(b.base[2]);
     const vec3 d1 = beam_xyz(b.dirs[0]), d2 = beam_xyz(b.dirs[1]), d3 = beam_xyz(b.dirs[2]);
@@ -102,7 +102,7 @@ NLBT_FN BeamPoints beam_transfers(BeamPlane pl, vec3 q1, vec3 q2, vec3 q3, vec3 
 // Parameters s of the affine planes through x (relative to the centroid): N(s)·(x − H1(s)) = 0, a cubic
 // (leading coefficient −d1·(d2−d1)×(d3−d1), zero for symmetric or twisted beams; beam_solve_cubic then
 // falls back to the quadratic). s is scaled by the base size so the coefficients are commensurate.
-NLBT_FN BeamRoots beam_planes_through(BeamInfo b, vec3 x) {
+NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
     const vec3 pg = beam_centroid(b);
     const vec3 p1 = beam_xyz(b.base[0]) - pg;
     const vec3 d1 = beam_xyz(b.dirs[0]);
@@ -135,7 +135,7 @@ NLBT_FN BeamRoots beam_roots_sorted_down(BeamRoots r) {
 
 // Is x (relative to the centroid) inside the C0 beam frustum: a projection with ω ≥ 0 and t ≥ 0?
 // (For S3 and bump beams the C0 frustum stands in; Table 2 only uses this to pick its case.)
-NLBT_FN bool beam_c0_inside(BeamInfo b, vec3 x) {
+NLBT_FN bool beam_c0_inside(NLBT_IN(BeamInfo) b, vec3 x) {
     const BeamRoots r = beam_planes_through(b, x);
     for (int i = 0; i < r.count; ++i) {
         if (r.r[i] < 0.0f) continue;

@@ -239,7 +239,7 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
 }
 
 // §4.7.1: does the sphere (center o, radius r) meet the beam's bounding cone? Conservative: true when unsure.
-NLBT_FN bool beam_cone_meets_sphere(BeamInfo b, vec3 o, float r) {
+NLBT_FN bool beam_cone_meets_sphere(NLBT_IN(BeamInfo) b, vec3 o, float r) {
     if ((b.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u) return true;
     const vec3 v = o - beam_xyz(b.cone_apex);
     const float dist = length(v);
@@ -261,7 +261,7 @@ NLBT_FN vec4 beam_triangle_sphere(vec3 a, vec3 b, vec3 c) {
     return vec4(m, max(max(distance(m, a), distance(m, b)), distance(m, c)));
 }
 
-NLBT_FN bool beam_may_reach(BeamInfo b, vec3 centre, float radius) {
+NLBT_FN bool beam_may_reach(NLBT_IN(BeamInfo) b, vec3 centre, float radius) {
     if (!beam_cone_meets_sphere(b, centre, radius)) return false;
     if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
     const vec3 p1 = beam_xyz(b.base[0]);
@@ -276,7 +276,7 @@ NLBT_FN bool beam_may_reach(BeamInfo b, vec3 centre, float radius) {
 // positive combination of the extremal directions, so when all three lie strictly on the refused side, every
 // ray does. A reflector's own triangles around a beam's base face the way the base does, and a closed mesh turns
 // half its triangles away from any beam. Conservative: true when unsure (no cone).
-NLBT_FN bool beam_may_face(BeamInfo b, vec3 n, float sides) {
+NLBT_FN bool beam_may_face(NLBT_IN(BeamInfo) b, vec3 n, float sides) {
     if (sides >= 0.0f || (b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
     const float refused = sides == -1.0f ? 1.0f : -1.0f;  // rays with refused · (d·n) > 0 cannot hit
     for (int i = 0; i < 3; ++i) {

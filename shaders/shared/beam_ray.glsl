@@ -19,7 +19,7 @@ struct BeamHit {
 };
 
 // ω of a point on (or projected onto) the base plane.
-NLBT_FN vec3 beam_omega_of_point(BeamInfo b, vec3 p) {
+NLBT_FN vec3 beam_omega_of_point(NLBT_IN(BeamInfo) b, vec3 p) {
     const vec3 p1 = beam_xyz(b.base[0]), p2 = beam_xyz(b.base[1]), p3 = beam_xyz(b.base[2]);
     const vec3 n = cross(p2 - p1, p3 - p1);
     const float inv = 1.0f / dot(n, n);
@@ -44,14 +44,14 @@ NLBT_FN vec3 beam_omega(vec2 w12) {
 // The ray of a beam known to be of kind `param` (NLBT_BEAM_*): one fragment pipeline per kind on software
 // rasterizers, where a C0 fragment would otherwise pay for S3's Bernstein patches and the bump field (2.6 of the
 // beam pass's 4.0 s at the small scale; beam_param.glsl).
-NLBT_FN BeamRay beam_ray_as(BeamInfo b, vec3 w, uint param) {
+NLBT_FN BeamRay beam_ray_as(NLBT_IN(BeamInfo) b, vec3 w, uint param) {
     BeamRay r;
     r.origin = beam_origin_as(b, w, param);
     r.dir = beam_direction_as(b, w, param);
     return r;
 }
 
-NLBT_FN BeamRay beam_ray(BeamInfo b, vec3 w) {
+NLBT_FN BeamRay beam_ray(NLBT_IN(BeamInfo) b, vec3 w) {
     return beam_ray_as(b, w, b.info.x);
 }
 

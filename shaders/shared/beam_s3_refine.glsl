@@ -83,7 +83,7 @@ NLBT_FN BeamControl beam_sub_control(BeamControl k, vec3 a, vec3 b, vec3 c) {
 // points, so that its ray at sub-barycentrics λ is b's ray at ω = M + σ λ. Only what beam_tight_round reads is
 // filled (base, dirs, extremal, normal, control points, kind); false when the sub-base is degenerate or a
 // control direction does not point above it (then there is no cone for the convex hull argument).
-NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub) {
+NLBT_FN bool beam_s3_sub_beam(NLBT_IN(BeamInfo) b, vec3 corner_m, NLBT_OUT(BeamInfo) sub) {
     const float sigma = 1.0f - (corner_m.x + corner_m.y + corner_m.z);
     const vec3 a = corner_m + vec3(sigma, 0.0f, 0.0f);
     const vec3 bc = corner_m + vec3(0.0f, sigma, 0.0f);
@@ -161,7 +161,7 @@ NLBT_FN bool beam_s3_sub_beam(BeamInfo b, vec3 corner_m, NLBT_OUT(BeamInfo) sub)
 // beam_s3_sub_beam), mapped back to base barycentrics: λ-space half-plane g·λ ≥ c through a bound edge is
 // g'·ω ≥ |σ| c + g'·M with g' = sign(σ) g, less a margin for this map's rounding (ω coordinates are O(1)).
 // ok = false (poly returned unchanged) when the sub-beam or every one of its planes is unusable.
-NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner_m, NLBT_INOUT(int) planes,
+NLBT_FN BeamPoly beam_s3_piece(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, vec3 corner_m, NLBT_INOUT(int) planes,
                                NLBT_OUT(bool) ok) {
     ok = false;
     BeamInfo sub;
@@ -205,7 +205,7 @@ NLBT_FN BeamPoly beam_s3_piece(BeamInfo b, BeamTri t, BeamPoly poly, vec3 corner
 // sub-bound as well. A wide T (span > NLBT_BEAM_S3_SPLIT) gains little from its own sub-beam, so it is split
 // at its edge midpoints into four (three corner triangles and the middle one, upside down) and the result is
 // the hull of the four pieces; each piece's triangle is grown by a rounding margin, so they overlap.
-NLBT_FN BeamPoly beam_s3_refine(BeamInfo b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
+NLBT_FN BeamPoly beam_s3_refine(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, NLBT_INOUT(int) planes) {
     for (int r = 0; r < NLBT_BEAM_S3_REFINE_ROUNDS; ++r) {
         if (poly.count < 3) break;
         vec3 m = vec3(3.0e38f);

@@ -38,7 +38,7 @@ NLBT_FN vec3 specular_direction(vec3 d, vec3 n, float eta) {
 
 // How far the beam's ray at ω is from passing through the target: the difference of unit directions from the
 // ray's direction to the target's (s >= 0: towards the point p + s t; s < 0: the direction t itself).
-NLBT_FN vec3 ray_match_residual(BeamInfo b, uint kind, vec3 w, vec3 p, vec3 t, float s) {
+NLBT_FN vec3 ray_match_residual(NLBT_IN(BeamInfo) b, uint kind, vec3 w, vec3 p, vec3 t, float s) {
     const vec3 d = normalize(beam_smooth_direction_as(b, w, kind));
     if (s < 0.0f) return d - t;
     const vec3 to = p + s * t - beam_origin_as(b, w, kind);
@@ -50,7 +50,7 @@ NLBT_FN vec3 ray_match_residual(BeamInfo b, uint kind, vec3 w, vec3 p, vec3 t, f
 // Gauss–Newton steps from ω = w towards the ray through the target (unbounded barycentrics: the answer may lie in a
 // neighbouring beam). Steps are at most half a triangle long; a field whose directions change by less than 1e-3 per
 // unit of ω (rays parallel to float precision, looking at infinity) has nothing to match and keeps w.
-NLBT_FN vec3 ray_match(BeamInfo b, uint kind, vec3 w, vec3 p, vec3 t, float s) {
+NLBT_FN vec3 ray_match(NLBT_IN(BeamInfo) b, uint kind, vec3 w, vec3 p, vec3 t, float s) {
     const float h = 1e-3f;
     for (int it = 0; it < 3; ++it) {
         const vec3 r = ray_match_residual(b, kind, w, p, t, s);
