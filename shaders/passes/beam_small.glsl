@@ -4,8 +4,8 @@
 // (passes/beam_fragment.glsl) does — ownership, the ray of the beam's kind (NLBT_BEAM_PARAM: one variant per kind),
 // the hit, the side rules — so a hit has the very (t, u, v) the rasterized triangle would have given. Two passes,
 // two variants of this file (not a branch on a push constant: llvmpipe runs every branch of a shader, taken or not):
-// - depth: the nearest t per texel by atomicMin on its bits (t > 0 orders like its bits), and the box's pixels
-//   that hit, as its mask;
+// - depth: the nearest t per texel by atomicMin on its bits (t > 0 orders like its bits), and as the box's mask
+//   its pixels whose hit lowered (or met) the texel's t when it came: the others are behind an earlier hit;
 // - ids (NLBT_SMALL_IDS): where the texel's nearest t is this pair's, atomicMin of the triangle, and the hit record
 //   of the triangle that lowered it (of hits at exactly equal t, not always the lowest triangle's).
 // passes/beam_small_merge.frag then writes the records into the hit target through the depth test, so the nearer of
@@ -81,8 +81,10 @@ void main() {
                 uvs[texel] = hit.zw;
             }
 #else
-            atomicMin(depth[texel], bits);
-            if (word == 0u) mask.x |= m; else mask.y |= m;
+            // Only a hit that lowered the texel's depth (or met it) can be its nearest at the end: depth only falls.
+            if (atomicMin(depth[texel], bits) >= bits) {
+                if (word == 0u) mask.x |= m; else mask.y |= m;
+            }
 #endif
         }
     }
