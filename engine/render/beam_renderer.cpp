@@ -474,7 +474,10 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         ClusterTest cluster{&info, &clusters};
         // Its cluster first, then the triangle's own sphere and facing.
         auto reachable = [&](uint32_t t) {
-            return cluster(t) && glsl::beam_may_reach(info, glm::vec3(spheres[t]), spheres[t].w) &&
+            const glsl::ShadeTriangle& st = shade_triangles[t];
+            return cluster(t) &&
+                   glsl::beam_may_reach_triangle(info, spheres[t], glm::vec3(st.p[0]), glm::vec3(st.p[1]),
+                                                 glm::vec3(st.p[2])) &&
                    glsl::beam_may_face(info, glm::vec3(facing[t]), facing[t].w);
         };
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {

@@ -502,6 +502,11 @@ NLBT_FN bool beam_box_empty(NLBT_IN(BeamInfo) b, vec3 lo, vec3 hi) {
     const float below = b.info.x == NLBT_BEAM_S3 ? b.offsets.x : 0.0f;
     const float h0 = dot(beam_xyz(b.base[0]) - pg, nb);
     if (dot(centre, nb) + dot(half_size, abs(nb)) - h0 < -below - 1e-6f * world) return true;
+    // Wholly beyond a side plane (beam_side_planes; the planes are in world space, centre relative to pg).
+    for (int e = 0; e < 3; ++e) {
+        const vec3 n = beam_xyz(b.sides[e]);
+        if (dot(n, centre + pg) - dot(abs(n), half_size) > b.sides[e].w + 1e-5f * world) return true;
+    }
     const vec3 e1 = beam_xyz(b.extremal[0]), e2 = beam_xyz(b.extremal[1]), e3 = beam_xyz(b.extremal[2]);
     BeamPlane pl = beam_plane_through(b, centre, e1, e2, e3);
     if (!pl.valid) pl = beam_affine_plane(b, 0.0f, e1, e2, e3);

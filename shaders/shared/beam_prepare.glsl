@@ -114,6 +114,46 @@ NLBT_FN bool beam_extremal(NLBT_INOUT(BeamInfo) b, BeamControl dir_ctrl, float d
 
 // Beam → BeamInfo. Directions are clamped (§4.1); the clamped ones are what the fragment stage must use.
 // They are unit unless the beam asks for NLBT_BEAM_KEEP_LENGTHS (C0 and S3 only).
+// The beam's side planes (BeamInfo::sides), a three-sided prism around its rays that is tighter than the Eq. 6
+// cone, whose circle around a triangular beam holds about 2.4 times its cross-section. Every ray's origin lies in
+// the convex hull of the origin control points (C0: the base triangle; S3: the Bernstein patch's hull) and its
+// direction in the cone of the extremal directions d̂m (scaled to d̂m·nb = 1). For base edge Pi → Pj with u the
+// base plane's outward direction perpendicular to it, n ∝ u − τ nb with τ = max_m u·d̂m gives n·d̂m ≤ 0 for every m,
+// so along any ray n·x never grows past its origin's, which is at most w = max_k n·Ck over the control points:
+// the plane leans out as far as the widest direction, or in, for converging beams. Not for bump beams (mapped
+// directions) nor beams without a cone.
+NLBT_FN void beam_side_planes(NLBT_INOUT(BeamInfo) b) {
+    for (int e = 0; e < 3; ++e) b.sides[e] = vec4(0.0f);
+    if ((b.info.y & (NLBT_BEAM_FLAG_NO_CONE | NLBT_BEAM_FLAG_DEGENERATE)) != 0u || b.info.x == NLBT_BEAM_BUMP) return;
+    const vec3 nb = beam_xyz(b.normal);
+    for (int e = 0; e < 3; ++e) {
+        const vec3 pi = beam_xyz(b.base[e]), pj = beam_xyz(b.base[(e + 1) % 3]), pk = beam_xyz(b.base[(e + 2) % 3]);
+        vec3 u = cross(pj - pi, nb);
+        if (dot(u, pk - pi) > 0.0f) u = -u;
+        const float len = length(u);
+        if (!(len > 0.0f)) return;
+        u /= len;
+        // A hair more than the widest direction, so that rounding leaves every n·d̂m ≤ 0.
+        float tau = -3.0e38f;
+        for (int m = 0; m < 3; ++m) tau = max(tau, dot(u, beam_xyz(b.extremal[m])));
+        const vec3 n = normalize(u - (tau + 1e-5f) * nb);
+        float w = -3.0e38f;
+        for (int k = 0; k < 10; ++k) w = max(w, dot(n, beam_xyz(b.ctrl_pos[k])));
+        b.sides[e] = vec4(n, w);
+    }
+}
+
+// Do all three points lie beyond one of the beam's side planes (no ray can reach the triangle)? slack: the
+// rounding allowance in world units.
+NLBT_FN bool beam_sides_exclude(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3, float slack) {
+    for (int e = 0; e < 3; ++e) {
+        const vec3 n = beam_xyz(b.sides[e]);
+        const float w = b.sides[e].w + slack;
+        if (dot(n, q1) > w && dot(n, q2) > w && dot(n, q3) > w) return true;
+    }
+    return false;
+}
+
 NLBT_FN BeamInfo beam_prepare(Beam beam) {
     BeamInfo b;
     const vec3 p1 = beam_xyz(beam.base[0]), p2 = beam_xyz(beam.base[1]), p3 = beam_xyz(beam.base[2]);
@@ -235,6 +275,7 @@ NLBT_FN BeamInfo beam_prepare(Beam beam) {
     b.cone_axis = vec4(dc, cos(theta_c));
     b.cone_apex = vec4(pg - dc * (radius / sin(theta_c)), theta_c);
     b.info.y = flags;
+    beam_side_planes(b);
     return b;
 }
 
@@ -267,7 +308,19 @@ NLBT_FN bool beam_may_reach(NLBT_IN(BeamInfo) b, vec3 centre, float radius) {
     const vec3 p1 = beam_xyz(b.base[0]);
     const float h = dot(centre - p1, beam_xyz(b.normal));
     const float slack = 1e-5f * (length(p1) + length(centre) + radius);
-    return h >= -(radius + b.offsets.x + slack);
+    if (h < -(radius + b.offsets.x + slack)) return false;
+    // Wholly beyond a side plane (zero planes never are).
+    for (int e = 0; e < 3; ++e)
+        if (dot(beam_xyz(b.sides[e]), centre) - b.sides[e].w > radius + slack) return false;
+    return true;
+}
+
+// The same for a triangle: its sphere, then its corners against the side planes (a sphere around a long triangle
+// reaches much further than its corners do).
+NLBT_FN bool beam_may_reach_triangle(NLBT_IN(BeamInfo) b, vec4 sphere, vec3 q1, vec3 q2, vec3 q3) {
+    if (!beam_may_reach(b, beam_xyz(sphere), sphere.w)) return false;
+    const float slack = 1e-5f * (length(beam_xyz(b.base[0])) + length(beam_xyz(sphere)) + sphere.w);
+    return !beam_sides_exclude(b, q1, q2, q3, slack);
 }
 
 // Back-face culling against the beam, for single-sided surfaces (the beam pass's side rule: `sides` ≥ 0 both

@@ -70,7 +70,10 @@ struct BeamInfo {
     vec4 cone_apex;     // xyz: PC; w: θC
     vec4 ctrl_pos[10];  // S3 Bernstein control points of O: 300 030 003 210 120 021 012 102 201 111
     vec4 ctrl_dir[10];  // the same for d (C0 and bump: the degree-elevated linear ones)
-    uvec4 info;         // x: kind, y: NLBT_BEAM_FLAG_*, z: grazing clamp step used
+    // Per base edge Pi → Pi+1 a plane that every ray stays behind: xyz unit outward normal n, w the offset (n·x ≤ w
+    // on every ray); zero (no test) for bump beams and beams without a cone (beam_prepare: beam_side_planes).
+    vec4 sides[3];
+    uvec4 info;  // x: kind, y: NLBT_BEAM_FLAG_*, z: grazing clamp step used
 };
 
 // A convex polygon in barycentric coordinates (ω1, ω2) of the base triangle (ω3 = 1 − ω1 − ω2),

@@ -107,6 +107,55 @@ TEST_CASE("the bounding cone contains the beam and rejects what lies behind it (
     CHECK(rejected > 300);
 }
 
+TEST_CASE("the side planes hold every ray of the beam, and reject triangles beside it") {
+    CaseGenerator g(31);
+    int planes = 0, rejected = 0, points = 0;
+    for (int k = 0; k < 900; ++k) {
+        const unsigned kind = unsigned(k % 3);
+        const glsl::BeamInfo b = glsl::beam_prepare(g.beam(kind, BeamShape(k % 5)));
+        const BeamOracle o(b);
+        const double size = glm::length(dv(b.base[1]) - dv(b.base[0]));
+        const bool any = glm::length(glm::vec3(b.sides[0])) > 0.0f;
+        // Bump beams and beams without a cone have none; every other beam has all three.
+        CHECK(any ==
+              (kind != NLBT_BEAM_BUMP && (b.info.y & (NLBT_BEAM_FLAG_NO_CONE | NLBT_BEAM_FLAG_DEGENERATE)) == 0u));
+        if (!any) continue;
+        planes += 3;
+        for (int j = 0; j < 200; ++j) {
+            // Points of the rays in double precision, corners and edges of the base included.
+            double u = g.uniform(0, 1), v = g.uniform(0, 1 - u);
+            if (j % 10 == 0) u = 0.0;
+            if (j % 20 == 1) u = 1.0, v = 0.0;
+            const dvec3 w(u, v, 1 - u - v);
+            const dvec3 d = o.direction(w);
+            const dvec3 x = o.origin(w) + std::pow(10.0, g.uniform(-3, 3)) * size * d / glm::length(d);
+            for (int e = 0; e < 3; ++e) {
+                const double over = glm::dot(dv(b.sides[e]), x) - double(b.sides[e].w);
+                INFO("kind " << kind << " beam " << k << " side " << e << " past by " << over);
+                CHECK(over <= 1e-5 * (glm::length(x) + glm::length(dv(b.base[0]))));
+            }
+            ++points;
+        }
+        // A small triangle just outside each side, off the base's edge midpoint, is rejected; one straddling the
+        // beam's own rays is not.
+        for (int e = 0; e < 3; ++e) {
+            const dvec3 n = dv(b.sides[e]);
+            const dvec3 mid = 0.5 * (dv(b.base[e]) + dv(b.base[(e + 1) % 3]));
+            const dvec3 a = mid + 0.05 * size * n, t1 = glm::normalize(glm::cross(n, dv(b.normal)));
+            const glm::vec3 q1 = fv(a + 0.01 * size * n), q2 = fv(a + 0.02 * size * t1),
+                            q3 = fv(a + 0.02 * size * dv(b.normal));
+            rejected += glsl::beam_sides_exclude(b, q1, q2, q3, 1e-5f * size);
+        }
+        const dvec3 c = o.origin(dvec3(1.0 / 3.0)) + size * o.direction(dvec3(1.0 / 3.0));
+        CHECK(!glsl::beam_sides_exclude(b, fv(c), fv(c + 0.1 * size * dv(b.normal)), fv(c + 0.1 * size * dv(b.dirs[0])),
+                                        1e-5f * float(size)));
+    }
+    MESSAGE("side planes: " << planes << " planes, " << points << " ray points behind them, " << rejected
+                            << " triangles beside the beams rejected");
+    CHECK(planes > 1000);
+    CHECK(rejected > planes / 2);
+}
+
 TEST_CASE("back-face culling against the beam never culls a triangle that a ray meets from an allowed side") {
     CaseGenerator g(29);
     int culled = 0, kept = 0;
@@ -226,8 +275,8 @@ TEST_CASE("the enclosing triangle holds a polygon's corners at least the margin 
         poly.count = n;
         poly = glsl::beam_poly_convex(poly);
         if (poly.count < 3) continue;
-        const glsl::BeamRegion region = beam_region(glm::vec2(10, 10), glm::vec2(10 + 200 * u(rng) + 5, 12),
-                                                    glm::vec2(8, 10 + 200 * u(rng) + 5));
+        const glsl::BeamRegion region =
+            beam_region(glm::vec2(10, 10), glm::vec2(10 + 200 * u(rng) + 5, 12), glm::vec2(8, 10 + 200 * u(rng) + 5));
         const float margin = i % 2 ? 1.0f / 16.0f : 0.0f;
         const auto t = beam_enclosing_triangle(poly, region, margin);
         const float area2 = (t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[1].y - t[0].y) * (t[2].x - t[0].x);
@@ -235,7 +284,8 @@ TEST_CASE("the enclosing triangle holds a polygon's corners at least the margin 
         glm::vec2 lo(INFINITY), hi(-INFINITY);
         for (int k = 0; k < poly.count; ++k) {
             const glm::vec3 w = glsl::beam_omega(poly.v[k]);
-            const glm::vec2 px = w.x * glm::vec2(region.p12.x, region.p12.y) + w.y * glm::vec2(region.p12.z, region.p12.w) +
+            const glm::vec2 px = w.x * glm::vec2(region.p12.x, region.p12.y) +
+                                 w.y * glm::vec2(region.p12.z, region.p12.w) +
                                  w.z * glm::vec2(region.p3.x, region.p3.y);
             lo = glm::min(lo, px);
             hi = glm::max(hi, px);
@@ -243,8 +293,8 @@ TEST_CASE("the enclosing triangle holds a polygon's corners at least the margin 
                 const glm::vec2 a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
                 const glm::vec2 edge = b - a;
                 // Signed distance inside the edge, positive on the triangle's side.
-                const float inside = (area2 > 0 ? 1.0f : -1.0f) * (edge.x * (px.y - a.y) - edge.y * (px.x - a.x)) /
-                                     glm::length(edge);
+                const float inside =
+                    (area2 > 0 ? 1.0f : -1.0f) * (edge.x * (px.y - a.y) - edge.y * (px.x - a.x)) / glm::length(edge);
                 CHECK(inside >= margin * 0.999f - 1e-4f);
             }
         }

@@ -11,9 +11,10 @@
 using namespace nlbt;
 
 // BeamInfo travels in a std430 buffer: vec4 and uvec4 members only, so C++ and GLSL agree on every offset.
-static_assert(sizeof(glsl::BeamInfo) == 35 * 16);
+static_assert(sizeof(glsl::BeamInfo) == 38 * 16);
 static_assert(offsetof(glsl::BeamInfo, ctrl_pos) == 14 * 16);
-static_assert(offsetof(glsl::BeamInfo, info) == 34 * 16);
+static_assert(offsetof(glsl::BeamInfo, sides) == 34 * 16);
+static_assert(offsetof(glsl::BeamInfo, info) == 37 * 16);
 static_assert(sizeof(glsl::Beam) == 11 * 16);
 
 namespace {
