@@ -263,7 +263,15 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
 
 // Of the (up to three) affine planes through x (relative to the base centroid), the valid one at the steepest
 // angle to the cone e1..e3: its transfers spread least and lose least precision. Invalid when none is.
+// Newton's root first: any valid plane is conservative, and the root near x's height is the one that is valid and
+// steep in all but twisted beams; the whole cubic (three roots, a plane each) only where its plane is not valid.
 NLBT_FN BeamPlane beam_plane_through(NLBT_IN(BeamInfo) b, vec3 x, vec3 e1, vec3 e2, vec3 e3) {
+    bool settled = false;
+    const float near = beam_plane_newton(b, x, settled);
+    if (settled && near != 0.0f) {
+        const BeamPlane pl = beam_affine_plane(b, near, e1, e2, e3);
+        if (pl.valid) return pl;
+    }
     const BeamRoots r = beam_planes_through(b, x);
     BeamPlane best = beam_affine_plane(b, 0.0f, e1, e2, e3);
     best.valid = false;

@@ -102,7 +102,13 @@ NLBT_FN BeamPoints beam_transfers(BeamPlane pl, vec3 q1, vec3 q2, vec3 q3, vec3 
 // Parameters s of the affine planes through x (relative to the centroid): N(s)·(x − H1(s)) = 0, a cubic
 // (leading coefficient −d1·(d2−d1)×(d3−d1), zero for symmetric or twisted beams; beam_solve_cubic then
 // falls back to the quadratic). s is scaled by the base size so the coefficients are commensurate.
-NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
+// The cubic's coefficients in s / len (xyzw: s³ .. s⁰) and w = len, the base's size.
+struct BeamPlaneCubic {
+    vec4 k;
+    float len;
+};
+
+NLBT_FN BeamPlaneCubic beam_plane_cubic(NLBT_IN(BeamInfo) b, vec3 x) {
     const vec3 pg = beam_centroid(b);
     const vec3 p1 = beam_xyz(b.base[0]) - pg;
     const vec3 d1 = beam_xyz(b.dirs[0]);
@@ -112,11 +118,40 @@ NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
     const vec3 n1 = cross(ea, c) + cross(a, ec);
     const vec3 n2 = cross(a, c);
     const vec3 g = x - p1;
-    const float len = max(sqrt(length(n0)), 1e-30f);
-    BeamRoots r = beam_solve_cubic(-dot(n2, d1) * len * len * len, (dot(n2, g) - dot(n1, d1)) * len * len,
-                                   (dot(n1, g) - dot(n0, d1)) * len, dot(n0, g));
-    for (int i = 0; i < r.count; ++i) r.r[i] *= len;
+    BeamPlaneCubic r;
+    r.len = max(sqrt(length(n0)), 1e-30f);
+    r.k = vec4(-dot(n2, d1) * r.len * r.len * r.len, (dot(n2, g) - dot(n1, d1)) * r.len * r.len,
+               (dot(n1, g) - dot(n0, d1)) * r.len, dot(n0, g));
     return r;
+}
+
+NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
+    const BeamPlaneCubic c = beam_plane_cubic(b, x);
+    BeamRoots r = beam_solve_cubic(c.k.x, c.k.y, c.k.z, c.k.w);
+    for (int i = 0; i < r.count; ++i) r.r[i] *= c.len;
+    return r;
+}
+
+// One root of the planes-through cubic by Newton's method, started where the plane at x's height over the base
+// would be (exact when every di·nb is the same); ok = false when it does not settle within 5 steps.
+NLBT_FN float beam_plane_newton(NLBT_IN(BeamInfo) b, vec3 x, NLBT_OUT(bool) ok) {
+    const BeamPlaneCubic c = beam_plane_cubic(b, x);
+    const vec3 nb = beam_xyz(b.normal);
+    const float dn = (dot(beam_xyz(b.dirs[0]), nb) + dot(beam_xyz(b.dirs[1]), nb) + dot(beam_xyz(b.dirs[2]), nb)) / 3.0f;
+    float s = dn > 0.0f ? dot(x - (beam_xyz(b.base[0]) - beam_centroid(b)), nb) / (dn * c.len) : 0.0f;
+    ok = false;
+    for (int it = 0; it < 5; ++it) {
+        const float f = ((c.k.x * s + c.k.y) * s + c.k.z) * s + c.k.w;
+        const float slope = (3.0f * c.k.x * s + 2.0f * c.k.y) * s + c.k.z;
+        const float size = ((abs(c.k.x) * abs(s) + abs(c.k.y)) * abs(s) + abs(c.k.z)) * abs(s) + abs(c.k.w);
+        if (abs(f) <= 1e-5f * size) {
+            ok = true;
+            break;
+        }
+        if (!(abs(slope) > 0.0f)) break;
+        s -= f / slope;
+    }
+    return s * c.len;
 }
 
 // Roots in decreasing order (the paper takes the largest t).
