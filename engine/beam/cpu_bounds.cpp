@@ -120,6 +120,39 @@ std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, con
     return best;
 }
 
+int beam_enclosing_polygon(const glsl::BeamPoly& poly, const glsl::BeamRegion& region, float margin_px,
+                           std::array<glm::vec2, 4>& corners) {
+    if (poly.count < 3) return 0;
+    const glsl::BeamPoly few = glsl::beam_poly_reduce(poly, 4);
+    const int n = few.count;
+    if (n < 3 || n > 4) return 0;
+    glm::vec2 c[4];
+    for (int k = 0; k < n; ++k) c[k] = pixel_of(region, few.v[k]);
+    float area2 = 0.0f;
+    for (int k = 0; k < n; ++k) area2 += c[k].x * c[(k + 1) % n].y - c[(k + 1) % n].x * c[k].y;
+    if (!(std::abs(area2) > 0.0f)) return 0;
+    if (area2 < 0.0f) std::reverse(c + 1, c + n);  // counter-clockwise in pixels
+    // Edge k runs c[k] → c[k + 1]; its outward unit normal and the line n·x = o moved out by the margin.
+    glm::vec2 nrm[4];
+    float o[4];
+    const float m = std::max(margin_px, 0.0f);
+    for (int k = 0; k < n; ++k) {
+        const glm::vec2 e = c[(k + 1) % n] - c[k];
+        const float len = glm::length(e);
+        if (!(len > 0.0f)) return 0;
+        nrm[k] = glm::vec2(e.y, -e.x) / len;
+        o[k] = glm::dot(nrm[k], c[k]) + m;
+    }
+    for (int k = 0; k < n; ++k) {
+        const glm::vec2 a = nrm[(k + n - 1) % n], b = nrm[k];
+        const float det = a.x * b.y - a.y * b.x;
+        if (!(det > 0.05f)) return 0;  // a flat corner (or a rounding's reflex one)
+        const float oa = o[(k + n - 1) % n], ob = o[k];
+        corners[size_t(k)] = glm::vec2(oa * b.y - ob * a.y, a.x * ob - b.x * oa) / det;
+    }
+    return n;
+}
+
 uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width, uint32_t height) {
     const glm::dvec2 a(t[0]), b(t[1]), c(t[2]);
     const double area2 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -219,10 +252,25 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
                         continue;
                     }
                 }
-                item.triangles.emplace_back(t[0], t[1]);
-                item.triangles.emplace_back(t[2], glm::uintBitsToFloat(tri), 0.0f);
-                item.triangles.push_back(box);
-                if (job.count_pixels) ts->pixels[r.beam] += triangle_pixel_count(t, job.width, job.height);
+                // The polygon itself where it has four corners or fewer (else brought down to four): one or two
+                // triangles, where that rasterizes less than the enclosing triangle.
+                std::array<glm::vec2, 4> q;
+                const int n = beam_enclosing_polygon(shrunk(bound.poly, job.shrink), region, job.margin_px, q);
+                const auto area = [](glm::vec2 a, glm::vec2 b, glm::vec2 c) {
+                    return std::abs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+                };
+                const float own = n == 4   ? area(q[0], q[1], q[2]) + area(q[0], q[2], q[3])
+                                  : n == 3 ? area(q[0], q[1], q[2])
+                                           : INFINITY;
+                const bool tighter = own < area(t[0], t[1], t[2]);
+                const std::array<glm::vec2, 3> parts[2] = {tighter ? std::array<glm::vec2, 3>{q[0], q[1], q[2]} : t,
+                                                           {q[0], q[2], q[3]}};
+                for (int k = 0; k < (tighter && n == 4 ? 2 : 1); ++k) {
+                    item.triangles.emplace_back(parts[k][0], parts[k][1]);
+                    item.triangles.emplace_back(parts[k][2], glm::uintBitsToFloat(tri), 0.0f);
+                    item.triangles.push_back(box);
+                    if (job.count_pixels) ts->pixels[r.beam] += triangle_pixel_count(parts[k], job.width, job.height);
+                }
             }
         }
     };

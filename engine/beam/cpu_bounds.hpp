@@ -18,6 +18,15 @@ namespace nlbt {
 std::array<glm::vec2, 3> beam_enclosing_triangle(const glsl::BeamPoly& poly, const glsl::BeamRegion& region,
                                                  float margin_px, glm::vec4* box = nullptr);
 
+// A convex polygon of three or four corners in atlas pixels that holds `poly` likewise (every corner at least
+// margin_px inside each of its edges): poly itself where it has four corners or fewer, else brought down to four by
+// extending edges (glsl::beam_poly_reduce, which covers what it removes), each edge then moved out by the margin.
+// Returns its corner count, counter-clockwise in `corners`; 0 where poly cannot be brought to four corners inside the
+// base, or a corner is so flat that moving its edges out would throw it far: the enclosing triangle serves then.
+// Drawn as one or two triangles it rasterizes about half the enclosing triangle's fragments at the paper's scale.
+int beam_enclosing_polygon(const glsl::BeamPoly& poly, const glsl::BeamRegion& region, float margin_px,
+                           std::array<glm::vec2, 4>& corners);
+
 // Pixel centres (i + ½, j + ½) of a width × height target inside the triangle, edges included: the fragments
 // a rasterizer generates for it, up to centres within its sub-pixel snapping of an edge. CpuTriangle's bounding_px.
 uint64_t triangle_pixel_count(const std::array<glm::vec2, 3>& t, uint32_t width, uint32_t height);

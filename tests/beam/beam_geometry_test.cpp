@@ -309,3 +309,60 @@ TEST_CASE("the enclosing triangle holds a polygon's corners at least the margin 
     CHECK(t[0] == t[1]);
     CHECK(t[1] == t[2]);
 }
+
+TEST_CASE(
+    "the enclosing polygon (three or four corners) holds a polygon's corners at least the margin inside its edges") {
+    std::mt19937 rng(78);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    double quad_area = 0.0, poly_area = 0.0, triangle_area = 0.0;
+    int made = 0, tried = 0;
+    for (int i = 0; i < 3000; ++i) {
+        // Random convex polygons on the base: the hull of up to nine random ω points, clipped to the base.
+        glsl::BeamPoints pts{};
+        pts.count = 3 + i % 7;
+        const float cx = u(rng) * 0.6f, cy = u(rng) * 0.6f, size = i % 3 == 0 ? 0.002f : 0.3f * u(rng) + 1e-3f;
+        for (int k = 0; k < pts.count; ++k) pts.p[k] = glm::vec2(cx + size * u(rng), cy + size * u(rng));
+        const glsl::BeamPoly poly = glsl::beam_poly_clip(glsl::beam_hull(pts), glm::vec2(-1.0f), -1.0f);
+        if (poly.count < 3) continue;
+        ++tried;
+        const glsl::BeamRegion region =
+            beam_region(glm::vec2(10, 10), glm::vec2(10 + 200 * u(rng) + 5, 12), glm::vec2(8, 10 + 200 * u(rng) + 5));
+        const float margin = i % 2 ? 1.0f / 16.0f : 0.0f;
+        std::array<glm::vec2, 4> q;
+        const int m = beam_enclosing_polygon(poly, region, margin, q);
+        if (m == 0) continue;
+        REQUIRE((m == 3 || m == 4));
+        REQUIRE(m <= poly.count);
+        ++made;
+        float area2 = 0.0f;
+        for (int k = 0; k < m; ++k)
+            area2 += q[size_t(k)].x * q[size_t((k + 1) % m)].y - q[size_t((k + 1) % m)].x * q[size_t(k)].y;
+        REQUIRE(area2 > 0.0f);  // counter-clockwise
+        float parea2 = 0.0f;
+        glm::vec2 px[NLBT_BEAM_POLY_WORK];
+        for (int k = 0; k < poly.count; ++k) {
+            const glm::vec3 w = glsl::beam_omega(poly.v[k]);
+            px[k] = w.x * glm::vec2(region.p12.x, region.p12.y) + w.y * glm::vec2(region.p12.z, region.p12.w) +
+                    w.z * glm::vec2(region.p3.x, region.p3.y);
+        }
+        for (int k = 0; k < poly.count; ++k) {
+            const glm::vec2 a = px[k], b = px[(k + 1) % poly.count];
+            parea2 += a.x * b.y - b.x * a.y;
+            for (int e = 0; e < m; ++e) {
+                const glm::vec2 qa = q[size_t(e)], edge = q[size_t((e + 1) % m)] - qa;
+                const float inside = (edge.x * (a.y - qa.y) - edge.y * (a.x - qa.x)) / glm::length(edge);
+                INFO("polygon " << i << " corner " << k << " edge " << e);
+                CHECK(inside >= margin * 0.999f - 1e-4f);
+            }
+        }
+        const auto t = beam_enclosing_triangle(poly, region, margin);
+        quad_area += area2 / 2.0;
+        poly_area += std::abs(parea2) / 2.0;
+        triangle_area += std::abs((t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[1].y - t[0].y) * (t[2].x - t[0].x)) / 2.0;
+    }
+    MESSAGE("enclosing polygons for " << made << " of " << tried << " polygons: " << quad_area / poly_area
+                                      << " times their area (enclosing triangles: " << triangle_area / poly_area
+                                      << ")");
+    CHECK(made > tried * 9 / 10);
+    CHECK(quad_area < triangle_area);
+}
