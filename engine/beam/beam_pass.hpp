@@ -93,10 +93,12 @@ struct BeamDraw {
     // Cpu and CpuTriangle, tight only: a pair whose quick bound (glsl::beam_bound_quick) spans at most
     // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
     // With `quick`, tight refines only first-round polygons of at least kRefineMinPx pixels: on a CPU the
-    // refinement's eight planes cost ~10 µs a pair, more than the fragments it saves on smaller ones.
+    // refinement's eight planes cost ~10 µs a pair, more than the fragments it saves on smaller ones. (Both were
+    // 16 and 64 while polygons went as their box-based enclosing triangles; drawn as themselves, a fragment saved is
+    // worth less: paper-scale frame 1.36 -> 1.24 s, 15.2 M -> 17.7 M fragments.)
     bool quick = false;
-    static constexpr float kQuickBoxPx = 16.0f;
-    static constexpr float kRefineMinPx = 64.0f;
+    static constexpr float kQuickBoxPx = 32.0f;
+    static constexpr float kRefineMinPx = 256.0f;
     gpu::TimerStage timer;  // GPU time of the pass's submissions, one span each
     // The GPU's fragment counters come back later (BeamRenderStats::counters, no wait) instead of into
     // bounding_px (a wait for the pass).
