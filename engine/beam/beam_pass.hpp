@@ -91,13 +91,16 @@ struct BeamDraw {
     // keep them there.
     bool read_polygons = true;
     // Cpu and CpuTriangle, tight only: a pair whose quick bound (glsl::beam_bound_quick) spans at most
-    // kQuickBoxPx pixels each way is drawn from that hexagon instead of tight's polygon (empty: not at all).
+    // kQuickBoxPx pixels each way (S3 beams: kQuickBoxPxS3, whose hexagons carry the patch's slack) is drawn from
+    // that hexagon instead of tight's polygon (empty: not at all).
     // With `quick`, tight refines only first-round polygons of at least kRefineMinPx pixels: on a CPU the
     // refinement's eight planes cost ~10 µs a pair, more than the fragments it saves on smaller ones. (Both were
     // 16 and 64 while polygons went as their box-based enclosing triangles; drawn as themselves, a fragment saved is
-    // worth less: paper-scale frame 1.36 -> 1.24 s, 15.2 M -> 17.7 M fragments.)
+    // worth less: paper-scale frame 1.36 -> 1.24 s, 15.2 M -> 17.7 M fragments; S3 stays at 16 px: at 32 its small
+    // projections' overdraw rose by half.)
     bool quick = false;
     static constexpr float kQuickBoxPx = 32.0f;
+    static constexpr float kQuickBoxPxS3 = 16.0f;
     static constexpr float kRefineMinPx = 256.0f;
     gpu::TimerStage timer;  // GPU time of the pass's submissions, one span each
     // The GPU's fragment counters come back later (BeamRenderStats::counters, no wait) instead of into

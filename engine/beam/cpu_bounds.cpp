@@ -47,7 +47,8 @@ glsl::BeamBound cpu_bound(const glsl::BeamInfo& b, const glsl::BeamRegion& regio
                 lo = glm::min(lo, px);
                 hi = glm::max(hi, px);
             }
-            if (hi.x - lo.x <= BeamDraw::kQuickBoxPx && hi.y - lo.y <= BeamDraw::kQuickBoxPx) {
+            const float limit = b.info.x == NLBT_BEAM_S3 ? BeamDraw::kQuickBoxPxS3 : BeamDraw::kQuickBoxPx;
+            if (hi.x - lo.x <= limit && hi.y - lo.y <= limit) {
                 ++used[1];
                 return glsl::beam_bound_of(hex, NLBT_CASE_GENERAL, 1, 0);
             }
