@@ -231,7 +231,8 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
                 if (job.polygons) out.polygons[first_pair[item.draw] + k] = pack(bound);
                 if (!job.triangles || bound.poly.count < 3) continue;
                 glm::vec4 box;
-                const auto t = beam_enclosing_triangle(shrunk(bound.poly, job.shrink), region, job.margin_px, &box);
+                const glsl::BeamPoly poly = shrunk(bound.poly, job.shrink);
+                const auto t = beam_enclosing_triangle(poly, region, job.margin_px, &box);
                 if (boxes) {
                     // The pixels whose centres lie in the polygon's grown box (the triangle's fragment stage tests no
                     // others: it discards outside the box).
@@ -256,7 +257,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
                 // The polygon itself where it has four corners or fewer (else brought down to four): one or two
                 // triangles, where that rasterizes less than the enclosing triangle.
                 std::array<glm::vec2, 4> q;
-                const int n = beam_enclosing_polygon(shrunk(bound.poly, job.shrink), region, job.margin_px, q);
+                const int n = beam_enclosing_polygon(poly, region, job.margin_px, q);
                 const auto area = [](glm::vec2 a, glm::vec2 b, glm::vec2 c) {
                     return std::abs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
                 };

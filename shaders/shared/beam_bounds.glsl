@@ -261,10 +261,10 @@ NLBT_FN BeamPoly beam_clip_plane(BeamPoly poly, BeamPlane pl, BeamPoints pts, fl
     return poly;
 }
 
-// Of the (up to three) affine planes through x (relative to the base centroid), the valid one at the steepest
-// angle to the cone e1..e3: its transfers spread least and lose least precision. Invalid when none is.
-// Newton's root first: any valid plane is conservative, and the root near x's height is the one that is valid and
-// steep in all but twisted beams; the whole cubic (three roots, a plane each) only where its plane is not valid.
+// A valid affine plane through x (relative to the base centroid); invalid when none is. Any valid plane is
+// conservative: first the one of Newton's root from x's height (beam_plane_newton), the natural root in all but
+// twisted beams; where that plane is not valid, of every root's plane (up to three) the valid one at the steepest
+// angle to the cone e1..e3, whose transfers spread least and lose least precision.
 NLBT_FN BeamPlane beam_plane_through(NLBT_IN(BeamInfo) b, vec3 x, vec3 e1, vec3 e2, vec3 e3) {
     bool settled = false;
     const float near = beam_plane_newton(b, x, settled);
@@ -285,11 +285,10 @@ NLBT_FN BeamPlane beam_plane_through(NLBT_IN(BeamInfo) b, vec3 x, vec3 e1, vec3 
 
 // One round of `tight`: clips poly by the transfer hulls along the cone e1..e3 on the candidate planes
 // c = first .. NLBT_BEAM_TIGHT_PLANES − 1 (0: the base plane, 1: through the centroid, 2–4: through the
-// vertices, 5–7: through the edge midpoints). Of a point's (up to three) planes the one at the steepest
-// angle to the cone is taken: its transfers spread least and lose least precision. Any valid plane is
+// vertices, 5–7: through the edge midpoints), each point's plane by beam_plane_through. Any valid plane is
 // conservative (docs/BEAM_MATH.md). `planes` counts the planes used.
-NLBT_FN BeamPoly beam_tight_round(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first, int last,
-                                  NLBT_INOUT(int) planes) {
+NLBT_FN BeamPoly beam_tight_round(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, vec3 e1, vec3 e2, vec3 e3, int first,
+                                  int last, NLBT_INOUT(int) planes) {
     for (int c = first; c <= last; ++c) {
         BeamPlane pl = beam_affine_plane(b, 0.0f, e1, e2, e3);
         if (c > 0) {

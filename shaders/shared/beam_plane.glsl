@@ -99,10 +99,10 @@ NLBT_FN BeamPoints beam_transfers(BeamPlane pl, vec3 q1, vec3 q2, vec3 q3, vec3 
     return pts;
 }
 
-// Parameters s of the affine planes through x (relative to the centroid): N(s)·(x − H1(s)) = 0, a cubic
-// (leading coefficient −d1·(d2−d1)×(d3−d1), zero for symmetric or twisted beams; beam_solve_cubic then
-// falls back to the quadratic). s is scaled by the base size so the coefficients are commensurate.
-// The cubic's coefficients in s / len (xyzw: s³ .. s⁰) and w = len, the base's size.
+// The affine planes through x (relative to the centroid) have the parameters s where N(s)·(x − H1(s)) = 0, a cubic
+// (leading coefficient −d1·(d2−d1)×(d3−d1), zero for symmetric or twisted beams; beam_solve_cubic then falls back
+// to the quadratic). Its coefficients k (xyzw: s³ .. s⁰) are in s / len, len the base's size, so that they are
+// commensurate.
 struct BeamPlaneCubic {
     vec4 k;
     float len;
@@ -125,6 +125,7 @@ NLBT_FN BeamPlaneCubic beam_plane_cubic(NLBT_IN(BeamInfo) b, vec3 x) {
     return r;
 }
 
+// Every root s of that cubic: the parameters of the affine planes through x.
 NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
     const BeamPlaneCubic c = beam_plane_cubic(b, x);
     BeamRoots r = beam_solve_cubic(c.k.x, c.k.y, c.k.z, c.k.w);
@@ -137,7 +138,8 @@ NLBT_FN BeamRoots beam_planes_through(NLBT_IN(BeamInfo) b, vec3 x) {
 NLBT_FN float beam_plane_newton(NLBT_IN(BeamInfo) b, vec3 x, NLBT_OUT(bool) ok) {
     const BeamPlaneCubic c = beam_plane_cubic(b, x);
     const vec3 nb = beam_xyz(b.normal);
-    const float dn = (dot(beam_xyz(b.dirs[0]), nb) + dot(beam_xyz(b.dirs[1]), nb) + dot(beam_xyz(b.dirs[2]), nb)) / 3.0f;
+    const float dn =
+        (dot(beam_xyz(b.dirs[0]), nb) + dot(beam_xyz(b.dirs[1]), nb) + dot(beam_xyz(b.dirs[2]), nb)) / 3.0f;
     float s = dn > 0.0f ? dot(x - (beam_xyz(b.base[0]) - beam_centroid(b)), nb) / (dn * c.len) : 0.0f;
     ok = false;
     for (int it = 0; it < 5; ++it) {

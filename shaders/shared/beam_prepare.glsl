@@ -112,8 +112,6 @@ NLBT_FN bool beam_extremal(NLBT_INOUT(BeamInfo) b, BeamControl dir_ctrl, float d
     return true;
 }
 
-// Beam → BeamInfo. Directions are clamped (§4.1); the clamped ones are what the fragment stage must use.
-// They are unit unless the beam asks for NLBT_BEAM_KEEP_LENGTHS (C0 and S3 only).
 // The beam's side planes (BeamInfo::sides), a three-sided prism around its rays that is tighter than the Eq. 6
 // cone, whose circle around a triangular beam holds about 2.4 times its cross-section. Every ray's origin lies in
 // the convex hull of the origin control points (C0: the base triangle; S3: the Bernstein patch's hull) and its
@@ -124,7 +122,8 @@ NLBT_FN bool beam_extremal(NLBT_INOUT(BeamInfo) b, BeamControl dir_ctrl, float d
 // directions) nor beams without a cone.
 NLBT_FN void beam_side_planes(NLBT_INOUT(BeamInfo) b) {
     for (int e = 0; e < 3; ++e) b.sides[e] = vec4(0.0f);
-    if ((b.info.y & (NLBT_BEAM_FLAG_NO_CONE | NLBT_BEAM_FLAG_DEGENERATE)) != 0u || b.info.x == NLBT_BEAM_BUMP) return;
+    if ((b.info.y & (NLBT_BEAM_FLAG_NO_CONE | NLBT_BEAM_FLAG_DEGENERATE)) != 0u || b.info.x == NLBT_BEAM_BUMP)
+        return;
     const vec3 nb = beam_xyz(b.normal);
     for (int e = 0; e < 3; ++e) {
         const vec3 pi = beam_xyz(b.base[e]), pj = beam_xyz(b.base[(e + 1) % 3]), pk = beam_xyz(b.base[(e + 2) % 3]);
@@ -154,6 +153,8 @@ NLBT_FN bool beam_sides_exclude(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3, 
     return false;
 }
 
+// Beam → BeamInfo. Directions are clamped (§4.1); the clamped ones are what the fragment stage must use.
+// They are unit unless the beam asks for NLBT_BEAM_KEEP_LENGTHS (C0 and S3 only).
 NLBT_FN BeamInfo beam_prepare(Beam beam) {
     BeamInfo b;
     const vec3 p1 = beam_xyz(beam.base[0]), p2 = beam_xyz(beam.base[1]), p3 = beam_xyz(beam.base[2]);
