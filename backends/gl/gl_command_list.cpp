@@ -81,7 +81,7 @@ void GlCommandList::bind_buffer(uint32_t slot, const Buffer& buffer, uint64_t of
 }
 
 void GlCommandList::bind_texture(uint32_t slot, const Texture& texture, const Sampler& sampler) {
-    assert(in_pass_ && slot < kMaxBindingSlots);
+    assert((in_pass_ || compute_bound_) && slot < kMaxBindingSlots);
     // Replay marks textures it renders to; the binding itself is not modified through this pointer.
     auto* t = const_cast<GlTexture*>(static_cast<const GlTexture*>(&texture));
     ops_.push_back(op::BindTexture{slot, t, static_cast<const GlSampler&>(sampler).id()});

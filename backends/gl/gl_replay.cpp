@@ -181,6 +181,19 @@ public:
         push_offset_ = -1;
     }
 
+    // The texture and sampler bound at slot s, on its unit.
+    void bind_sampled(uint32_t s) {
+        const GLuint id = textures_[s] ? textures_[s]->id() : 0;
+        if (applied_texture_[s] != id) {
+            glBindTextureUnit(s, id);
+            applied_texture_[s] = id;
+        }
+        if (applied_sampler_[s] != samplers_[s]) {
+            glBindSampler(s, samplers_[s]);
+            applied_sampler_[s] = samplers_[s];
+        }
+    }
+
     void operator()(const op::Dispatch& o) {
         assert(compute_ && "dispatch without a compute pipeline");
         if (!compute_) return;
@@ -194,6 +207,8 @@ public:
                 bind_range(GL_UNIFORM_BUFFER, applied_ubo_[b.slot], buffers_[b.slot], b.slot);
             else if (b.type == BindingType::StorageBuffer)
                 bind_range(GL_SHADER_STORAGE_BUFFER, applied_ssbo_[b.slot], buffers_[b.slot], b.slot);
+            else
+                bind_sampled(b.slot);
         }
         bind_push(d.push_constant_bytes);
         if (o.indirect) {
@@ -317,15 +332,7 @@ private:
                     glTextureBarrier();
                     ++shared_.texture_barriers;
                 }
-                const GLuint id = t ? t->id() : 0;
-                if (applied_texture_[s] != id) {
-                    glBindTextureUnit(s, id);
-                    applied_texture_[s] = id;
-                }
-                if (applied_sampler_[s] != samplers_[s]) {
-                    glBindSampler(s, samplers_[s]);
-                    applied_sampler_[s] = samplers_[s];
-                }
+                bind_sampled(s);
             }
         }
         bind_push(d.push_constant_bytes);

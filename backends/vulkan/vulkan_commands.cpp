@@ -68,7 +68,7 @@ void VulkanCommandList::bind_buffer(uint32_t slot, const Buffer& buffer, uint64_
 }
 
 void VulkanCommandList::bind_texture(uint32_t slot, const Texture& texture, const Sampler& sampler) {
-    assert(in_pass_ && slot < kMaxBindingSlots);
+    assert((in_pass_ || compute_bound_) && slot < kMaxBindingSlots);
     assert((texture.desc().usage & TextureUsageSampled) && "bind_texture: texture lacks TextureUsageSampled");
     commands.push_back(cmd::BindTexture{slot, static_cast<const VulkanTexture*>(&texture),
                                         static_cast<const VulkanSampler*>(&sampler)});

@@ -457,7 +457,18 @@ public:
         for (uint32_t s = 0; s < kMaxBindingSlots; ++s) {
             if (!pipeline_->used[s]) continue;
             const SlotBinding& b = slots_[s];
-            if (pipeline_->types[s] == BindingType::SampledTexture || !b.buffer) {
+            if (pipeline_->types[s] == BindingType::SampledTexture) {
+                if (!b.texture || !b.sampler) {
+                    ctx_.report(MessageSeverity::Error, "nlbt Vulkan: dispatch with no texture bound at slot " +
+                                                            std::to_string(s) + name() + "; skipped");
+                    return;
+                }
+                batch.use_image(b.texture->state, b.texture->image, b.texture->aspect,
+                                {VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT, 0,
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+                continue;
+            }
+            if (!b.buffer) {
                 ctx_.report(MessageSeverity::Error, "nlbt Vulkan: dispatch with no buffer bound at slot " +
                                                         std::to_string(s) + name() + "; skipped");
                 return;
@@ -532,6 +543,9 @@ void encode_commands(Context& ctx, const VulkanCommandList& list, VkCommandBuffe
                        [&](const cmd::BindComputePipeline& b) { compute.bind_pipeline(b.pipeline); },
                        [&](const cmd::BindBuffer& b) {
                            compute.bind(b.slot, {b.buffer, b.offset, b.size});
+                       },
+                       [&](const cmd::BindTexture& t) {
+                           compute.bind(t.slot, {nullptr, 0, 0, t.texture, t.sampler});
                        },
                        [&](const cmd::PushConstants& p) { compute.push(p); },
                        [&](const cmd::Dispatch& d) { compute.dispatch(d); },

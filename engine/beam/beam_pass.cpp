@@ -237,6 +237,7 @@ Status BeamPass::Impl::ensure_small(size_t texels) {
             for (int ids = 0; ids < 2; ++ids) {
                 std::vector<std::string> defines = {"NLBT_BEAM_PARAM " + std::to_string(param) + "u"};
                 if (ids) defines.push_back("NLBT_SMALL_IDS 1");
+                if (param == NLBT_BEAM_BUMP) defines.push_back("NLBT_SMALL_BUMP 1");
                 const std::string source = shader::variant_source("passes/beam_small.glsl", defines);
                 const std::string name =
                     "passes/beam_small_" + std::to_string(param) + (ids ? "_ids" : "_depth") + ".comp";
@@ -250,6 +251,9 @@ Status BeamPass::Impl::ensure_small(size_t texels) {
                       NLBT_SLOT_SMALL_BOXES, NLBT_SLOT_SMALL_MASKS, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
                       NLBT_SLOT_SMALL_RECORDS, NLBT_SLOT_SMALL_UVS})
                     d.bindings.push_back({slot, gpu::BindingType::StorageBuffer});
+                // Bump beams: the mapped ones' rays, from the direction atlas.
+                if (param == NLBT_BEAM_BUMP)
+                    d.bindings.push_back({NLBT_SLOT_BEAM_DIRECTIONS, gpu::BindingType::SampledTexture});
                 d.push_constant_bytes = sizeof(glm::uvec4);
                 d.debug_name = name;
                 auto p = named(device->create_compute_pipeline(d), name);
@@ -539,6 +543,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
             cmd.bind_buffer(NLBT_SLOT_PAIR_WINNER, *s.small_winner);
             cmd.bind_buffer(NLBT_SLOT_SMALL_RECORDS, *s.small_records);
             cmd.bind_buffer(NLBT_SLOT_SMALL_UVS, *s.small_uvs);
+            if (kind == NLBT_BEAM_BUMP)
+                cmd.bind_texture(NLBT_SLOT_BEAM_DIRECTIONS, s.directions ? *s.directions : *s.no_directions,
+                                 *s.nearest);
             const glm::uvec4 push(range.x, range.y, targets.width(), 0u);
             cmd.push_constants(&push, sizeof(push));
             const size_t groups = (size_t(range.y) + 63) / 64;

@@ -216,10 +216,8 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
             const glsl::BeamRegion& region = batch.regions[r.beam];
             const glsl::BeamInfo& beam = batch.beams[r.beam];
             // Boxes for the compute raster: `tight` only (a box tests every pixel of the polygon's box, which would
-            // hide a bound that misses pixels, as the paper's may with bumps), not for normal-mapped beams (their
-            // rays are per texel, in the direction atlas) nor under the shrink hook.
-            const bool boxes = job.small_box_px > 0 && job.mode == NLBT_BOUND_TIGHT && job.shrink == 1.0f &&
-                               (beam.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u;
+            // hide a bound that misses pixels, as the paper's may with bumps), not under the shrink hook.
+            const bool boxes = job.small_box_px > 0 && job.mode == NLBT_BOUND_TIGHT && job.shrink == 1.0f;
             std::vector<glm::uvec4>& kind_boxes = item.boxes[std::min(beam.info.x, 2u)];
             const uint32_t side_bits = r.sides == BeamBatch::Draw::Sides::CounterClockwise ? NLBT_PAIR_TRIANGLE_CCW_ONLY
                                        : r.sides == BeamBatch::Draw::Sides::Clockwise      ? NLBT_PAIR_TRIANGLE_CW_ONLY

@@ -59,7 +59,7 @@ bool clipped_box(const glm::vec2 (&tri)[3], glm::vec2 lo, glm::vec2 hi, glm::vec
 // bilinear lookup inside the UV triangle can return. Inside one cell of four texel centres the lookup is bilinear
 // in the position, so over a box it stays within the hull of its values at the box's corners: each cell the
 // triangle meets gives the corners of the box around the part of the triangle inside it (grown by 1/64 texel for
-// the GPU's fixed-point filter weights). A footprint as wide as the map (or not finite) gives every texel.
+// the float texel coordinates). A footprint as wide as the map (or not finite) gives every texel.
 template <typename Visit>
 void for_footprint(const glm::vec2 uv[3], int w, int h, const SceneTexture& texture, const std::vector<glm::vec3>& raw,
                    Visit&& visit) {
@@ -149,18 +149,12 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
         raw[i] = glm::vec3(v.x * scale, v.y * scale, v.z);
     }
     // The direction of one such vector (no length: flat, bump_decode's fallback).
-    const auto unit_of = [](glm::vec3 v) {
-        const float len = glm::length(v);
-        return len > 0.0f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
-    };
 
     BtBump out;
     const size_t n = bt.triangle_count();
     out.corner_uv.resize(3 * n);
     out.corner_tangent.resize(3 * n);
     out.delta.resize(n);
-    out.cones.resize(n * BtBump::kConesPerTriangle);
-    out.level_beta.resize(n * BtBump::kSplitLevels);
     for (size_t t = 0; t < n; ++t) {
         const uint32_t v[3] = {bt.indices[3 * t], bt.indices[3 * t + 1], bt.indices[3 * t + 2]};
         // Among the copies, the corners that lie closest together in UV space.
@@ -201,50 +195,6 @@ Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const Scen
         out.delta[t] = delta;
         out.max_delta = std::max(out.max_delta, delta);
         out.flat_triangles += delta == 0.0f ? 1 : 0;
-
-        // The sub-triangles' cones: the mean of their texels' normals as the axis, or the smooth normal (0, 0, 1)
-        // where that spreads less.
-        std::vector<glm::vec3> values;
-        for (int level = 0; level < BtBump::kSplitLevels; ++level) {
-            const int k = BtBump::split_k(level);
-            float level_max = 0.0f;
-            for (int sub = 0; sub < k * k; ++sub) {
-                glm::vec3 c[3];
-                split_corners(k, sub, c);
-                glm::vec2 suv[3];
-                for (int q = 0; q < 3; ++q) suv[q] = c[q].x * uv[0] + c[q].y * uv[1] + c[q].z * uv[2];
-                // The footprint's directions once; the smooth normal's cone, then the mean's.
-                values.clear();
-                glm::vec3 sum(0.0f);
-                float z_spread = 0.0f;
-                for_footprint(suv, w, h, texture, raw, [&](glm::vec3 v) {
-                    values.push_back(unit_of(v));
-                    sum += values.back();
-                    z_spread = std::max(z_spread, tangent_tilt(v));
-                });
-                glm::vec3 axis(0.0f, 0.0f, 1.0f);
-                float beta = z_spread;
-                if (glm::length(sum) > 0.0f) {
-                    // From the mean towards the smallest enclosing cone (Bădoiu–Clarkson: step towards the farthest
-                    // direction by 1 / (i + 2)); any axis is correct with its own spread, so the best one met is kept.
-                    glm::vec3 centre = glm::normalize(sum);
-                    for (int i = 0; i < 24; ++i) {
-                        float spread = 0.0f;
-                        glm::vec3 far = centre;
-                        for (const glm::vec3& v : values) {
-                            const float a = std::acos(std::clamp(glm::dot(centre, v), -1.0f, 1.0f));
-                            if (a > spread) spread = a, far = v;
-                        }
-                        if (spread < beta) axis = centre, beta = spread;
-                        centre = glm::normalize(centre + (far - centre) / float(i + 2));
-                    }
-                }
-                out.cones[t * BtBump::kConesPerTriangle + size_t(BtBump::split_offset(level) + sub)] =
-                    glm::vec4(axis, beta);
-                level_max = std::max(level_max, beta);
-            }
-            out.level_beta[t * BtBump::kSplitLevels + size_t(level)] = level_max;
-        }
     }
     return out;
 }

@@ -28,20 +28,10 @@ struct BtBump {
     float max_delta = 0.0f;
     size_t flat_triangles = 0;  // δ = 0
 
-    // Sub-beams (BeamOptions::bump_split): per BT triangle and subdivision k = 1, 2, 4, 8, 16 (level 0..4), its k²
-    // sub-triangles (split_corners order), each the cone of the normals a lookup inside it can give (the same
-    // footprint rule as δ): xyz the axis in tangent space (unit), w the half-angle β, radians. A bilinear lookup inside
-    // the sub-triangle stays within its cone, so a field built on the axis is off by at most 2β.
+    // Sub-beams (BeamOptions::bump_split, render/bump_beams.hpp): a BT triangle's k x k sub-triangles for k = 1, 2, 4,
+    // 8, 16 (level 0..4).
     static constexpr int kSplitLevels = 5;
-    static constexpr int kConesPerTriangle = 1 + 4 + 16 + 64 + 256;
-    std::vector<glm::vec4> cones;   // kConesPerTriangle per BT triangle, level by level
-    std::vector<float> level_beta;  // kSplitLevels per BT triangle: the largest β of the level
-
     static int split_k(int level) { return 1 << level; }
-    static int split_offset(int level) { return (split_k(level) * split_k(level) - 1) / 3; }
-    const glm::vec4& cone(size_t triangle, int level, int sub) const {
-        return cones[triangle * kConesPerTriangle + size_t(split_offset(level) + sub)];
-    }
 };
 
 // Barycentric corners (in the BT triangle) of sub-triangle `sub` of its k x k subdivision: rows along the second

@@ -262,6 +262,7 @@ public:
     virtual void bind_pipeline(const Pipeline& pipeline) = 0;
     // size 0: from offset to the end of the buffer.
     virtual void bind_buffer(uint32_t slot, const Buffer& buffer, uint64_t offset = 0, uint64_t size = 0) = 0;
+    // Textures as buffers: inside a render pass, or for the compute pipeline bound outside one.
     virtual void bind_texture(uint32_t slot, const Texture& texture, const Sampler& sampler) = 0;
     virtual void push_constants(const void* data, uint32_t bytes) = 0;
     virtual void bind_index_buffer(const Buffer& buffer, uint64_t offset = 0) = 0;  // uint32 indices

@@ -863,7 +863,8 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
         if ((tb.info.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u) continue;
         const DrawItem& d = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({d.mesh, d.primitive})];
-        const BumpSurface surface{&mp.bt, &mp.bump, &d, mp.normal_scale};
+        const SceneTexture& tex = scene->textures[size_t(mp.normal_texture)];
+        const BumpSurface surface{&mp.bt, &mp.bump, &d, mp.normal_scale, &scene->images[size_t(tex.image)], &tex};
         const glsl::BeamRegion& r = batch.regions[size_t(tb.region)];
         ++st.bump_beams;
         if (!options.bump_split) {
@@ -871,10 +872,9 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
             maps.push_back(mp.normal_texture);
             continue;
         }
-        const int split = bump_split_level(mp.bump, size_t(tb.bt_triangle), target, lv.atlas.leg);
         const size_t before = subs.records.size();
         sub_first[size_t(tb.region)] = uint32_t(batch.beams.size() + before);
-        append_sub_beams(tb, r, surface, split, sub_first[size_t(tb.region)], subs);
+        append_sub_beams(tb, r, surface, target, lv.atlas.leg, sub_first[size_t(tb.region)], subs);
         sub_count[size_t(tb.region)] = uint32_t(subs.records.size() - before);
         sub_maps.insert(sub_maps.end(), subs.records.size() - before, mp.normal_texture);
     }

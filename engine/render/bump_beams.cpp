@@ -3,6 +3,7 @@
 
 #include "scene/normal_map.hpp"
 #include "shared/beam_prepare.glsl"
+#include "shared/beam_ray.glsl"
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +36,10 @@ Corners corners_of(const TreeBeam& tb, const BumpSurface& s) {
     return c;
 }
 
-SurfacePoint point_at(const TreeBeam& tb, const Corners& c, glm::vec3 w) {
+// Everything the direction pass interpolates, at barycentric ω of tb's base. `unit` false leaves the normal as the
+// weighted sum of the corners' (a sub-beam's record: the pass normalises after interpolating, so every texel of a
+// sub-beam sees the whole beam's normal there).
+SurfacePoint point_at(const TreeBeam& tb, const Corners& c, glm::vec3 w, bool unit = true) {
     SurfacePoint p;
     for (int k = 0; k < 3; ++k) {
         p.position += w[k] * glm::vec3(tb.info.base[k]);
@@ -44,26 +48,39 @@ SurfacePoint point_at(const TreeBeam& tb, const Corners& c, glm::vec3 w) {
         p.tangent += w[k] * c.tangent[k];
         p.uv += w[k] * c.uv[k];
     }
-    p.normal = glm::normalize(p.normal);
+    if (unit) p.normal = glm::normalize(p.normal);
     p.tangent.w = c.tangent[0].w;  // one handedness per triangle: its first corner's (the direction pass's rule)
     return p;
 }
 
-glsl::BumpBeam record(const glsl::BeamRegion& region, const glsl::BeamInfo& info, const SurfacePoint (&p)[3],
-                      float scale, glm::vec3 axis, uint32_t index) {
+// The ray the direction pass casts where the interpolated values are p's: bump_directions.frag's formula.
+glm::vec3 texel_ray(const SurfacePoint& p, const BumpSurface& s) {
+    const glm::vec3 n = glm::normalize(p.normal);
+    const glm::vec3 ts = sample_normal_map(*s.image, *s.texture, p.uv, s.scale);
+    return glsl::bump_reflect(p.dir, n, glsl::bump_perturb_normal(n, p.tangent, ts));
+}
+
+glsl::BumpBeam record(const glsl::BeamRegion& region, const SurfacePoint (&p)[3], float scale, uint32_t index) {
     glsl::BumpBeam b{};
     b.p12 = region.p12;
     b.p3 = glm::vec4(region.p3.x, region.p3.y, scale, 0.0f);
     for (int k = 0; k < 3; ++k) {
-        b.dirs[k] = glm::vec4(glm::vec3(info.dirs[k]), 0.0f);
+        b.dirs[k] = glm::vec4(p[k].dir, 0.0f);
         b.normals[k] = glm::vec4(p[k].normal, 0.0f);
         b.tangents[k] = p[k].tangent;
     }
     b.uv01 = glm::vec4(p[0].uv, p[1].uv);
     b.uv2 = glm::vec4(p[2].uv, 0.0f, 0.0f);
-    b.axis = glm::vec4(axis, float(index));
+    b.owner = glm::vec4(float(index), 0.0f, 0.0f, 0.0f);
     return b;
 }
+
+// A texel centre the direction pass may write for a triangle: its barycentrics there are at least this (the pass's
+// own tolerance is 1e-4, the later draw owning a shared edge).
+constexpr float kOwnedTolerance = 1e-3f;
+// δ's margin, radians, for the float rounding between the CPU's rays and the direction pass's (interpolations
+// associated differently, float texel coordinates): ~1e-5 at a steep 2048-texel map.
+constexpr float kDeltaMargin = 5e-4f;
 
 }  // namespace
 
@@ -71,53 +88,126 @@ glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& reg
                                  uint32_t index) {
     const Corners c = corners_of(tb, surface);
     const SurfacePoint p[3] = {point_at(tb, c, {1, 0, 0}), point_at(tb, c, {0, 1, 0}), point_at(tb, c, {0, 0, 1})};
-    return record(region, tb.info, p, surface.scale, glm::vec3(0.0f, 0.0f, 1.0f), index);
+    return record(region, p, surface.scale, index);
 }
 
-int bump_split_level(const BtBump& bump, size_t triangle, float target_radians, int leg_texels) {
-    int level = 0;
-    while (level + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(level + 1) >= 4 &&
-           2.0f * bump.level_beta[triangle * BtBump::kSplitLevels + size_t(level)] > target_radians)
-        ++level;
-    return level;
-}
-
-void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface, int level,
-                      uint32_t first_index, SubBeams& out) {
+int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
+                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out) {
     const Corners c = corners_of(tb, surface);
-    const int k = BtBump::split_k(level);
     const glm::vec2 r[3] = {{region.p12.x, region.p12.y}, {region.p12.z, region.p12.w}, {region.p3.x, region.p3.y}};
+    const auto at = [&](glm::vec3 w) { return w.x * r[0] + w.y * r[1] + w.z * r[2]; };
+
+    // The region's texel centres and their rays, once: every level's sub-beams own some of them.
+    const glm::vec2 lo = glm::min(glm::min(r[0], r[1]), r[2]), hi = glm::max(glm::max(r[0], r[1]), r[2]);
+    const int x0 = int(std::floor(lo.x)) - 1, y0 = int(std::floor(lo.y)) - 1;
+    const int gw = int(std::ceil(hi.x)) - x0 + 1, gh = int(std::ceil(hi.y)) - y0 + 1;
+    std::vector<glm::vec4> rays(size_t(gw) * size_t(gh), glm::vec4(0.0f));  // w = 1: inside the region
+    for (int y = 0; y < gh; ++y)
+        for (int x = 0; x < gw; ++x) {
+            const glm::vec2 centre(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f);
+            const glm::vec3 w = glsl::beam_omega_2d(centre, r[0], r[1], r[2]);
+            if (std::min({w.x, w.y, w.z}) < -kOwnedTolerance) continue;
+            rays[size_t(y) * size_t(gw) + size_t(x)] = glm::vec4(texel_ray(point_at(tb, c, w, false), surface), 1.0f);
+        }
+    // visit(ray, ω) for the texel centres that the sub-triangle a, b, e of the region may own.
+    const auto owned = [&](glm::vec2 a, glm::vec2 b, glm::vec2 e, auto&& visit) {
+        const glm::vec2 slo = glm::min(glm::min(a, b), e), shi = glm::max(glm::max(a, b), e);
+        const int ya = std::max(int(std::floor(slo.y)) - 1 - y0, 0), yb = std::min(int(std::ceil(shi.y)) - y0, gh - 1);
+        const int xa = std::max(int(std::floor(slo.x)) - 1 - x0, 0), xb = std::min(int(std::ceil(shi.x)) - x0, gw - 1);
+        for (int y = ya; y <= yb; ++y)
+            for (int x = xa; x <= xb; ++x) {
+                const glm::vec4& ray = rays[size_t(y) * size_t(gw) + size_t(x)];
+                if (ray.w == 0.0f) continue;
+                const glm::vec3 v = glsl::beam_omega_2d(glm::vec2(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f), a, b, e);
+                if (std::min({v.x, v.y, v.z}) >= -kOwnedTolerance) visit(glm::vec3(ray), v);
+            }
+    };
+
+    int finest = 0;
+    while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= 4) ++finest;
+    struct Sub {
+        glsl::Beam beam{};
+        glsl::BeamInfo info{};  // prepared with δ = 0: the clamped C0 field that the bounds use
+        float delta = 0.0f;
+    };
+    std::vector<Sub> subs;
+    int level = 0;
+    for (;; ++level) {
+        const int k = BtBump::split_k(level);
+        subs.assign(size_t(k * k), Sub{});
+        float largest = 0.0f;
+        for (int sub = 0; sub < k * k; ++sub) {
+            glm::vec3 w[3];
+            split_corners(k, sub, w);
+            Sub& s = subs[size_t(sub)];
+            for (int q = 0; q < 3; ++q) {
+                const SurfacePoint p = point_at(tb, c, w[q], false);
+                s.beam.base[q] = glm::vec4(p.position, 1.0f);
+                s.beam.dirs[q] = glm::vec4(texel_ray(p, surface), 0.0f);
+                s.beam.normals[q] = glm::vec4(glm::normalize(p.normal), 0.0f);
+            }
+            s.beam.kind = glm::uvec4(NLBT_BEAM_BUMP, NLBT_BEAM_MAPPED, 0u, 0u);
+            s.info = glsl::beam_prepare(s.beam);
+            const glm::vec3 d[3] = {glm::vec3(s.info.dirs[0]), glm::vec3(s.info.dirs[1]), glm::vec3(s.info.dirs[2])};
+            // The largest sine between a texel's ray and the field there (the angle stays under 90°, or δ is π).
+            float sine = 0.0f;
+            bool behind = false;
+            owned(at(w[0]), at(w[1]), at(w[2]), [&](glm::vec3 ray, glm::vec3 v) {
+                const glm::vec3 fit = v.x * d[0] + v.y * d[1] + v.z * d[2];
+                const float norms = glm::length(ray) * glm::length(fit);
+                if (!(norms > 0.0f) || glm::dot(ray, fit) <= 0.0f)
+                    behind = true;
+                else
+                    sine = std::max(sine, glm::length(glm::cross(ray, fit)) / norms);
+            });
+            s.delta = behind ? 3.14159265f : std::asin(std::min(sine, 1.0f)) + kDeltaMargin;
+            largest = std::max(largest, s.delta);
+        }
+        if (largest <= target_radians || level == finest) break;
+    }
+
+    const int k = BtBump::split_k(level);
     for (int sub = 0; sub < k * k; ++sub) {
         glm::vec3 w[3];
         split_corners(k, sub, w);
-        const glm::vec4 cone = surface.bump->cone(size_t(tb.bt_triangle), level, sub);
-        const glm::vec3 axis(cone);
-        SurfacePoint p[3];
-        glsl::Beam beam{};
-        glsl::BeamRegion sr{};
-        for (int q = 0; q < 3; ++q) {
-            p[q] = point_at(tb, c, w[q]);
-            // The C0 ray reflected about the cone axis's normal instead of the smooth one: the field the sub-beam's
-            // rays stay within 2β of (shared/bump.glsl, bump_reflect).
-            const glm::vec3 na = glsl::bump_perturb_normal(p[q].normal, p[q].tangent, axis);
-            beam.base[q] = glm::vec4(p[q].position, 1.0f);
-            beam.dirs[q] = glm::vec4(glsl::bump_reflect(p[q].dir, p[q].normal, na), 0.0f);
-            beam.normals[q] = glm::vec4(p[q].normal, 0.0f);
+        Sub& s = subs[size_t(sub)];
+        s.beam.bump = glm::vec4(s.delta, 0.0f, 0.0f, 0.0f);
+        glsl::BeamInfo info = glsl::beam_prepare(s.beam);
+        const glm::vec2 a = at(w[0]), b = at(w[1]), e = at(w[2]);
+        // The Eq. 6 cone of the rays themselves, which the CPU knows: around their mean, as wide as the widest (a
+        // margin for rounding), its apex behind the base as for any cone. Culling keeps working where the rays
+        // graze the base plane and no extremal cone holds them (NLBT_BEAM_FLAG_NO_CONE: whole bases).
+        glm::vec3 mean(0.0f);
+        owned(a, b, e, [&](glm::vec3 ray, glm::vec3) { mean += glm::normalize(ray); });
+        if (glm::length(mean) > 0.0f) {
+            const glm::vec3 axis = glm::normalize(mean);
+            float cosine = 1.0f;
+            owned(a, b, e,
+                  [&](glm::vec3 ray, glm::vec3) { cosine = std::min(cosine, glm::dot(glm::normalize(ray), axis)); });
+            const float theta = std::acos(std::clamp(cosine, -1.0f, 1.0f)) + kDeltaMargin;
+            const bool wide = (info.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u;
+            if (theta < 1.5f && (wide || theta < info.cone_apex.w)) {
+                const glm::vec3 pg =
+                    (glm::vec3(info.base[0]) + glm::vec3(info.base[1]) + glm::vec3(info.base[2])) / 3.0f;
+                float radius = 0.0f;
+                for (int q = 0; q < 3; ++q) radius = std::max(radius, glm::length(glm::vec3(info.base[q]) - pg));
+                const float t = std::max(theta, 1e-3f);
+                info.cone_axis = glm::vec4(axis, std::cos(t));
+                info.cone_apex = glm::vec4(pg - axis * (radius * 1.001f / std::sin(t)), t);
+                info.info.y &= ~NLBT_BEAM_FLAG_WIDE_CONE;
+            }
         }
-        const glm::vec2 a = w[0].x * r[0] + w[0].y * r[1] + w[0].z * r[2];
-        const glm::vec2 b = w[1].x * r[0] + w[1].y * r[1] + w[1].z * r[2];
-        const glm::vec2 d = w[2].x * r[0] + w[2].y * r[1] + w[2].z * r[2];
-        sr.p12 = glm::vec4(a, b);
-        sr.p3 = glm::vec4(d, 0.0f, 0.0f);
-        // δ: twice the cone's half-angle, and a margin for the float arithmetic of the two frames.
-        beam.bump = glm::vec4(std::min(2.0f * cone.w + 2e-4f, 3.14159265f), 0.0f, 0.0f, 0.0f);
-        beam.kind = glm::uvec4(NLBT_BEAM_BUMP, NLBT_BEAM_MAPPED, 0u, 0u);
-        const glsl::BeamInfo info = glsl::beam_prepare(beam);
+        SurfacePoint p[3];
+        for (int q = 0; q < 3; ++q) p[q] = point_at(tb, c, w[q], false);
         const uint32_t index = first_index + uint32_t(sub);
         out.beams.push_back(info);
+        glsl::BeamRegion sr{};
+        sr.p12 = glm::vec4(a, b);
+        sr.p3 = glm::vec4(e, 0.0f, 0.0f);
         out.regions.push_back(sr);
-        out.records.push_back(record(sr, info, p, surface.scale, axis, index));
+        out.records.push_back(record(sr, p, surface.scale, index));
     }
+    return level;
 }
 
 }  // namespace nlbt

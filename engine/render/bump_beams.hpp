@@ -12,12 +12,15 @@
 
 namespace nlbt {
 
-// A mirror draw's bump data: its BT mesh and BtBump in object space, the draw that places them this frame.
+// A mirror draw's bump data: its BT mesh and BtBump in object space, the draw that places them this frame, and its
+// normal map as the direction pass reads it.
 struct BumpSurface {
     const BtMesh* bt = nullptr;
     const BtBump* bump = nullptr;
     const DrawItem* draw = nullptr;
     float scale = 1.0f;  // the material's normal scale
+    const SceneImage* image = nullptr;
+    const SceneTexture* texture = nullptr;
 };
 
 // The direction pass's record of tree beam `tb` drawn whole (its smooth normals' field, axis (0, 0, 1)), as batch
@@ -25,21 +28,25 @@ struct BumpSurface {
 glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
                                  uint32_t index);
 
-// The subdivision level (k = 2^level) a beam of BT triangle `triangle` is split at: the coarsest whose sub-beams are
-// perturbed by at most target_radians (twice the largest cone half-angle), within the finest whose sub-triangles
-// keep legs of at least 4 atlas texels (region legs `leg_texels`).
-int bump_split_level(const BtBump& bump, size_t triangle, float target_radians, int leg_texels);
-
 struct SubBeams {
     std::vector<glsl::BeamInfo> beams;      // glsl::beam_prepare'd, kind NLBT_BEAM_BUMP | NLBT_BEAM_MAPPED
     std::vector<glsl::BeamRegion> regions;  // each the sub-triangle of the beam's region
     std::vector<glsl::BumpBeam> records;    // the direction pass's, their axis.w = first_index + k
 };
 
-// Tree beam tb cut into the k x k sub-beams of `level` (bt_bump.hpp's split_corners order), to be batch beams
-// first_index, first_index + 1, ...: each a C0 beam whose corner directions are tb's C0 rays reflected about its cone
-// axis instead of the smooth normal, bounded by δ = 2β of its cone. Appended to `out`.
-void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface, int level,
-                      uint32_t first_index, SubBeams& out);
+// Tree beam tb cut into the k x k sub-beams (bt_bump.hpp's split_corners order, k = 1, 2, 4, 8, 16, legs of at least
+// 4 atlas texels) of the coarsest level whose sub-beams' δ is at most target_radians (else the finest), to be batch
+// beams first_index, first_index + 1, ...; returns the level.
+//
+// The rays are the whole beam's (C0 followed by the map's normals, as with one record of whole_bump_record): the
+// direction pass casts, at each texel centre of the region, the smooth C0 ray reflected about the perturbed normal
+// instead of the smooth one. Each sub-beam is the C0 beam through those rays at its corners, a field fitted to the
+// map, and its δ is the largest angle, over the texel centres it owns, between the texel's ray and its C0 ray, as
+// the CPU computes both (the direction pass filters the map in float like sample_texture, so the two agree to
+// rounding), plus a margin for that rounding. Where the map is smooth at the sub-beam's scale the fit's error is of
+// second order in its size: a sub-beam a tenth of a bump wide is perturbed by a fraction of a degree, where the
+// map's own tilt turns rays by up to twice its angle.
+int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
+                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out);
 
 }  // namespace nlbt

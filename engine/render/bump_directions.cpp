@@ -121,7 +121,11 @@ Status BumpDirectionPass::render(std::span<const glsl::BumpBeam> beams, std::spa
         size_t end = first;
         while (end < order.size() && normal_texture[order[end]] == t) ++end;
         cmd->bind_texture(NLBT_SLOT_NORMAL_MAP, *s.maps[size_t(t)], *s.samplers[size_t(t)]);
-        const Push push{glm::uvec4(uint32_t(first), 0u, 0u, 0u), glm::vec4(0.0f, 0.0f, 2.0f / w, 2.0f / h)};
+        // The fragment stage filters level 0 itself (texelFetch), by the sampler's wrap modes and mag filter.
+        const SceneTexture& tex = s.scene->textures[size_t(t)];
+        const Push push{glm::uvec4(uint32_t(first), uint32_t(tex.wrap_s), uint32_t(tex.wrap_t),
+                                   tex.mag == FilterMode::Nearest ? 0u : 1u),
+                        glm::vec4(0.0f, 0.0f, 2.0f / w, 2.0f / h)};
         cmd->push_constants(&push, sizeof(push));
         cmd->draw(uint32_t(3 * (end - first)));
         first = end;

@@ -1,9 +1,10 @@
 // Compute rasterization of small projections beside the hardware path (BeamDraw::compute_small): the CPU's tight
 // bounds give each pair whose polygon's box spans a few pixels boxes of at most NLBT_PAIR_SMALL_BOX² pixels, and one
 // invocation tests every pixel centre of a box with the pixel's ray exactly as the beam pass's fragment stage
-// (passes/beam_fragment.glsl) does — ownership, the ray of the beam's kind (NLBT_BEAM_PARAM: one variant per kind),
-// the hit, the side rules — so a hit has the very (t, u, v) the rasterized triangle would have given. Two passes,
-// two variants of this file (not a branch on a push constant: llvmpipe runs every branch of a shader, taken or not):
+// (passes/beam_fragment.glsl) does — ownership, the ray of the beam's kind (NLBT_BEAM_PARAM: one variant per kind;
+// NLBT_SMALL_BUMP: a mapped bump beam's from the direction atlas), the hit, the side rules — so a hit has the very
+// (t, u, v) the rasterized triangle would have given. Two passes, two variants of this file (not a branch on a push
+// constant: llvmpipe runs every branch of a shader, taken or not):
 // - depth: the nearest t per texel by atomicMin on its bits (t > 0 orders like its bits), and as the box's mask
 //   its pixels whose hit lowered (or met) the texel's t when it came: the others are behind an earlier hit;
 // - ids (NLBT_SMALL_IDS): where the texel's nearest t is this pair's, atomicMin of the triangle, and the hit record
@@ -28,15 +29,33 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_PAIR_WINNER)) buffer Winner { uint win
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_RECORDS)) buffer Records { uvec2 records[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_UVS)) buffer Uvs { uvec2 uvs[]; };
 
+#ifdef NLBT_SMALL_BUMP
+// Normal-mapped bump beams (NLBT_BEAM_FLAG_MAPPED): their rays per texel, as the fragment stage reads them.
+layout(NLBT_SET_BINDING(NLBT_SLOT_BEAM_DIRECTIONS)) uniform sampler2D directions;
+#endif
+
 // x: first box, y: box count, z: the atlas width, w: unused.
 NLBT_PUSH_CONSTANTS Push { uvec4 p; } push;
 
 // beam_fragment.glsl's test of one pixel centre (the same ownership and ray, and beam_pass_hit): the hit record
 // (id + 1, t negated on the back side, u, v), x = 0 for none.
-uvec4 small_hit(BeamInfo b, BeamRegion r, uint pair_triangle, vec2 centre) {
+uvec4 small_hit(BeamInfo b, BeamRegion r, uint beam, uint pair_triangle, vec2 centre) {
     const vec3 w = beam_omega_2d(centre, r.p12.xy, r.p12.zw, r.p3.xy);
+#ifdef NLBT_SMALL_BUMP
+    const bool mapped = (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
+    vec4 given = vec4(0.0);
+    if (mapped) {
+        given = texelFetch(directions, ivec2(centre), 0);
+        if (given.w != float(beam)) return uvec4(0u);
+    } else if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) {
+        return uvec4(0u);
+    }
+    BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);
+    if (mapped) ray.dir = given.xyz;
+#else
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) return uvec4(0u);
     const BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);
+#endif
     const uint tri = pair_triangle & NLBT_PAIR_TRIANGLE_MASK;
     const vec3 q1 = corners[3u * tri].xyz, q2 = corners[3u * tri + 1u].xyz, q3 = corners[3u * tri + 2u].xyz;
     const float sides = corners[3u * tri].w;
@@ -71,7 +90,7 @@ void main() {
             if (((word == 0u ? mask.x : mask.y) & m) == 0u) continue;
 #endif
             const uvec2 px = uvec2(org + ivec2(i, j));
-            const uvec4 hit = small_hit(b, r, e.y, vec2(px) + vec2(0.5));
+            const uvec4 hit = small_hit(b, r, beam, e.y, vec2(px) + vec2(0.5));
             if (hit.x == 0u) continue;
             const uint texel = px.y * push.p.z + px.x;
             const uint bits = hit.y & 0x7fffffffu;  // |t|

@@ -7,7 +7,7 @@
 
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BUMP_BEAMS)) readonly buffer Beams { BumpBeam beams[]; };
 
-// x: the group's first beam; zw: 2 / atlas width, 2 / atlas height
+// x: the group's first beam (yzw: the fragment stage's); zw: 2 / atlas width, 2 / atlas height
 NLBT_PUSH_CONSTANTS Push { uvec4 first; vec4 scale; } push;
 
 layout(location = 0) flat out uint v_beam;

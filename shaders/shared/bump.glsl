@@ -13,15 +13,15 @@ NLBT_GLSL_NAMESPACE_BEGIN
 struct BumpBeam {
     vec4 p12;          // the beam's atlas triangle (BeamRegion): xy P1, zw P2
     vec4 p3;           // xy: P3; z: the material's normal scale; w: unused
-    vec4 dirs[3];      // xyz: the beam's C0 vertex directions (BeamInfo::dirs, what δ bounds the rays against)
-    vec4 normals[3];   // xyz: the mirror's unit world normals at the corners (its own side, not turned to the rays)
+    vec4 dirs[3];      // xyz: the smooth C0 directions at its corners (the tree beam's field, which the pass turns)
+    vec4 normals[3];   // xyz: the mirror's world normals at the corners (its own side, not turned to the rays;
+                       // normalised after interpolation, so a sub-beam's hold the whole beam's weighted sums)
     vec4 tangents[3];  // xyz: world tangents at the corners; w: the handedness (corner 0's holds for the triangle)
     vec4 uv01;         // texture coordinates of corners 1 (xy) and 2 (zw)
     vec4 uv2;          // xy: of corner 3
-    // xyz: the tangent-space normal the C0 directions were reflected about (unit): (0, 0, 1), the smooth normal, for
-    // a whole beam; a sub-beam's cone axis (BeamOptions::bump_split). w: the beam's index in the batch (the texel's
-    // owner: the beam pass renders a mapped beam's texel only where this says it is the beam's).
-    vec4 axis;
+    // x: the beam's index in the batch (the texel's owner: the beam pass renders a mapped beam's texel only where
+    // this says it is the beam's); yzw: unused
+    vec4 owner;
 };
 
 // A normal map texel (unorm, filtered) as a unit tangent-space vector: 2 x - 1, x and y scaled, normalised;
@@ -49,8 +49,7 @@ NLBT_FN vec3 bump_perturb_normal(vec3 n, vec4 t, vec3 ts) {
 
 // A C0 ray d reflected off a surface about normal n, turned to the reflection about the perturbed normal np: the
 // incident ray i = d − 2 (d·n) n is recovered and reflected about np. Both are reflections, so the length is kept
-// and the angle to d is at most 2 · angle(n, np) (their composition is a rotation by twice that angle). For a whole
-// beam n is the smooth normal; for a sub-beam the normal of its cone axis, whose C0 field reflects about it.
+// and the angle to d is at most 2 · angle(n, np) (their composition is a rotation by twice that angle).
 NLBT_FN vec3 bump_reflect(vec3 d, vec3 n, vec3 np) {
     const vec3 i = d - 2.0f * dot(d, n) * n;
     return i - 2.0f * dot(i, np) * np;
