@@ -98,9 +98,10 @@ struct BeamOptions {
     float lod_error_px = 1.0f;
     // Bump-mapped mirrors (§4.3.2): the paper bounds each beam's perturbed rays by one angle δ over its whole BT
     // triangle, which grows the bounds fast (whole bases from δ ≈ 10° in a room-sized scene). Split on: a beam is
-    // cut into sub-beams (k x k per BT triangle, k up to 16, legs of at least 4 atlas texels) whose rays are a C0
-    // field fitted to the map's normals over their texels, perturbed by at most bump_split_degrees (twice the
-    // texels' spread about their mean normal) — bounded overdraw at any δ. Off: the paper's one δ per beam.
+    // cut into sub-beams (k x k per BT triangle, k up to 16, legs of at least 4 atlas texels), each the C0 beam
+    // through the perturbed rays at its corners, k the coarsest whose rays stay within bump_split_degrees of that
+    // field over every texel (measured each frame) — overdraw that grows slowly with δ. Off: the paper's one δ per
+    // beam.
     bool bump_split = true;
     float bump_split_degrees = 2.0f;
 };

@@ -4,8 +4,8 @@
 // the beam pass casts there. ω comes from the pixel centre exactly as beam_fragment.glsl computes it; the C0 ray,
 // smooth normal, tangent and texture coordinate are interpolated over the BT triangle with it; the normal map is
 // sampled there (level 0, filtered here from texelFetch exactly as engine/scene/normal_map.cpp's sample_texture does
-// on the CPU, in float: the hardware's filtering rounds to 8 bits on some devices, which the CPU's bounds of these
-// rays could not see) and the C0 ray turned to the reflection about the perturbed normal (shared/bump.glsl). δ of the
+// on the CPU, in float: a sampler filters at the device's own precision, which the CPU's δ of these rays could
+// not follow) and the C0 ray turned to the reflection about the perturbed normal (shared/bump.glsl). δ of the
 // beam (engine/bt/bt_bump.cpp, engine/render/bump_beams.cpp) bounds the turn from above.
 #include "shared/bindings.h"
 #include "shared/bump.glsl"
