@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -145,6 +146,8 @@ struct BeamRenderer::Impl {
     // The level being rendered: per region (tree beam) its sub-beams in the batch, [first, first + count) (count 0:
     // drawn whole).
     std::vector<uint32_t> sub_first, sub_count;
+    // Per region: a split beam's cone of all its rays (append_sub_beams' `parent`), which culls for its sub-beams.
+    std::vector<glsl::BeamInfo> sub_parent;
 
     Status build_mirrors();
     // Packs every mirror's BT mesh and candidate lists into the composite's buffers (fine, bt_vertices,
@@ -416,6 +419,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     struct ClusterTest {
         const glsl::BeamInfo* beam;
         const std::vector<Cluster>* clusters;
+        const uint8_t* parent = nullptr;  // a sub-beam's: its beam's verdicts (parent_clusters)
         size_t index = SIZE_MAX;
         bool reachable = false;
         size_t rejected = 0;  // triangles of the ranges asked about that lay in rejected clusters
@@ -424,7 +428,8 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
                 index = t / kCluster;
                 const Cluster& c = (*clusters)[index];
                 const glm::vec3 centre = 0.5f * (c.lo + c.hi);
-                reachable = glsl::beam_may_reach(*beam, centre, glm::length(c.hi - centre)) &&
+                reachable = (!parent || parent[index] != 0) &&
+                            glsl::beam_may_reach(*beam, centre, glm::length(c.hi - centre)) &&
                             !glsl::beam_box_empty(*beam, c.lo, c.hi);
             }
             if (!reachable) ++rejected;
@@ -465,13 +470,14 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         FrameGeometry::Range own;    // its reflector's full triangles
         const glsl::BeamInfo* info;  // the beam's, or one of its sub-beams' (bump_split)
         uint32_t region;             // the batch beam the draws render
+        const uint8_t* parent = nullptr;  // a sub-beam's: per cluster, whether its beam's rays can reach it
     };
     auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull,
                          size_t& cluster_rejected) {
         const TreeBeam& tb = *job.beam;
         const uint32_t region = job.region;
         const glsl::BeamInfo& info = *job.info;
-        ClusterTest cluster{&info, &clusters};
+        ClusterTest cluster{&info, &clusters, job.parent};
         // Its cluster first, then the triangle's own sphere and facing.
         auto reachable = [&](uint32_t t) {
             const glsl::ShadeTriangle& st = shade_triangles[t];
@@ -502,6 +508,8 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         // drawn, not even inside a run (where it could be hit at t ≈ 0 like the base's own).
         const SelfReach self = self_reach(tb);
         emit_runs(draws, region, own_first, own_range.end, own_sides(tb, frame), [&](uint32_t t) {
+            // Out of reach: never drawn, so no run need hold it (and its cluster's verdict costs the least).
+            if (!cluster(t)) return 2;
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
@@ -511,6 +519,39 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         });
         cluster_rejected += cluster.rejected;
     };
+    // Split beams (bump sub-beams): the clusters the cone of all their rays can reach, once for their sub-beams.
+    std::vector<const TreeBeam*> split;
+    for (int b : tree.render_order) {
+        const TreeBeam& tb = tree.beams[size_t(b)];
+        if (tb.level == level && !sub_count.empty() && sub_count[size_t(tb.region)] > 0) split.push_back(&tb);
+    }
+    std::vector<std::vector<uint8_t>> parent_clusters(sub_count.size());
+    const size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    {
+        std::atomic<size_t> next{0};
+        auto work = [&] {
+            for (size_t i = next++; i < split.size(); i = next++) {
+                const TreeBeam& tb = *split[i];
+                std::vector<uint8_t>& verdicts = parent_clusters[size_t(tb.region)];
+                verdicts.assign(clusters.size(), 0);
+                const glsl::BeamInfo& parent = sub_parent[size_t(tb.region)];
+                const auto test = [&](uint32_t t) {
+                    const Cluster& c = clusters[t / kCluster];
+                    const glm::vec3 centre = 0.5f * (c.lo + c.hi);
+                    verdicts[t / kCluster] = glsl::beam_may_reach(parent, centre, glm::length(c.hi - centre)) ? 1 : 0;
+                };
+                for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())])
+                    for (uint32_t t = r.first; t < r.end; t = (t / kCluster + 1) * kCluster) test(t);
+                const FrameGeometry::Range own = geometry.range(size_t(tb.draw), 0);
+                for (uint32_t t = own.first; t < own.end; t = (t / kCluster + 1) * kCluster) test(t);
+            }
+        };
+        const size_t threads = split.size() < 8 ? 1 : hw;
+        std::vector<std::thread> pool;
+        for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+        work();
+        for (std::thread& th : pool) th.join();
+    }
     // Beams split over the cores, the draws joined in the tree's order afterwards.
     std::vector<Job> order;
     for (int b : tree.render_order) {
@@ -521,10 +562,10 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         if (subs == 0) order.push_back({&tb, own, &tb.info, uint32_t(tb.region)});
         for (uint32_t k = 0; k < subs; ++k) {
             const uint32_t i = sub_first[size_t(tb.region)] + k;
-            order.push_back({&tb, own, &batch.beams[i], i});
+            order.push_back({&tb, own, &batch.beams[i], i, parent_clusters[size_t(tb.region)].data()});
         }
     }
-    const size_t threads = order.size() < 16 ? 1 : std::max(1u, std::thread::hardware_concurrency());
+    const size_t threads = order.size() < 16 ? 1 : hw;
     std::vector<std::vector<BeamBatch::Draw>> draws(threads);
     std::vector<size_t> after_object_cull(threads, 0), cluster_rejected(threads, 0);
     auto work = [&](size_t t) {
@@ -853,37 +894,64 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
     const BeamLevel& lv = tree.levels.at(size_t(level - 1));
     sub_first.assign(size_t(lv.count), 0);
     sub_count.assign(size_t(lv.count), 0);
+    sub_parent.assign(size_t(lv.count), glsl::BeamInfo{});
     if (!bump_pass) return ok();
-    SubBeams subs;
-    std::vector<glsl::BumpBeam> records;
-    std::vector<int> maps, sub_maps;
-    const float target = options.bump_split_degrees * 0.017453293f;
+    struct Mapped {
+        const TreeBeam* tb;
+        BumpSurface surface;
+        int normal_texture;
+        SubBeams subs;
+    };
+    std::vector<Mapped> mapped;
     for (int k = 0; k < lv.count; ++k) {
         const TreeBeam& tb = tree.beams[size_t(lv.first + k)];
         if ((tb.info.info.y & NLBT_BEAM_FLAG_MAPPED) == 0u) continue;
         const DrawItem& d = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({d.mesh, d.primitive})];
         const SceneTexture& tex = scene->textures[size_t(mp.normal_texture)];
-        const BumpSurface surface{&mp.bt, &mp.bump, &d, mp.normal_scale, &scene->images[size_t(tex.image)], &tex};
-        const glsl::BeamRegion& r = batch.regions[size_t(tb.region)];
-        ++st.bump_beams;
-        if (!options.bump_split) {
-            records.push_back(whole_bump_record(tb, r, surface, uint32_t(tb.region)));
-            maps.push_back(mp.normal_texture);
-            continue;
-        }
-        const size_t before = subs.records.size();
-        sub_first[size_t(tb.region)] = uint32_t(batch.beams.size() + before);
-        append_sub_beams(tb, r, surface, target, lv.atlas.leg, sub_first[size_t(tb.region)], subs);
-        sub_count[size_t(tb.region)] = uint32_t(subs.records.size() - before);
-        sub_maps.insert(sub_maps.end(), subs.records.size() - before, mp.normal_texture);
+        mapped.push_back({&tb, {&mp.bt, &mp.bump, &d, mp.normal_scale, &scene->images[size_t(tex.image)], &tex},
+                          mp.normal_texture, {}});
     }
-    st.bump_sub_beams += subs.beams.size();
-    batch.beams.insert(batch.beams.end(), subs.beams.begin(), subs.beams.end());
-    batch.regions.insert(batch.regions.end(), subs.regions.begin(), subs.regions.end());
-    records.insert(records.end(), subs.records.begin(), subs.records.end());
-    maps.insert(maps.end(), sub_maps.begin(), sub_maps.end());
+    st.bump_beams += mapped.size();
+    std::vector<glsl::BumpBeam> records;
+    std::vector<int> maps;
+    if (!options.bump_split) {
+        for (const Mapped& m : mapped) {
+            records.push_back(whole_bump_record(*m.tb, batch.regions[size_t(m.tb->region)], m.surface,
+                                                uint32_t(m.tb->region)));
+            maps.push_back(m.normal_texture);
+        }
+    } else {
+        // Each beam's sub-beams on its own (a pass over its region's texels), over the cores; then numbered in
+        // order after the level's beams.
+        const float target = options.bump_split_degrees * 0.017453293f;
+        std::atomic<size_t> next{0};
+        auto work = [&] {
+            for (size_t i = next++; i < mapped.size(); i = next++) {
+                Mapped& m = mapped[i];
+                append_sub_beams(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, target, lv.atlas.leg, 0,
+                                 m.subs, &sub_parent[size_t(m.tb->region)]);
+            }
+        };
+        const size_t threads = mapped.size() < 8 ? 1 : std::max(1u, std::thread::hardware_concurrency());
+        std::vector<std::thread> pool;
+        for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+        work();
+        for (std::thread& th : pool) th.join();
+        for (Mapped& m : mapped) {
+            const uint32_t first = uint32_t(batch.beams.size());
+            sub_first[size_t(m.tb->region)] = first;
+            sub_count[size_t(m.tb->region)] = uint32_t(m.subs.beams.size());
+            for (size_t j = 0; j < m.subs.records.size(); ++j) m.subs.records[j].owner.x = float(first + uint32_t(j));
+            batch.beams.insert(batch.beams.end(), m.subs.beams.begin(), m.subs.beams.end());
+            batch.regions.insert(batch.regions.end(), m.subs.regions.begin(), m.subs.regions.end());
+            records.insert(records.end(), m.subs.records.begin(), m.subs.records.end());
+            maps.insert(maps.end(), m.subs.records.size(), m.normal_texture);
+            st.bump_sub_beams += m.subs.beams.size();
+        }
+    }
     if (records.empty()) return ok();
+    if (getenv("NLBT_SKIPDIR")) return ok();
     return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBeams});
 }
 

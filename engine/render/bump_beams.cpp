@@ -82,6 +82,29 @@ constexpr float kOwnedTolerance = 1e-3f;
 // associated differently, float texel coordinates): ~1e-5 at a steep 2048-texel map.
 constexpr float kDeltaMargin = 5e-4f;
 
+// Gives `info` the Eq. 6 cone of the rays visit(f) passes to f (unit or not, from origins on its base): around their
+// mean, as wide as the widest plus kDeltaMargin, its apex behind the base as for any cone, where that is narrower
+// than its own (or it has none). Returns whether it did.
+template <typename Visit>
+bool fit_ray_cone(glsl::BeamInfo& info, Visit&& visit) {
+    glm::vec3 mean(0.0f);
+    visit([&](glm::vec3 ray) { mean += glm::normalize(ray); });
+    if (!(glm::length(mean) > 0.0f)) return false;
+    const glm::vec3 axis = glm::normalize(mean);
+    float cosine = 1.0f;
+    visit([&](glm::vec3 ray) { cosine = std::min(cosine, glm::dot(glm::normalize(ray), axis)); });
+    const float theta = std::max(std::acos(std::clamp(cosine, -1.0f, 1.0f)) + kDeltaMargin, 1e-3f);
+    const bool wide = (info.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u;
+    if (!(theta < 1.5f) || (!wide && theta >= info.cone_apex.w)) return false;
+    const glm::vec3 pg = (glm::vec3(info.base[0]) + glm::vec3(info.base[1]) + glm::vec3(info.base[2])) / 3.0f;
+    float radius = 0.0f;
+    for (int q = 0; q < 3; ++q) radius = std::max(radius, glm::length(glm::vec3(info.base[q]) - pg));
+    info.cone_axis = glm::vec4(axis, std::cos(theta));
+    info.cone_apex = glm::vec4(pg - axis * (radius * 1.001f / std::sin(theta)), theta);
+    info.info.y &= ~NLBT_BEAM_FLAG_WIDE_CONE;
+    return true;
+}
+
 }  // namespace
 
 glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
@@ -92,7 +115,8 @@ glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& reg
 }
 
 int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
-                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out) {
+                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out,
+                     glsl::BeamInfo* parent) {
     const Corners c = corners_of(tb, surface);
     const glm::vec2 r[3] = {{region.p12.x, region.p12.y}, {region.p12.z, region.p12.w}, {region.p3.x, region.p3.y}};
     const auto at = [&](glm::vec3 w) { return w.x * r[0] + w.y * r[1] + w.z * r[2]; };
@@ -122,6 +146,17 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
                 if (std::min({v.x, v.y, v.z}) >= -kOwnedTolerance) visit(glm::vec3(ray), v);
             }
     };
+
+    if (parent) {
+        *parent = tb.info;
+        parent->sides[0] = parent->sides[1] = parent->sides[2] = glm::vec4(0.0f);
+        parent->info.y |= NLBT_BEAM_FLAG_NO_CONE;  // its cone's test alone
+        parent->info.y |= NLBT_BEAM_FLAG_WIDE_CONE;
+        fit_ray_cone(*parent, [&](auto&& f) {
+            for (const glm::vec4& ray : rays)
+                if (ray.w != 0.0f) f(glm::vec3(ray));
+        });
+    }
 
     int finest = 0;
     while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= 4) ++finest;
@@ -174,29 +209,9 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
         s.beam.bump = glm::vec4(s.delta, 0.0f, 0.0f, 0.0f);
         glsl::BeamInfo info = glsl::beam_prepare(s.beam);
         const glm::vec2 a = at(w[0]), b = at(w[1]), e = at(w[2]);
-        // The Eq. 6 cone of the rays themselves, which the CPU knows: around their mean, as wide as the widest (a
-        // margin for rounding), its apex behind the base as for any cone. Culling keeps working where the rays
-        // graze the base plane and no extremal cone holds them (NLBT_BEAM_FLAG_NO_CONE: whole bases).
-        glm::vec3 mean(0.0f);
-        owned(a, b, e, [&](glm::vec3 ray, glm::vec3) { mean += glm::normalize(ray); });
-        if (glm::length(mean) > 0.0f) {
-            const glm::vec3 axis = glm::normalize(mean);
-            float cosine = 1.0f;
-            owned(a, b, e,
-                  [&](glm::vec3 ray, glm::vec3) { cosine = std::min(cosine, glm::dot(glm::normalize(ray), axis)); });
-            const float theta = std::acos(std::clamp(cosine, -1.0f, 1.0f)) + kDeltaMargin;
-            const bool wide = (info.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u;
-            if (theta < 1.5f && (wide || theta < info.cone_apex.w)) {
-                const glm::vec3 pg =
-                    (glm::vec3(info.base[0]) + glm::vec3(info.base[1]) + glm::vec3(info.base[2])) / 3.0f;
-                float radius = 0.0f;
-                for (int q = 0; q < 3; ++q) radius = std::max(radius, glm::length(glm::vec3(info.base[q]) - pg));
-                const float t = std::max(theta, 1e-3f);
-                info.cone_axis = glm::vec4(axis, std::cos(t));
-                info.cone_apex = glm::vec4(pg - axis * (radius * 1.001f / std::sin(t)), t);
-                info.info.y &= ~NLBT_BEAM_FLAG_WIDE_CONE;
-            }
-        }
+        // The Eq. 6 cone of the rays themselves, which the CPU knows: culling keeps working where the rays graze
+        // the base plane and no extremal cone holds them (NLBT_BEAM_FLAG_NO_CONE: whole bases).
+        fit_ray_cone(info, [&](auto&& f) { owned(a, b, e, [&](glm::vec3 ray, glm::vec3) { f(ray); }); });
         SurfacePoint p[3];
         for (int q = 0; q < 3; ++q) p[q] = point_at(tb, c, w[q], false);
         const uint32_t index = first_index + uint32_t(sub);

@@ -46,7 +46,12 @@ struct SubBeams {
 // rounding), plus a margin for that rounding. Where the map is smooth at the sub-beam's scale the fit's error is of
 // second order in its size: a sub-beam a tenth of a bump wide is perturbed by a fraction of a degree, where the
 // map's own tilt turns rays by up to twice its angle.
+//
+// `parent` (optional): tb's BeamInfo with only a cone test left (NLBT_BEAM_FLAG_NO_CONE), the Eq. 6 cone of all its
+// region's texel rays (NLBT_BEAM_FLAG_WIDE_CONE where they spread too far): whatever it cannot reach, none of the
+// sub-beams can.
 int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
-                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out);
+                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out,
+                     glsl::BeamInfo* parent = nullptr);
 
 }  // namespace nlbt

@@ -1,8 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Bump directions (§4.3.2, "C0 followed by standard bump mapping"): per atlas texel of a normal-mapped beam, the ray
-// the beam pass casts there. ω comes from the pixel centre exactly as beam_fragment.glsl computes it; the C0 ray,
-// smooth normal, tangent and texture coordinate are interpolated over the BT triangle with it; the normal map is
+// the beam pass casts there. The C0 ray, smooth normal, tangent and texture coordinate are interpolated over the BT
+// triangle; the normal map is
 // sampled there (level 0, filtered here from texelFetch exactly as engine/scene/normal_map.cpp's sample_texture does
 // on the CPU, in float: a sampler filters at the device's own precision, which the CPU's δ of these rays could
 // not follow) and the C0 ray turned to the reflection about the perturbed normal (shared/bump.glsl). δ of the
@@ -11,7 +11,6 @@
 #include "shared/bump.glsl"
 #include "shared/beam_ray.glsl"
 
-layout(std430, NLBT_SET_BINDING(NLBT_SLOT_BUMP_BEAMS)) readonly buffer Beams { BumpBeam beams[]; };
 layout(NLBT_SET_BINDING(NLBT_SLOT_NORMAL_MAP)) uniform sampler2D normal_map;
 
 // x: the group's first beam (the vertex stage's); y, z: the map's wrap modes along u and v (WrapMode: 0 repeat, 1 clamp
@@ -50,20 +49,22 @@ vec3 sample_map(vec2 uv) {
     return mix(top, bottom, a.y);
 }
 
-layout(location = 0) flat in uint v_beam;
+// The beam's values interpolated by the rasterizer (the vertex stage gives each grown corner the linear extension of
+// the triangle's): the same as the CPU's at the texel centre's ω up to rounding, which the CPU's δ margin holds. One
+// load of the beam per corner instead of per texel.
+layout(location = 0) in vec3 v_omega;
+layout(location = 1) in vec3 v_dir;
+layout(location = 2) in vec3 v_normal;
+layout(location = 3) in vec3 v_tangent;
+layout(location = 4) in vec2 v_uv;
+layout(location = 5) flat in vec3 v_beam;  // x: handedness, y: normal scale, z: owner
 layout(location = 0) out vec4 out_direction;
 
 void main() {
-    const BumpBeam b = beams[v_beam];
-    const vec3 w = beam_omega_2d(gl_FragCoord.xy, b.p12.xy, b.p12.zw, b.p3.xy);
     // The texels whose centres lie in the triangle (a hair of tolerance: on a shared edge the later draw owns it).
-    if (min(min(w.x, w.y), w.z) < -1e-4) discard;
-    const vec3 d = w.x * b.dirs[0].xyz + w.y * b.dirs[1].xyz + w.z * b.dirs[2].xyz;
-    const vec3 n = normalize(w.x * b.normals[0].xyz + w.y * b.normals[1].xyz + w.z * b.normals[2].xyz);
-    const vec3 t = w.x * b.tangents[0].xyz + w.y * b.tangents[1].xyz + w.z * b.tangents[2].xyz;
-    const vec2 uv = w.x * b.uv01.xy + w.y * b.uv01.zw + w.z * b.uv2.xy;
-    const vec3 ts = bump_decode(sample_map(uv), b.p3.z);
-    const vec4 frame_t = vec4(t, b.tangents[0].w);
-    const vec3 np = bump_perturb_normal(n, frame_t, ts);
-    out_direction = vec4(bump_reflect(d, n, np), b.owner.x);
+    if (min(min(v_omega.x, v_omega.y), v_omega.z) < -1e-4) discard;
+    const vec3 n = normalize(v_normal);
+    const vec3 ts = bump_decode(sample_map(v_uv), v_beam.y);
+    const vec3 np = bump_perturb_normal(n, vec4(v_tangent, v_beam.x), ts);
+    out_direction = vec4(bump_reflect(v_dir, n, np), v_beam.z);
 }
