@@ -56,13 +56,15 @@ nlohmann::json beam_stats_json(const BeamFrameStats& s) {
               {"cull", s.ms.cull},
               {"beams", s.ms.beams},
               {"bounds", s.ms.bounds},
+              {"bump", s.ms.bump},
               {"shade", s.ms.shade},
               {"composite", s.ms.composite},
               {"total", s.ms.total}}},
             // GPU execution of the stages' submissions (timestamps); null where the device has none.
             {"gpu_ms", s.gpu_timed ? nlohmann::json{{"beams", s.gpu_ms.beams},
                                                     {"shade", s.gpu_ms.shade},
-                                                    {"composite", s.gpu_ms.composite}}
+                                                    {"composite", s.gpu_ms.composite},
+                                                    {"bump", s.gpu_ms.bump}}
                                    : nlohmann::json(nullptr)}};
 }
 

@@ -24,8 +24,8 @@ constexpr uint32_t kModes[] = {NLBT_BOUND_PAPER, NLBT_BOUND_HOU, NLBT_BOUND_TIGH
 // Sums over the timed frames of one mode.
 struct ModeTotals {
     std::unique_ptr<BeamRenderer> renderer;
-    double wall_ms = 0, tree = 0, cull = 0, beams = 0, bounds = 0, shade = 0, composite = 0, total = 0;
-    double gpu_beams = 0, gpu_shade = 0, gpu_composite = 0;
+    double wall_ms = 0, tree = 0, cull = 0, beams = 0, bounds = 0, bump = 0, shade = 0, composite = 0, total = 0;
+    double gpu_beams = 0, gpu_shade = 0, gpu_composite = 0, gpu_bump = 0;
     bool gpu_timed = true;
     double beam_count = 0, scene_triangles = 0, pairs_drawn = 0, pairs_before_cull = 0, fragments = 0, covered = 0;
     std::vector<double> beams_per_level;  // summed per level
@@ -33,9 +33,11 @@ struct ModeTotals {
 
     void add(const BeamFrameStats& s, double wall) {
         wall_ms += wall;
-        tree += s.ms.tree, cull += s.ms.cull, beams += s.ms.beams, bounds += s.ms.bounds, shade += s.ms.shade;
+        tree += s.ms.tree, cull += s.ms.cull, beams += s.ms.beams, bounds += s.ms.bounds, bump += s.ms.bump,
+            shade += s.ms.shade;
         composite += s.ms.composite, total += s.ms.total;
         gpu_beams += s.gpu_ms.beams, gpu_shade += s.gpu_ms.shade, gpu_composite += s.gpu_ms.composite;
+        gpu_bump += s.gpu_ms.bump;
         gpu_timed = gpu_timed && s.gpu_timed;
         beam_count += double(s.beams), scene_triangles += double(s.scene_triangles);
         pairs_drawn += double(s.pairs_drawn), pairs_before_cull += double(s.pairs_before_cull);
@@ -55,6 +57,7 @@ struct ModeTotals {
                   {"cull", cull / n},
                   {"beams", beams / n},
                   {"bounds", bounds / n},
+                  {"bump", bump / n},
                   {"shade", shade / n},
                   {"composite", composite / n},
                   {"total", total / n},
@@ -62,7 +65,8 @@ struct ModeTotals {
                 // GPU execution of the stages' submissions (timestamps); null where the device has none.
                 {"gpu_ms", gpu_timed ? nlohmann::json{{"beams", gpu_beams / n},
                                                       {"shade", gpu_shade / n},
-                                                      {"composite", gpu_composite / n}}
+                                                      {"composite", gpu_composite / n},
+                                                      {"bump", gpu_bump / n}}
                                      : nlohmann::json(nullptr)},
                 {"beams", beam_count / n},
                 {"beams_per_level", per_level},

@@ -111,7 +111,7 @@ struct BeamRenderer::Impl {
     std::unique_ptr<PairPipeline> pairs;
     std::unique_ptr<AtlasShadePass> shade;
     // GPU time of the beam pass, atlas shading and composite (null without timestamps).
-    enum TimedStage : uint32_t { kTimedBeams, kTimedShade, kTimedComposite, kTimedStages };
+    enum TimedStage : uint32_t { kTimedBeams, kTimedShade, kTimedComposite, kTimedBump, kTimedStages };
     std::unique_ptr<gpu::GpuTimer> timer;
     std::vector<MirrorPrimitive> mirrors;
     std::map<std::pair<int, int>, size_t> mirror_of;               // (mesh, primitive) → mirrors index
@@ -467,9 +467,9 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     };
     struct Job {
         const TreeBeam* beam;
-        FrameGeometry::Range own;    // its reflector's full triangles
-        const glsl::BeamInfo* info;  // the beam's, or one of its sub-beams' (bump_split)
-        uint32_t region;             // the batch beam the draws render
+        FrameGeometry::Range own;         // its reflector's full triangles
+        const glsl::BeamInfo* info;       // the beam's, or one of its sub-beams' (bump_split)
+        uint32_t region;                  // the batch beam the draws render
         const uint8_t* parent = nullptr;  // a sub-beam's: per cluster, whether its beam's rays can reach it
     };
     auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull,
@@ -739,7 +739,9 @@ Status BeamRenderer::Impl::render_level(const BeamTree& tree, int level, const S
         batch.beams[size_t(tb.region)] = tb.info;
         batch.regions[size_t(tb.region)] = beam_region(lv.atlas.regions[size_t(tb.region)]);
     }
+    const auto t_bump = Clock::now();
     NLBT_TRY(bump_directions(tree, level, frame, batch, st));
+    st.ms.bump += ms_since(t_bump);
     // The tree culls whole objects; within the objects a beam keeps, single triangles are culled by the same
     // test on their own bounding spheres (a floor is one object that every beam sees, yet each beam sees only
     // a few of its triangles): on the GPU by the pair pipeline, else here.
@@ -909,16 +911,18 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
         const DrawItem& d = frame.draws[size_t(tb.draw)];
         const MirrorPrimitive& mp = mirrors[mirror_of.at({d.mesh, d.primitive})];
         const SceneTexture& tex = scene->textures[size_t(mp.normal_texture)];
-        mapped.push_back({&tb, {&mp.bt, &mp.bump, &d, mp.normal_scale, &scene->images[size_t(tex.image)], &tex},
-                          mp.normal_texture, {}});
+        mapped.push_back({&tb,
+                          {&mp.bt, &mp.bump, &d, mp.normal_scale, &scene->images[size_t(tex.image)], &tex},
+                          mp.normal_texture,
+                          {}});
     }
     st.bump_beams += mapped.size();
     std::vector<glsl::BumpBeam> records;
     std::vector<int> maps;
     if (!options.bump_split) {
         for (const Mapped& m : mapped) {
-            records.push_back(whole_bump_record(*m.tb, batch.regions[size_t(m.tb->region)], m.surface,
-                                                uint32_t(m.tb->region)));
+            records.push_back(
+                whole_bump_record(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, uint32_t(m.tb->region)));
             maps.push_back(m.normal_texture);
         }
     } else {
@@ -929,8 +933,8 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
         auto work = [&] {
             for (size_t i = next++; i < mapped.size(); i = next++) {
                 Mapped& m = mapped[i];
-                append_sub_beams(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, target, lv.atlas.leg, 0,
-                                 m.subs, &sub_parent[size_t(m.tb->region)]);
+                append_sub_beams(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, target, lv.atlas.leg, 0, m.subs,
+                                 &sub_parent[size_t(m.tb->region)]);
             }
         };
         const size_t threads = mapped.size() < 8 ? 1 : std::max(1u, std::thread::hardware_concurrency());
@@ -952,7 +956,7 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
     }
     if (records.empty()) return ok();
     if (getenv("NLBT_SKIPDIR")) return ok();
-    return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBeams});
+    return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBump});
 }
 
 Status BeamRenderer::Impl::upload_children(const BeamTree& tree, int level) {
@@ -1242,6 +1246,7 @@ Status BeamRenderer::Impl::draw_frame(const SceneFrame& frame, int width, int he
                         f.gpu_ms.beams = gpu[Impl::kTimedBeams];
                         f.gpu_ms.shade = gpu[Impl::kTimedShade];
                         f.gpu_ms.composite = gpu[Impl::kTimedComposite];
+                        f.gpu_ms.bump = gpu[Impl::kTimedBump];
                         f.gpu_timed = true;
                     });
     }

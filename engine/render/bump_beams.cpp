@@ -105,6 +105,43 @@ bool fit_ray_cone(glsl::BeamInfo& info, Visit&& visit) {
     return true;
 }
 
+// Gives `info` side planes (BeamInfo::sides, as beam_side_planes builds them from extremal directions) from the rays
+// visit(f) passes to f: through each base edge, leaning out as far as the widest ray (each allowed kDeltaMargin of
+// turn), moved out by the texels' tolerance beyond the base. None where a ray leaves along or below the base plane.
+template <typename Visit>
+void fit_side_planes(glsl::BeamInfo& info, Visit&& visit) {
+    const glm::vec3 nb(info.normal);
+    const glm::vec3 p[3] = {glm::vec3(info.base[0]), glm::vec3(info.base[1]), glm::vec3(info.base[2])};
+    const float size = std::max({glm::length(p[1] - p[0]), glm::length(p[2] - p[1]), glm::length(p[0] - p[2])});
+    glm::vec4 sides[3];
+    for (int e = 0; e < 3; ++e) {
+        const glm::vec3 pi = p[e], pj = p[(e + 1) % 3], pk = p[(e + 2) % 3];
+        glm::vec3 u = glm::cross(pj - pi, nb);
+        if (glm::dot(u, pk - pi) > 0.0f) u = -u;
+        if (!(glm::length(u) > 0.0f)) return;
+        u = glm::normalize(u);
+        // The widest lean: the largest angle of a ray from nb towards u in the (u, nb) plane (the largest x / z), plus
+        // the most the margin can add to any (it turns that angle by at most the margin over the projection's length).
+        float slope = -INFINITY, proj2 = INFINITY;
+        bool below = false;
+        visit([&](glm::vec3 ray) {
+            const glm::vec3 r = glm::normalize(ray);
+            const float x = glm::dot(u, r), z = glm::dot(nb, r);
+            if (!(z > 0.0f)) below = true;
+            slope = std::max(slope, x / z);
+            proj2 = std::min(proj2, x * x + z * z);
+        });
+        if (below || !(proj2 > 1e-12f) || !std::isfinite(slope)) return;
+        const float lean = std::atan(slope) + kDeltaMargin / std::sqrt(proj2);
+        if (!(lean < 1.5f)) return;
+        const glm::vec3 n = glm::normalize(u - std::tan(lean) * nb);
+        float w = -INFINITY;
+        for (int q = 0; q < 3; ++q) w = std::max(w, glm::dot(n, p[q]));
+        sides[e] = glm::vec4(n, w + 2.0f * kOwnedTolerance * size);
+    }
+    for (int e = 0; e < 3; ++e) info.sides[e] = sides[e];
+}
+
 }  // namespace
 
 glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
@@ -121,7 +158,7 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
     const glm::vec2 r[3] = {{region.p12.x, region.p12.y}, {region.p12.z, region.p12.w}, {region.p3.x, region.p3.y}};
     const auto at = [&](glm::vec3 w) { return w.x * r[0] + w.y * r[1] + w.z * r[2]; };
 
-    // The region's texel centres and their rays, once: every level's sub-beams own some of them.
+    // The region's texel centres and their unit rays, once: every level's sub-beams own some of them.
     const glm::vec2 lo = glm::min(glm::min(r[0], r[1]), r[2]), hi = glm::max(glm::max(r[0], r[1]), r[2]);
     const int x0 = int(std::floor(lo.x)) - 1, y0 = int(std::floor(lo.y)) - 1;
     const int gw = int(std::ceil(hi.x)) - x0 + 1, gh = int(std::ceil(hi.y)) - y0 + 1;
@@ -131,20 +168,32 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
             const glm::vec2 centre(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f);
             const glm::vec3 w = glsl::beam_omega_2d(centre, r[0], r[1], r[2]);
             if (std::min({w.x, w.y, w.z}) < -kOwnedTolerance) continue;
-            rays[size_t(y) * size_t(gw) + size_t(x)] = glm::vec4(texel_ray(point_at(tb, c, w, false), surface), 1.0f);
+            const glm::vec3 ray = texel_ray(point_at(tb, c, w, false), surface);
+            if (glm::length(ray) > 0.0f)
+                rays[size_t(y) * size_t(gw) + size_t(x)] = glm::vec4(glm::normalize(ray), 1.0f);
         }
-    // visit(ray, ω) for the texel centres that the sub-triangle a, b, e of the region may own.
+    // visit(ray, ω) for the texel centres that the sub-triangle a, b, e of the region may own (ω ≥ −tolerance; ω
+    // affine in the centre, stepped along rows: rounding far below the tolerance).
     const auto owned = [&](glm::vec2 a, glm::vec2 b, glm::vec2 e, auto&& visit) {
+        const glm::vec2 ea = a - e, eb = b - e;
+        const float det = ea.x * eb.y - ea.y * eb.x;
+        if (!(std::abs(det) > 0.0f)) return;
+        // (v.x, v.y) = M (p − e), M the inverse of the columns ea, eb.
+        const glm::vec2 mx(eb.y / det, -eb.x / det), my(-ea.y / det, ea.x / det);
         const glm::vec2 slo = glm::min(glm::min(a, b), e), shi = glm::max(glm::max(a, b), e);
         const int ya = std::max(int(std::floor(slo.y)) - 1 - y0, 0), yb = std::min(int(std::ceil(shi.y)) - y0, gh - 1);
         const int xa = std::max(int(std::floor(slo.x)) - 1 - x0, 0), xb = std::min(int(std::ceil(shi.x)) - x0, gw - 1);
-        for (int y = ya; y <= yb; ++y)
-            for (int x = xa; x <= xb; ++x) {
+        const glm::vec2 step(mx.x, my.x);  // d(v.x, v.y) / dx
+        for (int y = ya; y <= yb; ++y) {
+            const glm::vec2 q = glm::vec2(float(x0 + xa) + 0.5f, float(y0 + y) + 0.5f) - e;
+            glm::vec2 v(glm::dot(mx, q), glm::dot(my, q));
+            for (int x = xa; x <= xb; ++x, v += step) {
                 const glm::vec4& ray = rays[size_t(y) * size_t(gw) + size_t(x)];
                 if (ray.w == 0.0f) continue;
-                const glm::vec3 v = glsl::beam_omega_2d(glm::vec2(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f), a, b, e);
-                if (std::min({v.x, v.y, v.z}) >= -kOwnedTolerance) visit(glm::vec3(ray), v);
+                const glm::vec3 w(v.x, v.y, 1.0f - v.x - v.y);
+                if (std::min({w.x, w.y, w.z}) >= -kOwnedTolerance) visit(glm::vec3(ray), w);
             }
+        }
     };
 
     if (parent) {
@@ -160,69 +209,86 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
 
     int finest = 0;
     while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= 4) ++finest;
+    // A sub-triangle (barycentric corners in the BT triangle, wound like it) as a C0 beam through the texel rays at
+    // its corners, prepared with δ = 0 (the clamped field the bounds use), and its δ over the texels it may own.
     struct Sub {
+        glm::vec3 w[3];
         glsl::Beam beam{};
-        glsl::BeamInfo info{};  // prepared with δ = 0: the clamped C0 field that the bounds use
+        glsl::BeamInfo info{};
         float delta = 0.0f;
     };
-    std::vector<Sub> subs;
-    int level = 0;
-    for (;; ++level) {
-        const int k = BtBump::split_k(level);
-        subs.assign(size_t(k * k), Sub{});
-        float largest = 0.0f;
-        for (int sub = 0; sub < k * k; ++sub) {
-            glm::vec3 w[3];
-            split_corners(k, sub, w);
-            Sub& s = subs[size_t(sub)];
-            for (int q = 0; q < 3; ++q) {
-                const SurfacePoint p = point_at(tb, c, w[q], false);
-                s.beam.base[q] = glm::vec4(p.position, 1.0f);
-                s.beam.dirs[q] = glm::vec4(texel_ray(p, surface), 0.0f);
-                s.beam.normals[q] = glm::vec4(glm::normalize(p.normal), 0.0f);
-            }
-            s.beam.kind = glm::uvec4(NLBT_BEAM_BUMP, NLBT_BEAM_MAPPED, 0u, 0u);
-            s.info = glsl::beam_prepare(s.beam);
-            const glm::vec3 d[3] = {glm::vec3(s.info.dirs[0]), glm::vec3(s.info.dirs[1]), glm::vec3(s.info.dirs[2])};
-            // The largest sine between a texel's ray and the field there (the angle stays under 90°, or δ is π).
-            float sine = 0.0f;
-            bool behind = false;
-            owned(at(w[0]), at(w[1]), at(w[2]), [&](glm::vec3 ray, glm::vec3 v) {
-                const glm::vec3 fit = v.x * d[0] + v.y * d[1] + v.z * d[2];
-                const float norms = glm::length(ray) * glm::length(fit);
-                if (!(norms > 0.0f) || glm::dot(ray, fit) <= 0.0f)
-                    behind = true;
-                else
-                    sine = std::max(sine, glm::length(glm::cross(ray, fit)) / norms);
-            });
-            s.delta = behind ? 3.14159265f : std::asin(std::min(sine, 1.0f)) + kDeltaMargin;
-            largest = std::max(largest, s.delta);
+    const auto evaluate = [&](const glm::vec3(&w)[3]) {
+        Sub s;
+        for (int q = 0; q < 3; ++q) {
+            s.w[q] = w[q];
+            const SurfacePoint p = point_at(tb, c, w[q], false);
+            s.beam.base[q] = glm::vec4(p.position, 1.0f);
+            s.beam.dirs[q] = glm::vec4(texel_ray(p, surface), 0.0f);
+            s.beam.normals[q] = glm::vec4(glm::normalize(p.normal), 0.0f);
         }
-        if (largest <= target_radians || level == finest) break;
-    }
+        s.beam.kind = glm::uvec4(NLBT_BEAM_BUMP, NLBT_BEAM_MAPPED, 0u, 0u);
+        s.info = glsl::beam_prepare(s.beam);
+        const glm::vec3 d[3] = {glm::vec3(s.info.dirs[0]), glm::vec3(s.info.dirs[1]), glm::vec3(s.info.dirs[2])};
+        // The largest sine between a texel's (unit) ray and the field there (the angle stays under 90°, or δ is π).
+        float sine2 = 0.0f;
+        bool behind = false;
+        owned(at(w[0]), at(w[1]), at(w[2]), [&](glm::vec3 ray, glm::vec3 v) {
+            const glm::vec3 fit = v.x * d[0] + v.y * d[1] + v.z * d[2];
+            const float fit2 = glm::dot(fit, fit);
+            if (!(fit2 > 0.0f) || glm::dot(ray, fit) <= 0.0f) {
+                behind = true;
+                return;
+            }
+            const glm::vec3 x = glm::cross(ray, fit);
+            sine2 = std::max(sine2, glm::dot(x, x) / fit2);
+        });
+        s.delta = behind ? 3.14159265f : std::asin(std::min(std::sqrt(sine2), 1.0f)) + kDeltaMargin;
+        return s;
+    };
+    // Midpoint subdivision where δ exceeds the target, down to the finest level: the fit's error falls about 4× a
+    // level (second order in the size), so smooth parts of the map stay coarse while steep ones split.
+    std::vector<Sub> subs;
+    int deepest = 0;
+    const auto split = [&](auto&& self, const glm::vec3(&w)[3], int level) -> void {
+        Sub s = evaluate(w);
+        if (s.delta <= target_radians || level >= finest) {
+            deepest = std::max(deepest, level);
+            subs.push_back(s);
+            return;
+        }
+        const glm::vec3 m01 = 0.5f * (w[0] + w[1]), m12 = 0.5f * (w[1] + w[2]), m20 = 0.5f * (w[2] + w[0]);
+        const glm::vec3 children[4][3] = {{w[0], m01, m20}, {m01, w[1], m12}, {m20, m12, w[2]}, {m12, m20, m01}};
+        for (const auto& child : children) self(self, child, level + 1);
+    };
+    const glm::vec3 whole[3] = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
+    split(split, whole, 0);
 
-    const int k = BtBump::split_k(level);
-    for (int sub = 0; sub < k * k; ++sub) {
-        glm::vec3 w[3];
-        split_corners(k, sub, w);
-        Sub& s = subs[size_t(sub)];
+    std::vector<glm::vec3> own_rays;
+    for (size_t i = 0; i < subs.size(); ++i) {
+        Sub& s = subs[i];
         s.beam.bump = glm::vec4(s.delta, 0.0f, 0.0f, 0.0f);
         glsl::BeamInfo info = glsl::beam_prepare(s.beam);
-        const glm::vec2 a = at(w[0]), b = at(w[1]), e = at(w[2]);
+        const glm::vec2 a = at(s.w[0]), b = at(s.w[1]), e = at(s.w[2]);
         // The Eq. 6 cone of the rays themselves, which the CPU knows: culling keeps working where the rays graze
         // the base plane and no extremal cone holds them (NLBT_BEAM_FLAG_NO_CONE: whole bases).
-        fit_ray_cone(info, [&](auto&& f) { owned(a, b, e, [&](glm::vec3 ray, glm::vec3) { f(ray); }); });
+        own_rays.clear();
+        owned(a, b, e, [&](glm::vec3 ray, glm::vec3) { own_rays.push_back(ray); });
+        const auto rays_of = [&](auto&& f) {
+            for (const glm::vec3& ray : own_rays) f(ray);
+        };
+        fit_ray_cone(info, rays_of);
+        // And side planes from them, where the extremal directions gave none (bump beams never have them).
+        if (info.sides[0] == glm::vec4(0.0f)) fit_side_planes(info, rays_of);
         SurfacePoint p[3];
-        for (int q = 0; q < 3; ++q) p[q] = point_at(tb, c, w[q], false);
-        const uint32_t index = first_index + uint32_t(sub);
+        for (int q = 0; q < 3; ++q) p[q] = point_at(tb, c, s.w[q], false);
         out.beams.push_back(info);
         glsl::BeamRegion sr{};
         sr.p12 = glm::vec4(a, b);
         sr.p3 = glm::vec4(e, 0.0f, 0.0f);
         out.regions.push_back(sr);
-        out.records.push_back(record(sr, p, surface.scale, index));
+        out.records.push_back(record(sr, p, surface.scale, first_index + uint32_t(i)));
     }
-    return level;
+    return deepest;
 }
 
 }  // namespace nlbt

@@ -59,12 +59,14 @@ struct BeamFrameStats {
     struct {
         double tree = 0, cull = 0, beams = 0, shade = 0, composite = 0, total = 0;
         double bounds = 0;  // of beams: bounding polygons computed on the CPU (the CPU bound sources)
+        double bump = 0;    // normal-mapped mirrors' beams: sub-beams and their δ, the direction pass's submission
     } ms;
     // GPU execution time of the stages' submissions (timestamps; gpu_timed false where the device has none).
     // A stage's wall time (ms) minus this is what the CPU adds: recording, uploads, bounds, waiting.
     bool gpu_timed = false;
     struct {
         double beams = 0, shade = 0, composite = 0;
+        double bump = 0;  // the direction pass of normal-mapped mirrors' beams (in none of the others)
     } gpu_ms;
 };
 

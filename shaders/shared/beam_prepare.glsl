@@ -305,11 +305,14 @@ NLBT_FN vec4 beam_triangle_sphere(vec3 a, vec3 b, vec3 c) {
 
 NLBT_FN bool beam_may_reach(NLBT_IN(BeamInfo) b, vec3 centre, float radius) {
     if (!beam_cone_meets_sphere(b, centre, radius)) return false;
-    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) != 0u) return true;
     const vec3 p1 = beam_xyz(b.base[0]);
-    const float h = dot(centre - p1, beam_xyz(b.normal));
     const float slack = 1e-5f * (length(p1) + length(centre) + radius);
-    if (h < -(radius + b.offsets.x + slack)) return false;
+    // Without an extremal cone rays may leave below the base plane; side planes (a bump sub-beam's, fitted to its
+    // rays) still hold.
+    if ((b.info.y & NLBT_BEAM_FLAG_NO_CONE) == 0u) {
+        const float h = dot(centre - p1, beam_xyz(b.normal));
+        if (h < -(radius + b.offsets.x + slack)) return false;
+    }
     // Wholly beyond a side plane (zero planes never are).
     for (int e = 0; e < 3; ++e)
         if (dot(beam_xyz(b.sides[e]), centre) - b.sides[e].w > radius + slack) return false;

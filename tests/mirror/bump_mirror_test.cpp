@@ -19,9 +19,10 @@ gpu::Device& device() {
 }
 
 Image8 render(const test::TestScene& scene, int width, int height, Bounds bounds, int bt_triangles, int atlas,
-              BeamFrameStats& st, bool split = true) {
+              BeamFrameStats& st, bool split = true, bool compute_small = true) {
     BeamOptions o;
     o.bump_split = split;
+    o.compute_small = compute_small;
     o.bt_triangles = bt_triangles;
     o.atlas_size = atlas;
     o.max_depth = 1;
@@ -98,7 +99,12 @@ TEST_CASE("bump beams miss no pixel: tight and hou give the whole base's picture
         MESSAGE("bounds " << int(b) << ": " << 100.0 * same << " % of pixels equal to full's, overdraw " << st.overdraw
                           << " (full " << full_st.overdraw << ")");
         if (b != Bounds::Paper) CHECK(test::expect_images_close("bump_conservative", image, full, 0, 0.0));
-        CHECK(st.overdraw <= full_st.overdraw * 1.0001);
+        // Fragments against fragments: tight's compute raster counts every pixel of its boxes (tested, if only for
+        // ownership), which for sub-regions of a few texels is more than the region's own fragments.
+        BeamFrameStats raster_st;
+        const Image8 rasterized = render(bumpy, w, h, b, 80, 256, raster_st, true, false);
+        CHECK(test::expect_images_close("bump_conservative_raster", rasterized, full, 0, 0.0));
+        CHECK(raster_st.overdraw <= full_st.overdraw * 1.0001);
     }
     BeamFrameStats whole_full, whole_tight;
     const Image8 full_whole = render(bumpy, w, h, Bounds::Full, 80, 256, whole_full, false);
