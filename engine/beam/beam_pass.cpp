@@ -88,10 +88,10 @@ struct BeamPass::Impl {
     gpu::Device* device = nullptr;
     // Pipelines are created on first use: with every bound mode inlined a vertex shader takes seconds to
     // compile on a software rasterizer, and most callers use one bound source.
-    std::unique_ptr<gpu::Shader> shaders[7];             // by ShaderId
-    std::unique_ptr<gpu::Shader> triangle_frags[3][2];   // CpuTriangle: [NLBT_BEAM_*][colour target]
-    std::unique_ptr<gpu::Pipeline> fans[2][2];           // [inline bound][colour target]
-    std::unique_ptr<gpu::Pipeline> triangle_fans[3][2];  // CpuTriangle: [NLBT_BEAM_*][colour target]
+    std::unique_ptr<gpu::Shader> shaders[7];                         // by ShaderId
+    std::unique_ptr<gpu::Shader> triangle_frags[kPassVariants][2];   // CpuTriangle: [pass_variant][colour target]
+    std::unique_ptr<gpu::Pipeline> fans[2][2];                       // [inline bound][colour target]
+    std::unique_ptr<gpu::Pipeline> triangle_fans[kPassVariants][2];  // CpuTriangle: [pass_variant][colour target]
     std::unique_ptr<gpu::Pipeline> prepass;
     bool prepass_tried = false;
     std::string prepass_error;
@@ -114,8 +114,8 @@ struct BeamPass::Impl {
     // BeamDraw::compute_small, made on first use: the depth and ids passes of passes/beam_small.glsl per beam kind,
     // the merge into the hit target, the per-texel buffers (nearest t, its triangle, its hit record), and each
     // part's boxes and hit masks (kept for the ids pass).
-    std::unique_ptr<gpu::Shader> small_cs[3][2], merge_vs, merge_fs;
-    std::unique_ptr<gpu::ComputePipeline> small[3][2];  // [NLBT_BEAM_*][ids]
+    std::unique_ptr<gpu::Shader> small_cs[kPassVariants][2], merge_vs, merge_fs;
+    std::unique_ptr<gpu::ComputePipeline> small[kPassVariants][2];  // [pass_variant][ids]
     std::unique_ptr<gpu::Pipeline> merge;
     std::unique_ptr<gpu::Buffer> small_depth, small_winner, small_records, small_uvs;
     std::vector<std::unique_ptr<gpu::Buffer>> part_boxes, part_masks;
@@ -125,7 +125,7 @@ struct BeamPass::Impl {
     Result<gpu::Shader*> shader(ShaderId id);
     gpu::GraphicsPipelineDesc base_desc() const;
     Result<gpu::Shader*> triangle_frag(uint32_t param, bool color);
-    // triangle_param: a CpuTriangle pipeline for beams of that kind (NLBT_BEAM_*); -1: a fan pipeline.
+    // triangle_param: a CpuTriangle pipeline for beams of that shader variant (pass_variant); -1: a fan pipeline.
     Result<gpu::Pipeline*> fan(bool inline_bound, bool color, int triangle_param = -1);
     Status ensure_prepass();
     Status make_buffer(std::unique_ptr<gpu::Buffer>& out, const void* data, size_t bytes, const char* name);
@@ -153,7 +153,8 @@ Result<gpu::Shader*> BeamPass::Impl::triangle_frag(uint32_t param, bool color) {
         // beam_fragment.glsl for one parameterization, the scene triangle in flat inputs (beam_tri.vert), no
         // fragment counter (the CPU counts): every branch of the shader runs on llvmpipe, taken or not.
         std::vector<std::string> defines = {"NLBT_BEAM_FLAT_TRIANGLE 1",
-                                            "NLBT_BEAM_PARAM " + std::to_string(param) + "u"};
+                                            "NLBT_BEAM_PARAM " + std::to_string(std::min(param, NLBT_BEAM_BUMP)) + "u"};
+        if (param == kMappedVariant) defines.push_back("NLBT_BEAM_MAPPED_ONLY 1");
         if (color) defines.push_back("NLBT_BEAM_COLOR_TARGET 1");
         const std::string source = shader::variant_source("passes/beam_fragment.glsl", defines);
         const std::string name = "passes/beam_tri_" + std::to_string(param) + (color ? "_color" : "") + ".frag";
@@ -197,7 +198,7 @@ Result<gpu::Pipeline*> BeamPass::Impl::fan(bool inline_bound, bool color, int tr
         desc.has_depth = true;
         desc.depth_format = gpu::Format::D32Float;
         desc.debug_name = std::string("beam pass") +
-                          (triangles ? ", enclosing triangles, beam kind " + std::to_string(triangle_param) : "") +
+                          (triangles ? ", enclosing triangles, variant " + std::to_string(triangle_param) : "") +
                           (inline_bound ? ", per-vertex bounds" : "") + (color ? ", colour" : "");
         auto p = named(device->create_pipeline(desc), desc.debug_name);
         if (!p) return p.error();
@@ -233,11 +234,12 @@ Status BeamPass::Impl::ensure_prepass() {
 
 Status BeamPass::Impl::ensure_small(size_t texels) {
     if (!merge) {
-        for (uint32_t param = 0; param < 3; ++param)
+        for (uint32_t param = 0; param < kPassVariants; ++param)
             for (int ids = 0; ids < 2; ++ids) {
-                std::vector<std::string> defines = {"NLBT_BEAM_PARAM " + std::to_string(param) + "u"};
+                std::vector<std::string> defines = {"NLBT_BEAM_PARAM " +
+                                                    std::to_string(std::min(param, NLBT_BEAM_BUMP)) + "u"};
                 if (ids) defines.push_back("NLBT_SMALL_IDS 1");
-                if (param == NLBT_BEAM_BUMP) defines.push_back("NLBT_SMALL_BUMP 1");
+                if (param == kMappedVariant) defines.push_back("NLBT_BEAM_MAPPED_ONLY 1");
                 const std::string source = shader::variant_source("passes/beam_small.glsl", defines);
                 const std::string name =
                     "passes/beam_small_" + std::to_string(param) + (ids ? "_ids" : "_depth") + ".comp";
@@ -251,8 +253,8 @@ Status BeamPass::Impl::ensure_small(size_t texels) {
                       NLBT_SLOT_SMALL_BOXES, NLBT_SLOT_SMALL_MASKS, NLBT_SLOT_PAIR_DEPTH, NLBT_SLOT_PAIR_WINNER,
                       NLBT_SLOT_SMALL_RECORDS, NLBT_SLOT_SMALL_UVS})
                     d.bindings.push_back({slot, gpu::BindingType::StorageBuffer});
-                // Bump beams: the mapped ones' rays, from the direction atlas.
-                if (param == NLBT_BEAM_BUMP)
+                // Normal-mapped bump beams: their rays, from the direction atlas.
+                if (param == kMappedVariant)
                     d.bindings.push_back({NLBT_SLOT_BEAM_DIRECTIONS, gpu::BindingType::SampledTexture});
                 d.push_constant_bytes = sizeof(glm::uvec4);
                 d.debug_name = name;
@@ -462,7 +464,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
     if (!fan) return fan.error();
     auto pipeline_of = [&](size_t d) -> Result<gpu::Pipeline*> {
         if (!triangles) return *fan;
-        return s.fan(false, targets.color != nullptr, int(std::min(batch.beams[batch.draws[d].beam].info.x, 2u)));
+        return s.fan(false, targets.color != nullptr, int(pass_variant(batch.beams[batch.draws[d].beam])));
     };
     if (!targets.hits || !targets.depth) return Error::invalid("beam pass: targets have no hit or depth texture");
     if (draw.directions &&
@@ -527,9 +529,9 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
         job.small_box_px = BeamDraw::kComputeBoxPx;
     }
     // Per part buffer used by this render: its boxes per beam kind (first, count).
-    std::vector<std::array<glm::uvec2, 3>> part_boxes;
+    std::vector<std::array<glm::uvec2, kPassVariants>> part_boxes;
     const auto dispatch_boxes = [&](gpu::CommandList& cmd, int ids, size_t part) {
-        for (uint32_t kind = 0; kind < 3; ++kind) {
+        for (uint32_t kind = 0; kind < kPassVariants; ++kind) {
             const glm::uvec2 range = part_boxes[part][kind];
             if (range.y == 0) continue;
             cmd.bind_compute_pipeline(*s.small[kind][ids]);
@@ -543,7 +545,7 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
             cmd.bind_buffer(NLBT_SLOT_PAIR_WINNER, *s.small_winner);
             cmd.bind_buffer(NLBT_SLOT_SMALL_RECORDS, *s.small_records);
             cmd.bind_buffer(NLBT_SLOT_SMALL_UVS, *s.small_uvs);
-            if (kind == NLBT_BEAM_BUMP)
+            if (kind == kMappedVariant)
                 cmd.bind_texture(NLBT_SLOT_BEAM_DIRECTIONS, s.directions ? *s.directions : *s.no_directions,
                                  *s.nearest);
             const glm::uvec4 push(range.x, range.y, targets.width(), 0u);
@@ -610,8 +612,8 @@ Result<BeamRenderStats> BeamPass::render(const BeamDraw& draw, BeamTargets& targ
                 NLBT_TRY(s.make_buffer(s.part_boxes[part], cpu_bounds.boxes.data(), n * sizeof(glm::uvec4),
                                        "beam pass compute boxes"));
                 NLBT_TRY(s.make_buffer(s.part_masks[part], nullptr, n * sizeof(glm::uvec2), "beam pass box masks"));
-                std::array<glm::uvec2, 3> ranges;
-                for (int kind = 0; kind < 3; ++kind)
+                std::array<glm::uvec2, kPassVariants> ranges;
+                for (uint32_t kind = 0; kind < kPassVariants; ++kind)
                     ranges[size_t(kind)] = glm::uvec2(cpu_bounds.box_first[kind], cpu_bounds.box_count[kind]);
                 part_boxes.push_back(ranges);
                 st.compute_boxes += n;

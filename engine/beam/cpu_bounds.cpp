@@ -78,9 +78,9 @@ glsl::BeamPoly shrunk(glsl::BeamPoly poly, float factor) {
 // A block of one draw's pairs, and what its thread made of it.
 struct WorkItem {
     size_t draw = 0;
-    uint32_t begin = 0, end = 0;       // pairs of the draw
-    std::vector<glm::vec4> triangles;  // compacted, CpuBounds::kTriangleVec4s per kept pair
-    std::vector<glm::uvec4> boxes[3];  // job.small_box_px: the compute raster's boxes, per beam kind
+    uint32_t begin = 0, end = 0;                   // pairs of the draw
+    std::vector<glm::vec4> triangles;              // compacted, CpuBounds::kTriangleVec4s per kept pair
+    std::vector<glm::uvec4> boxes[kPassVariants];  // job.small_box_px: the compute raster's boxes, per variant
 };
 
 }  // namespace
@@ -218,7 +218,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
             // Boxes for the compute raster: `tight` only (a box tests every pixel of the polygon's box, which would
             // hide a bound that misses pixels, as the paper's may with bumps), not under the shrink hook.
             const bool boxes = job.small_box_px > 0 && job.mode == NLBT_BOUND_TIGHT && job.shrink == 1.0f;
-            std::vector<glm::uvec4>& kind_boxes = item.boxes[std::min(beam.info.x, 2u)];
+            std::vector<glm::uvec4>& kind_boxes = item.boxes[pass_variant(beam)];
             const uint32_t side_bits = r.sides == BeamBatch::Draw::Sides::CounterClockwise ? NLBT_PAIR_TRIANGLE_CCW_ONLY
                                        : r.sides == BeamBatch::Draw::Sides::Clockwise      ? NLBT_PAIR_TRIANGLE_CW_ONLY
                                                                                            : 0u;
@@ -295,7 +295,7 @@ CpuBounds compute_cpu_bounds(const BeamBatch& batch, const CpuBoundJob& job) {
         size_t total = 0;
         for (const WorkItem& item : items) total += item.triangles.size();
         out.triangles.reserve(total);
-        for (int kind = 0; kind < 3; ++kind) {
+        for (uint32_t kind = 0; kind < kPassVariants; ++kind) {
             out.box_first[kind] = uint32_t(out.boxes.size());
             for (const WorkItem& item : items)
                 out.boxes.insert(out.boxes.end(), item.boxes[kind].begin(), item.boxes[kind].end());

@@ -4,6 +4,7 @@
 
 #include "beam/beam_pass.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -48,6 +49,15 @@ struct CpuBoundJob {
     size_t first_draw = 0, draws = SIZE_MAX;
 };
 
+// The beam pass's shader variant of a beam: its kind (NLBT_BEAM_C0, _S3, _BUMP: the synthetic field), or
+// kMappedVariant for normal-mapped bump beams, whose rays come from the direction atlas (that variant computes no
+// field: every branch runs on llvmpipe, taken or not).
+constexpr uint32_t kPassVariants = 4, kMappedVariant = 3;
+inline uint32_t pass_variant(const glsl::BeamInfo& b) {
+    if (b.info.x == NLBT_BEAM_BUMP && (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u) return kMappedVariant;
+    return std::min(b.info.x, uint32_t(NLBT_BEAM_BUMP));
+}
+
 struct CpuBounds {
     std::vector<glsl::BeamPairPoly> polygons;  // job.polygons: per pair of the job's draws, in draw order
     // job.triangles: kTriangleVec4s vec4 per pair with a non-empty polygon, in draw order: (corner 0, corner 1),
@@ -60,10 +70,10 @@ struct CpuBounds {
     std::vector<uint64_t> pixels;       // per beam: the fragments of its triangles and boxes (count_pixels)
     size_t quick = 0, quick_empty = 0;  // pairs decided by the quick bound: drawn from it, or not drawn
     // job.small_box_px: boxes (beam, triangle | NLBT_PAIR_TRIANGLE_* side rule, x0 | y0 << 16, w | h << 8) for
-    // passes/beam_small.glsl, grouped by beam kind (NLBT_BEAM_*: box_first, box_count), and how many pairs they
+    // passes/beam_small.glsl, grouped by shader variant (pass_variant: box_first, box_count), and how many pairs they
     // came from.
     std::vector<glm::uvec4> boxes;
-    uint32_t box_first[3] = {0, 0, 0}, box_count[3] = {0, 0, 0};
+    uint32_t box_first[kPassVariants] = {}, box_count[kPassVariants] = {};
     size_t boxed = 0;
 };
 

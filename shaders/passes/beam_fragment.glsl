@@ -53,7 +53,9 @@ void main() {
     // polygon rasterized it, so the images of all bounding modes can be compared bit for bit.
     const vec3 w = beam_omega_2d(gl_FragCoord.xy, r.p12.xy, r.p12.zw, r.p3.xy);
     const BeamInfo b = beams[push.p.draw.x];
-#ifdef NLBT_BEAM_PARAM
+#if defined(NLBT_BEAM_MAPPED_ONLY)
+    const bool mapped = true;  // the variant for normal-mapped bump beams
+#elif defined(NLBT_BEAM_PARAM)
     const bool mapped = NLBT_BEAM_PARAM == NLBT_BEAM_BUMP && (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
 #else
     const bool mapped = (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
@@ -69,7 +71,12 @@ void main() {
         // reach a little beyond.
         discard;
     }
-#ifdef NLBT_BEAM_PARAM
+#if defined(NLBT_BEAM_MAPPED_ONLY)
+    // The origin alone: the synthetic field's perturbation would run for nothing (every branch runs on llvmpipe).
+    BeamRay ray;
+    ray.origin = beam_origin_as(b, w, NLBT_BEAM_PARAM);
+    ray.dir = given.xyz;
+#elif defined(NLBT_BEAM_PARAM)
     BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);  // one pipeline per parameterization
 #else
     BeamRay ray = beam_ray(b, w);

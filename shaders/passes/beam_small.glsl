@@ -2,7 +2,7 @@
 // bounds give each pair whose polygon's box spans a few pixels boxes of at most NLBT_PAIR_SMALL_BOX² pixels, and one
 // invocation tests every pixel centre of a box with the pixel's ray exactly as the beam pass's fragment stage
 // (passes/beam_fragment.glsl) does — ownership, the ray of the beam's kind (NLBT_BEAM_PARAM: one variant per kind;
-// NLBT_SMALL_BUMP: a mapped bump beam's from the direction atlas), the hit, the side rules — so a hit has the very
+// NLBT_BEAM_MAPPED_ONLY: a normal-mapped bump beam's from the direction atlas), the hit, the side rules — so a hit has the very
 // (t, u, v) the rasterized triangle would have given. Two passes, two variants of this file (not a branch on a push
 // constant: llvmpipe runs every branch of a shader, taken or not):
 // - depth: the nearest t per texel by atomicMin on its bits (t > 0 orders like its bits), and as the box's mask
@@ -29,7 +29,7 @@ layout(std430, NLBT_SET_BINDING(NLBT_SLOT_PAIR_WINNER)) buffer Winner { uint win
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_RECORDS)) buffer Records { uvec2 records[]; };
 layout(std430, NLBT_SET_BINDING(NLBT_SLOT_SMALL_UVS)) buffer Uvs { uvec2 uvs[]; };
 
-#ifdef NLBT_SMALL_BUMP
+#ifdef NLBT_BEAM_MAPPED_ONLY
 // Normal-mapped bump beams (NLBT_BEAM_FLAG_MAPPED): their rays per texel, as the fragment stage reads them.
 layout(NLBT_SET_BINDING(NLBT_SLOT_BEAM_DIRECTIONS)) uniform sampler2D directions;
 #endif
@@ -41,17 +41,13 @@ NLBT_PUSH_CONSTANTS Push { uvec4 p; } push;
 // (id + 1, t negated on the back side, u, v), x = 0 for none.
 uvec4 small_hit(BeamInfo b, BeamRegion r, uint beam, uint pair_triangle, vec2 centre) {
     const vec3 w = beam_omega_2d(centre, r.p12.xy, r.p12.zw, r.p3.xy);
-#ifdef NLBT_SMALL_BUMP
-    const bool mapped = (b.info.y & NLBT_BEAM_FLAG_MAPPED) != 0u;
-    vec4 given = vec4(0.0);
-    if (mapped) {
-        given = texelFetch(directions, ivec2(centre), 0);
-        if (given.w != float(beam)) return uvec4(0u);
-    } else if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) {
-        return uvec4(0u);
-    }
-    BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);
-    if (mapped) ray.dir = given.xyz;
+#ifdef NLBT_BEAM_MAPPED_ONLY
+    // Normal-mapped bump beams: the owner and the ray from the direction atlas, the origin alone computed.
+    const vec4 given = texelFetch(directions, ivec2(centre), 0);
+    if (given.w != float(beam)) return uvec4(0u);
+    BeamRay ray;
+    ray.origin = beam_origin_as(b, w, NLBT_BEAM_PARAM);
+    ray.dir = given.xyz;
 #else
     if (w.x < 0.0 || w.y < 0.0 || w.z < 0.0) return uvec4(0u);
     const BeamRay ray = beam_ray_as(b, w, NLBT_BEAM_PARAM);
