@@ -17,16 +17,14 @@ layout(NLBT_SET_BINDING(NLBT_SLOT_NORMAL_MAP)) uniform sampler2D normal_map;
 // to edge, 2 mirrored repeat); w: 1 for bilinear, 0 for nearest (its mag filter)
 NLBT_PUSH_CONSTANTS Push { uvec4 first; vec4 scale; } push;
 
-// An integer texel coordinate after the wrap mode (normal_map.cpp's wrap).
+// An integer texel coordinate after the wrap mode (normal_map.cpp's wrap). The remainder through a float quotient: an
+// integer % is a scalar division per lane on llvmpipe.
 int wrap_texel(int i, int size, uint mode) {
     if (mode == 1u) return clamp(i, 0, size - 1);
-    if (mode == 2u) {
-        int m = i % (2 * size);
-        if (m < 0) m += 2 * size;
-        return m < size ? m : 2 * size - 1 - m;
-    }
-    const int m = i % size;
-    return m < 0 ? m + size : m;
+    const int period = mode == 2u ? 2 * size : size;
+    int m = i - period * int(floor(float(i) / float(period)));
+    m += m < 0 ? period : (m >= period ? -period : 0);  // a quotient rounded across an integer
+    return mode == 2u && m >= size ? 2 * size - 1 - m : m;
 }
 
 vec3 fetch(int x, int y, ivec2 size) {
