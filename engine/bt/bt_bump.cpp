@@ -97,23 +97,6 @@ void for_footprint(const glm::vec2 uv[3], int w, int h, const SceneTexture& text
 
 }  // namespace
 
-void split_corners(int k, int sub, glm::vec3 corners[3]) {
-    // Row r (the second corner's weight r / k) holds k - r upward and k - r - 1 downward triangles.
-    int r = 0;
-    while (sub >= 2 * (k - r) - 1) sub -= 2 * (k - r) - 1, ++r;
-    const auto at = [&](int i, int j) {  // weights i / k of corner 2, j / k of corner 3
-        const float b = float(i) / float(k), c = float(j) / float(k);
-        return glm::vec3(1.0f - b - c, b, c);
-    };
-    if (sub < k - r) {
-        const int j = sub;
-        corners[0] = at(r, j), corners[1] = at(r + 1, j), corners[2] = at(r, j + 1);
-    } else {
-        const int j = sub - (k - r);
-        corners[0] = at(r + 1, j), corners[1] = at(r + 1, j + 1), corners[2] = at(r, j + 1);
-    }
-}
-
 Result<BtBump> build_bt_bump(const Primitive& fine, const BtMesh& bt, const SceneImage& map,
                              const SceneTexture& texture, float scale) {
     if (fine.texcoords.size() != fine.positions.size())

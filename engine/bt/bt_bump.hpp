@@ -28,15 +28,11 @@ struct BtBump {
     float max_delta = 0.0f;
     size_t flat_triangles = 0;  // δ = 0
 
-    // Sub-beams (BeamOptions::bump_split, render/bump_beams.hpp): a BT triangle's k x k sub-triangles for k = 1, 2, 4,
-    // 8, 16 (level 0..4).
+    // Sub-beams (BeamOptions::bump_split, render/bump_beams.hpp): a BT triangle split by midpoints down to k x k
+    // sub-triangles, k = 1, 2, 4, 8, 16 (level 0..4).
     static constexpr int kSplitLevels = 5;
     static int split_k(int level) { return 1 << level; }
 };
-
-// Barycentric corners (in the BT triangle) of sub-triangle `sub` of its k x k subdivision: rows along the second
-// corner's weight, upward triangles then downward ones per row; every sub-triangle wound like the triangle.
-void split_corners(int k, int sub, glm::vec3 corners[3]);
 
 // The bump data of `bt`, built from `fine` (with texcoords; tangents from primitive_tangents) and its material's
 // normal map. Errors (InvalidInput): a fine mesh without texcoords, or a BT vertex that is no fine vertex.

@@ -104,6 +104,9 @@ constexpr float kOwnedTolerance = 1e-3f;
 // δ's margin, radians, for the float rounding between the CPU's rays and the direction pass's (interpolations
 // associated differently, float texel coordinates): ~1e-5 at a steep 2048-texel map.
 constexpr float kDeltaMargin = 5e-4f;
+// The finest sub-triangles keep legs of at least this many atlas texels (at 4, steep maps stopped a level short:
+// overdraw 17.4 against 10.5 at δ = 60° in the Fig. 7 sweep; the default Fig. 7 frame takes about 7 % longer at 3).
+constexpr int kMinLegTexels = 3;
 
 // Gives `info` the Eq. 6 cone of the rays visit(f) passes to f (unit or not, from origins on its base): around their
 // mean, as wide as the widest plus kDeltaMargin, its apex behind the base as for any cone, where that is narrower
@@ -231,7 +234,7 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
     }
 
     int finest = 0;
-    while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= 4) ++finest;
+    while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= kMinLegTexels) ++finest;
     // A sub-triangle (barycentric corners in the BT triangle, wound like it) as a C0 beam through the texel rays at
     // its corners, prepared with δ = 0 (the clamped field the bounds use), and its δ over the texels it may own.
     struct Sub {

@@ -31,12 +31,12 @@ glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& reg
 struct SubBeams {
     std::vector<glsl::BeamInfo> beams;      // glsl::beam_prepare'd, kind NLBT_BEAM_BUMP | NLBT_BEAM_MAPPED
     std::vector<glsl::BeamRegion> regions;  // each the sub-triangle of the beam's region
-    std::vector<glsl::BumpBeam> records;    // the direction pass's, their axis.w = first_index + k
+    std::vector<glsl::BumpBeam> records;    // the direction pass's, their owner.x = first_index + k
 };
 
-// Tree beam tb cut into the k x k sub-beams (bt_bump.hpp's split_corners order, k = 1, 2, 4, 8, 16, legs of at least
-// 4 atlas texels) of the coarsest level whose sub-beams' δ is at most target_radians (else the finest), to be batch
-// beams first_index, first_index + 1, ...; returns the level.
+// Tree beam tb cut into sub-beams, to be batch beams first_index, first_index + 1, ...: the whole BT triangle, or
+// where its δ exceeds target_radians its four midpoint children, and so on, down to legs of at least 3 atlas texels
+// (k = 16 at most); returns the deepest level used.
 //
 // The rays are the whole beam's (C0 followed by the map's normals, as with one record of whole_bump_record): the
 // direction pass casts, at each texel centre of the region, the smooth C0 ray reflected about the perturbed normal

@@ -98,7 +98,7 @@ struct BeamOptions {
     float lod_error_px = 1.0f;
     // Bump-mapped mirrors (§4.3.2): the paper bounds each beam's perturbed rays by one angle δ over its whole BT
     // triangle, which grows the bounds fast (whole bases from δ ≈ 10° in a room-sized scene). Split on: a beam is
-    // cut into sub-beams (k x k per BT triangle, k up to 16, legs of at least 4 atlas texels), each the C0 beam
+    // cut into sub-beams (k x k per BT triangle, k up to 16, legs of at least 3 atlas texels), each the C0 beam
     // through the perturbed rays at its corners, k the coarsest whose rays stay within bump_split_degrees of that
     // field over every texel (measured each frame) — overdraw that grows slowly with δ. Off: the paper's one δ per
     // beam.
