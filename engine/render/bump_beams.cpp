@@ -122,11 +122,15 @@ bool fit_ray_cone(glsl::BeamInfo& info, Visit&& visit) {
     const float theta = std::max(std::acos(std::clamp(cosine, -1.0f, 1.0f)) + kDeltaMargin, 1e-3f);
     const bool wide = (info.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u;
     if (!(theta < 1.5f) || (!wide && theta >= info.cone_apex.w)) return false;
-    const glm::vec3 pg = (glm::vec3(info.base[0]) + glm::vec3(info.base[1]) + glm::vec3(info.base[2])) / 3.0f;
+    const glm::vec3 p[3] = {glm::vec3(info.base[0]), glm::vec3(info.base[1]), glm::vec3(info.base[2])};
+    const glm::vec3 pg = (p[0] + p[1] + p[2]) / 3.0f;
+    // Every origin, also of the texels just outside the base that the tolerance lets a beam own.
+    const float size = std::max({glm::length(p[1] - p[0]), glm::length(p[2] - p[1]), glm::length(p[0] - p[2])});
     float radius = 0.0f;
-    for (int q = 0; q < 3; ++q) radius = std::max(radius, glm::length(glm::vec3(info.base[q]) - pg));
+    for (int q = 0; q < 3; ++q) radius = std::max(radius, glm::length(p[q] - pg));
+    radius += 2.0f * kOwnedTolerance * size;
     info.cone_axis = glm::vec4(axis, std::cos(theta));
-    info.cone_apex = glm::vec4(pg - axis * (radius * 1.001f / std::sin(theta)), theta);
+    info.cone_apex = glm::vec4(pg - axis * (radius / std::sin(theta)), theta);
     info.info.y &= ~NLBT_BEAM_FLAG_WIDE_CONE;
     return true;
 }
