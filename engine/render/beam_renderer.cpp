@@ -933,7 +933,7 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
         auto work = [&] {
             for (size_t i = next++; i < mapped.size(); i = next++) {
                 Mapped& m = mapped[i];
-                append_sub_beams(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, target, lv.atlas.leg, 0, m.subs,
+                append_sub_beams(*m.tb, batch.regions[size_t(m.tb->region)], m.surface, target, lv.atlas.leg, m.subs,
                                  &sub_parent[size_t(m.tb->region)]);
             }
         };
@@ -946,7 +946,7 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
             const uint32_t first = uint32_t(batch.beams.size());
             sub_first[size_t(m.tb->region)] = first;
             sub_count[size_t(m.tb->region)] = uint32_t(m.subs.beams.size());
-            for (size_t j = 0; j < m.subs.records.size(); ++j) m.subs.records[j].owner.x = float(first + uint32_t(j));
+            for (glsl::BumpBeam& r : m.subs.records) r.owner.x += float(first);
             batch.beams.insert(batch.beams.end(), m.subs.beams.begin(), m.subs.beams.end());
             batch.regions.insert(batch.regions.end(), m.subs.regions.begin(), m.subs.regions.end());
             records.insert(records.end(), m.subs.records.begin(), m.subs.records.end());

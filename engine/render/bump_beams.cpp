@@ -53,33 +53,10 @@ SurfacePoint point_at(const TreeBeam& tb, const Corners& c, glm::vec3 w, bool un
     return p;
 }
 
-// The normal map at uv as bump_directions.frag filters it: level 0, in float, texel centres at (i + 0.5) / size, the
-// sampler's wrap modes and mag filter (sample_texture's rule, with the shader's float arithmetic).
-glm::vec3 sample_map(const SceneImage& image, const SceneTexture& texture, glm::vec2 uv) {
-    const glm::ivec2 size(image.width, image.height);
-    const auto fetch = [&](int x, int y) {
-        const uint8_t* t = &image.rgba[(size_t(wrap_texel(y, size.y, texture.wrap_t)) * size_t(size.x) +
-                                        size_t(wrap_texel(x, size.x, texture.wrap_s))) *
-                                       4];
-        return glm::vec3(float(t[0]), float(t[1]), float(t[2])) / 255.0f;
-    };
-    if (texture.mag == FilterMode::Nearest) {
-        const glm::vec2 q = glm::floor(uv * glm::vec2(size));
-        return fetch(int(q.x), int(q.y));
-    }
-    const glm::vec2 q = uv * glm::vec2(size) - 0.5f;
-    const glm::vec2 q0 = glm::floor(q);
-    const glm::vec2 a = q - q0;
-    const int x = int(q0.x), y = int(q0.y);
-    const glm::vec3 top = glm::mix(fetch(x, y), fetch(x + 1, y), a.x);
-    const glm::vec3 bottom = glm::mix(fetch(x, y + 1), fetch(x + 1, y + 1), a.x);
-    return glm::mix(top, bottom, a.y);
-}
-
 // The ray the direction pass casts where the interpolated values are p's: bump_directions.frag's formula.
 glm::vec3 texel_ray(const SurfacePoint& p, const BumpSurface& s) {
     const glm::vec3 n = glm::normalize(p.normal);
-    const glm::vec3 ts = glsl::bump_decode(sample_map(*s.image, *s.texture, p.uv), s.scale);
+    const glm::vec3 ts = sample_normal_map(*s.image, *s.texture, p.uv, s.scale);
     return glsl::bump_reflect(p.dir, n, glsl::bump_perturb_normal(n, p.tangent, ts));
 }
 
@@ -181,9 +158,8 @@ glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& reg
     return record(region, p, surface.scale, index);
 }
 
-int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
-                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out,
-                     glsl::BeamInfo* parent) {
+void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
+                      float target_radians, int leg_texels, SubBeams& out, glsl::BeamInfo* parent) {
     const Corners c = corners_of(tb, surface);
     const glm::vec2 r[3] = {{region.p12.x, region.p12.y}, {region.p12.z, region.p12.w}, {region.p3.x, region.p3.y}};
     const auto at = [&](glm::vec3 w) { return w.x * r[0] + w.y * r[1] + w.z * r[2]; };
@@ -278,11 +254,9 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
     // Midpoint subdivision where δ exceeds the target, down to the finest level: the fit's error falls about 4× a
     // level (second order in the size), so smooth parts of the map stay coarse while steep ones split.
     std::vector<Sub> subs;
-    int deepest = 0;
     const auto split = [&](auto&& self, const glm::vec3(&w)[3], int level) -> void {
         Sub s = evaluate(w);
         if (s.delta <= target_radians || level >= finest) {
-            deepest = std::max(deepest, level);
             subs.push_back(s);
             return;
         }
@@ -294,6 +268,7 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
     split(split, whole, 0);
 
     std::vector<glm::vec3> own_rays;
+    const uint32_t first_index = uint32_t(out.records.size());
     for (size_t i = 0; i < subs.size(); ++i) {
         Sub& s = subs[i];
         s.beam.bump = glm::vec4(s.delta, 0.0f, 0.0f, 0.0f);
@@ -318,7 +293,6 @@ int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const B
         out.regions.push_back(sr);
         out.records.push_back(record(sr, p, surface.scale, first_index + uint32_t(i)));
     }
-    return deepest;
 }
 
 }  // namespace nlbt

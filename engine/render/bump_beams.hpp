@@ -31,12 +31,12 @@ glsl::BumpBeam whole_bump_record(const TreeBeam& tb, const glsl::BeamRegion& reg
 struct SubBeams {
     std::vector<glsl::BeamInfo> beams;      // glsl::beam_prepare'd, kind NLBT_BEAM_BUMP | NLBT_BEAM_MAPPED
     std::vector<glsl::BeamRegion> regions;  // each the sub-triangle of the beam's region
-    std::vector<glsl::BumpBeam> records;    // the direction pass's, their owner.x = first_index + k
+    std::vector<glsl::BumpBeam> records;    // the direction pass's, their owner.x their index here (the caller
+                                            // renumbers them as batch beams)
 };
 
-// Tree beam tb cut into sub-beams, to be batch beams first_index, first_index + 1, ...: the whole BT triangle, or
-// where its δ exceeds target_radians its four midpoint children, and so on, down to legs of at least 3 atlas texels
-// (k = 16 at most); returns the deepest level used.
+// Tree beam tb cut into sub-beams, appended to `out`: the whole BT triangle, or where its δ exceeds target_radians
+// its four midpoint children, and so on, down to legs of at least 3 atlas texels (k = 16 at most).
 //
 // The rays are the whole beam's (C0 followed by the map's normals, as with one record of whole_bump_record): the
 // direction pass casts, at each texel centre of the region, the smooth C0 ray reflected about the perturbed normal
@@ -50,8 +50,7 @@ struct SubBeams {
 // `parent` (optional): tb's BeamInfo with only a cone test left (NLBT_BEAM_FLAG_NO_CONE), the Eq. 6 cone of all its
 // region's texel rays (NLBT_BEAM_FLAG_WIDE_CONE where they spread too far): whatever it cannot reach, none of the
 // sub-beams can.
-int append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
-                     float target_radians, int leg_texels, uint32_t first_index, SubBeams& out,
-                     glsl::BeamInfo* parent = nullptr);
+void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const BumpSurface& surface,
+                      float target_radians, int leg_texels, SubBeams& out, glsl::BeamInfo* parent = nullptr);
 
 }  // namespace nlbt

@@ -13,7 +13,9 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-// The sRGB decode of every 8-bit value, computed once with the engine's own formula.
+}  // namespace
+
+namespace detail {
 const std::array<float, 256>& srgb_table() {
     static const std::array<float, 256> table = [] {
         std::array<float, 256> t{};
@@ -22,70 +24,7 @@ const std::array<float, 256>& srgb_table() {
     }();
     return table;
 }
-
-// Integer texel coordinate after the wrap mode (the APIs wrap integer coordinates, for nearest and linear alike).
-int wrap(int i, int size, WrapMode mode) {
-    switch (mode) {
-        case WrapMode::ClampToEdge: return i < 0 ? 0 : (i >= size ? size - 1 : i);
-        case WrapMode::Repeat: {
-            const int m = i % size;
-            return m < 0 ? m + size : m;
-        }
-        case WrapMode::MirroredRepeat: {
-            int m = i % (2 * size);
-            if (m < 0) m += 2 * size;
-            return m < size ? m : 2 * size - 1 - m;
-        }
-    }
-    return 0;
-}
-
-// Coordinates far outside [0, 1] would overflow int before wrapping; every wrap mode is periodic (or constant)
-// beyond a few periods, so reduce them first. Keeps the fraction exact for moderate values.
-double reduce(double x, int size, WrapMode mode) {
-    if (std::abs(x) < 1.0e6) return x;
-    if (mode == WrapMode::ClampToEdge) return x < 0 ? -1.0 : double(size) + 1.0;
-    const double period = 2.0 * size;
-    return std::fmod(x, period);
-}
-
-glm::vec4 texel(const SceneImage& image, int x, int y, bool srgb) {
-    const uint8_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
-    if (!srgb) return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;
-    const auto& t = srgb_table();
-    return {t[p[0]], t[p[1]], t[p[2]], float(p[3]) / 255.0f};
-}
-
-}  // namespace
-
-int wrap_texel(int i, int size, WrapMode mode) {
-    return wrap(i, size, mode);
-}
-
-glm::vec4 sample_texture(const SceneImage& image, const SceneTexture& texture, glm::vec2 uv, bool srgb) {
-    if (image.width <= 0 || image.height <= 0 || !std::isfinite(uv.x) || !std::isfinite(uv.y)) return glm::vec4(0.0f);
-    const int w = image.width, h = image.height;
-    if (texture.mag == FilterMode::Nearest) {
-        const double x = reduce(double(uv.x) * w, w, texture.wrap_s);
-        const double y = reduce(double(uv.y) * h, h, texture.wrap_t);
-        return texel(image, wrap(int(std::floor(x)), w, texture.wrap_s), wrap(int(std::floor(y)), h, texture.wrap_t),
-                     srgb);
-    }
-    // Bilinear: the four texels whose centres surround the point, weighted by the distance to those centres.
-    const double x = reduce(double(uv.x) * w - 0.5, w, texture.wrap_s);
-    const double y = reduce(double(uv.y) * h - 0.5, h, texture.wrap_t);
-    const double x0 = std::floor(x), y0 = std::floor(y);
-    const float ax = float(x - x0), ay = float(y - y0);
-    const int i0 = wrap(int(x0), w, texture.wrap_s), i1 = wrap(int(x0) + 1, w, texture.wrap_s);
-    const int j0 = wrap(int(y0), h, texture.wrap_t), j1 = wrap(int(y0) + 1, h, texture.wrap_t);
-    const glm::vec4 top = glm::mix(texel(image, i0, j0, srgb), texel(image, i1, j0, srgb), ax);
-    const glm::vec4 bottom = glm::mix(texel(image, i0, j1, srgb), texel(image, i1, j1, srgb), ax);
-    return glm::mix(top, bottom, ay);
-}
-
-glm::vec3 sample_normal_map(const SceneImage& image, const SceneTexture& texture, glm::vec2 uv, float scale) {
-    return glsl::bump_decode(glm::vec3(sample_texture(image, texture, uv, false)), scale);
-}
+}  // namespace detail
 
 float tangent_tilt(glm::vec3 v) {
     return std::atan2(std::sqrt(v.x * v.x + v.y * v.y),
@@ -93,7 +32,7 @@ float tangent_tilt(glm::vec3 v) {
 }
 
 float texel_tilt(const SceneImage& image, int x, int y, float scale) {
-    const glm::vec3 v = glm::vec3(texel(image, x, y, false)) * 2.0f - 1.0f;
+    const glm::vec3 v = glm::vec3(detail::texel(image, x, y, false)) * 2.0f - 1.0f;
     return tangent_tilt(glm::vec3(v.x * scale, v.y * scale, v.z));
 }
 
