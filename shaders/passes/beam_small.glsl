@@ -2,9 +2,9 @@
 // bounds give each pair whose polygon's box spans a few pixels boxes of at most NLBT_PAIR_SMALL_BOX² pixels, and one
 // invocation tests every pixel centre of a box with the pixel's ray exactly as the beam pass's fragment stage
 // (passes/beam_fragment.glsl) does — ownership, the ray of the beam's kind (NLBT_BEAM_PARAM: one variant per kind;
-// NLBT_BEAM_MAPPED_ONLY: a normal-mapped bump beam's from the direction atlas), the hit, the side rules — so a hit has the very
-// (t, u, v) the rasterized triangle would have given. Two passes, two variants of this file (not a branch on a push
-// constant: llvmpipe runs every branch of a shader, taken or not):
+// NLBT_BEAM_MAPPED_ONLY: a normal-mapped bump beam's from the direction atlas), the hit, the side rules — so a hit
+// has the very (t, u, v) the rasterized triangle would have given. Two passes, two variants of this file (not a
+// branch on a push constant: llvmpipe runs every branch of a shader, taken or not):
 // - depth: the nearest t per texel by atomicMin on its bits (t > 0 orders like its bits), and as the box's mask
 //   its pixels whose hit lowered (or met) the texel's t when it came: the others are behind an earlier hit;
 // - ids (NLBT_SMALL_IDS): where the texel's nearest t is this pair's, atomicMin of the triangle, and the hit record

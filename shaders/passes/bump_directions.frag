@@ -2,11 +2,11 @@
 #extension GL_GOOGLE_include_directive : require
 // Bump directions (§4.3.2, "C0 followed by standard bump mapping"): per atlas texel of a normal-mapped beam, the ray
 // the beam pass casts there. The C0 ray, smooth normal, tangent and texture coordinate are interpolated over the BT
-// triangle; the normal map is
-// sampled there (level 0, filtered here from texelFetch exactly as engine/scene/normal_map.cpp's sample_texture does
-// on the CPU, in float: a sampler filters at the device's own precision, which the CPU's δ of these rays could
-// not follow) and the C0 ray turned to the reflection about the perturbed normal (shared/bump.glsl). δ of the
-// beam (engine/bt/bt_bump.cpp, engine/render/bump_beams.cpp) bounds the turn from above.
+// triangle; the normal map is sampled there (level 0, filtered here from texelFetch exactly as
+// engine/scene/normal_map.hpp's sample_texture does on the CPU, in float: a sampler filters at the device's own
+// precision, which the CPU's δ of these rays could not follow) and the C0 ray turned to the reflection about the
+// perturbed normal (shared/bump.glsl). δ of the beam (engine/bt/bt_bump.cpp, engine/render/bump_beams.cpp) bounds the
+// turn from above.
 #include "shared/bindings.h"
 #include "shared/bump.glsl"
 #include "shared/beam_ray.glsl"
@@ -17,7 +17,7 @@ layout(NLBT_SET_BINDING(NLBT_SLOT_NORMAL_MAP)) uniform sampler2D normal_map;
 // to edge, 2 mirrored repeat); w: 1 for bilinear, 0 for nearest (its mag filter)
 NLBT_PUSH_CONSTANTS Push { uvec4 first; vec4 scale; } push;
 
-// An integer texel coordinate after the wrap mode (normal_map.cpp's wrap). The remainder through a float quotient: an
+// An integer texel coordinate after the wrap mode (normal_map.hpp's wrap). The remainder through a float quotient: an
 // integer % is a scalar division per lane on llvmpipe.
 int wrap_texel(int i, int size, uint mode) {
     if (mode == 1u) return clamp(i, 0, size - 1);

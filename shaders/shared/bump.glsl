@@ -1,7 +1,7 @@
 // Normal-mapped (bump) mirrors, compiled as GLSL and C++: the tangent-space decode, the perturbed normal, the
 // perturbed ray of a C0 beam (§4.3.2: "C0 followed by standard bump mapping"), and the per-beam record that
 // passes/bump_directions.* read. The Embree reference perturbs its mirror normals with the same functions
-// (engine/scene/normal_map.cpp), so the two renderers reflect about the same normals.
+// (engine/scene/normal_map.hpp), so the two renderers reflect about the same normals.
 #ifndef NLBT_BUMP_GLSL
 #define NLBT_BUMP_GLSL
 
