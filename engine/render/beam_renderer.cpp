@@ -955,7 +955,6 @@ Status BeamRenderer::Impl::bump_directions(const BeamTree& tree, int level, cons
         }
     }
     if (records.empty()) return ok();
-    if (getenv("NLBT_SKIPDIR")) return ok();
     return bump_pass->render(records, maps, *directions, {timer.get(), kTimedBump});
 }
 
