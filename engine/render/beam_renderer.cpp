@@ -419,7 +419,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     struct ClusterTest {
         const glsl::BeamInfo* beam;
         const std::vector<Cluster>* clusters;
-        const uint8_t* parent = nullptr;  // a sub-beam's: its beam's verdicts (parent_clusters)
+        const uint32_t* parent = nullptr;  // a sub-beam's: its beam's verdicts (parent_masks)
         size_t index = SIZE_MAX;
         bool reachable = false;
         size_t rejected = 0;  // triangles of the ranges asked about that lay in rejected clusters
@@ -435,11 +435,19 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
             if (!reachable) ++rejected;
             return reachable;
         }
+        // Where t's cluster was rejected, the end of it (capped at `end`): emit_runs steps over the rest at once.
+        uint32_t rejected_until(uint32_t t, uint32_t end) {
+            if ((*this)(t)) return t;
+            const uint32_t stop = std::min(end, uint32_t((t / kCluster + 1) * kCluster));
+            rejected += stop - t - 1;
+            return stop;
+        }
     };
     constexpr uint32_t kGap = 4;
-    // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn.
+    // keep(t): 0 culled (may still be drawn inside a run), 1 drawn, 2 must not be drawn. skip(t): where t's cluster
+    // is rejected, the triangle after it (its triangles count as keep's `out` each: 0 or 2), else t.
     auto emit_runs = [](std::vector<BeamBatch::Draw>& draws, uint32_t region, uint32_t first, uint32_t end,
-                        BeamBatch::Draw::Sides sides, auto&& keep) {
+                        BeamBatch::Draw::Sides sides, int out, auto&& skip, auto&& keep) {
         const auto emit = [&](uint32_t from, uint32_t to) {
             BeamBatch::Draw d{region, from, to - from};
             d.sides = sides;
@@ -448,6 +456,16 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         uint32_t run = 0, run_end = 0;
         bool open = false;
         for (uint32_t t = first; t < end; ++t) {
+            // A rejected cluster: its triangles would each answer `out`, which only closes a run (2) or lets the gap
+            // grow (0), so it is stepped over as one.
+            if (const uint32_t after = skip(t); after > t) {
+                if (out == 2 && open) {
+                    emit(run, run_end);
+                    open = false;
+                }
+                t = after - 1;
+                continue;
+            }
             const int k = keep(t);
             if (k == 2 && open) {
                 emit(run, run_end);
@@ -467,10 +485,11 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
     };
     struct Job {
         const TreeBeam* beam;
-        FrameGeometry::Range own;         // its reflector's full triangles
-        const glsl::BeamInfo* info;       // the beam's, or one of its sub-beams' (bump_split)
-        uint32_t region;                  // the batch beam the draws render
-        const uint8_t* parent = nullptr;  // a sub-beam's: per cluster, whether its beam's rays can reach it
+        FrameGeometry::Range own;    // its reflector's full triangles
+        const glsl::BeamInfo* info;  // the beam's, or one of its sub-beams' (bump_split)
+        uint32_t region;             // the batch beam the draws render
+        // A sub-beam's: per cluster, a bit per triangle that its beam's rays can reach (0: the cluster is out).
+        const uint32_t* parent = nullptr;
     };
     auto cull_beam = [&](const Job& job, std::vector<BeamBatch::Draw>& draws, size_t& after_object_cull,
                          size_t& cluster_rejected) {
@@ -481,6 +500,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         // Its cluster first, then the triangle's own sphere and facing.
         auto reachable = [&](uint32_t t) {
             const glsl::ShadeTriangle& st = shade_triangles[t];
+            if (job.parent && ((job.parent[t / kCluster] >> (t % kCluster)) & 1u) == 0u) return false;
             return cluster(t) &&
                    glsl::beam_may_reach_triangle(info, spheres[t], glm::vec3(st.p[0]), glm::vec3(st.p[1]),
                                                  glm::vec3(st.p[2])) &&
@@ -488,8 +508,10 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         };
         for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) {
             after_object_cull += r.count();
-            emit_runs(draws, region, r.first, r.end, BeamBatch::Draw::Sides::Both,
-                      [&](uint32_t t) { return reachable(t) ? 1 : 0; });
+            emit_runs(
+                draws, region, r.first, r.end, BeamBatch::Draw::Sides::Both, 0,
+                [&](uint32_t t) { return cluster.rejected_until(t, r.end); },
+                [&](uint32_t t) { return reachable(t) ? 1 : 0; });
         }
         // The beam's own reflector, so that it sees its other parts (the spout in the body, the knob in the
         // lid): a mirror in a mirror, shown by the next level's beams (or the fallback beyond the last level). Rays
@@ -507,9 +529,9 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         // for the child beams on the beam's own reflector). A rule, not a cull: a triangle it leaves out is never
         // drawn, not even inside a run (where it could be hit at t ≈ 0 like the base's own).
         const SelfReach self = self_reach(tb);
-        emit_runs(draws, region, own_first, own_range.end, own_sides(tb, frame), [&](uint32_t t) {
-            // Out of reach: never drawn, so no run need hold it (and its cluster's verdict costs the least).
-            if (!cluster(t)) return 2;
+        // Out of reach (a rejected cluster): never drawn, so no run need hold it.
+        const auto own_skip = [&](uint32_t t) { return cluster.rejected_until(t, own_range.end); };
+        emit_runs(draws, region, own_first, own_range.end, own_sides(tb, frame), 2, own_skip, [&](uint32_t t) {
             const size_t f = t - own_first;
             for (size_t c = 0; c < mp.map.candidate_count(f); ++c)
                 if (mp.map.candidates_of(f)[c] == base) return 2;
@@ -519,31 +541,46 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         });
         cluster_rejected += cluster.rejected;
     };
-    // Split beams (bump sub-beams): the clusters the cone of all their rays can reach, once for their sub-beams.
+    // Split beams (bump sub-beams): the clusters and their triangles that the cone of all their rays can reach, once
+    // for their sub-beams (a split beam's cone rejects ~3/4 of the triangles in the clusters it keeps on Fig. 7).
     std::vector<const TreeBeam*> split;
     for (int b : tree.render_order) {
         const TreeBeam& tb = tree.beams[size_t(b)];
         if (tb.level == level && !sub_count.empty() && sub_count[size_t(tb.region)] > 0) split.push_back(&tb);
     }
-    std::vector<std::vector<uint8_t>> parent_clusters(sub_count.size());
+    static_assert(kCluster == 32, "a cluster's triangles are the bits of one mask");
+    std::vector<std::vector<uint32_t>> parent_masks(sub_count.size());
     const size_t hw = std::max(1u, std::thread::hardware_concurrency());
     {
         std::atomic<size_t> next{0};
         auto work = [&] {
             for (size_t i = next++; i < split.size(); i = next++) {
                 const TreeBeam& tb = *split[i];
-                std::vector<uint8_t>& verdicts = parent_clusters[size_t(tb.region)];
-                verdicts.assign(clusters.size(), 0);
+                std::vector<uint32_t>& masks = parent_masks[size_t(tb.region)];
+                masks.assign(clusters.size(), 0u);
                 const glsl::BeamInfo& parent = sub_parent[size_t(tb.region)];
-                const auto test = [&](uint32_t t) {
-                    const Cluster& c = clusters[t / kCluster];
+                // The triangles first..end − 1 of one cluster.
+                const auto test = [&](uint32_t first, uint32_t end) {
+                    const Cluster& c = clusters[first / kCluster];
                     const glm::vec3 centre = 0.5f * (c.lo + c.hi);
-                    verdicts[t / kCluster] = glsl::beam_may_reach(parent, centre, glm::length(c.hi - centre)) ? 1 : 0;
+                    if (!glsl::beam_may_reach(parent, centre, glm::length(c.hi - centre))) return;
+                    uint32_t& mask = masks[first / kCluster];
+                    for (uint32_t t = first; t < end; ++t) {
+                        const glsl::ShadeTriangle& st = shade_triangles[t];
+                        if (glsl::beam_may_reach_triangle(parent, spheres[t], glm::vec3(st.p[0]), glm::vec3(st.p[1]),
+                                                          glm::vec3(st.p[2])))
+                            mask |= 1u << (t % kCluster);
+                    }
                 };
-                for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())])
-                    for (uint32_t t = r.first; t < r.end; t = (t / kCluster + 1) * kCluster) test(t);
-                const FrameGeometry::Range own = geometry.range(size_t(tb.draw), 0);
-                for (uint32_t t = own.first; t < own.end; t = (t / kCluster + 1) * kCluster) test(t);
+                const auto test_range = [&](const FrameGeometry::Range& r) {
+                    for (uint32_t t = r.first; t < r.end;) {
+                        const uint32_t next = std::min(r.end, (t / kCluster + 1) * kCluster);
+                        test(t, next);
+                        t = next;
+                    }
+                };
+                for (const FrameGeometry::Range& r : objects[size_t(&tb - tree.beams.data())]) test_range(r);
+                test_range(geometry.range(size_t(tb.draw), 0));
             }
         };
         const size_t threads = split.size() < 8 ? 1 : hw;
@@ -562,7 +599,7 @@ void BeamRenderer::Impl::cull_triangles(const BeamTree& tree, int level, const S
         if (subs == 0) order.push_back({&tb, own, &tb.info, uint32_t(tb.region)});
         for (uint32_t k = 0; k < subs; ++k) {
             const uint32_t i = sub_first[size_t(tb.region)] + k;
-            order.push_back({&tb, own, &batch.beams[i], i, parent_clusters[size_t(tb.region)].data()});
+            order.push_back({&tb, own, &batch.beams[i], i, parent_masks[size_t(tb.region)].data()});
         }
     }
     const size_t threads = order.size() < 16 ? 1 : hw;
