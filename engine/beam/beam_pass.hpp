@@ -113,7 +113,8 @@ struct BeamDraw {
     // per-texel buffers fit a storage binding: pairs whose polygon's grown box holds at most kComputeBoxPx pixel
     // centres each way are rasterized in compute (passes/beam_small.glsl, the fragment stage's very test per
     // pixel) instead of as triangles, whose setup runs on one thread on llvmpipe; the nearer hit of the two paths
-    // stays per texel, bit for bit the image of triangles alone. Normal-mapped beams always go as triangles.
+    // stays per texel, bit for bit the image of triangles alone (normal-mapped beams too: their variant reads the
+    // direction atlas).
     bool compute_small = false;
     static constexpr uint32_t kComputeBoxPx = 24;
 };

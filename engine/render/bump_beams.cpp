@@ -85,17 +85,17 @@ constexpr float kDeltaMargin = 5e-4f;
 // overdraw 17.4 against 10.5 at δ = 60° in the Fig. 7 sweep; the default Fig. 7 frame takes about 7 % longer at 3).
 constexpr int kMinLegTexels = 3;
 
-// Gives `info` the Eq. 6 cone of the rays visit(f) passes to f (unit or not, from origins on its base): around their
+// Gives `info` the Eq. 6 cone of the unit rays visit(f) passes to f (from origins on its base): around their
 // mean, as wide as the widest plus kDeltaMargin, its apex behind the base as for any cone, where that is narrower
 // than its own (or it has none). Returns whether it did.
 template <typename Visit>
 bool fit_ray_cone(glsl::BeamInfo& info, Visit&& visit) {
     glm::vec3 mean(0.0f);
-    visit([&](glm::vec3 ray) { mean += glm::normalize(ray); });
+    visit([&](glm::vec3 ray) { mean += ray; });
     if (!(glm::length(mean) > 0.0f)) return false;
     const glm::vec3 axis = glm::normalize(mean);
     float cosine = 1.0f;
-    visit([&](glm::vec3 ray) { cosine = std::min(cosine, glm::dot(glm::normalize(ray), axis)); });
+    visit([&](glm::vec3 ray) { cosine = std::min(cosine, glm::dot(ray, axis)); });
     const float theta = std::max(std::acos(std::clamp(cosine, -1.0f, 1.0f)) + kDeltaMargin, 1e-3f);
     const bool wide = (info.info.y & NLBT_BEAM_FLAG_WIDE_CONE) != 0u;
     if (!(theta < 1.5f) || (!wide && theta >= info.cone_apex.w)) return false;
@@ -112,8 +112,8 @@ bool fit_ray_cone(glsl::BeamInfo& info, Visit&& visit) {
     return true;
 }
 
-// Gives `info` side planes (BeamInfo::sides, as beam_side_planes builds them from extremal directions) from the rays
-// visit(f) passes to f: through each base edge, leaning out as far as the widest ray (each allowed kDeltaMargin of
+// Gives `info` side planes (BeamInfo::sides, as beam_side_planes builds them from extremal directions) from the unit
+// rays visit(f) passes to f: through each base edge, leaning out as far as the widest ray (each allowed kDeltaMargin of
 // turn), moved out by the texels' tolerance beyond the base. None where a ray leaves along or below the base plane.
 template <typename Visit>
 void fit_side_planes(glsl::BeamInfo& info, Visit&& visit) {
@@ -131,8 +131,7 @@ void fit_side_planes(glsl::BeamInfo& info, Visit&& visit) {
         // the most the margin can add to any (it turns that angle by at most the margin over the projection's length).
         float slope = -INFINITY, proj2 = INFINITY;
         bool below = false;
-        visit([&](glm::vec3 ray) {
-            const glm::vec3 r = glm::normalize(ray);
+        visit([&](glm::vec3 r) {
             const float x = glm::dot(u, r), z = glm::dot(nb, r);
             if (!(z > 0.0f)) below = true;
             slope = std::max(slope, x / z);

@@ -22,6 +22,7 @@ const std::array<float, 256>& srgb_table();
 
 // Integer texel coordinate after the wrap mode (the APIs wrap integer coordinates, for nearest and linear alike).
 inline int wrap(int i, int size, WrapMode mode) {
+    if (unsigned(i) < unsigned(size)) return i;  // inside the image: every mode leaves it (and no division)
     switch (mode) {
         case WrapMode::ClampToEdge: return i < 0 ? 0 : (i >= size ? size - 1 : i);
         case WrapMode::Repeat: {
