@@ -25,9 +25,12 @@
 NLBT_GLSL_NAMESPACE_BEGIN
 
 // Float rounding allowance, in world units, for transfers onto `pl` of points at distance up to `reach`
-// from it; `world` is the largest world coordinate involved (the subtraction of the centroid).
+// from it; `world` is the largest world coordinate involved (the subtraction of the centroid). A transfer moves a
+// point by up to reach / sin θmin along a direction whose d·n (≈ sin θmin) carries a rounding of its own, which
+// the move amplifies once more: the last term, which matters only where the cone grazes the plane (a far triangle
+// 1° off its corner planes missed by 8e-5 without it; test "tight covers a far triangle ...").
 NLBT_FN float beam_round_off(BeamPlane pl, float reach, float world) {
-    return 6e-7f * world + 2e-6f * reach * (1.0f + 1.0f / pl.sin_min);
+    return 6e-7f * world + 2e-6f * reach * (1.0f + 1.0f / pl.sin_min) + 2e-7f * reach / (pl.sin_min * pl.sin_min);
 }
 
 NLBT_FN float beam_points_min(BeamPoints pts, vec2 g) {
@@ -245,6 +248,15 @@ NLBT_FN float beam_s3_eps(NLBT_IN(BeamInfo) b, BeamPlane pl) {
     return tangential + normal * sqrt(max(1.0f - sin_m * sin_m, 0.0f)) / sin_m;
 }
 
+// How far on plane pl a ray's transfer may lie from the C0 field's (the points' expansion, every bound that clips
+// on transfer hulls: tight's rounds, the quick bound, the cluster test): S3's offsets, or a bump beam's
+// perturbation δ (offsets.w) turning the direction at height s (docs/BEAM_MATH.md, normal-mapped mirrors).
+NLBT_FN float beam_plane_eps(NLBT_IN(BeamInfo) b, BeamPlane pl) {
+    if (b.info.x == NLBT_BEAM_S3) return beam_s3_eps(b, pl);
+    if (b.info.x == NLBT_BEAM_BUMP) return abs(pl.s) * sin(b.offsets.w) / pl.sin_min;
+    return 0.0f;
+}
+
 // Clips poly by every half-plane that holds the plane's (expanded) transfer points: the six coordinate
 // directions and the hull's edge normals. Each offset comes from the points themselves, so a poor hull
 // only costs tightness.
@@ -301,10 +313,7 @@ NLBT_FN BeamPoly beam_tight_round(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly,
         const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
         // Transfers thousands of base sizes away resolve nothing in float: such a plane is skipped.
         if (c > 0 && beam_points_size(pts) > 1e4f) continue;
-        float eps = 0.0f;
-        if (b.info.x == NLBT_BEAM_S3) eps = beam_s3_eps(b, pl);
-        if (b.info.x == NLBT_BEAM_BUMP) eps = abs(pl.s) * sin(b.offsets.w) / pl.sin_min;
-        poly = beam_clip_plane(poly, pl, pts, eps, beam_round_off(pl, beam_reach(pl, t), t.world));
+        poly = beam_clip_plane(poly, pl, pts, beam_plane_eps(b, pl), beam_round_off(pl, beam_reach(pl, t), t.world));
         planes += 1;
         if (poly.count < 3) break;
     }
@@ -458,7 +467,9 @@ NLBT_FN BeamQuick beam_quick_of(float m[6]) {
 // valid plane, any half-plane that holds the expanded transfers). A plane that only approximately passes
 // through the centroid (its depth along the mean direction, without the cubic) was tried: on diverging beams
 // it lies a fraction of the depth away from far triangles, whose transfers then spread over much of the base
-// (paper-scale teapot: 126 tested pixels a pair). C0 and S3 only.
+// (paper-scale teapot: 126 tested pixels a pair). C0 and S3 only: on bump sub-beams (Fig. 7) the quick test and
+// the cluster test below cost more than they saved (cull 28 -> 45 ms, bounds 64 -> 69 ms a frame with hexagons
+// never drawn, and hexagons drawn up to 32 px raised the overdraw sweep's 20° point from 2.5× to 3.3×).
 NLBT_FN BeamQuick beam_bound_quick(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q3) {
     BeamQuick r;
     r.lo = vec3(0.0f);
@@ -486,7 +497,7 @@ NLBT_FN BeamQuick beam_bound_quick(NLBT_IN(BeamInfo) b, vec3 q1, vec3 q2, vec3 q
     if (!pl.valid) return r;
     const BeamPoints pts = beam_transfers(pl, t.q[0], t.q[1], t.q[2], e1, e2, e3);
     if (beam_points_size(pts) > 1e4f) return r;
-    const float eps = b.info.x == NLBT_BEAM_S3 ? beam_s3_eps(b, pl) : 0.0f;
+    const float eps = beam_plane_eps(b, pl);
     const float err = beam_round_off(pl, beam_reach(pl, t), t.world);
     float m[6];
     for (int k = 0; k < 6; ++k) m[k] = beam_support(pl, pts, beam_axis(k), eps, err);
@@ -539,7 +550,7 @@ NLBT_FN bool beam_box_empty(NLBT_IN(BeamInfo) b, vec3 lo, vec3 hi) {
         }
     }
     if (size > 1e4f) return false;
-    const float eps = b.info.x == NLBT_BEAM_S3 ? beam_s3_eps(b, pl) : 0.0f;
+    const float eps = beam_plane_eps(b, pl);
     const float err = beam_round_off(pl, reach, world);
     for (int k = 0; k < 6; ++k) m[k] -= beam_support_slack(pl, beam_axis(k), eps, err, size);
     return beam_quick_of(m).state == NLBT_QUICK_EMPTY;

@@ -194,7 +194,7 @@ NLBT_FN BeamPoly beam_s3_piece(NLBT_IN(BeamInfo) b, BeamTri t, BeamPoly poly, ve
         const float c =
             abs(sigma) * min(dot(vec2(-e.y, e.x) / len, sp.v[i]), dot(vec2(-e.y, e.x) / len, sp.v[(i + 1) % sp.count]));
         const float gm = dot(g, mm);
-        poly = beam_poly_clip(poly, g, c + gm - 5e-7f * (1.0f + abs(c) + abs(gm)));
+        poly = beam_poly_clip(poly, g, c + gm - 1e-6f * (1.0f + abs(c) + abs(gm)));
         if (poly.count < 3) return beam_poly_empty();
     }
     return poly;

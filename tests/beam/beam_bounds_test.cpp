@@ -259,3 +259,36 @@ TEST_CASE("slow: perturbed beams with δ up to 60°: 1,000,000 random bump cases
     CHECK(s.kind[NLBT_BEAM_BUMP].cases == 1000000);
     expect_conservative(s);  // tight and hou miss nothing; paper's misses are reported (App. B.6's open case)
 }
+
+// Found by a million-case random sweep (a variant of the one above): a tiny triangle ~120 base sizes away, the cone's
+// directions 1° off the affine planes through its corners. Transfers along directions that graze the plane
+// amplify the rounding of d·n by 1/sin θmin, and the displacement itself is reach / sin θmin: tight's planes
+// through the corners missed the true projection by 8.3e-5 until beam_round_off allowed for the product.
+TEST_CASE("tight covers a far triangle seen along rays that graze its planes") {
+    glsl::Beam beam{};
+    const glm::vec3 base[3] = {{2.60871577f, 2.55106378f, 1.91677594f},
+                               {2.53504848f, 2.72425723f, 3.19336939f},
+                               {3.15888786f, 2.10860515f, 1.99095571f}};
+    const glm::vec3 dirs[3] = {{0.743962705f, -0.551148057f, 0.37782985f},
+                               {0.738529146f, -0.545025289f, 0.39689064f},
+                               {0.74418056f, -0.551396072f, 0.377038121f}};
+    glm::vec3 n = glm::normalize(glm::cross(base[1] - base[0], base[2] - base[0]));
+    if (glm::dot(n, dirs[0]) < 0.0f) n = -n;
+    for (int k = 0; k < 3; ++k) {
+        beam.base[k] = glm::vec4(base[k], 1.0f);
+        beam.dirs[k] = glm::vec4(dirs[k], 0.0f);
+        beam.normals[k] = glm::vec4(n, 0.0f);
+    }
+    beam.kind = glm::uvec4(NLBT_BEAM_C0, 0u, 0u, 0u);
+    const glsl::BeamInfo info = glsl::beam_prepare(beam);
+    const BeamOracle oracle(info);
+    const Tri q = {dvec3(90.658699f, -62.5412598f, 48.1353302f), dvec3(90.6573563f, -62.5378075f, 48.1357384f),
+                   dvec3(90.658989f, -62.5425529f, 48.1379395f)};
+    const CoverageSamples s = true_projection(oracle, q, 12, 16);
+    REQUIRE(!s.points.empty());
+    for (unsigned mode : {NLBT_BOUND_HOU, NLBT_BOUND_TIGHT}) {
+        INFO("mode " << mode);
+        const glsl::BeamBound b = bound(info, q, mode);
+        CHECK(check_coverage(s, b.poly).missed == 0);
+    }
+}
