@@ -57,7 +57,7 @@ const char* const kBeamOptionsHelp =
     "                     bump-mapped mirrors: cut beams into sub-beams fitted to the normal map (default on),\n"
     "                     or bound each beam by one perturbation angle over its BT triangle, as the paper (off)\n"
     "  --bump-split-error DEG\n"
-    "                     with --bump-split on: the largest perturbation a sub-beam aims for (default 2)\n";
+    "                     with --bump-split on: the largest perturbation a sub-beam aims for (default 1.75)\n";
 
 Result<Parameterization> parse_parameterization(const std::string& name) {
     if (name == "c0" || name == "C0") return Parameterization::C0;

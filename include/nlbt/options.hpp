@@ -99,11 +99,11 @@ struct BeamOptions {
     // Bump-mapped mirrors (§4.3.2): the paper bounds each beam's perturbed rays by one angle δ over its whole BT
     // triangle, which grows the bounds fast (whole bases from δ ≈ 10° in a room-sized scene). Split on: a beam is
     // cut into sub-beams (k x k per BT triangle, k up to 16, legs of at least 3 atlas texels), each the C0 beam
-    // through the perturbed rays at its corners, k the coarsest whose rays stay within bump_split_degrees of that
-    // field over every texel (measured each frame) — overdraw that grows slowly with δ. Off: the paper's one δ per
-    // beam.
+    // of the least-squares linear field of its texels' perturbed rays, k the coarsest whose rays stay within
+    // bump_split_degrees of that field over every texel (measured each frame) — overdraw that grows slowly with δ.
+    // Off: the paper's one δ per beam.
     bool bump_split = true;
-    float bump_split_degrees = 2.0f;
+    float bump_split_degrees = 1.75f;
 };
 
 // Checks every field; the message names the field and its value ("bt_triangles 0: ...").
