@@ -84,6 +84,8 @@ constexpr float kDeltaMargin = 5e-4f;
 // The finest sub-triangles keep legs of at least this many atlas texels (at 4, steep maps stopped a level short:
 // overdraw 17.4 against 10.5 at δ = 60° in the Fig. 7 sweep; the default Fig. 7 frame takes about 7 % longer at 3).
 constexpr int kMinLegTexels = 3;
+// δ of a field that leaves some owned ray behind it (or has none to compare): no bound short of the whole base.
+constexpr float kUnbounded = 3.14159265f;
 
 // Gives `info` the Eq. 6 cone of the unit rays visit(f) passes to f (from origins on its base): around their
 // mean, as wide as the widest plus kDeltaMargin, its apex behind the base as for any cone, where that is narrower
@@ -214,8 +216,8 @@ void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const 
 
     int finest = 0;
     while (finest + 1 < BtBump::kSplitLevels && leg_texels / BtBump::split_k(finest + 1) >= kMinLegTexels) ++finest;
-    // A sub-triangle (barycentric corners in the BT triangle, wound like it) as a C0 beam through the texel rays at
-    // its corners, prepared with δ = 0 (the clamped field the bounds use), and its δ over the texels it may own.
+    // A sub-triangle (barycentric corners in the BT triangle, wound like it) as a C0 beam fitted to the texel rays it
+    // may own, prepared with δ = 0 (the clamped field the bounds use), and its δ over those texels.
     struct Sub {
         glm::vec3 w[3];
         glsl::Beam beam{};
@@ -250,7 +252,7 @@ void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const 
                 const glm::vec3 x = glm::cross(ray, fit);
                 sine2 = std::max(sine2, glm::dot(x, x) / fit2);
             });
-            return behind ? 3.14159265f : std::asin(std::min(std::sqrt(sine2), 1.0f)) + kDeltaMargin;
+            return behind ? kUnbounded : std::asin(std::min(std::sqrt(sine2), 1.0f)) + kDeltaMargin;
         };
         // The least-squares linear field of the owned texels' rays: its largest error is typically well under that
         // of the field through the corners' own rays (zero at the corners, largest inside them), so that fewer
@@ -270,7 +272,7 @@ void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const 
         const glm::dmat3 m(diagonal.x, cross_terms.x, cross_terms.z,  //
                            cross_terms.x, diagonal.y, cross_terms.y,  //
                            cross_terms.z, cross_terms.y, diagonal.z);
-        s.delta = 3.14159265f;
+        s.delta = kUnbounded;
         if (std::abs(glm::determinant(m)) > 1e-12) {
             const glm::dmat3 inv = glm::inverse(m);  // symmetric, as m is
             glsl::Beam fitted = s.beam;
@@ -287,7 +289,7 @@ void append_sub_beams(const TreeBeam& tb, const glsl::BeamRegion& region, const 
                 s.delta = delta;
             }
         }
-        if (!(s.delta < 3.14159265f)) s.delta = measure(s.beam, s.info);
+        if (!(s.delta < kUnbounded)) s.delta = measure(s.beam, s.info);
         return s;
     };
     // Midpoint subdivision where δ exceeds the target, down to the finest level: the fit's error falls about 4× a

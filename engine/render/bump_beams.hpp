@@ -40,8 +40,9 @@ struct SubBeams {
 //
 // The rays are the whole beam's (C0 followed by the map's normals, as with one record of whole_bump_record): the
 // direction pass casts, at each texel centre of the region, the smooth C0 ray reflected about the perturbed normal
-// instead of the smooth one. Each sub-beam is the C0 beam through those rays at its corners, a field fitted to the
-// map, and its δ is the largest angle, over the texel centres it owns, between the texel's ray and its C0 ray, as
+// instead of the smooth one. Each sub-beam is the C0 beam of the least-squares linear field of the rays it owns (or,
+// where that has no solution, of those rays at its corners), a field fitted to the map, and its δ is the largest
+// angle, over the texel centres it owns, between the texel's ray and its C0 ray, as
 // the CPU computes both (the direction pass filters the map in float like sample_texture, so the two agree to
 // rounding), plus a margin for that rounding. Where the map is smooth at the sub-beam's scale the fit's error is of
 // second order in its size: a sub-beam a tenth of a bump wide is perturbed by a fraction of a degree, where the
